@@ -1,0 +1,17 @@
+# sph::volume: particles -> sparse OpenVDB grids (Rasterize.h) and frame files
+# (FrameWriter.h, which tools include without pulling in OpenVDB).
+add_library(sph_volume
+    Errors.h
+    FrameWriter.cc
+    FrameWriter.h
+    ParticleView.h
+    Rasterize.cc
+    Rasterize.h
+    VdbFile.cc
+    VdbFile.h
+)
+add_library(sph::volume ALIAS sph_volume)
+target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(sph_volume
+    PUBLIC OpenVDB::openvdb TBB::tbb
+    PRIVATE sph::version sph::warnings)

@@ -1,0 +1,62 @@
+/// @file FrameWriter.cc
+
+#include "volume/FrameWriter.h"
+
+#include "volume/Rasterize.h"
+#include "volume/VdbFile.h"
+
+#include <sph/Version.h>
+
+namespace sph::volume {
+
+namespace {
+
+void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata& f,
+              std::size_t particleCount)
+{
+    m.insertMeta("frame", openvdb::Int32Metadata(f.frame));
+    m.insertMeta("time", openvdb::DoubleMetadata(f.time));
+    m.insertMeta("fps", openvdb::DoubleMetadata(f.fps));
+    m.insertMeta("sceneName", openvdb::StringMetadata(f.sceneName));
+    m.insertMeta("voxelSize", openvdb::FloatMetadata(s.voxelSize));
+    m.insertMeta("supportRadius", openvdb::FloatMetadata(s.supportRadius));
+    m.insertMeta("particleMass", openvdb::FloatMetadata(s.particleMass));
+    m.insertMeta("restDensity", openvdb::FloatMetadata(s.restDensity));
+    m.insertMeta("particleSpacing", openvdb::FloatMetadata(s.particleSpacing));
+    m.insertMeta("particleCount", openvdb::Int64Metadata(openvdb::Int64(particleCount)));
+    m.insertMeta("isoValue", openvdb::FloatMetadata(f.isoValue));
+    m.insertMeta("lengthUnit", openvdb::StringMetadata("m"));
+    m.insertMeta("timeUnit", openvdb::StringMetadata("s"));
+    m.insertMeta(openvdb::GridBase::META_GRID_CREATOR, openvdb::StringMetadata(sph::kCreator));
+}
+
+} // namespace
+
+FrameSummary writeFrame(const std::string& path, const ParticleView& view,
+                        const RasterSettings& settings, const FrameMetadata& metadata,
+                        const WriteOptions& options)
+{
+    ParticleView particles = view;
+    if (!options.velocity) particles.velocities = nullptr;
+    const RasterGrids grids = rasterize(particles, settings);
+
+    openvdb::MetaMap fileMeta;
+    describe(fileMeta, settings, metadata, view.count);
+    openvdb::GridCPtrVec out;
+    grids.density->setSaveFloatAsHalf(options.half);
+    describe(*grids.density, settings, metadata, view.count);
+    out.push_back(grids.density);
+    if (grids.vel) {
+        grids.vel->setSaveFloatAsHalf(options.half);
+        describe(*grids.vel, settings, metadata, view.count);
+        out.push_back(grids.vel);
+    }
+
+    FrameSummary summary;
+    summary.activeVoxels = grids.density->activeVoxelCount();
+    summary.hasVelocity = bool(grids.vel);
+    summary.fileBytes = writeVdbAtomically(path, out, fileMeta);
+    return summary;
+}
+
+} // namespace sph::volume

@@ -1,0 +1,58 @@
+#pragma once
+/// @file FrameWriter.h
+/// One simulation frame -> one .vdb file, written atomically. No OpenVDB in this header:
+/// tools call it with the plain structs of ParticleView.h.
+///
+/// File contents: a `density` grid (fog volume, rho / rho0) and, when the particles have
+/// velocities and WriteOptions::velocity is set, a `vel` grid (m/s); see Rasterize.h.
+/// Compression: Blosc (zip when OpenVDB lacks Blosc), plus active-mask compression.
+///
+/// Metadata, on the file and on every grid (lowerCamel keys, OpenVDB's own `creator` key):
+/// | key             | type   | meaning                                          |
+/// |-----------------|--------|--------------------------------------------------|
+/// | frame           | int32  | 1-based frame number (FrameMetadata::frame)      |
+/// | time            | double | simulated time of the frame, s                   |
+/// | fps             | double | frames per simulated second                      |
+/// | sceneName       | string | scene name                                       |
+/// | voxelSize       | float  | voxel edge, m                                    |
+/// | supportRadius   | float  | SPH kernel support h, m                          |
+/// | particleMass    | float  | particle mass m, kg                              |
+/// | restDensity     | float  | rho0, kg/m^3 (density grid values are rho/rho0)  |
+/// | particleSpacing | float  | initial particle spacing d, m                    |
+/// | particleCount   | int64  | number of particles rasterised                   |
+/// | isoValue        | float  | suggested iso value of `density` for meshing     |
+/// | lengthUnit      | string | "m"                                              |
+/// | timeUnit        | string | "s"                                              |
+/// | creator         | string | sph::kCreator, e.g. "sphvdb 0.1.0"               |
+
+#include "volume/Errors.h"
+#include "volume/ParticleView.h"
+
+#include <cstdint>
+#include <string>
+
+namespace sph::volume {
+
+/// What goes into a frame file besides `density`.
+struct WriteOptions {
+    bool half = false;    ///< store float grids as 16-bit halves (smaller, ~3 digits)
+    bool velocity = true; ///< write `vel` when the particles have velocities
+};
+
+/// What was written.
+struct FrameSummary {
+    std::uint64_t activeVoxels = 0; ///< active voxels of `density`
+    std::uint64_t fileBytes = 0;    ///< size of the file written
+    bool hasVelocity = false;       ///< a `vel` grid was written
+};
+
+/// Rasterises `view` and writes the grids to `path` (conventionally `<prefix>_NNNN.vdb`):
+/// first to `<path>.tmp.<pid>` in the same directory, then renamed over `path`.
+/// @throw RasterError for bad particles or settings (nothing is written).
+/// @throw IoError naming `path` and the reason when the file cannot be written; the
+///        temporary is removed and an existing file at `path` is left as it was.
+FrameSummary writeFrame(const std::string& path, const ParticleView& view,
+                        const RasterSettings& settings, const FrameMetadata& metadata,
+                        const WriteOptions& options = {});
+
+} // namespace sph::volume

@@ -1,0 +1,40 @@
+#pragma once
+/// @file ParticleView.h
+/// The solver's particles as the volume stage sees them: borrowed arrays, no copy, no
+/// dependency on solver/ types. Positions and velocities are xyz-interleaved floats, so an
+/// std::vector<Eigen::Vector3f> can be passed as `reinterpret_cast<const float*>(v.data())`.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace sph::volume {
+
+struct ParticleView {
+    std::size_t count = 0;
+    const float* positions = nullptr;   ///< 3 * count floats, m
+    const float* velocities = nullptr;  ///< 3 * count floats, m/s (may be null)
+    const float* densities = nullptr;   ///< count floats, SPH density rho_i, kg/m^3 (may be null)
+    const std::uint32_t* ids = nullptr; ///< count stable particle ids (may be null)
+};
+
+/// How the particles are turned into grids: the solver's own kernel and constants, so the
+/// `density` grid is the SPH interpolation rho(x) / rho0 = sum_j m W_poly6(x - x_j, h) / rho0.
+struct RasterSettings {
+    float voxelSize = 0.01f;       ///< m
+    float supportRadius = 0.04f;   ///< kernel support h, m
+    float particleMass = 1.0f;     ///< m, kg
+    float restDensity = 1000.0f;   ///< rho0, kg/m^3
+    float particleSpacing = 0.02f; ///< d, m (metadata, level-set width)
+};
+
+/// Written as file and grid metadata.
+struct FrameMetadata {
+    int frame = 1;            ///< 1-based frame number, as in the file name
+    double time = 0.0;        ///< simulated time of the frame, s
+    double fps = 60.0;
+    std::string sceneName;
+    float isoValue = 0.5f;    ///< suggested iso value of `density` for meshing
+};
+
+} // namespace sph::volume
