@@ -1,0 +1,67 @@
+#include "Options.h"
+
+#include "Errors.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace sph {
+namespace render {
+
+std::pair<int, int> parseSize(const std::string& text, const std::string& option)
+{
+    const size_t x = text.find_first_of("xX");
+    const auto parsePart = [&](const std::string& part) {
+        char* end = nullptr;
+        errno = 0;
+        const long value = std::strtol(part.c_str(), &end, 10);
+        if (part.empty() || *end != '\0' || errno != 0 || value < 1 || value > 16384) {
+            throw RenderError(option + ": '" + text +
+                              "' is not a size WIDTHxHEIGHT with both from 1 to 16384");
+        }
+        return int(value);
+    };
+    if (x == std::string::npos) {
+        throw RenderError(option + ": '" + text + "' is not a size WIDTHxHEIGHT (e.g. 1280x720)");
+    }
+    return {parsePart(text.substr(0, x)), parsePart(text.substr(x + 1))};
+}
+
+std::vector<float> parseNumbers(const std::string& text, const std::string& option,
+                                size_t minCount, size_t maxCount)
+{
+    std::vector<float> values;
+    size_t begin = 0;
+    while (true) {
+        const size_t comma = text.find(',', begin);
+        const std::string part = text.substr(begin, comma == std::string::npos ? std::string::npos
+                                                                              : comma - begin);
+        char* end = nullptr;
+        errno = 0;
+        const float value = std::strtof(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || errno != 0 || !std::isfinite(value)) {
+            throw RenderError(option + ": '" + text + "': '" + part + "' is not a number");
+        }
+        values.push_back(value);
+        if (comma == std::string::npos) break;
+        begin = comma + 1;
+    }
+    if (values.size() < minCount || values.size() > maxCount) {
+        const std::string count = minCount == maxCount
+                                      ? std::to_string(minCount)
+                                      : std::to_string(minCount) + " to " + std::to_string(maxCount);
+        throw RenderError(option + ": '" + text + "' needs " + count +
+                          " numbers separated by commas");
+    }
+    return values;
+}
+
+Eigen::Vector3f parseVector3(const std::string& text, const std::string& option)
+{
+    const std::vector<float> v = parseNumbers(text, option, 3, 3);
+    return Eigen::Vector3f(v[0], v[1], v[2]);
+}
+
+} // namespace render
+} // namespace sph

@@ -1,0 +1,186 @@
+#include "Renderer.h"
+
+#include "Errors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace sph {
+namespace render {
+
+struct Renderer::Buffers {
+    GLuint vao = 0;
+    GLuint vbo = 0;
+    GLuint ebo = 0;
+    GLsizei indexCount = 0;
+
+    Buffers()
+    {
+        glGenVertexArrays(1, &vao);
+        glGenBuffers(1, &vbo);
+        glGenBuffers(1, &ebo);
+    }
+    ~Buffers()
+    {
+        glDeleteBuffers(1, &ebo);
+        glDeleteBuffers(1, &vbo);
+        glDeleteVertexArrays(1, &vao);
+    }
+    Buffers(const Buffers&) = delete;
+    Buffers& operator=(const Buffers&) = delete;
+
+    /// Positions first, then normals, in one buffer.
+    void upload(const std::vector<float>& positions, const std::vector<float>& normals,
+                const std::vector<uint32_t>& indices)
+    {
+        const GLsizeiptr posBytes = GLsizeiptr(positions.size() * sizeof(float));
+        const GLsizeiptr nrmBytes = GLsizeiptr(normals.size() * sizeof(float));
+        glBindVertexArray(vao);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        glBufferData(GL_ARRAY_BUFFER, posBytes + nrmBytes, nullptr, GL_STATIC_DRAW);
+        if (posBytes > 0) glBufferSubData(GL_ARRAY_BUFFER, 0, posBytes, positions.data());
+        if (nrmBytes > 0) glBufferSubData(GL_ARRAY_BUFFER, posBytes, nrmBytes, normals.data());
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
+                              reinterpret_cast<const void*>(static_cast<uintptr_t>(posBytes)));
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(uint32_t)),
+                     indices.empty() ? nullptr : indices.data(), GL_STATIC_DRAW);
+        glBindVertexArray(0);
+        indexCount = GLsizei(indices.size());
+    }
+};
+
+void checkGl(const char* where)
+{
+    const GLenum error = glGetError();
+    if (error != GL_NO_ERROR) {
+        char code[16];
+        std::snprintf(code, sizeof(code), "0x%04x", unsigned(error));
+        throw GlError(std::string("OpenGL: ") + where + ": error " + code);
+    }
+}
+
+Eigen::Vector3f defaultLightDirection(const Camera& camera)
+{
+    const Eigen::Matrix4f v = camera.view();
+    const Eigen::Vector3f right = v.block<1, 3>(0, 0).transpose();
+    const Eigen::Vector3f back = v.block<1, 3>(2, 0).transpose();
+    return (-0.5f * right + 1.0f * Eigen::Vector3f::UnitY() + 0.7f * back).normalized();
+}
+
+Renderer::Renderer()
+    : mProgram(std::make_unique<ShaderProgram>(kSurfaceVertexShader, kSurfaceFragmentShader)),
+      mMesh(std::make_unique<Buffers>()), mFloor(std::make_unique<Buffers>())
+{
+    checkGl("creating the renderer");
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::setMesh(const Mesh& mesh)
+{
+    mMesh->upload(mesh.positions, mesh.normals, mesh.indices);
+    checkGl("uploading a mesh");
+}
+
+void Renderer::setFloor(const Bounds& sceneBounds)
+{
+    if (sceneBounds.empty()) {
+        mHasFloor = false;
+        return;
+    }
+    const Eigen::Vector3f c = sceneBounds.center();
+    const Eigen::Vector3f size = sceneBounds.max - sceneBounds.min;
+    const float half = 2.5f * std::max({size.x(), size.z(), sceneBounds.radius(), 1e-3f});
+    // A hair below the lowest point, so that fluid resting on the floor does not z-fight it.
+    const float y = sceneBounds.min.y() - 2e-3f * std::max(sceneBounds.radius(), 1e-3f);
+    const std::vector<float> positions = {c.x() - half, y, c.z() - half, c.x() + half, y,
+                                          c.z() - half, c.x() + half, y, c.z() + half,
+                                          c.x() - half, y, c.z() + half};
+    const std::vector<float> normals = {0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0};
+    const std::vector<uint32_t> indices = {0, 2, 1, 0, 3, 2};
+    mFloor->upload(positions, normals, indices);
+    // Squares of a "round" size: a power of ten, or 2 or 5 times one, about 1/5 of the scene.
+    const float raw = std::max({size.x(), size.z(), sceneBounds.radius()}) / 5.0f;
+    const float decade = std::pow(10.0f, std::floor(std::log10(std::max(raw, 1e-6f))));
+    const float ratio = raw / decade;
+    mFloorCell = decade * (ratio < 1.5f ? 1.0f : ratio < 3.5f ? 2.0f : ratio < 7.5f ? 5.0f : 10.0f);
+    mHasFloor = true;
+    checkGl("uploading the floor");
+}
+
+void Renderer::drawBuffers(const Buffers& buffers) const
+{
+    if (buffers.indexCount == 0) return;
+    glBindVertexArray(buffers.vao);
+    glDrawElements(GL_TRIANGLES, buffers.indexCount, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+}
+
+void Renderer::draw(const Camera& camera, int width, int height, const RenderSettings& settings)
+{
+    glViewport(0, 0, width, height);
+    glClearColor(settings.background.x(), settings.background.y(), settings.background.z(), 1.0f);
+    glClearDepth(1.0);
+    glDepthMask(GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+
+    const Eigen::Matrix4f viewProjection =
+        camera.projection(float(width) / float(std::max(height, 1))) * camera.view();
+    const Eigen::Vector3f eye = camera.eye();
+    const Eigen::Vector3f light =
+        settings.lightDirection ? settings.lightDirection->normalized()
+                                : defaultLightDirection(camera);
+
+    mProgram->use();
+    glUniformMatrix4fv(mProgram->uniform("uViewProjection"), 1, GL_FALSE, viewProjection.data());
+    glUniform3fv(mProgram->uniform("uEye"), 1, eye.data());
+    glUniform3fv(mProgram->uniform("uLightDirection"), 1, light.data());
+    glUniform3fv(mProgram->uniform("uLightColor"), 1, settings.lightColor.data());
+    glUniform1f(mProgram->uniform("uCell"), mFloorCell);
+
+    if (settings.floor && mHasFloor) {
+        glUniform3fv(mProgram->uniform("uColor"), 1, settings.floorColor.data());
+        glUniform1f(mProgram->uniform("uAlpha"), 1.0f);
+        glUniform1i(mProgram->uniform("uChecker"), 1);
+        drawBuffers(*mFloor);
+    }
+
+    glUniform3fv(mProgram->uniform("uColor"), 1, settings.color.data());
+    glUniform1f(mProgram->uniform("uAlpha"), settings.alpha);
+    glUniform1i(mProgram->uniform("uChecker"), 0);
+    if (settings.wireframe) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    if (settings.alpha < 1.0f) {
+        // Without sorting: far faces first, then near ones, both blended over what is behind.
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        glDepthMask(GL_FALSE);
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_FRONT);
+        drawBuffers(*mMesh);
+        glCullFace(GL_BACK);
+        drawBuffers(*mMesh);
+        glDisable(GL_CULL_FACE);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_BLEND);
+    } else {
+        drawBuffers(*mMesh);
+    }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glUseProgram(0);
+    checkGl("drawing a frame");
+}
+
+} // namespace render
+} // namespace sph

@@ -1,0 +1,115 @@
+#include "Shaders.h"
+
+#include "Errors.h"
+
+#include <algorithm>
+#include <vector>
+
+namespace sph {
+namespace render {
+
+const char* const kSurfaceVertexShader = R"glsl(#version 330 core
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+uniform mat4 uViewProjection;
+out vec3 vPosition;
+out vec3 vNormal;
+void main()
+{
+    vPosition = aPosition;
+    vNormal = aNormal;
+    gl_Position = uViewProjection * vec4(aPosition, 1.0);
+}
+)glsl";
+
+const char* const kSurfaceFragmentShader = R"glsl(#version 330 core
+in vec3 vPosition;
+in vec3 vNormal;
+uniform vec3 uEye;
+uniform vec3 uLightDirection; // towards the light, unit length
+uniform vec3 uLightColor;
+uniform vec3 uColor;
+uniform float uAlpha;
+uniform int uChecker;         // 1 for the floor: two shades of uColor in squares of uCell
+uniform float uCell;
+out vec4 fragColor;
+void main()
+{
+    vec3 color = uColor;
+    if (uChecker == 1) {
+        vec2 cell = floor(vPosition.xz / uCell);
+        color *= (mod(cell.x + cell.y, 2.0) < 0.5) ? 1.0 : 0.8;
+    }
+    vec3 n = normalize(vNormal);
+    vec3 l = normalize(uLightDirection);
+    vec3 v = normalize(uEye - vPosition);
+    // Phong, as in the thesis: ambient 0.1, diffuse max(n.l, 0), specular 0.5 * (v.r)^32.
+    float ambient = 0.1;
+    float diffuse = max(dot(n, l), 0.0);
+    float specular = 0.0;
+    if (diffuse > 0.0) {
+        specular = 0.5 * pow(max(dot(v, reflect(-l, n)), 0.0), 32.0);
+    }
+    vec3 lit = (ambient + diffuse + specular) * uLightColor * color;
+    fragColor = vec4(min(lit, vec3(1.0)), uAlpha);
+}
+)glsl";
+
+namespace {
+
+GLuint compileStage(GLenum type, const char* source)
+{
+    const GLuint shader = glCreateShader(type);
+    glShaderSource(shader, 1, &source, nullptr);
+    glCompileShader(shader);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        GLint length = 0;
+        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+        std::vector<char> log(size_t(std::max(length, 1)), '\0');
+        glGetShaderInfoLog(shader, length, nullptr, log.data());
+        glDeleteShader(shader);
+        throw GlError(std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                      " shader: does not compile: " + log.data());
+    }
+    return shader;
+}
+
+} // namespace
+
+ShaderProgram::ShaderProgram(const char* vertexSource, const char* fragmentSource)
+{
+    const GLuint vs = compileStage(GL_VERTEX_SHADER, vertexSource);
+    GLuint fs = 0;
+    try {
+        fs = compileStage(GL_FRAGMENT_SHADER, fragmentSource);
+    } catch (...) {
+        glDeleteShader(vs);
+        throw;
+    }
+    mId = glCreateProgram();
+    glAttachShader(mId, vs);
+    glAttachShader(mId, fs);
+    glLinkProgram(mId);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = GL_FALSE;
+    glGetProgramiv(mId, GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        GLint length = 0;
+        glGetProgramiv(mId, GL_INFO_LOG_LENGTH, &length);
+        std::vector<char> log(size_t(std::max(length, 1)), '\0');
+        glGetProgramInfoLog(mId, length, nullptr, log.data());
+        glDeleteProgram(mId);
+        throw GlError(std::string("shader program: does not link: ") + log.data());
+    }
+}
+
+ShaderProgram::~ShaderProgram()
+{
+    if (mId) glDeleteProgram(mId);
+}
+
+} // namespace render
+} // namespace sph

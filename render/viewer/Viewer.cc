@@ -1,0 +1,299 @@
+#include "Viewer.h"
+
+#include "MeshStream.h"
+
+#include "render/Errors.h"
+#include "render/Image.h"
+#include "render/Offscreen.h"
+#include "render/Sequence.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <mutex>
+
+namespace sph {
+namespace render {
+
+const char* const kViewerControls =
+    "Controls: left drag orbits, right or middle drag pans, scroll zooms, space pauses,\n"
+    "left/right arrows step one frame, W toggles wireframe, R reframes, Q or Esc quits.";
+
+namespace {
+
+std::string gGlfwError; // last GLFW error; GLFW reports errors through a C callback
+
+void onGlfwError(int code, const char* description)
+{
+    gGlfwError = std::string(description) + " (GLFW error " + std::to_string(code) + ")";
+}
+
+/// GLFW's init/terminate as a scope.
+struct GlfwSession {
+    GlfwSession()
+    {
+        glfwSetErrorCallback(onGlfwError);
+        if (!glfwInit()) {
+            throw GlError("cannot open a window: " + gGlfwError +
+                          "; is DISPLAY set? (with no display, run under xvfb-run)");
+        }
+    }
+    ~GlfwSession() { glfwTerminate(); }
+};
+
+using Clock = std::chrono::steady_clock;
+
+/// Everything the input callbacks change.
+struct Player {
+    Camera camera;
+    bool cameraMoved = false;   // the user took the camera: stop reframing it automatically
+    bool paused = false;
+    bool wireframe = false;
+    long step = 0;              // frames to step by from the keyboard
+    bool reframe = false;
+    bool dirty = true;          // something changed: draw again
+    int dragButton = -1;
+    double lastX = 0, lastY = 0;
+};
+
+Player& player(GLFWwindow* window) { return *static_cast<Player*>(glfwGetWindowUserPointer(window)); }
+
+void onKey(GLFWwindow* window, int key, int, int action, int)
+{
+    if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+    Player& p = player(window);
+    switch (key) {
+    case GLFW_KEY_SPACE: if (action == GLFW_PRESS) p.paused = !p.paused; break;
+    case GLFW_KEY_RIGHT: p.paused = true; ++p.step; break;
+    case GLFW_KEY_LEFT: p.paused = true; --p.step; break;
+    case GLFW_KEY_W: if (action == GLFW_PRESS) p.wireframe = !p.wireframe; break;
+    case GLFW_KEY_R: p.reframe = true; p.cameraMoved = false; break;
+    case GLFW_KEY_Q:
+    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window, GLFW_TRUE); break;
+    default: return;
+    }
+    p.dirty = true;
+}
+
+void onMouseButton(GLFWwindow* window, int button, int action, int)
+{
+    Player& p = player(window);
+    if (action == GLFW_PRESS && p.dragButton < 0) {
+        p.dragButton = button;
+        glfwGetCursorPos(window, &p.lastX, &p.lastY);
+    } else if (action == GLFW_RELEASE && button == p.dragButton) {
+        p.dragButton = -1;
+    }
+}
+
+void onCursor(GLFWwindow* window, double x, double y)
+{
+    Player& p = player(window);
+    if (p.dragButton < 0) return;
+    int width = 1, height = 1;
+    glfwGetWindowSize(window, &width, &height);
+    const float dx = float(x - p.lastX), dy = float(y - p.lastY);
+    p.lastX = x;
+    p.lastY = y;
+    if (p.dragButton == GLFW_MOUSE_BUTTON_LEFT) {
+        p.camera.orbit(-0.4f * dx, 0.4f * dy);
+    } else {
+        p.camera.pan(-dx / float(std::max(height, 1)), dy / float(std::max(height, 1)));
+    }
+    p.cameraMoved = true;
+    p.dirty = true;
+}
+
+void onScroll(GLFWwindow* window, double, double yOffset)
+{
+    Player& p = player(window);
+    p.camera.zoom(std::pow(0.9f, float(yOffset)));
+    p.cameraMoved = true;
+    p.dirty = true;
+}
+
+void onResize(GLFWwindow* window, int, int) { player(window).dirty = true; }
+
+} // namespace
+
+long runViewer(const ViewerOptions& options)
+{
+    if (!(options.fps > 0.0)) throw RenderError("frame rate must be positive");
+    std::vector<FrameFile> frames = listSequence(options.folder);
+    const size_t frameCount = frames.size();
+
+    std::mutex logMutex;
+    const auto log = [&logMutex](const std::string& message) {
+        std::lock_guard<std::mutex> lock(logMutex);
+        std::cerr << "sph_view: " << message << std::endl;
+    };
+    MeshStream stream(std::move(frames), options.preload ? 0 : options.lookahead, log);
+    if (options.preload) {
+        stream.waitAll();
+        if (stream.brokenCount() == frameCount) {
+            throw SequenceError(options.folder, "none of the " + std::to_string(frameCount) +
+                                                    " meshes could be loaded");
+        }
+    }
+
+    GlfwSession glfw;
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_SAMPLES, options.samples > 1 ? options.samples : 0);
+    GLFWwindow* window =
+        glfwCreateWindow(options.width, options.height, "sph_view", nullptr, nullptr);
+    if (!window) {
+        throw GlError("cannot open an OpenGL 3.3 core window: " + gGlfwError);
+    }
+    struct WindowGuard {
+        GLFWwindow* w;
+        ~WindowGuard() { glfwDestroyWindow(w); }
+    } windowGuard{window};
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(1);
+
+    Player p;
+    glfwSetWindowUserPointer(window, &p);
+    glfwSetKeyCallback(window, onKey);
+    glfwSetMouseButtonCallback(window, onMouseButton);
+    glfwSetCursorPosCallback(window, onCursor);
+    glfwSetScrollCallback(window, onScroll);
+    glfwSetFramebufferSizeCallback(window, onResize);
+
+    Renderer renderer;
+    if (options.samples > 1) glEnable(GL_MULTISAMPLE);
+    Bounds floorBounds;
+
+    const double period = 1.0 / options.fps;
+    size_t current = 0;          // frame index being shown (or waited for)
+    size_t shownIndex = frameCount; // frame uploaded to the GPU
+    long shown = 0;              // frames shown so far
+    Clock::time_point start, nextAdvance;
+    bool started = false;
+    std::deque<Clock::time_point> advances; // for the measured rate in the title
+    Image lastPicture;
+    stream.seek(current);
+
+    const auto advance = [&](long by) {
+        // Next frame in the given direction; broken ones are passed over.
+        for (size_t tries = 0; tries < frameCount; ++tries) {
+            current = (current + frameCount + size_t(by % long(frameCount))) % frameCount;
+            MeshStream::State state;
+            stream.get(current, state);
+            if (state != MeshStream::State::Broken) break;
+        }
+        stream.seek(current);
+    };
+
+    while (!glfwWindowShouldClose(window)) {
+        const Clock::time_point now = Clock::now();
+        MeshStream::State state;
+        std::shared_ptr<const Mesh> mesh = stream.get(current, state);
+        if (state == MeshStream::State::Broken) {
+            if (stream.brokenCount() == frameCount) {
+                throw SequenceError(options.folder, "none of the " + std::to_string(frameCount) +
+                                                        " meshes could be loaded");
+            }
+            advance(p.step < 0 ? -1 : 1);
+            continue;
+        }
+        if (mesh && shownIndex != current) {
+            renderer.setMesh(*mesh);
+            shownIndex = current;
+            ++shown;
+            advances.push_back(now);
+            while (!advances.empty() && now - advances.front() > std::chrono::seconds(1)) {
+                advances.pop_front();
+            }
+            if (!started) {
+                started = true;
+                start = now;
+                nextAdvance = now;
+            }
+            p.dirty = true;
+        }
+
+        // The camera follows the bounds seen so far until the user moves it.
+        const Bounds seen = stream.bounds();
+        if (!seen.empty() && (seen.min != floorBounds.min || seen.max != floorBounds.max)) {
+            floorBounds = seen;
+            renderer.setFloor(floorBounds);
+            if (!p.cameraMoved) p.reframe = true;
+            p.dirty = true;
+        }
+        int fbWidth = 0, fbHeight = 0;
+        glfwGetFramebufferSize(window, &fbWidth, &fbHeight);
+        if (p.reframe && !floorBounds.empty() && fbHeight > 0) {
+            p.camera.frame(floorBounds, float(fbWidth) / float(fbHeight));
+            p.reframe = false;
+            p.dirty = true;
+        }
+
+        if (p.dirty && fbWidth > 0 && fbHeight > 0 && shownIndex < frameCount) {
+            RenderSettings look = options.look;
+            look.wireframe = look.wireframe != p.wireframe;
+            renderer.draw(p.camera, fbWidth, fbHeight, look);
+            if (!options.screenshot.empty()) {
+                glReadBuffer(GL_BACK);
+                lastPicture = readPixels(fbWidth, fbHeight);
+            }
+            glfwSwapBuffers(window);
+            p.dirty = false;
+            char title[512];
+            std::snprintf(title, sizeof(title), "sph_view: %s  frame %ld (%zu/%zu)  %.1f/%.1f fps%s",
+                          stream.frame(shownIndex).stem.c_str(), stream.frame(shownIndex).number,
+                          shownIndex + 1, frameCount, double(advances.size()), options.fps,
+                          p.paused ? "  [paused]" : "");
+            glfwSetWindowTitle(window, title);
+        }
+
+        const bool framesDone = options.exitAfterFrames >= 0 && shown >= options.exitAfterFrames;
+        const bool timeDone = options.exitAfterSeconds >= 0 && started &&
+                              std::chrono::duration<double>(now - start).count() >=
+                                  options.exitAfterSeconds;
+        if ((framesDone || timeDone) && !p.dirty) break;
+
+        // What to do next: step from the keyboard, play on, or wait for the loader.
+        if (p.step != 0) {
+            advance(p.step);
+            p.step = 0;
+        } else if (!p.paused && started && shownIndex == current && now >= nextAdvance) {
+            nextAdvance += std::chrono::duration_cast<Clock::duration>(
+                std::chrono::duration<double>(period));
+            if (nextAdvance < now) nextAdvance = now; // fell behind: don't rush to catch up
+            advance(1);
+        }
+        if (shownIndex != current || !started) {
+            glfwPollEvents();
+            if (stream.get(current, state) == nullptr && state == MeshStream::State::Pending) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            }
+        } else if (p.paused) {
+            glfwWaitEventsTimeout(0.25);
+        } else {
+            const double wait = std::chrono::duration<double>(nextAdvance - Clock::now()).count();
+            if (wait > 0) {
+                glfwWaitEventsTimeout(wait);
+            } else {
+                glfwPollEvents();
+            }
+        }
+    }
+    if (!options.screenshot.empty()) {
+        if (lastPicture.width == 0) {
+            throw ImageError(options.screenshot, "no frame was drawn to take a screenshot of");
+        }
+        writePng(options.screenshot, lastPicture);
+    }
+    return shown;
+}
+
+} // namespace render
+} // namespace sph
