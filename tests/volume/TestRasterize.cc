@@ -1,0 +1,342 @@
+/// @file TestRasterize.cc
+/// Exact kernel values on one and two particles, sparsity against brute force, mass
+/// conservation, a normalised lattice, velocity, thread-count independence, bad input.
+
+#include "volume/Rasterize.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace {
+
+using sph::volume::ParticleView;
+using sph::volume::RasterSettings;
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// m W_poly6(r, h) / rho0, by hand, in double.
+double expectedValue(double r2, const RasterSettings& s)
+{
+    const double h = s.supportRadius, h2 = h * h;
+    if (r2 >= h2) return 0.0;
+    return s.particleMass / s.restDensity * 315.0 / (64.0 * kPi * std::pow(h, 9.0)) *
+           std::pow(h2 - r2, 3.0);
+}
+
+double dist2(const openvdb::Coord& ijk, double voxel, const float* p)
+{
+    double r2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        const double d = ijk[a] * voxel - double(p[a]);
+        r2 += d * d;
+    }
+    return r2;
+}
+
+ParticleView viewOf(const std::vector<float>& pos, const std::vector<float>* vel = nullptr,
+                    const std::vector<float>* rho = nullptr)
+{
+    ParticleView v;
+    v.count = pos.size() / 3;
+    v.positions = pos.data();
+    v.velocities = vel ? vel->data() : nullptr;
+    v.densities = rho ? rho->data() : nullptr;
+    return v;
+}
+
+std::vector<float> randomBox(std::size_t n, float lo, float hi, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(lo, hi);
+    std::vector<float> p(3 * n);
+    for (float& x : p) x = u(rng);
+    return p;
+}
+
+/// A cubic lattice of n^3 particles of spacing d starting at `origin`.
+std::vector<float> lattice(int n, float d, float origin)
+{
+    std::vector<float> p;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                p.push_back(origin + i * d);
+                p.push_back(origin + j * d);
+                p.push_back(origin + k * d);
+            }
+    return p;
+}
+
+RasterSettings settings(float voxel, float h, float mass = 0.008f)
+{
+    RasterSettings s;
+    s.voxelSize = voxel;
+    s.supportRadius = h;
+    s.particleMass = mass;
+    s.restDensity = 1000.0f;
+    return s;
+}
+
+} // namespace
+
+TEST(Rasterize, GridIsANamedFogVolumeWithVoxelCentresAtIndexTimesVoxel)
+{
+    const std::vector<float> pos = {0.0f, 0.0f, 0.0f};
+    const auto grids = sph::volume::rasterize(viewOf(pos), settings(0.01f, 0.04f));
+    ASSERT_TRUE(grids.density);
+    EXPECT_FALSE(grids.vel); // no velocities given
+    EXPECT_EQ("density", grids.density->getName());
+    EXPECT_EQ(openvdb::GRID_FOG_VOLUME, grids.density->getGridClass());
+    EXPECT_EQ(0.0f, grids.density->background());
+    const openvdb::Vec3d c = grids.density->indexToWorld(openvdb::Coord(1, -2, 3));
+    const double voxel = 0.01f; // the transform holds the float voxel size exactly
+    EXPECT_DOUBLE_EQ(1 * voxel, c.x());
+    EXPECT_DOUBLE_EQ(-2 * voxel, c.y());
+    EXPECT_DOUBLE_EQ(3 * voxel, c.z());
+}
+
+TEST(Rasterize, OneParticleGivesTheKernelAtEveryVoxelCentre)
+{
+    const RasterSettings s = settings(0.01f, 0.04f);
+    const std::vector<float> pos = {0.013f, -0.021f, 0.004f};
+    const auto grid = sph::volume::rasterizeDensity(viewOf(pos), s);
+
+    // One voxel by hand: (1, -2, 0) is at (0.01, -0.02, 0): r^2 = 0.003^2 + 0.001^2 + 0.004^2
+    // = 2.6e-5; W = 315 / (64 pi 0.04^9) (0.0016 - 2.6e-5)^3 = 5.976416e12 * 3.899547e-9
+    // = 23305.31 per m^3; times m / rho0 = 8e-6 gives 0.1864425.
+    const double byHand = 0.008 / 1000.0 * 315.0 / (64.0 * kPi * std::pow(0.04, 9.0)) *
+                          std::pow(0.0016 - 2.6e-5, 3.0);
+    const float v = grid->tree().getValue(openvdb::Coord(1, -2, 0));
+    EXPECT_NEAR(byHand, v, 1e-5 * byHand);
+    EXPECT_NEAR(0.1864425, v, 2e-6);
+
+    std::size_t checked = 0;
+    for (auto it = grid->cbeginValueOn(); it; ++it) {
+        const double want = expectedValue(dist2(it.getCoord(), 0.01, pos.data()), s);
+        ASSERT_NEAR(want, *it, 2e-6 * std::max(want, 1.0)) << it.getCoord();
+        ++checked;
+    }
+    // Voxels within 0.04 of the particle, counted by brute force over a box around it.
+    std::size_t expected = 0;
+    for (int i = -10; i <= 10; ++i)
+        for (int j = -10; j <= 10; ++j)
+            for (int k = -10; k <= 10; ++k)
+                if (dist2(openvdb::Coord(i, j, k), 0.01, pos.data()) < 0.04 * 0.04) ++expected;
+    EXPECT_EQ(expected, checked);
+    EXPECT_EQ(expected, grid->activeVoxelCount());
+}
+
+TEST(Rasterize, TwoParticlesAdd)
+{
+    const RasterSettings s = settings(0.01f, 0.04f);
+    const std::vector<float> a = {0.013f, -0.021f, 0.004f}, b = {0.041f, -0.002f, -0.017f};
+    const std::vector<float> both = {a[0], a[1], a[2], b[0], b[1], b[2]};
+    const auto ga = sph::volume::rasterizeDensity(viewOf(a), s);
+    const auto gb = sph::volume::rasterizeDensity(viewOf(b), s);
+    const auto gab = sph::volume::rasterizeDensity(viewOf(both), s);
+    std::size_t shared = 0;
+    for (auto it = gab->cbeginValueOn(); it; ++it) {
+        const float va = ga->tree().getValue(it.getCoord());
+        const float vb = gb->tree().getValue(it.getCoord());
+        ASSERT_NEAR(va + vb, *it, 1e-6f * (va + vb)) << it.getCoord();
+        if (va > 0.0f && vb > 0.0f) ++shared;
+    }
+    EXPECT_GT(shared, 50u); // the supports overlap
+    auto unionTopology = ga->deepCopy();
+    unionTopology->topologyUnion(*gb);
+    EXPECT_EQ(unionTopology->activeVoxelCount(), gab->activeVoxelCount());
+}
+
+TEST(Rasterize, ActiveVoxelsAreExactlyThoseWithinSupportOfAParticle)
+{
+    // Around the origin, so negative block coordinates are exercised too.
+    const RasterSettings s = settings(0.01f, 0.027f);
+    const std::vector<float> pos = randomBox(150, -0.12f, 0.09f, 7);
+    const auto grid = sph::volume::rasterizeDensity(viewOf(pos), s);
+
+    std::set<std::tuple<int, int, int>> near;
+    const double h2 = double(s.supportRadius) * s.supportRadius;
+    for (std::size_t p = 0; p < pos.size() / 3; ++p) {
+        const int ci = int(std::lround(pos[3 * p] / 0.01));
+        const int cj = int(std::lround(pos[3 * p + 1] / 0.01));
+        const int ck = int(std::lround(pos[3 * p + 2] / 0.01));
+        for (int i = ci - 4; i <= ci + 4; ++i)
+            for (int j = cj - 4; j <= cj + 4; ++j)
+                for (int k = ck - 4; k <= ck + 4; ++k)
+                    if (dist2(openvdb::Coord(i, j, k), 0.01, &pos[3 * p]) < h2)
+                        near.emplace(i, j, k);
+    }
+    EXPECT_EQ(near.size(), grid->activeVoxelCount());
+    for (auto it = grid->cbeginValueOn(); it; ++it) {
+        const openvdb::Coord c = it.getCoord();
+        ASSERT_GT(*it, 0.0f);
+        ASSERT_TRUE(near.count({c.x(), c.y(), c.z()})) << c;
+    }
+    // Inactive voxels hold the background.
+    EXPECT_EQ(0.0f, grid->tree().getValue(openvdb::Coord(1000, 0, 0)));
+}
+
+TEST(Rasterize, TotalMassIsConservedAndConvergesAsVoxelsShrink)
+{
+    // sum rho/rho0 * voxel^3 * rho0 = sum_j m * (midpoint rule for the integral of W = 1).
+    const float h = 0.04f, m = 0.008f;
+    const std::vector<float> pos = randomBox(400, -0.1f, 0.1f, 11);
+    const double totalMass = double(m) * 400;
+    double previousError = 1.0;
+    for (float voxel : {0.02f, 0.01f, 0.005f}) {
+        const auto grid = sph::volume::rasterizeDensity(viewOf(pos), settings(voxel, h, m));
+        double sum = 0.0;
+        for (auto it = grid->cbeginValueOn(); it; ++it) sum += *it;
+        const double mass = sum * std::pow(double(voxel), 3.0) * 1000.0;
+        const double error = std::abs(mass / totalMass - 1.0);
+        EXPECT_LT(error, voxel <= 0.01f ? 1e-3 : 3e-2) << "voxel " << voxel;
+        EXPECT_LT(error, previousError) << "voxel " << voxel;
+        previousError = error;
+    }
+}
+
+TEST(Rasterize, NormalisedLatticeGivesOneInside)
+{
+    // Mass chosen as the solver does: rho at a lattice particle equals rho0.
+    const float d = 0.02f, h = 0.04f;
+    double kernelSum = 0.0;
+    for (int i = -2; i <= 2; ++i)
+        for (int j = -2; j <= 2; ++j)
+            for (int k = -2; k <= 2; ++k) {
+                const double r2 = d * d * double(i * i + j * j + k * k);
+                kernelSum += expectedValue(r2, settings(0.01f, h, 1000.0f)); // m/rho0 = 1
+            }
+    const float mass = float(1000.0 / kernelSum);
+    const std::vector<float> pos = lattice(12, d, -0.11f); // -0.11 .. 0.11
+    const auto grid = sph::volume::rasterizeDensity(viewOf(pos), settings(0.005f, h, mass));
+    double lo = 1e9, hi = -1e9;
+    std::size_t inside = 0;
+    for (auto it = grid->cbeginValueOn(); it; ++it) {
+        const openvdb::Vec3d x = grid->indexToWorld(it.getCoord());
+        if (std::abs(x.x()) > 0.07 || std::abs(x.y()) > 0.07 || std::abs(x.z()) > 0.07) continue;
+        lo = std::min(lo, double(*it));
+        hi = std::max(hi, double(*it));
+        ++inside;
+    }
+    EXPECT_GT(inside, 20000u);
+    EXPECT_NEAR(1.0, lo, 0.03);
+    EXPECT_NEAR(1.0, hi, 0.03);
+    // At a lattice site it is exactly the normalisation.
+    EXPECT_NEAR(1.0, grid->tree().getValue(openvdb::Coord(-2, -2, -2)), 1e-5); // (-0.01)^3
+}
+
+TEST(Rasterize, UniformVelocityIsReproducedOnTheDensityTopology)
+{
+    const std::vector<float> pos = randomBox(300, -0.08f, 0.08f, 3);
+    std::vector<float> vel, rho;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(900.0f, 1100.0f);
+    for (std::size_t p = 0; p < 300; ++p) {
+        vel.insert(vel.end(), {1.5f, -0.5f, 2.0f});
+        rho.push_back(u(rng));
+    }
+    const std::vector<float>* none = nullptr;
+    for (const std::vector<float>* densities : {none, (const std::vector<float>*)&rho}) {
+        const auto grids =
+            sph::volume::rasterize(viewOf(pos, &vel, densities), settings(0.01f, 0.04f));
+        ASSERT_TRUE(grids.vel);
+        EXPECT_EQ("vel", grids.vel->getName());
+        EXPECT_EQ(openvdb::VEC_CONTRAVARIANT_RELATIVE, grids.vel->getVectorType());
+        EXPECT_EQ(openvdb::GRID_UNKNOWN, grids.vel->getGridClass());
+        EXPECT_TRUE(grids.vel->tree().hasSameTopology(grids.density->tree()));
+        EXPECT_EQ(grids.density->transform(), grids.vel->transform());
+        for (auto it = grids.vel->cbeginValueOn(); it; ++it) {
+            ASSERT_NEAR(1.5f, it->x(), 1e-5f);
+            ASSERT_NEAR(-0.5f, it->y(), 1e-5f);
+            ASSERT_NEAR(2.0f, it->z(), 1e-5f);
+        }
+    }
+}
+
+TEST(Rasterize, VelocityIsTheShepardAverageOfTwoParticles)
+{
+    // Equal-mass particles with densities 1000 and 500: weights W / rho_j.
+    const RasterSettings s = settings(0.01f, 0.04f);
+    const std::vector<float> pos = {0.0f, 0.0f, 0.0f, 0.03f, 0.0f, 0.0f};
+    const std::vector<float> vel = {1.0f, 0.0f, 0.0f, 0.0f, 2.0f, 0.0f};
+    const std::vector<float> rho = {1000.0f, 500.0f};
+    const auto grids = sph::volume::rasterize(viewOf(pos, &vel, &rho), s);
+    const openvdb::Coord c(1, 1, 0); // (0.01, 0.01, 0)
+    const double wa = expectedValue(0.0002, s) / 1000.0, wb = expectedValue(0.0005, s) / 500.0;
+    const openvdb::Vec3f v = grids.vel->tree().getValue(c);
+    EXPECT_NEAR(wa / (wa + wb), v.x(), 1e-6);
+    EXPECT_NEAR(2.0 * wb / (wa + wb), v.y(), 1e-6);
+    EXPECT_EQ(0.0f, v.z());
+    // Only the first particle reaches (-3, 0, 0): its own velocity.
+    EXPECT_EQ(openvdb::Vec3f(1.0f, 0.0f, 0.0f), grids.vel->tree().getValue({-3, 0, 0}));
+}
+
+TEST(Rasterize, ResultsAreBitIdenticalForOneAndTwoThreads)
+{
+    const std::vector<float> pos = randomBox(20000, -0.3f, 0.2f, 13);
+    const std::vector<float> vel = randomBox(20000, -1.0f, 1.0f, 17);
+    const RasterSettings s = settings(0.01f, 0.03f);
+    auto run = [&](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        return sph::volume::rasterize(viewOf(pos, &vel), s);
+    };
+    const auto one = run(1), two = run(2);
+    ASSERT_EQ(one.density->tree().leafCount(), two.density->tree().leafCount());
+    ASSERT_TRUE(one.density->tree().hasSameTopology(two.density->tree()));
+    ASSERT_TRUE(one.vel->tree().hasSameTopology(two.vel->tree()));
+    auto a = one.density->tree().cbeginLeaf();
+    auto b = two.density->tree().cbeginLeaf();
+    for (; a && b; ++a, ++b) {
+        ASSERT_EQ(a->origin(), b->origin());
+        ASSERT_EQ(0, std::memcmp(a->buffer().data(), b->buffer().data(), 512 * sizeof(float)));
+    }
+    auto va = one.vel->tree().cbeginLeaf();
+    auto vb = two.vel->tree().cbeginLeaf();
+    for (; va && vb; ++va, ++vb) {
+        ASSERT_EQ(0, std::memcmp(va->buffer().data(), vb->buffer().data(),
+                                 512 * sizeof(openvdb::Vec3f)));
+    }
+}
+
+TEST(Rasterize, NoParticlesGiveEmptyGrids)
+{
+    const auto grids = sph::volume::rasterize(ParticleView{}, settings(0.01f, 0.04f));
+    ASSERT_TRUE(grids.density);
+    EXPECT_TRUE(grids.density->empty());
+}
+
+TEST(Rasterize, BadInputIsRejectedWithTheFieldNamed)
+{
+    const std::vector<float> pos = {0.0f, 0.0f, 0.0f, 0.1f, NAN, 0.0f};
+    auto message = [](const ParticleView& v, const RasterSettings& s) -> std::string {
+        try {
+            sph::volume::rasterize(v, s);
+        } catch (const sph::volume::RasterError& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    EXPECT_EQ("particle 1: position is not finite", message(viewOf(pos), settings(0.01f, 0.04f)));
+    EXPECT_NE(std::string::npos,
+              message(viewOf({0.f, 0.f, 0.f}), settings(0.0f, 0.04f)).find("voxelSize"));
+    EXPECT_NE(std::string::npos,
+              message(viewOf({0.f, 0.f, 0.f}), settings(0.01f, -1.0f)).find("supportRadius"));
+    ParticleView nullPositions;
+    nullPositions.count = 3;
+    EXPECT_EQ("particles: positions is null", message(nullPositions, settings(0.01f, 0.04f)));
+    const std::vector<float> far = {1.0e5f, 0.0f, 0.0f};
+    EXPECT_NE(std::string::npos,
+              message(viewOf(far), settings(0.001f, 0.004f)).find("particle 0: position"));
+    const std::vector<float> one = {0.f, 0.f, 0.f}, v = {0.f, 0.f, 0.f}, rho = {0.0f};
+    EXPECT_EQ("particle 0: density is not a finite positive number",
+              message(viewOf(one, &v, &rho), settings(0.01f, 0.04f)));
+}
