@@ -1,0 +1,611 @@
+#include "SceneParams.h"
+
+#include "SceneReader.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <utility>
+
+namespace sph {
+namespace scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Range any() { return {}; }
+Range atLeast(double lo) { return {lo, kInf, false, false}; }
+Range above(double lo) { return {lo, kInf, true, false}; }
+Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range leftOpen(double lo, double hi) { return {lo, hi, true, false}; }
+
+template <class T> using Ref = std::function<T&(Scene&, int)>;
+
+/// A Param under construction, with chainable modifiers.
+struct P {
+    Param p;
+    P&& req() && { p.required = true; return std::move(*this); }
+    P&& only(std::vector<std::string> v) && { p.variants = std::move(v); return std::move(*this); }
+    P&& def(std::string t) && { p.defaultText = std::move(t); return std::move(*this); }
+    P&& setter(std::function<void(Scene&, int, const Json&)> f) && {
+        p.set = std::move(f);
+        return std::move(*this);
+    }
+};
+
+P make(std::string path, ParamType type, std::string unit, std::string meaning) {
+    P x;
+    x.p.path = std::move(path);
+    x.p.type = type;
+    x.p.unit = std::move(unit);
+    x.p.meaning = std::move(meaning);
+    return x;
+}
+
+P object(std::string path, std::string meaning) {
+    return make(std::move(path), ParamType::Object, "", std::move(meaning));
+}
+
+template <class T>
+P number(std::string path, std::string unit, Range r, std::string meaning, Ref<T> ref) {
+    P x = make(std::move(path), ParamType::Number, std::move(unit), std::move(meaning));
+    x.p.range = r;
+    x.p.set = [ref](Scene& s, int i, const Json& v) { ref(s, i) = static_cast<T>(v.get<double>()); };
+    x.p.get = [ref](const Scene& s, int i) {
+        const T v = ref(const_cast<Scene&>(s), i);
+        return std::isfinite(v) ? Json(v) : Json();
+    };
+    return x;
+}
+
+P integer(std::string path, std::string unit, Range r, std::string meaning, Ref<int> ref) {
+    P x = make(std::move(path), ParamType::Integer, std::move(unit), std::move(meaning));
+    x.p.range = r;
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        ref(s, i) = static_cast<int>(std::llround(v.get<double>()));
+    };
+    x.p.get = [ref](const Scene& s, int i) { return Json(ref(const_cast<Scene&>(s), i)); };
+    return x;
+}
+
+P vec3(std::string path, std::string unit, std::string meaning, Ref<Vec3> ref) {
+    P x = make(std::move(path), ParamType::Vec3, std::move(unit), std::move(meaning));
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        ref(s, i) = Vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+    };
+    x.p.get = [ref](const Scene& s, int i) {
+        const Vec3& v = ref(const_cast<Scene&>(s), i);
+        return Json::array({v[0], v[1], v[2]});
+    };
+    return x;
+}
+
+P text(std::string path, std::string meaning, Ref<std::string> ref) {
+    P x = make(std::move(path), ParamType::String, "", std::move(meaning));
+    x.p.set = [ref](Scene& s, int i, const Json& v) { ref(s, i) = v.get<std::string>(); };
+    x.p.get = [ref](const Scene& s, int i) { return Json(ref(const_cast<Scene&>(s), i)); };
+    return x;
+}
+
+template <class E>
+P choice(std::string path, std::string meaning, std::vector<std::pair<std::string, E>> names,
+         Ref<E> ref) {
+    P x = make(std::move(path), ParamType::Enum, "", std::move(meaning));
+    for (const auto& n : names) x.p.choices.push_back(n.first);
+    x.p.set = [ref, names](Scene& s, int i, const Json& v) {
+        for (const auto& n : names)
+            if (n.first == v.get<std::string>()) ref(s, i) = n.second;
+    };
+    x.p.get = [ref, names](const Scene& s, int i) {
+        for (const auto& n : names)
+            if (n.second == ref(const_cast<Scene&>(s), i)) return Json(n.first);
+        return Json();
+    };
+    return x;
+}
+
+template <class T>
+P array(std::string path, std::string meaning, std::function<std::vector<T>&(Scene&)> ref) {
+    P x = make(std::move(path), ParamType::Array, "", std::move(meaning));
+    x.p.set = [ref](Scene& s, int, const Json& v) { ref(s).resize(v.size()); };
+    x.p.get = [ref](const Scene& s, int) { return Json(ref(const_cast<Scene&>(s)).size()); };
+    return x;
+}
+
+const std::vector<std::pair<std::string, Shape::Kind>> kShapes = {{"box", Shape::Kind::Box},
+                                                                  {"sphere", Shape::Kind::Sphere}};
+
+/// The keys of a shape (fluid block or obstacle) at `prefix` ("fluidBlocks[]").
+void addShape(std::vector<Param>& t, const std::string& prefix, const std::string& what,
+              Ref<Shape> shape) {
+    t.push_back(choice<Shape::Kind>(prefix + ".shape", "Shape of the " + what + ".", kShapes,
+                                    [shape](Scene& s, int i) -> Shape::Kind& {
+                                        return shape(s, i).kind;
+                                    })
+                    .req()
+                    .p);
+    t.back().discriminator = true;
+    t.push_back(vec3(prefix + ".min", "m", "Lower corner of the box.",
+                     [shape](Scene& s, int i) -> Vec3& { return shape(s, i).box.min; })
+                    .only({"box"})
+                    .req()
+                    .p);
+    t.push_back(vec3(prefix + ".max", "m", "Upper corner of the box; greater than `min` on every axis.",
+                     [shape](Scene& s, int i) -> Vec3& { return shape(s, i).box.max; })
+                    .only({"box"})
+                    .req()
+                    .p);
+    t.push_back(vec3(prefix + ".center", "m", "Centre of the sphere.",
+                     [shape](Scene& s, int i) -> Vec3& { return shape(s, i).center; })
+                    .only({"sphere"})
+                    .req()
+                    .p);
+    t.push_back(number<float>(prefix + ".radius", "m", above(0), "Radius of the sphere.",
+                              [shape](Scene& s, int i) -> float& { return shape(s, i).radius; })
+                    .only({"sphere"})
+                    .req()
+                    .p);
+}
+
+std::vector<Param> buildTable() {
+    std::vector<Param> t;
+    auto add = [&t](P&& x) { t.push_back(std::move(x.p)); };
+    using S = Scene;
+
+    add(text("name", "Name of the scene (for messages and statistics).",
+             [](S& s, int) -> std::string& { return s.name; })
+            .def("the file's stem"));
+    add(text("description", "Free text, ignored by the simulator.",
+             [](S& s, int) -> std::string& { return s.description; }));
+    add(vec3("gravity", "m/s^2", "Gravitational acceleration.",
+             [](S& s, int) -> Vec3& { return s.gravity; }));
+
+    add(object("particles", "Resolution of the fluid: give exactly one of `spacing` and `radius`."));
+    add(number<float>("particles.spacing", "m", above(0),
+                      "Lattice spacing d of the initial fluid particles (and of the boundary "
+                      "particles).",
+                      [](S& s, int) -> float& { return s.particleSpacing; }));
+    add(make("particles.radius", ParamType::Number, "m",
+             "Particle radius r, instead of `spacing`: the spacing is 2 r.")
+            .def("-")
+            .setter([](S& s, int, const Json& v) {
+                s.particleSpacing = 2.0f * static_cast<float>(v.get<double>());
+            }));
+    t.back().range = above(0);
+
+    add(object("kernel", "The SPH smoothing kernels."));
+    add(number<float>("kernel.supportFactor", "", closed(1.5, 4),
+                      "Support radius h of the kernels in particle spacings: h = supportFactor d.",
+                      [](S& s, int) -> float& { return s.kernelRadiusFactor; }));
+
+    add(object("container", "The box that holds the fluid; its walls are boundary particles.")
+            .req());
+    add(vec3("container.min", "m", "Lower corner.", [](S& s, int) -> Vec3& { return s.container.min; })
+            .req());
+    add(vec3("container.max", "m", "Upper corner; greater than `min` on every axis.",
+             [](S& s, int) -> Vec3& { return s.container.max; })
+            .req());
+
+    add(object("fluid", "Material of the fluid."));
+    add(number<float>("fluid.restDensity", "kg/m^3", above(0), "Rest density rho0.",
+                      [](S& s, int) -> float& { return s.fluid.restDensity; }));
+    add(number<float>("fluid.viscosity", "Pa s", atLeast(0), "Dynamic viscosity mu.",
+                      [](S& s, int) -> float& { return s.fluid.viscosity; }));
+    add(choice<ViscosityModel>(
+        "fluid.viscosityModel",
+        "Viscosity force: `mueller2003` uses the viscosity-kernel Laplacian of Mueller et al. 2003.",
+        {{"mueller2003", ViscosityModel::Mueller2003}},
+        [](S& s, int) -> ViscosityModel& { return s.fluid.viscosityModel; }));
+    add(number<float>("fluid.speedOfSound", "m/s", above(0),
+                      "Speed of sound c_s of the Tait equation, B = rho0 c_s^2 / gamma; about 10 "
+                      "times the fastest flow keeps density errors near 1%.",
+                      [](S& s, int) -> float& { return s.fluid.speedOfSound; }));
+    add(number<float>("fluid.taitGamma", "", closed(1, 15), "Exponent gamma of the Tait equation.",
+                      [](S& s, int) -> float& { return s.fluid.tait_gamma; }));
+    add(choice<NegativePressure>(
+        "fluid.negativePressure",
+        "Pressure below rest density (free surface): `clamp` sets it to 0, `scale` multiplies it "
+        "by `negativePressureScale`, `allow` keeps it (tensile forces).",
+        {{"clamp", NegativePressure::Clamp},
+         {"scale", NegativePressure::Scale},
+         {"allow", NegativePressure::Allow}},
+        [](S& s, int) -> NegativePressure& { return s.fluid.negativePressure; }));
+    add(number<float>("fluid.negativePressureScale", "", closed(0, 1),
+                      "Factor on negative pressure when `negativePressure` is `scale`.",
+                      [](S& s, int) -> float& { return s.fluid.negativePressureScale; }));
+    add(object("fluid.surfaceTension",
+               "Surface tension. Without this object there is none; with it, `model` is "
+               "required."));
+    add(choice<SurfaceTensionModel>(
+            "fluid.surfaceTension.model",
+            "`none`, or `akinci2013`: cohesion and curvature forces of Akinci et al. 2013.",
+            {{"none", SurfaceTensionModel::None}, {"akinci2013", SurfaceTensionModel::Akinci2013}},
+            [](S& s, int) -> SurfaceTensionModel& { return s.fluid.surfaceTensionModel; })
+            .req());
+    t.back().discriminator = true;
+    add(number<float>("fluid.surfaceTension.coefficient", "", atLeast(0),
+                      "Surface tension coefficient gamma of Akinci et al. 2013.",
+                      [](S& s, int) -> float& { return s.fluid.surfaceTension; })
+            .only({"akinci2013"})
+            .req());
+    add(number<float>("fluid.adhesion", "", atLeast(0),
+                      "Adhesion beta of Akinci et al. 2013 between fluid and walls/obstacles; 0 is off.",
+                      [](S& s, int) -> float& { return s.fluid.adhesion; }));
+    add(number<float>("fluid.boundaryViscosity", "Pa s", atLeast(0),
+                      "Dynamic viscosity against walls and obstacles; 0 is free slip.",
+                      [](S& s, int) -> float& { return s.fluid.boundaryViscosity; }));
+
+    add(array<FluidBlock>("fluidBlocks",
+                          "The initial fluid: the union of these shapes, sampled on the lattice of "
+                          "the particle spacing, outside obstacles.",
+                          [](S& s) -> std::vector<FluidBlock>& { return s.fluidBlocks; })
+            .req());
+    t.back().nonEmpty = true;
+    addShape(t, "fluidBlocks[]", "block",
+             [](S& s, int i) -> Shape& { return s.fluidBlocks[i].shape; });
+    add(vec3("fluidBlocks[].velocity", "m/s", "Initial velocity of the block's particles.",
+             [](S& s, int i) -> Vec3& { return s.fluidBlocks[i].velocity; }));
+
+    add(array<Shape>("obstacles", "Static solids inside the container.",
+                     [](S& s) -> std::vector<Shape>& { return s.obstacles; }));
+    addShape(t, "obstacles[]", "obstacle", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
+
+    using F = ForceField;
+    add(array<F>("forces", "External force fields, each an acceleration added to gravity.",
+                 [](S& s) -> std::vector<F>& { return s.forces; }));
+    add(choice<F::Kind>("forces[].type",
+                        "`uniform`: constant acceleration (wind); `point`: towards `center` "
+                        "(strength > 0 attracts, < 0 repels); `vortex`: tangential about the "
+                        "line through `center` along `axis` (right-handed).",
+                        {{"uniform", F::Kind::Uniform},
+                         {"point", F::Kind::Point},
+                         {"vortex", F::Kind::Vortex}},
+                        [](S& s, int i) -> F::Kind& { return s.forces[i].kind; })
+            .req());
+    t.back().discriminator = true;
+    add(vec3("forces[].acceleration", "m/s^2", "The constant acceleration.",
+             [](S& s, int i) -> Vec3& { return s.forces[i].acceleration; })
+            .only({"uniform"})
+            .req());
+    add(vec3("forces[].center", "m", "Centre of the attractor, or a point on the vortex axis.",
+             [](S& s, int i) -> Vec3& { return s.forces[i].center; })
+            .only({"point", "vortex"})
+            .req());
+    add(vec3("forces[].axis", "", "Direction of the vortex axis; not zero (normalised on reading).",
+             [](S& s, int i) -> Vec3& { return s.forces[i].axis; })
+            .only({"vortex"}));
+    add(number<float>("forces[].strength", "m/s^2", any(),
+                      "Acceleration at full strength (see `falloff`).",
+                      [](S& s, int i) -> float& { return s.forces[i].strength; })
+            .only({"point", "vortex"})
+            .req());
+    add(number<float>("forces[].radius", "m", above(0),
+                      "Range: no force beyond this distance from the centre (or axis).",
+                      [](S& s, int i) -> float& { return s.forces[i].radius; })
+            .only({"point", "vortex"})
+            .def("unlimited"));
+    add(choice<F::Falloff>("forces[].falloff",
+                           "`none`: full strength within `radius`; `linear`: strength (1 - d / "
+                           "radius); `inverseSquare`: strength (radius / max(d, radius / 10))^2.",
+                           {{"none", F::Falloff::None},
+                            {"linear", F::Falloff::Linear},
+                            {"inverseSquare", F::Falloff::InverseSquare}},
+                           [](S& s, int i) -> F::Falloff& { return s.forces[i].falloff; })
+            .only({"point", "vortex"}));
+    add(number<float>("forces[].start", "s", atLeast(0), "Start of the active time window.",
+                      [](S& s, int i) -> float& { return s.forces[i].startTime; }));
+    add(number<float>("forces[].end", "s", above(0),
+                      "End of the active time window (active for start <= t < end); greater than "
+                      "`start`.",
+                      [](S& s, int i) -> float& { return s.forces[i].endTime; })
+            .def("unlimited"));
+    add(object("forces[].region", "If given, the force acts only on particles inside this box.")
+            .def("everywhere")
+            .setter([](S& s, int i, const Json&) { s.forces[i].hasRegion = true; }));
+    t.back().present = [](const S& s, int i) { return s.forces[i].hasRegion; };
+    add(vec3("forces[].region.min", "m", "Lower corner of the region.",
+             [](S& s, int i) -> Vec3& { return s.forces[i].region.min; })
+            .req());
+    add(vec3("forces[].region.max", "m", "Upper corner of the region; greater than `min`.",
+             [](S& s, int i) -> Vec3& { return s.forces[i].region.max; })
+            .req());
+
+    add(object("time", "Frames and sub-steps."));
+    add(number<double>("time.fps", "1/s", above(0), "Frames per simulated second.",
+                       [](S& s, int) -> double& { return s.time.fps; }));
+    add(integer("time.frames", "", closed(1, 1e6), "Number of frames to simulate and write.",
+                [](S& s, int) -> int& { return s.time.frames; }));
+    add(number<float>("time.timeStepScale", "", leftOpen(0, 1),
+                      "Factor on the sub-step rule dt = min(0.4 h / c_s, 0.25 sqrt(h m / max|F|)).",
+                      [](S& s, int) -> float& { return s.time.timeStepScale; }));
+    add(number<float>("time.maxTimeStep", "s", leftOpen(0, 1), "Upper bound on a sub-step.",
+                      [](S& s, int) -> float& { return s.time.maxTimeStep; }));
+
+    add(object("output", "What is written per frame."));
+    add(number<float>("output.voxelSize", "m", atLeast(0),
+                      "Voxel size of the density grid; 0 means half the particle spacing.",
+                      [](S& s, int) -> float& { return s.output.voxelSize; }));
+    return t;
+}
+
+} // namespace
+
+bool Range::contains(double v) const {
+    if (loOpen ? !(v > lo) : !(v >= lo)) return false;
+    if (hiOpen ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+}
+
+std::string Range::text() const {
+    const bool hasLo = std::isfinite(lo), hasHi = std::isfinite(hi);
+    if (!hasLo && !hasHi) return "any";
+    if (!hasHi) return (loOpen ? "> " : ">= ") + formatNumber(lo);
+    if (!hasLo) return (hiOpen ? "< " : "<= ") + formatNumber(hi);
+    return std::string(loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
+           (hiOpen ? ")" : "]");
+}
+
+std::string Param::key() const {
+    const auto dot = path.rfind('.');
+    return dot == std::string::npos ? path : path.substr(dot + 1);
+}
+
+std::string Param::parent() const {
+    const auto dot = path.rfind('.');
+    return dot == std::string::npos ? std::string() : path.substr(0, dot);
+}
+
+bool Param::appliesTo(const std::string& variant) const {
+    if (variants.empty()) return true;
+    for (const std::string& v : variants)
+        if (v == variant) return true;
+    return false;
+}
+
+const std::vector<Param>& params() {
+    static const std::vector<Param> table = buildTable();
+    return table;
+}
+
+std::vector<const Param*> children(const std::string& objectPath) {
+    std::vector<const Param*> out;
+    for (const Param& p : params())
+        if (p.parent() == objectPath) out.push_back(&p);
+    return out;
+}
+
+const std::vector<std::string>& sceneChecks() {
+    static const std::vector<std::string> checks = {
+        "`particles` holds exactly one of `spacing` and `radius`.",
+        "Every box (`container`, a box-shaped fluid block or obstacle, a force `region`) has "
+        "`max` greater than `min` on every axis.",
+        "The particle spacing is at most the container's size on every axis, and the container "
+        "spans at most 1000000 spacings along each axis.",
+        "Every fluid block and every obstacle lies inside the container (touching a wall is "
+        "fine).",
+        "Every force has `start` < `end`, and every vortex a non-zero `axis`.",
+        "The memory estimate (200 bytes per fluid and boundary particle, from the sampler's "
+        "upper bounds, plus 8 bytes per voxel of the density grid, about (spacing / voxelSize)^3 "
+        "per fluid particle) is below the machine's physical memory.",
+        "Every fluid block holds at least one particle of the lattice outside the obstacles "
+        "(blocks overlapping each other share their particles).",
+    };
+    return checks;
+}
+
+const std::string& exampleScene() {
+    static const std::string example = R"({
+  "name": "dam_break_example",
+  "description": "A water column collapsing against a sphere, with a gust of wind.",
+  "particles": {"spacing": 0.02},
+  "kernel": {"supportFactor": 2.0},
+  "gravity": [0, -9.81, 0],
+  "container": {"min": [0, 0, 0], "max": [1.6, 1.0, 0.6]},
+  "fluid": {
+    "restDensity": 1000,
+    "viscosity": 0.005,
+    "surfaceTension": {"model": "akinci2013", "coefficient": 1.0}
+  },
+  "fluidBlocks": [
+    {"shape": "box", "min": [0, 0, 0], "max": [0.4, 0.8, 0.6]}
+  ],
+  "obstacles": [
+    {"shape": "sphere", "center": [1.0, 0.15, 0.3], "radius": 0.15}
+  ],
+  "forces": [
+    {"type": "uniform", "acceleration": [2, 0, 0], "start": 0.5, "end": 1.0,
+     "region": {"min": [0.8, 0, 0], "max": [1.6, 1.0, 0.6]}}
+  ],
+  "time": {"fps": 60, "frames": 120},
+  "output": {"voxelSize": 0}
+}
+)";
+    return example;
+}
+
+std::string formatNumber(double v, bool asFloat) {
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    if (std::isnan(v)) return "nan";
+    char buf[40];
+    if (v == std::floor(v) && std::fabs(v) < 1e16) {
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+        return buf;
+    }
+    for (int prec = 1; prec <= 17; ++prec) {
+        std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+        const double back = std::strtod(buf, nullptr);
+        if (asFloat ? static_cast<float>(back) == static_cast<float>(v) : back == v) break;
+    }
+    return buf;
+}
+
+} // namespace scene
+
+namespace {
+
+using scene::Json;
+using scene::Param;
+using scene::ParamType;
+
+std::string variantOf(const Param& disc, const Scene& s, int index) {
+    const Json v = disc.get(s, index);
+    return v.is_string() ? v.get<std::string>() : std::string();
+}
+
+Json writeObject(const std::string& path, const Scene& s, int index) {
+    Json out = Json::object();
+    const std::vector<const Param*> kids = scene::children(path);
+    std::string variant;
+    for (const Param* k : kids)
+        if (k->discriminator) variant = variantOf(*k, s, index);
+    for (const Param* k : kids) {
+        if (!k->appliesTo(variant)) continue;
+        if (k->type == ParamType::Object) {
+            if (k->present && !k->present(s, index)) continue;
+            out[k->key()] = writeObject(k->path, s, index);
+        } else if (k->type == ParamType::Array) {
+            Json arr = Json::array();
+            const std::size_t n = k->get(s, -1).get<std::size_t>();
+            for (std::size_t i = 0; i < n; ++i)
+                arr.push_back(writeObject(k->path + "[]", s, static_cast<int>(i)));
+            out[k->key()] = arr;
+        } else if (k->get) {
+            Json v = k->get(s, index);
+            if (!v.is_null()) out[k->key()] = v;
+        }
+    }
+    return out;
+}
+
+std::string cell(std::string s) {
+    std::string out;
+    for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+}
+
+std::string typeText(const Param& p) {
+    switch (p.type) {
+    case ParamType::Object: return "object";
+    case ParamType::Array: return "array of objects";
+    case ParamType::Number: return "number";
+    case ParamType::Integer: return "integer";
+    case ParamType::String: return "string";
+    case ParamType::Enum: return "name";
+    case ParamType::Vec3: return "[x, y, z]";
+    }
+    return "";
+}
+
+std::string valueText(const Json& v) {
+    if (v.is_number()) return "`" + scene::formatNumber(v.get<double>(), true) + "`";
+    if (v.is_array()) {
+        std::string out;
+        for (const Json& e : v) out += (out.empty() ? "" : ", ") + scene::formatNumber(e.get<double>(), true);
+        return "`[" + out + "]`";
+    }
+    return "`" + v.dump() + "`";
+}
+
+std::string defaultText(const Param& p, const Scene& docScene) {
+    if (p.required) return "**required**";
+    if (!p.defaultText.empty()) return p.defaultText;
+    if (p.type == ParamType::Object || p.type == ParamType::Array || !p.get) return "-";
+    const Json v = p.get(docScene, 0);
+    return v.is_null() ? "-" : valueText(v);
+}
+
+std::string rangeText(const Param& p) {
+    if (p.type == ParamType::Enum) {
+        std::string out;
+        for (const std::string& c : p.choices) out += (out.empty() ? "`\"" : ", `\"") + c + "\"`";
+        return out;
+    }
+    if (p.type == ParamType::Number || p.type == ParamType::Integer || p.type == ParamType::Vec3) {
+        const std::string r = p.range.text();
+        return r == "any" ? "" : r;
+    }
+    return "";
+}
+
+std::string section(const Param& p) {
+    const std::string top = p.path.substr(0, p.path.find_first_of(".["));
+    return p.type == ParamType::Object || p.type == ParamType::Array || top != p.path ? top : "";
+}
+
+} // namespace
+
+std::string sceneToJsonText(const Scene& scene) { return writeObject("", scene, -1).dump(2) + "\n"; }
+
+std::string sceneFormatMarkdown() {
+    Scene docScene;
+    docScene.fluidBlocks.resize(1);
+    docScene.obstacles.resize(1);
+    docScene.forces.resize(1);
+
+    std::ostringstream md;
+    md << "# Scene format\n\n"
+       << "<!-- Generated by sph::sceneFormatMarkdown() from the parameter table in\n"
+          "     solver/SceneParams.cc, which also drives the reader: do not edit by hand.\n"
+          "     Regenerate: sph_sim --print-scene-format > docs/scene-format.md\n"
+          "     (or SPH_UPDATE_SCENE_DOC=1 test_scene_reader --gtest_filter=SceneFormatDoc.*) "
+          "-->\n\n"
+       << "A scene is one JSON object in a file; `sph_sim scene.json` runs it. `//` and `/* */`\n"
+          "comments are allowed. Keys are lowerCamel; every key is optional unless marked\n"
+          "**required**, and an unknown key anywhere is an error (the nearest known key is\n"
+          "suggested). Units are SI: metres, seconds, kilograms. Shape, type and model names are\n"
+          "strings. Every number must be finite and at most 1e9 in magnitude; a vector\n"
+          "`[x, y, z]` holds exactly three numbers, each in the stated range.\n\n"
+          "The whole scene is checked before anything runs. A problem is reported as\n"
+          "`file: /json/pointer: what is wrong` (a JSON syntax error as\n"
+          "`file: line L, column C: not valid JSON: ...`), the program exits non-zero and writes\n"
+          "nothing.\n\n"
+          "In the tables, `fluidBlocks[].min` is the key `min` of each element of the array\n"
+          "`fluidBlocks`. A key marked *(shape `box`)* applies only to elements of that shape\n"
+          "(likewise `type` for forces and `model` for surface tension); giving it for another\n"
+          "one is an error. Ranges: `[a, b]` includes both ends, `(a, b]` excludes a.\n";
+
+    std::string current = "\x01";
+    for (const Param& p : scene::params()) {
+        const std::string sec = section(p);
+        if (sec != current) {
+            current = sec;
+            md << "\n## " << (sec.empty() ? std::string("Top level") : "`" + sec + "`") << "\n\n"
+               << "| Key | Type | Default | Range | Unit | Meaning |\n"
+               << "|---|---|---|---|---|---|\n";
+        }
+        std::string meaning = p.meaning;
+        if (!p.variants.empty()) {
+            std::string disc;
+            for (const Param* k : scene::children(p.parent()))
+                if (k->discriminator) disc = k->key();
+            std::string names;
+            for (const std::string& v : p.variants) names += (names.empty() ? "`" : ", `") + v + "`";
+            meaning = "*(" + disc + " " + names + ")* " + meaning;
+        }
+        md << "| `" << p.path << "` | " << cell(typeText(p)) << " | " << cell(defaultText(p, docScene))
+           << " | " << cell(rangeText(p)) << " | " << cell(p.unit) << " | " << cell(meaning)
+           << " |\n";
+    }
+
+    md << "\n## Checks on the whole scene\n\n"
+          "After every key is valid, these are checked in this order:\n\n";
+    int n = 0;
+    for (const std::string& c : scene::sceneChecks()) md << ++n << ". " << c << "\n";
+
+    md << "\n## Overrides: `--set key.path=value`\n\n"
+          "`sph_sim scene.json --set fluid.viscosity=0.005 --set time.frames=10` changes values\n"
+          "without editing the file. The path is the dotted key path, with array elements by\n"
+          "index (`fluidBlocks.0.min=[0,0,0]`, `gravity.1=-5`; the index one past the end appends\n"
+          "an element). The value is read as JSON, or as a string if it is not JSON\n"
+          "(`fluid.surfaceTension.model=akinci2013`). Objects on the path are created when\n"
+          "missing. Setting `particles.spacing` removes `particles.radius` and vice versa, and\n"
+          "setting a `shape`, `type` or `model` removes the keys that do not apply to the new one.\n"
+          "Overrides are applied in order, then the scene is checked like a file; an error in an\n"
+          "overridden value is reported as `--set key.path=value: /json/pointer: what is wrong`.\n";
+
+    md << "\n## Example\n\n```json\n" << scene::exampleScene() << "```\n";
+    return md.str();
+}
+
+} // namespace sph

@@ -1,0 +1,544 @@
+#include "SceneReader.h"
+
+#include "Sampling.h"
+#include "SceneParams.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace sph {
+namespace {
+
+using scene::Json;
+using scene::Param;
+using scene::ParamType;
+using scene::formatNumber;
+
+std::string compose(const std::string& file, const std::string& pointer, const std::string& msg) {
+    return pointer.empty() ? file + ": " + msg : file + ": " + pointer + ": " + msg;
+}
+
+/// RFC 6901 escaping of one pointer segment.
+std::string escapeKey(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+std::string quote(const std::string& s) { return Json(s).dump(); }
+
+std::string quotedList(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + quote(n);
+    return out;
+}
+
+std::string typeName(const Json& v) {
+    switch (v.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::boolean: return "a boolean";
+    case Json::value_t::string: return "a string";
+    case Json::value_t::array: return "an array";
+    case Json::value_t::object: return "an object";
+    default: return v.is_number() ? "a number" : "an unsupported value";
+    }
+}
+
+std::string expectedName(ParamType t) {
+    switch (t) {
+    case ParamType::Object: return "an object";
+    case ParamType::Array: return "an array";
+    case ParamType::Number: return "a number";
+    case ParamType::Integer: return "an integer";
+    case ParamType::String: return "a string";
+    case ParamType::Enum: return "a name";
+    case ParamType::Vec3: return "an array of 3 numbers";
+    }
+    return "a value";
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                              std::tolower(static_cast<unsigned char>(b[j - 1]));
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+/// " (did you mean "x"?)" for a near miss, else the list of valid names.
+std::string suggestion(const std::string& name, const std::vector<std::string>& valid) {
+    std::string best;
+    std::size_t bestDist = std::string::npos;
+    for (const std::string& v : valid) {
+        const std::size_t d = editDistance(name, v);
+        if (d < bestDist) bestDist = d, best = v;
+    }
+    if (!best.empty() && bestDist <= std::max<std::size_t>(2, name.size() / 3))
+        return " (did you mean " + quote(best) + "?)";
+    return " (valid keys: " + quotedList(valid) + ")";
+}
+
+bool isPrefixPointer(const std::string& prefix, const std::string& ptr) {
+    return ptr == prefix || ptr.rfind(prefix + "/", 0) == 0;
+}
+
+const char* kAxes[3] = {"x", "y", "z"};
+
+std::string vecText(const Vec3& v) {
+    return "[" + formatNumber(v[0], true) + ", " + formatNumber(v[1], true) + ", " +
+           formatNumber(v[2], true) + "]";
+}
+
+Box shapeBounds(const Shape& s) {
+    if (s.kind == Shape::Kind::Sphere)
+        return {s.center - Vec3::Constant(s.radius), s.center + Vec3::Constant(s.radius)};
+    return s.box;
+}
+
+/// Validates a parsed document against the parameter table and fills a Scene.
+class Reader {
+public:
+    explicit Reader(std::string file) : mFile(std::move(file)) {}
+
+    Scene run(const Json& root) {
+        if (!root.is_object()) fail("", "the scene must be a JSON object, got " + typeName(root));
+        walkObject(root, "", "", -1);
+        checkScene(root);
+        mScene.sourcePath = mFile;
+        if (!root.contains("name")) mScene.name = std::filesystem::path(mFile).stem().string();
+        return mScene;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& ptr, const std::string& msg) const {
+        throw SceneError(mFile, ptr, msg);
+    }
+
+    double checkNumber(const scene::Range& range, const Json& v, const std::string& ptr) const {
+        if (!v.is_number()) fail(ptr, "expected a number, got " + typeName(v));
+        const double d = v.get<double>();
+        if (!std::isfinite(d)) fail(ptr, "must be a finite number");
+        if (std::fabs(d) > scene::kMaxMagnitude)
+            fail(ptr, formatNumber(d) + " is too large (numbers are limited to magnitude " +
+                          formatNumber(scene::kMaxMagnitude) + ")");
+        const std::string rangeText = range.text();
+        const std::string must = rangeText[0] == '[' || rangeText[0] == '(' ? "must be in "
+                                                                              : "must be ";
+        if (!range.contains(d)) fail(ptr, must + rangeText + ", got " + formatNumber(d));
+        if (!range.contains(static_cast<float>(d)))
+            fail(ptr, must + rangeText + ", got " + formatNumber(d) + " (" +
+                          formatNumber(static_cast<float>(d), true) + " as a 32-bit float)");
+        return d;
+    }
+
+    void walkValue(const Param& p, const Json& v, const std::string& ptr, int index) {
+        switch (p.type) {
+        case ParamType::Object:
+            if (!v.is_object()) fail(ptr, "expected an object, got " + typeName(v));
+            walkObject(v, p.path, ptr, index);
+            break;
+        case ParamType::Array:
+            if (!v.is_array()) fail(ptr, "expected an array, got " + typeName(v));
+            if (p.nonEmpty && v.empty()) fail(ptr, "must hold at least one element");
+            p.set(mScene, index, v);
+            for (std::size_t i = 0; i < v.size(); ++i) {
+                const std::string elemPtr = ptr + "/" + std::to_string(i);
+                if (!v[i].is_object()) fail(elemPtr, "expected an object, got " + typeName(v[i]));
+                walkObject(v[i], p.path + "[]", elemPtr, static_cast<int>(i));
+            }
+            return;
+        case ParamType::Number:
+            checkNumber(p.range, v, ptr);
+            break;
+        case ParamType::Integer: {
+            if (!v.is_number()) fail(ptr, "expected an integer, got " + typeName(v));
+            const double d = v.get<double>();
+            if (std::isfinite(d) && d != std::floor(d))
+                fail(ptr, "expected an integer, got " + formatNumber(d));
+            checkNumber(p.range, v, ptr);
+            break;
+        }
+        case ParamType::String:
+            if (!v.is_string()) fail(ptr, "expected a string, got " + typeName(v));
+            break;
+        case ParamType::Enum: {
+            if (!v.is_string())
+                fail(ptr, "expected a name (one of " + quotedList(p.choices) + "), got " +
+                              typeName(v));
+            const std::string name = v.get<std::string>();
+            if (std::find(p.choices.begin(), p.choices.end(), name) == p.choices.end())
+                fail(ptr, "unknown " + p.key() + " " + quote(name) + "; valid: " +
+                              quotedList(p.choices));
+            break;
+        }
+        case ParamType::Vec3:
+            if (!v.is_array()) fail(ptr, "expected an array of 3 numbers, got " + typeName(v));
+            if (v.size() != 3)
+                fail(ptr, "expected an array of 3 numbers, got " + std::to_string(v.size()) +
+                              (v.size() == 1 ? " element" : " elements"));
+            for (int k = 0; k < 3; ++k) checkNumber(p.range, v[k], ptr + "/" + std::to_string(k));
+            break;
+        }
+        if (p.set) p.set(mScene, index, v);
+    }
+
+    void walkObject(const Json& j, const std::string& path, const std::string& ptr, int index) {
+        const std::vector<const Param*> kids = scene::children(path);
+        const Param* disc = nullptr;
+        for (const Param* k : kids)
+            if (k->discriminator) disc = k;
+        std::string variant;
+        if (disc) {
+            const auto it = j.find(disc->key());
+            if (it == j.end())
+                fail(ptr, "missing required key " + quote(disc->key()) + " (one of " +
+                              quotedList(disc->choices) + ")");
+            walkValue(*disc, *it, ptr + "/" + disc->key(), index);
+            variant = it->get<std::string>();
+        }
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            const std::string& key = it.key();
+            if (disc && key == disc->key()) continue;
+            const std::string keyPtr = ptr + "/" + escapeKey(key);
+            const auto found = std::find_if(kids.begin(), kids.end(),
+                                            [&](const Param* k) { return k->key() == key; });
+            if (found == kids.end()) {
+                std::vector<std::string> names;
+                for (const Param* k : kids) names.push_back(k->key());
+                fail(keyPtr, "unknown key " + quote(key) + suggestion(key, names));
+            }
+            const Param& child = **found;
+            if (!child.appliesTo(variant))
+                fail(keyPtr, "key " + quote(key) + " does not apply to " + disc->key() + " " +
+                                 quote(variant) + " (only to " + quotedList(child.variants) + ")");
+            walkValue(child, it.value(), keyPtr, index);
+        }
+        for (const Param* k : kids)
+            if (k->required && k->appliesTo(variant) && !j.contains(k->key()))
+                fail(ptr, "missing required key " + quote(k->key()));
+    }
+
+    void checkBox(const Box& b, const std::string& ptr) const {
+        for (int a = 0; a < 3; ++a)
+            if (!(b.max[a] > b.min[a]))
+                fail(ptr + "/max", std::string("must be greater than \"min\" on every axis, but ") +
+                                       kAxes[a] + ": max " + formatNumber(b.max[a], true) +
+                                       " <= min " + formatNumber(b.min[a], true));
+    }
+
+    void checkInside(const Shape& s, const std::string& ptr, const std::string& what) const {
+        const Box b = shapeBounds(s);
+        const Box& c = mScene.container;
+        const float eps = 1e-6f * (c.max - c.min).maxCoeff();
+        for (int a = 0; a < 3; ++a)
+            if (b.min[a] < c.min[a] - eps || b.max[a] > c.max[a] + eps)
+                fail(ptr, "the " + what + " reaches outside the container along " + kAxes[a] +
+                              ": it spans " + vecText(b.min) + " to " + vecText(b.max) +
+                              ", the container " + vecText(c.min) + " to " + vecText(c.max));
+    }
+
+    void checkScene(const Json& root) {
+        // Keep in step with scene::sceneChecks(), which documents these in this order.
+        if (root.contains("name") && mScene.name.empty()) fail("/name", "must not be empty");
+        std::string spacingPtr = "/particles/spacing";
+        if (root.contains("particles")) {
+            const Json& p = root["particles"];
+            const bool hasSpacing = p.contains("spacing"), hasRadius = p.contains("radius");
+            if (hasSpacing && hasRadius)
+                fail("/particles", "give either \"spacing\" or \"radius\", not both");
+            if (!hasSpacing && !hasRadius)
+                fail("/particles", "give one of \"spacing\" and \"radius\"");
+            if (hasRadius) spacingPtr = "/particles/radius";
+        }
+
+        checkBox(mScene.container, "/container");
+        for (std::size_t i = 0; i < mScene.fluidBlocks.size(); ++i)
+            if (mScene.fluidBlocks[i].shape.kind == Shape::Kind::Box)
+                checkBox(mScene.fluidBlocks[i].shape.box, "/fluidBlocks/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
+            if (mScene.obstacles[i].kind == Shape::Kind::Box)
+                checkBox(mScene.obstacles[i].box, "/obstacles/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.forces.size(); ++i)
+            if (mScene.forces[i].hasRegion)
+                checkBox(mScene.forces[i].region, "/forces/" + std::to_string(i) + "/region");
+
+        const float d = mScene.particleSpacing;
+        const Vec3 extent = mScene.container.max - mScene.container.min;
+        for (int a = 0; a < 3; ++a) {
+            if (d > extent[a])
+                fail(spacingPtr, "the particle spacing " + formatNumber(d, true) +
+                                     " is larger than the container along " + kAxes[a] + " (" +
+                                     formatNumber(extent[a], true) + ")");
+            if (extent[a] / d > scene::kMaxCellsPerAxis)
+                fail(spacingPtr, "the container spans " + formatNumber(std::round(extent[a] / d)) +
+                                     " spacings along " + kAxes[a] + "; at most " +
+                                     formatNumber(scene::kMaxCellsPerAxis) + " are supported");
+        }
+
+        for (std::size_t i = 0; i < mScene.fluidBlocks.size(); ++i)
+            checkInside(mScene.fluidBlocks[i].shape, "/fluidBlocks/" + std::to_string(i),
+                        "fluid block");
+        for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
+            checkInside(mScene.obstacles[i], "/obstacles/" + std::to_string(i), "obstacle");
+
+        for (std::size_t i = 0; i < mScene.forces.size(); ++i) {
+            ForceField& f = mScene.forces[i];
+            const std::string ptr = "/forces/" + std::to_string(i);
+            const Json& jf = root["forces"][i];
+            if (!(f.startTime < f.endTime))
+                fail(ptr + (jf.contains("end") ? "/end" : "/start"),
+                     "\"end\" (" + formatNumber(f.endTime, true) + ") must be greater than " +
+                         "\"start\" (" + formatNumber(f.startTime, true) + ")");
+            if (f.kind == ForceField::Kind::Vortex) {
+                const float n = f.axis.norm();
+                if (!(n > 1e-12f)) fail(ptr + "/axis", "the vortex axis must not be zero");
+                f.axis /= n;
+            }
+        }
+
+        checkMemory();
+
+        for (std::size_t i = 0; i < mScene.fluidBlocks.size(); ++i) {
+            Scene one = mScene;
+            one.fluidBlocks = {mScene.fluidBlocks[i]};
+            // Sampling is exact but costs time; a block of more than 2M lattice cells that
+            // passed the checks above holds particles unless obstacles cover all of it.
+            if (estimateFluidParticles(one) <= 2e6 && sampleFluid(one).empty())
+                fail("/fluidBlocks/" + std::to_string(i),
+                     "the fluid block holds no particles (it is thinner than the spacing " +
+                         formatNumber(d, true) + " or lies inside obstacles)");
+        }
+    }
+
+    void checkMemory() const {
+        const double fluid = estimateFluidParticles(mScene);
+        const double boundary = estimateBoundaryParticles(mScene);
+        const double ratio = double(mScene.particleSpacing) / mScene.voxelSize();
+        const double voxels = fluid * ratio * ratio * ratio;
+        const double bytes =
+            (fluid + boundary) * scene::kBytesPerParticle + voxels * scene::kBytesPerVoxel;
+        const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
+        if (pages <= 0 || pageSize <= 0) return; // unknown: nothing to compare with
+        const double available = double(pages) * double(pageSize);
+        if (bytes > available) {
+            char buf[320];
+            std::snprintf(buf, sizeof buf,
+                          "the scene needs about %.3g GB of memory (%.3g fluid and %.3g boundary "
+                          "particles, %.3g voxels), more than the %.3g GB this machine has",
+                          bytes / 1e9, fluid, boundary, voxels, available / 1e9);
+            fail("", buf);
+        }
+    }
+
+    std::string mFile;
+    Scene mScene;
+};
+
+/// Where an override was applied (or created an object), for blaming errors on it.
+struct Applied {
+    std::string pointer;
+    std::string text;
+};
+
+/// The value a key has when absent (from a Scene with one default element per array).
+Json defaultValue(const Param& p) {
+    static const Scene docScene = [] {
+        Scene s;
+        s.fluidBlocks.resize(1);
+        s.obstacles.resize(1);
+        s.forces.resize(1);
+        return s;
+    }();
+    return p.get ? p.get(docScene, 0) : Json();
+}
+
+bool isIndex(const std::string& s) {
+    return !s.empty() && s.size() <= 9 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+void applyOverride(Json& root, const std::string& text, std::vector<Applied>& applied) {
+    const std::string src = "--set " + text;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) throw SceneError(src, "", "expected key.path=value");
+    const std::string keyPath = text.substr(0, eq), valueText = text.substr(eq + 1);
+    Json value;
+    try {
+        value = Json::parse(valueText);
+    } catch (const nlohmann::json::exception&) {
+        value = valueText;
+    }
+
+    std::vector<std::string> segs;
+    std::stringstream ss(keyPath);
+    for (std::string seg; std::getline(ss, seg, '.');) segs.push_back(seg);
+    if (keyPath.back() == '.') segs.push_back("");
+
+    Json* node = &root;
+    Json* parent = nullptr;
+    std::string schema, ptr;
+    ParamType kind = ParamType::Object;
+    const Param* cur = nullptr;
+    for (const std::string& seg : segs) {
+        if (seg.empty()) throw SceneError(src, ptr, "empty key in the path");
+        if (kind == ParamType::Object) {
+            const std::vector<const Param*> kids = scene::children(schema);
+            const auto found = std::find_if(kids.begin(), kids.end(),
+                                            [&](const Param* k) { return k->key() == seg; });
+            if (found == kids.end()) {
+                std::vector<std::string> names;
+                for (const Param* k : kids) names.push_back(k->key());
+                throw SceneError(src, ptr + "/" + escapeKey(seg),
+                                 "unknown key " + quote(seg) + suggestion(seg, names));
+            }
+            if (node->is_null()) *node = Json::object();
+            if (!node->is_object())
+                throw SceneError(src, ptr, "cannot set a key inside " + typeName(*node));
+            ptr += "/" + escapeKey(seg);
+            if (!node->contains(seg)) applied.push_back({ptr, text});
+            parent = node;
+            node = &(*node)[seg];
+            cur = *found;
+            schema = cur->path;
+            kind = cur->type;
+        } else if (kind == ParamType::Array || kind == ParamType::Vec3) {
+            if (!isIndex(seg))
+                throw SceneError(src, ptr + "/" + escapeKey(seg),
+                                 "expected an array index, got " + quote(seg));
+            if (node->is_null() && kind == ParamType::Array) *node = Json::array();
+            if (node->is_null() && kind == ParamType::Vec3) *node = defaultValue(*cur);
+            if (!node->is_array())
+                throw SceneError(src, ptr, "cannot index into " + typeName(*node));
+            const std::size_t i = std::stoul(seg), n = node->size();
+            if (i > n || (kind == ParamType::Vec3 && i >= n))
+                throw SceneError(src, ptr + "/" + seg,
+                                 "index " + seg + " is past the end of the array (" +
+                                     std::to_string(n) + " elements)");
+            ptr += "/" + seg;
+            if (i == n) {
+                node->push_back(Json());
+                applied.push_back({ptr, text});
+            }
+            parent = nullptr;
+            node = &(*node)[i];
+            if (kind == ParamType::Array) {
+                schema += "[]";
+                kind = ParamType::Object;
+            } else {
+                kind = ParamType::Number;
+                cur = nullptr;
+            }
+        } else {
+            throw SceneError(src, ptr, "is " + expectedName(kind) + ", it has no key " + quote(seg));
+        }
+    }
+    *node = value;
+    applied.push_back({ptr, text});
+
+    // Switching between alternatives replaces the file's choice: the other of
+    // spacing/radius, and keys that do not apply to a new shape/type/model.
+    if (cur && parent) {
+        if (cur->path == "particles.spacing") parent->erase("radius");
+        if (cur->path == "particles.radius") parent->erase("spacing");
+        if (cur->discriminator && value.is_string())
+            for (const Param* k : scene::children(cur->parent()))
+                if (!k->appliesTo(value.get<std::string>())) parent->erase(k->key());
+    }
+}
+
+/// Line and column (1-based) of the 1-based byte position @a byte in @a text.
+std::pair<std::size_t, std::size_t> lineColumn(const std::string& text, std::size_t byte) {
+    const std::size_t end = std::min(text.size(), byte > 0 ? byte - 1 : 0);
+    std::size_t line = 1, lineStart = 0;
+    for (std::size_t i = 0; i < end; ++i)
+        if (text[i] == '\n') ++line, lineStart = i + 1;
+    return {line, end - lineStart + 1};
+}
+
+Json parseText(const std::string& text, const std::string& file) {
+    try {
+        return Json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+    } catch (const nlohmann::json::parse_error& e) {
+        const auto [line, column] = lineColumn(text, e.byte);
+        std::string what = e.what();
+        const auto col = what.find("column ");
+        const auto colon = col == std::string::npos ? col : what.find(": ", col);
+        if (colon != std::string::npos) what = what.substr(colon + 2);
+        throw SceneError(file, "",
+                         "line " + std::to_string(line) + ", column " + std::to_string(column) +
+                             ": not valid JSON: " + what);
+    } catch (const nlohmann::json::out_of_range& e) {
+        // "number overflow parsing '1e999'": find the number to say where it is.
+        std::string what = e.what();
+        const auto q1 = what.find('\''), q2 = what.rfind('\'');
+        std::string where;
+        if (q1 != std::string::npos && q2 > q1) {
+            const auto at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
+            if (at != std::string::npos) {
+                const auto [line, column] = lineColumn(text, at + 1);
+                where = "line " + std::to_string(line) + ", column " + std::to_string(column) + ": ";
+            }
+            what = "number out of range: " + what.substr(q1 + 1, q2 - q1 - 1);
+        }
+        throw SceneError(file, "", where + what);
+    }
+}
+
+} // namespace
+
+SceneError::SceneError(const std::string& file, const std::string& pointer,
+                       const std::string& message)
+    : std::runtime_error(compose(file, pointer, message)), mFile(file), mPointer(pointer),
+      mMessage(message) {}
+
+Scene readSceneText(const std::string& text, const std::string& sourceName,
+                    const std::vector<std::string>& overrides) {
+    Json root = parseText(text, sourceName);
+    if (!root.is_object())
+        throw SceneError(sourceName, "", "the scene must be a JSON object, got " + typeName(root));
+    std::vector<Applied> applied;
+    for (const std::string& o : overrides) applyOverride(root, o, applied);
+    try {
+        return Reader(sourceName).run(root);
+    } catch (const SceneError& e) {
+        for (auto it = applied.rbegin(); it != applied.rend(); ++it)
+            if (isPrefixPointer(it->pointer, e.pointer()))
+                throw SceneError("--set " + it->text, e.pointer(), e.message());
+        throw;
+    }
+}
+
+Scene readScene(const std::string& path, const std::vector<std::string>& overrides) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw SceneError(path, "", "is a directory, not a scene file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw SceneError(path, "", std::string("cannot open: ") + std::strerror(errno));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw SceneError(path, "", "cannot read the file");
+    return readSceneText(text.str(), path, overrides);
+}
+
+} // namespace sph
