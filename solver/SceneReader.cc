@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace sph {
@@ -476,9 +477,61 @@ std::pair<std::size_t, std::size_t> lineColumn(const std::string& text, std::siz
     return {line, end - lineStart + 1};
 }
 
+/// Parser callback state that refuses duplicate keys (the JSON library would keep the last
+/// one silently), naming the duplicate by its JSON pointer.
+class DuplicateKeyCheck {
+public:
+    explicit DuplicateKeyCheck(const std::string& file) : mFile(file) {}
+
+    bool operator()(int, nlohmann::json::parse_event_t event, Json& parsed) {
+        using E = nlohmann::json::parse_event_t;
+        switch (event) {
+        case E::object_start: mFrames.push_back({false, 0, {}, {}}); break;
+        case E::array_start: mFrames.push_back({true, 0, {}, {}}); break;
+        case E::object_end:
+        case E::array_end:
+            mFrames.pop_back();
+            elementDone();
+            break;
+        case E::key: {
+            Frame& top = mFrames.back();
+            top.key = parsed.get<std::string>();
+            if (!top.keys.insert(top.key).second)
+                throw SceneError(mFile, pointer(), "duplicate key " + quote(top.key));
+            break;
+        }
+        case E::value: elementDone(); break;
+        }
+        return true;
+    }
+
+private:
+    struct Frame {
+        bool array;
+        std::size_t index;
+        std::string key;
+        std::set<std::string> keys;
+    };
+
+    void elementDone() {
+        if (!mFrames.empty() && mFrames.back().array) ++mFrames.back().index;
+    }
+
+    std::string pointer() const {
+        std::string ptr;
+        for (const Frame& f : mFrames)
+            ptr += "/" + (f.array ? std::to_string(f.index) : escapeKey(f.key));
+        return ptr;
+    }
+
+    std::string mFile;
+    std::vector<Frame> mFrames;
+};
+
 Json parseText(const std::string& text, const std::string& file) {
     try {
-        return Json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+        return Json::parse(text, DuplicateKeyCheck(file), /*allow_exceptions=*/true,
+                           /*ignore_comments=*/true);
     } catch (const nlohmann::json::parse_error& e) {
         const auto [line, column] = lineColumn(text, e.byte);
         std::string what = e.what();

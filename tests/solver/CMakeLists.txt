@@ -1,6 +1,7 @@
 # --- scene reader tests ---
 add_executable(test_scene_reader TestSceneReader.cc)
-target_link_libraries(test_scene_reader PRIVATE sph::solver GTest::gtest_main sph::warnings)
+target_link_libraries(test_scene_reader PRIVATE
+    sph::solver nlohmann_json::nlohmann_json GTest::gtest_main sph::warnings)
 target_compile_definitions(test_scene_reader PRIVATE
     SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
     SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -2,6 +2,7 @@
 // over tests/data/scenes/bad/*.json with sibling .expected files), --set overrides, and the
 // generated docs/scene-format.md being in sync with the parameter table.
 
+#include "solver/SceneParams.h"
 #include "solver/SceneReader.h"
 
 #include <gtest/gtest.h>
@@ -348,6 +349,34 @@ TEST(SceneReader, OverrideErrors) {
     EXPECT_EQ(errorOf(kMinimal, {"fluidBlocks.0.max=[0.5,2,0.5]"}),
               "test.json: /fluidBlocks/0: the fluid block reaches outside the container along y: "
               "it spans [0, 0, 0] to [0.5, 2, 0.5], the container [0, 0, 0] to [1, 1, 1]");
+}
+
+// Any value for any key gives a valid scene or a SceneError, never another exception.
+TEST(SceneReader, EveryKeyWithOddValuesFailsCleanly) {
+    const std::string path = kScenes + "/good/full.json";
+    const std::vector<std::string> values = {
+        "null", "true", "x", "-1", "0", "0.5", "1e9", "-1e9", "1e-40", "[]", "[1,2]",
+        "[0,0,0]", "[1e9,1e9,1e9]", "{}", "[{}]", "{\"shape\":\"sphere\"}"};
+    int errors = 0, valid = 0;
+    for (const scene::Param& p : scene::params()) {
+        std::string key = p.path;
+        for (std::size_t at; (at = key.find("[]")) != std::string::npos;) key.replace(at, 2, ".0");
+        for (const std::string& v : values) {
+            const std::string set = key + "=" + v;
+            try {
+                // A coarse spacing keeps the sampling cheap.
+                readScene(path, {"particles.spacing=0.1", set});
+                ++valid;
+            } catch (const SceneError& e) {
+                ++errors;
+                EXPECT_NE(std::string(e.what()).find(": "), std::string::npos) << set;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << set << ": " << e.what();
+            }
+        }
+    }
+    EXPECT_GT(errors, 0);
+    EXPECT_GT(valid, 0);
 }
 
 TEST(SceneReader, RoundTripThroughJson) {
