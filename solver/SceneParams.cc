@@ -14,20 +14,39 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Range any() { return {}; }
-Range atLeast(double lo) { return {lo, kInf, false, false}; }
-Range above(double lo) { return {lo, kInf, true, false}; }
-Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-Range leftOpen(double lo, double hi) { return {lo, hi, true, false}; }
+Range any() {
+    return {};
+}
+Range atLeast(double lo) {
+    return {lo, kInf, false, false};
+}
+Range above(double lo) {
+    return {lo, kInf, true, false};
+}
+Range closed(double lo, double hi) {
+    return {lo, hi, false, false};
+}
+Range leftOpen(double lo, double hi) {
+    return {lo, hi, true, false};
+}
 
 template <class T> using Ref = std::function<T&(Scene&, int)>;
 
 /// A Param under construction, with chainable modifiers.
 struct P {
     Param p;
-    P&& req() && { p.required = true; return std::move(*this); }
-    P&& only(std::vector<std::string> v) && { p.variants = std::move(v); return std::move(*this); }
-    P&& def(std::string t) && { p.defaultText = std::move(t); return std::move(*this); }
+    P&& req() && {
+        p.required = true;
+        return std::move(*this);
+    }
+    P&& only(std::vector<std::string> v) && {
+        p.variants = std::move(v);
+        return std::move(*this);
+    }
+    P&& def(std::string t) && {
+        p.defaultText = std::move(t);
+        return std::move(*this);
+    }
     P&& setter(std::function<void(Scene&, int, const Json&)> f) && {
         p.set = std::move(f);
         return std::move(*this);
@@ -51,7 +70,9 @@ template <class T>
 P number(std::string path, std::string unit, Range r, std::string meaning, Ref<T> ref) {
     P x = make(std::move(path), ParamType::Number, std::move(unit), std::move(meaning));
     x.p.range = r;
-    x.p.set = [ref](Scene& s, int i, const Json& v) { ref(s, i) = static_cast<T>(v.get<double>()); };
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        ref(s, i) = static_cast<T>(v.get<double>());
+    };
     x.p.get = [ref](const Scene& s, int i) {
         const T v = ref(const_cast<Scene&>(s), i);
         return std::isfinite(v) ? Json(v) : Json();
@@ -92,14 +113,17 @@ template <class E>
 P choice(std::string path, std::string meaning, std::vector<std::pair<std::string, E>> names,
          Ref<E> ref) {
     P x = make(std::move(path), ParamType::Enum, "", std::move(meaning));
-    for (const auto& n : names) x.p.choices.push_back(n.first);
+    for (const auto& n : names)
+        x.p.choices.push_back(n.first);
     x.p.set = [ref, names](Scene& s, int i, const Json& v) {
         for (const auto& n : names)
-            if (n.first == v.get<std::string>()) ref(s, i) = n.second;
+            if (n.first == v.get<std::string>())
+                ref(s, i) = n.second;
     };
     x.p.get = [ref, names](const Scene& s, int i) {
         for (const auto& n : names)
-            if (n.second == ref(const_cast<Scene&>(s), i)) return Json(n.first);
+            if (n.second == ref(const_cast<Scene&>(s), i))
+                return Json(n.first);
         return Json();
     };
     return x;
@@ -119,19 +143,19 @@ const std::vector<std::pair<std::string, Shape::Kind>> kShapes = {{"box", Shape:
 /// The keys of a shape (fluid block or obstacle) at `prefix` ("fluidBlocks[]").
 void addShape(std::vector<Param>& t, const std::string& prefix, const std::string& what,
               Ref<Shape> shape) {
-    t.push_back(choice<Shape::Kind>(prefix + ".shape", "Shape of the " + what + ".", kShapes,
-                                    [shape](Scene& s, int i) -> Shape::Kind& {
-                                        return shape(s, i).kind;
-                                    })
-                    .req()
-                    .p);
+    t.push_back(
+        choice<Shape::Kind>(prefix + ".shape", "Shape of the " + what + ".", kShapes,
+                            [shape](Scene& s, int i) -> Shape::Kind& { return shape(s, i).kind; })
+            .req()
+            .p);
     t.back().discriminator = true;
     t.push_back(vec3(prefix + ".min", "m", "Lower corner of the box.",
                      [shape](Scene& s, int i) -> Vec3& { return shape(s, i).box.min; })
                     .only({"box"})
                     .req()
                     .p);
-    t.push_back(vec3(prefix + ".max", "m", "Upper corner of the box; greater than `min` on every axis.",
+    t.push_back(vec3(prefix + ".max", "m",
+                     "Upper corner of the box; greater than `min` on every axis.",
                      [shape](Scene& s, int i) -> Vec3& { return shape(s, i).box.max; })
                     .only({"box"})
                     .req()
@@ -161,7 +185,8 @@ std::vector<Param> buildTable() {
     add(vec3("gravity", "m/s^2", "Gravitational acceleration.",
              [](S& s, int) -> Vec3& { return s.gravity; }));
 
-    add(object("particles", "Resolution of the fluid: give exactly one of `spacing` and `radius`."));
+    add(object("particles",
+               "Resolution of the fluid: give exactly one of `spacing` and `radius`."));
     add(number<float>("particles.spacing", "m", above(0),
                       "Lattice spacing d of the initial fluid particles (and of the boundary "
                       "particles).",
@@ -181,8 +206,9 @@ std::vector<Param> buildTable() {
 
     add(object("container", "The box that holds the fluid; its walls are boundary particles.")
             .req());
-    add(vec3("container.min", "m", "Lower corner.", [](S& s, int) -> Vec3& { return s.container.min; })
-            .req());
+    add(vec3("container.min", "m", "Lower corner.", [](S& s, int) -> Vec3& {
+            return s.container.min;
+        }).req());
     add(vec3("container.max", "m", "Upper corner; greater than `min` on every axis.",
              [](S& s, int) -> Vec3& { return s.container.max; })
             .req());
@@ -194,7 +220,8 @@ std::vector<Param> buildTable() {
                       [](S& s, int) -> float& { return s.fluid.viscosity; }));
     add(choice<ViscosityModel>(
         "fluid.viscosityModel",
-        "Viscosity force: `mueller2003` uses the viscosity-kernel Laplacian of Mueller et al. 2003.",
+        "Viscosity force: `mueller2003` uses the viscosity-kernel Laplacian of Mueller et al. "
+        "2003.",
         {{"mueller2003", ViscosityModel::Mueller2003}},
         [](S& s, int) -> ViscosityModel& { return s.fluid.viscosityModel; }));
     add(number<float>("fluid.speedOfSound", "m/s", above(0),
@@ -229,9 +256,10 @@ std::vector<Param> buildTable() {
                       [](S& s, int) -> float& { return s.fluid.surfaceTension; })
             .only({"akinci2013"})
             .req());
-    add(number<float>("fluid.adhesion", "", atLeast(0),
-                      "Adhesion beta of Akinci et al. 2013 between fluid and walls/obstacles; 0 is off.",
-                      [](S& s, int) -> float& { return s.fluid.adhesion; }));
+    add(number<float>(
+        "fluid.adhesion", "", atLeast(0),
+        "Adhesion beta of Akinci et al. 2013 between fluid and walls/obstacles; 0 is off.",
+        [](S& s, int) -> float& { return s.fluid.adhesion; }));
     add(number<float>("fluid.boundaryViscosity", "Pa s", atLeast(0),
                       "Dynamic viscosity against walls and obstacles; 0 is free slip.",
                       [](S& s, int) -> float& { return s.fluid.boundaryViscosity; }));
@@ -254,14 +282,13 @@ std::vector<Param> buildTable() {
     using F = ForceField;
     add(array<F>("forces", "External force fields, each an acceleration added to gravity.",
                  [](S& s) -> std::vector<F>& { return s.forces; }));
-    add(choice<F::Kind>("forces[].type",
-                        "`uniform`: constant acceleration (wind); `point`: towards `center` "
-                        "(strength > 0 attracts, < 0 repels); `vortex`: tangential about the "
-                        "line through `center` along `axis` (right-handed).",
-                        {{"uniform", F::Kind::Uniform},
-                         {"point", F::Kind::Point},
-                         {"vortex", F::Kind::Vortex}},
-                        [](S& s, int i) -> F::Kind& { return s.forces[i].kind; })
+    add(choice<F::Kind>(
+            "forces[].type",
+            "`uniform`: constant acceleration (wind); `point`: towards `center` "
+            "(strength > 0 attracts, < 0 repels); `vortex`: tangential about the "
+            "line through `center` along `axis` (right-handed).",
+            {{"uniform", F::Kind::Uniform}, {"point", F::Kind::Point}, {"vortex", F::Kind::Vortex}},
+            [](S& s, int i) -> F::Kind& { return s.forces[i].kind; })
             .req());
     t.back().discriminator = true;
     add(vec3("forces[].acceleration", "m/s^2", "The constant acceleration.",
@@ -304,9 +331,9 @@ std::vector<Param> buildTable() {
             .def("everywhere")
             .setter([](S& s, int i, const Json&) { s.forces[i].hasRegion = true; }));
     t.back().present = [](const S& s, int i) { return s.forces[i].hasRegion; };
-    add(vec3("forces[].region.min", "m", "Lower corner of the region.",
-             [](S& s, int i) -> Vec3& { return s.forces[i].region.min; })
-            .req());
+    add(vec3("forces[].region.min", "m", "Lower corner of the region.", [](S& s, int i) -> Vec3& {
+            return s.forces[i].region.min;
+        }).req());
     add(vec3("forces[].region.max", "m", "Upper corner of the region; greater than `min`.",
              [](S& s, int i) -> Vec3& { return s.forces[i].region.max; })
             .req());
@@ -332,16 +359,21 @@ std::vector<Param> buildTable() {
 } // namespace
 
 bool Range::contains(double v) const {
-    if (loOpen ? !(v > lo) : !(v >= lo)) return false;
-    if (hiOpen ? !(v < hi) : !(v <= hi)) return false;
+    if (loOpen ? !(v > lo) : !(v >= lo))
+        return false;
+    if (hiOpen ? !(v < hi) : !(v <= hi))
+        return false;
     return true;
 }
 
 std::string Range::text() const {
     const bool hasLo = std::isfinite(lo), hasHi = std::isfinite(hi);
-    if (!hasLo && !hasHi) return "any";
-    if (!hasHi) return (loOpen ? "> " : ">= ") + formatNumber(lo);
-    if (!hasLo) return (hiOpen ? "< " : "<= ") + formatNumber(hi);
+    if (!hasLo && !hasHi)
+        return "any";
+    if (!hasHi)
+        return (loOpen ? "> " : ">= ") + formatNumber(lo);
+    if (!hasLo)
+        return (hiOpen ? "< " : "<= ") + formatNumber(hi);
     return std::string(loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
            (hiOpen ? ")" : "]");
 }
@@ -357,9 +389,11 @@ std::string Param::parent() const {
 }
 
 bool Param::appliesTo(const std::string& variant) const {
-    if (variants.empty()) return true;
+    if (variants.empty())
+        return true;
     for (const std::string& v : variants)
-        if (v == variant) return true;
+        if (v == variant)
+            return true;
     return false;
 }
 
@@ -371,7 +405,8 @@ const std::vector<Param>& params() {
 std::vector<const Param*> children(const std::string& objectPath) {
     std::vector<const Param*> out;
     for (const Param& p : params())
-        if (p.parent() == objectPath) out.push_back(&p);
+        if (p.parent() == objectPath)
+            out.push_back(&p);
     return out;
 }
 
@@ -425,8 +460,10 @@ const std::string& exampleScene() {
 }
 
 std::string formatNumber(double v, bool asFloat) {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    if (std::isnan(v)) return "nan";
+    if (std::isinf(v))
+        return v > 0 ? "inf" : "-inf";
+    if (std::isnan(v))
+        return "nan";
     char buf[40];
     if (v == std::floor(v) && std::fabs(v) < 1e16) {
         std::snprintf(buf, sizeof buf, "%.0f", v);
@@ -435,7 +472,8 @@ std::string formatNumber(double v, bool asFloat) {
     for (int prec = 1; prec <= 17; ++prec) {
         std::snprintf(buf, sizeof buf, "%.*g", prec, v);
         const double back = std::strtod(buf, nullptr);
-        if (asFloat ? static_cast<float>(back) == static_cast<float>(v) : back == v) break;
+        if (asFloat ? static_cast<float>(back) == static_cast<float>(v) : back == v)
+            break;
     }
     return buf;
 }
@@ -458,11 +496,14 @@ Json writeObject(const std::string& path, const Scene& s, int index) {
     const std::vector<const Param*> kids = scene::children(path);
     std::string variant;
     for (const Param* k : kids)
-        if (k->discriminator) variant = variantOf(*k, s, index);
+        if (k->discriminator)
+            variant = variantOf(*k, s, index);
     for (const Param* k : kids) {
-        if (!k->appliesTo(variant)) continue;
+        if (!k->appliesTo(variant))
+            continue;
         if (k->type == ParamType::Object) {
-            if (k->present && !k->present(s, index)) continue;
+            if (k->present && !k->present(s, index))
+                continue;
             out[k->key()] = writeObject(k->path, s, index);
         } else if (k->type == ParamType::Array) {
             Json arr = Json::array();
@@ -472,7 +513,8 @@ Json writeObject(const std::string& path, const Scene& s, int index) {
             out[k->key()] = arr;
         } else if (k->get) {
             Json v = k->get(s, index);
-            if (!v.is_null()) out[k->key()] = v;
+            if (!v.is_null())
+                out[k->key()] = v;
         }
     }
     return out;
@@ -480,37 +522,50 @@ Json writeObject(const std::string& path, const Scene& s, int index) {
 
 std::string cell(std::string s) {
     std::string out;
-    for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    for (char c : s)
+        out += c == '|' ? std::string("\\|") : std::string(1, c);
     return out;
 }
 
 std::string typeText(const Param& p) {
     switch (p.type) {
-    case ParamType::Object: return "object";
-    case ParamType::Array: return "array of objects";
-    case ParamType::Number: return "number";
-    case ParamType::Integer: return "integer";
-    case ParamType::String: return "string";
-    case ParamType::Enum: return "name";
-    case ParamType::Vec3: return "[x, y, z]";
+    case ParamType::Object:
+        return "object";
+    case ParamType::Array:
+        return "array of objects";
+    case ParamType::Number:
+        return "number";
+    case ParamType::Integer:
+        return "integer";
+    case ParamType::String:
+        return "string";
+    case ParamType::Enum:
+        return "name";
+    case ParamType::Vec3:
+        return "[x, y, z]";
     }
     return "";
 }
 
 std::string valueText(const Json& v) {
-    if (v.is_number()) return "`" + scene::formatNumber(v.get<double>(), true) + "`";
+    if (v.is_number())
+        return "`" + scene::formatNumber(v.get<double>(), true) + "`";
     if (v.is_array()) {
         std::string out;
-        for (const Json& e : v) out += (out.empty() ? "" : ", ") + scene::formatNumber(e.get<double>(), true);
+        for (const Json& e : v)
+            out += (out.empty() ? "" : ", ") + scene::formatNumber(e.get<double>(), true);
         return "`[" + out + "]`";
     }
     return "`" + v.dump() + "`";
 }
 
 std::string defaultText(const Param& p, const Scene& docScene) {
-    if (p.required) return "**required**";
-    if (!p.defaultText.empty()) return p.defaultText;
-    if (p.type == ParamType::Object || p.type == ParamType::Array || !p.get) return "-";
+    if (p.required)
+        return "**required**";
+    if (!p.defaultText.empty())
+        return p.defaultText;
+    if (p.type == ParamType::Object || p.type == ParamType::Array || !p.get)
+        return "-";
     const Json v = p.get(docScene, 0);
     return v.is_null() ? "-" : valueText(v);
 }
@@ -518,7 +573,8 @@ std::string defaultText(const Param& p, const Scene& docScene) {
 std::string rangeText(const Param& p) {
     if (p.type == ParamType::Enum) {
         std::string out;
-        for (const std::string& c : p.choices) out += (out.empty() ? "`\"" : ", `\"") + c + "\"`";
+        for (const std::string& c : p.choices)
+            out += (out.empty() ? "`\"" : ", `\"") + c + "\"`";
         return out;
     }
     if (p.type == ParamType::Number || p.type == ParamType::Integer || p.type == ParamType::Vec3) {
@@ -535,7 +591,9 @@ std::string section(const Param& p) {
 
 } // namespace
 
-std::string sceneToJsonText(const Scene& scene) { return writeObject("", scene, -1).dump(2) + "\n"; }
+std::string sceneToJsonText(const Scene& scene) {
+    return writeObject("", scene, -1).dump(2) + "\n";
+}
 
 std::string sceneFormatMarkdown() {
     Scene docScene;
@@ -552,10 +610,11 @@ std::string sceneFormatMarkdown() {
           "-->\n\n"
        << "A scene is one JSON object in a file; `sph_sim scene.json` runs it. `//` and `/* */`\n"
           "comments are allowed. Keys are lowerCamel; every key is optional unless marked\n"
-          "**required**, and an unknown key anywhere is an error (the nearest known key is\n"
-          "suggested). Units are SI: metres, seconds, kilograms. Shape, type and model names are\n"
-          "strings. Every number must be finite and at most 1e9 in magnitude; a vector\n"
-          "`[x, y, z]` holds exactly three numbers, each in the stated range.\n\n"
+          "**required**, and an unknown or repeated key anywhere is an error (for an unknown\n"
+          "one the nearest known key is suggested). Units are SI: metres, seconds, kilograms.\n"
+          "Shape, type and model names are strings. Every number must be finite and at most\n"
+          "1e9 in magnitude; a vector `[x, y, z]` holds exactly three numbers, each in the\n"
+          "stated range.\n\n"
           "The whole scene is checked before anything runs. A problem is reported as\n"
           "`file: /json/pointer: what is wrong` (a JSON syntax error as\n"
           "`file: line L, column C: not valid JSON: ...`), the program exits non-zero and writes\n"
@@ -578,29 +637,34 @@ std::string sceneFormatMarkdown() {
         if (!p.variants.empty()) {
             std::string disc;
             for (const Param* k : scene::children(p.parent()))
-                if (k->discriminator) disc = k->key();
+                if (k->discriminator)
+                    disc = k->key();
             std::string names;
-            for (const std::string& v : p.variants) names += (names.empty() ? "`" : ", `") + v + "`";
+            for (const std::string& v : p.variants)
+                names += (names.empty() ? "`" : ", `") + v + "`";
             meaning = "*(" + disc + " " + names + ")* " + meaning;
         }
-        md << "| `" << p.path << "` | " << cell(typeText(p)) << " | " << cell(defaultText(p, docScene))
-           << " | " << cell(rangeText(p)) << " | " << cell(p.unit) << " | " << cell(meaning)
-           << " |\n";
+        md << "| `" << p.path << "` | " << cell(typeText(p)) << " | "
+           << cell(defaultText(p, docScene)) << " | " << cell(rangeText(p)) << " | " << cell(p.unit)
+           << " | " << cell(meaning) << " |\n";
     }
 
     md << "\n## Checks on the whole scene\n\n"
           "After every key is valid, these are checked in this order:\n\n";
     int n = 0;
-    for (const std::string& c : scene::sceneChecks()) md << ++n << ". " << c << "\n";
+    for (const std::string& c : scene::sceneChecks())
+        md << ++n << ". " << c << "\n";
 
     md << "\n## Overrides: `--set key.path=value`\n\n"
           "`sph_sim scene.json --set fluid.viscosity=0.005 --set time.frames=10` changes values\n"
           "without editing the file. The path is the dotted key path, with array elements by\n"
           "index (`fluidBlocks.0.min=[0,0,0]`, `gravity.1=-5`; the index one past the end appends\n"
           "an element). The value is read as JSON, or as a string if it is not JSON\n"
-          "(`fluid.surfaceTension.model=akinci2013`). Objects on the path are created when\n"
+          "(`fluid.surfaceTension.model=akinci2013`); it replaces what the file has at that\n"
+          "path (`fluid={...}` replaces the whole object). Objects on the path are created when\n"
           "missing. Setting `particles.spacing` removes `particles.radius` and vice versa, and\n"
-          "setting a `shape`, `type` or `model` removes the keys that do not apply to the new one.\n"
+          "setting a `shape`, `type` or `model` removes the keys that do not apply to the new "
+          "one.\n"
           "Overrides are applied in order, then the scene is checked like a file; an error in an\n"
           "overridden value is reported as `--set key.path=value: /json/pointer: what is wrong`.\n";
 

@@ -39,13 +39,13 @@ struct Param {
     ParamType type = ParamType::Number;
     std::string unit;
     std::string meaning;
-    Range range;                          ///< Number, Integer (each component for Vec3)
-    std::vector<std::string> choices;     ///< Enum: the valid names
-    bool discriminator = false;           ///< Enum choosing the variant of its object
-    std::vector<std::string> variants;    ///< discriminator values this key applies to; {} = all
-    bool required = false;                ///< required (in the variants it applies to)
-    bool nonEmpty = false;                ///< Array: needs at least one element
-    std::string defaultText;              ///< shown instead of the value from a default Scene
+    Range range;                       ///< Number, Integer (each component for Vec3)
+    std::vector<std::string> choices;  ///< Enum: the valid names
+    bool discriminator = false;        ///< Enum choosing the variant of its object
+    std::vector<std::string> variants; ///< discriminator values this key applies to; {} = all
+    bool required = false;             ///< required (in the variants it applies to)
+    bool nonEmpty = false;             ///< Array: needs at least one element
+    std::string defaultText;           ///< shown instead of the value from a default Scene
     std::function<void(Scene&, int index, const Json&)> set; ///< store a validated value
     std::function<Json(const Scene&, int index)> get;        ///< read back (null: leave out)
     std::function<bool(const Scene&, int index)> present;    ///< Object: written back at all?

@@ -18,10 +18,10 @@
 namespace sph {
 namespace {
 
+using scene::formatNumber;
 using scene::Json;
 using scene::Param;
 using scene::ParamType;
-using scene::formatNumber;
 
 std::string compose(const std::string& file, const std::string& pointer, const std::string& msg) {
     return pointer.empty() ? file + ": " + msg : file + ": " + pointer + ": " + msg;
@@ -31,48 +31,68 @@ std::string compose(const std::string& file, const std::string& pointer, const s
 std::string escapeKey(const std::string& key) {
     std::string out;
     for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
 
-std::string quote(const std::string& s) { return Json(s).dump(); }
+std::string quote(const std::string& s) {
+    return Json(s).dump();
+}
 
 std::string quotedList(const std::vector<std::string>& names) {
     std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + quote(n);
+    for (const std::string& n : names)
+        out += (out.empty() ? "" : ", ") + quote(n);
     return out;
 }
 
 std::string typeName(const Json& v) {
     switch (v.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::object: return "an object";
-    default: return v.is_number() ? "a number" : "an unsupported value";
+    case Json::value_t::null:
+        return "null";
+    case Json::value_t::boolean:
+        return "a boolean";
+    case Json::value_t::string:
+        return "a string";
+    case Json::value_t::array:
+        return "an array";
+    case Json::value_t::object:
+        return "an object";
+    default:
+        return v.is_number() ? "a number" : "an unsupported value";
     }
 }
 
 std::string expectedName(ParamType t) {
     switch (t) {
-    case ParamType::Object: return "an object";
-    case ParamType::Array: return "an array";
-    case ParamType::Number: return "a number";
-    case ParamType::Integer: return "an integer";
-    case ParamType::String: return "a string";
-    case ParamType::Enum: return "a name";
-    case ParamType::Vec3: return "an array of 3 numbers";
+    case ParamType::Object:
+        return "an object";
+    case ParamType::Array:
+        return "an array";
+    case ParamType::Number:
+        return "a number";
+    case ParamType::Integer:
+        return "an integer";
+    case ParamType::String:
+        return "a string";
+    case ParamType::Enum:
+        return "a name";
+    case ParamType::Vec3:
+        return "an array of 3 numbers";
     }
     return "a value";
 }
 
 std::size_t editDistance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
         std::size_t diag = row[0];
         row[0] = i;
@@ -93,7 +113,8 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
     std::size_t bestDist = std::string::npos;
     for (const std::string& v : valid) {
         const std::size_t d = editDistance(name, v);
-        if (d < bestDist) bestDist = d, best = v;
+        if (d < bestDist)
+            bestDist = d, best = v;
     }
     if (!best.empty() && bestDist <= std::max<std::size_t>(2, name.size() / 3))
         return " (did you mean " + quote(best) + "?)";
@@ -123,11 +144,13 @@ public:
     explicit Reader(std::string file) : mFile(std::move(file)) {}
 
     Scene run(const Json& root) {
-        if (!root.is_object()) fail("", "the scene must be a JSON object, got " + typeName(root));
+        if (!root.is_object())
+            fail("", "the scene must be a JSON object, got " + typeName(root));
         walkObject(root, "", "", -1);
         checkScene(root);
         mScene.sourcePath = mFile;
-        if (!root.contains("name")) mScene.name = std::filesystem::path(mFile).stem().string();
+        if (!root.contains("name"))
+            mScene.name = std::filesystem::path(mFile).stem().string();
         return mScene;
     }
 
@@ -137,16 +160,19 @@ private:
     }
 
     double checkNumber(const scene::Range& range, const Json& v, const std::string& ptr) const {
-        if (!v.is_number()) fail(ptr, "expected a number, got " + typeName(v));
+        if (!v.is_number())
+            fail(ptr, "expected a number, got " + typeName(v));
         const double d = v.get<double>();
-        if (!std::isfinite(d)) fail(ptr, "must be a finite number");
+        if (!std::isfinite(d))
+            fail(ptr, "must be a finite number");
         if (std::fabs(d) > scene::kMaxMagnitude)
             fail(ptr, formatNumber(d) + " is too large (numbers are limited to magnitude " +
                           formatNumber(scene::kMaxMagnitude) + ")");
         const std::string rangeText = range.text();
-        const std::string must = rangeText[0] == '[' || rangeText[0] == '(' ? "must be in "
-                                                                              : "must be ";
-        if (!range.contains(d)) fail(ptr, must + rangeText + ", got " + formatNumber(d));
+        const std::string must =
+            rangeText[0] == '[' || rangeText[0] == '(' ? "must be in " : "must be ";
+        if (!range.contains(d))
+            fail(ptr, must + rangeText + ", got " + formatNumber(d));
         if (!range.contains(static_cast<float>(d)))
             fail(ptr, must + rangeText + ", got " + formatNumber(d) + " (" +
                           formatNumber(static_cast<float>(d), true) + " as a 32-bit float)");
@@ -156,16 +182,20 @@ private:
     void walkValue(const Param& p, const Json& v, const std::string& ptr, int index) {
         switch (p.type) {
         case ParamType::Object:
-            if (!v.is_object()) fail(ptr, "expected an object, got " + typeName(v));
+            if (!v.is_object())
+                fail(ptr, "expected an object, got " + typeName(v));
             walkObject(v, p.path, ptr, index);
             break;
         case ParamType::Array:
-            if (!v.is_array()) fail(ptr, "expected an array, got " + typeName(v));
-            if (p.nonEmpty && v.empty()) fail(ptr, "must hold at least one element");
+            if (!v.is_array())
+                fail(ptr, "expected an array, got " + typeName(v));
+            if (p.nonEmpty && v.empty())
+                fail(ptr, "must hold at least one element");
             p.set(mScene, index, v);
             for (std::size_t i = 0; i < v.size(); ++i) {
                 const std::string elemPtr = ptr + "/" + std::to_string(i);
-                if (!v[i].is_object()) fail(elemPtr, "expected an object, got " + typeName(v[i]));
+                if (!v[i].is_object())
+                    fail(elemPtr, "expected an object, got " + typeName(v[i]));
                 walkObject(v[i], p.path + "[]", elemPtr, static_cast<int>(i));
             }
             return;
@@ -173,7 +203,8 @@ private:
             checkNumber(p.range, v, ptr);
             break;
         case ParamType::Integer: {
-            if (!v.is_number()) fail(ptr, "expected an integer, got " + typeName(v));
+            if (!v.is_number())
+                fail(ptr, "expected an integer, got " + typeName(v));
             const double d = v.get<double>();
             if (std::isfinite(d) && d != std::floor(d))
                 fail(ptr, "expected an integer, got " + formatNumber(d));
@@ -181,34 +212,39 @@ private:
             break;
         }
         case ParamType::String:
-            if (!v.is_string()) fail(ptr, "expected a string, got " + typeName(v));
+            if (!v.is_string())
+                fail(ptr, "expected a string, got " + typeName(v));
             break;
         case ParamType::Enum: {
             if (!v.is_string())
-                fail(ptr, "expected a name (one of " + quotedList(p.choices) + "), got " +
-                              typeName(v));
+                fail(ptr,
+                     "expected a name (one of " + quotedList(p.choices) + "), got " + typeName(v));
             const std::string name = v.get<std::string>();
             if (std::find(p.choices.begin(), p.choices.end(), name) == p.choices.end())
-                fail(ptr, "unknown " + p.key() + " " + quote(name) + "; valid: " +
-                              quotedList(p.choices));
+                fail(ptr, "unknown " + p.key() + " " + quote(name) +
+                              "; valid: " + quotedList(p.choices));
             break;
         }
         case ParamType::Vec3:
-            if (!v.is_array()) fail(ptr, "expected an array of 3 numbers, got " + typeName(v));
+            if (!v.is_array())
+                fail(ptr, "expected an array of 3 numbers, got " + typeName(v));
             if (v.size() != 3)
                 fail(ptr, "expected an array of 3 numbers, got " + std::to_string(v.size()) +
                               (v.size() == 1 ? " element" : " elements"));
-            for (int k = 0; k < 3; ++k) checkNumber(p.range, v[k], ptr + "/" + std::to_string(k));
+            for (int k = 0; k < 3; ++k)
+                checkNumber(p.range, v[k], ptr + "/" + std::to_string(k));
             break;
         }
-        if (p.set) p.set(mScene, index, v);
+        if (p.set)
+            p.set(mScene, index, v);
     }
 
     void walkObject(const Json& j, const std::string& path, const std::string& ptr, int index) {
         const std::vector<const Param*> kids = scene::children(path);
         const Param* disc = nullptr;
         for (const Param* k : kids)
-            if (k->discriminator) disc = k;
+            if (k->discriminator)
+                disc = k;
         std::string variant;
         if (disc) {
             const auto it = j.find(disc->key());
@@ -220,13 +256,15 @@ private:
         }
         for (auto it = j.begin(); it != j.end(); ++it) {
             const std::string& key = it.key();
-            if (disc && key == disc->key()) continue;
+            if (disc && key == disc->key())
+                continue;
             const std::string keyPtr = ptr + "/" + escapeKey(key);
             const auto found = std::find_if(kids.begin(), kids.end(),
                                             [&](const Param* k) { return k->key() == key; });
             if (found == kids.end()) {
                 std::vector<std::string> names;
-                for (const Param* k : kids) names.push_back(k->key());
+                for (const Param* k : kids)
+                    names.push_back(k->key());
                 fail(keyPtr, "unknown key " + quote(key) + suggestion(key, names));
             }
             const Param& child = **found;
@@ -261,7 +299,8 @@ private:
 
     void checkScene(const Json& root) {
         // Keep in step with scene::sceneChecks(), which documents these in this order.
-        if (root.contains("name") && mScene.name.empty()) fail("/name", "must not be empty");
+        if (root.contains("name") && mScene.name.empty())
+            fail("/name", "must not be empty");
         std::string spacingPtr = "/particles/spacing";
         if (root.contains("particles")) {
             const Json& p = root["particles"];
@@ -270,7 +309,8 @@ private:
                 fail("/particles", "give either \"spacing\" or \"radius\", not both");
             if (!hasSpacing && !hasRadius)
                 fail("/particles", "give one of \"spacing\" and \"radius\"");
-            if (hasRadius) spacingPtr = "/particles/radius";
+            if (hasRadius)
+                spacingPtr = "/particles/radius";
         }
 
         checkBox(mScene.container, "/container");
@@ -313,7 +353,8 @@ private:
                          "\"start\" (" + formatNumber(f.startTime, true) + ")");
             if (f.kind == ForceField::Kind::Vortex) {
                 const float n = f.axis.norm();
-                if (!(n > 1e-12f)) fail(ptr + "/axis", "the vortex axis must not be zero");
+                if (!(n > 1e-12f))
+                    fail(ptr + "/axis", "the vortex axis must not be zero");
                 f.axis /= n;
             }
         }
@@ -340,7 +381,8 @@ private:
         const double bytes =
             (fluid + boundary) * scene::kBytesPerParticle + voxels * scene::kBytesPerVoxel;
         const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
-        if (pages <= 0 || pageSize <= 0) return; // unknown: nothing to compare with
+        if (pages <= 0 || pageSize <= 0)
+            return; // unknown: nothing to compare with
         const double available = double(pages) * double(pageSize);
         if (bytes > available) {
             char buf[320];
@@ -382,7 +424,8 @@ bool isIndex(const std::string& s) {
 void applyOverride(Json& root, const std::string& text, std::vector<Applied>& applied) {
     const std::string src = "--set " + text;
     const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) throw SceneError(src, "", "expected key.path=value");
+    if (eq == std::string::npos || eq == 0)
+        throw SceneError(src, "", "expected key.path=value");
     const std::string keyPath = text.substr(0, eq), valueText = text.substr(eq + 1);
     Json value;
     try {
@@ -393,8 +436,10 @@ void applyOverride(Json& root, const std::string& text, std::vector<Applied>& ap
 
     std::vector<std::string> segs;
     std::stringstream ss(keyPath);
-    for (std::string seg; std::getline(ss, seg, '.');) segs.push_back(seg);
-    if (keyPath.back() == '.') segs.push_back("");
+    for (std::string seg; std::getline(ss, seg, '.');)
+        segs.push_back(seg);
+    if (keyPath.back() == '.')
+        segs.push_back("");
 
     Json* node = &root;
     Json* parent = nullptr;
@@ -402,22 +447,26 @@ void applyOverride(Json& root, const std::string& text, std::vector<Applied>& ap
     ParamType kind = ParamType::Object;
     const Param* cur = nullptr;
     for (const std::string& seg : segs) {
-        if (seg.empty()) throw SceneError(src, ptr, "empty key in the path");
+        if (seg.empty())
+            throw SceneError(src, ptr, "empty key in the path");
         if (kind == ParamType::Object) {
             const std::vector<const Param*> kids = scene::children(schema);
             const auto found = std::find_if(kids.begin(), kids.end(),
                                             [&](const Param* k) { return k->key() == seg; });
             if (found == kids.end()) {
                 std::vector<std::string> names;
-                for (const Param* k : kids) names.push_back(k->key());
+                for (const Param* k : kids)
+                    names.push_back(k->key());
                 throw SceneError(src, ptr + "/" + escapeKey(seg),
                                  "unknown key " + quote(seg) + suggestion(seg, names));
             }
-            if (node->is_null()) *node = Json::object();
+            if (node->is_null())
+                *node = Json::object();
             if (!node->is_object())
                 throw SceneError(src, ptr, "cannot set a key inside " + typeName(*node));
             ptr += "/" + escapeKey(seg);
-            if (!node->contains(seg)) applied.push_back({ptr, text});
+            if (!node->contains(seg))
+                applied.push_back({ptr, text});
             parent = node;
             node = &(*node)[seg];
             cur = *found;
@@ -427,8 +476,10 @@ void applyOverride(Json& root, const std::string& text, std::vector<Applied>& ap
             if (!isIndex(seg))
                 throw SceneError(src, ptr + "/" + escapeKey(seg),
                                  "expected an array index, got " + quote(seg));
-            if (node->is_null() && kind == ParamType::Array) *node = Json::array();
-            if (node->is_null() && kind == ParamType::Vec3) *node = defaultValue(*cur);
+            if (node->is_null() && kind == ParamType::Array)
+                *node = Json::array();
+            if (node->is_null() && kind == ParamType::Vec3)
+                *node = defaultValue(*cur);
             if (!node->is_array())
                 throw SceneError(src, ptr, "cannot index into " + typeName(*node));
             const std::size_t i = std::stoul(seg), n = node->size();
@@ -451,7 +502,8 @@ void applyOverride(Json& root, const std::string& text, std::vector<Applied>& ap
                 cur = nullptr;
             }
         } else {
-            throw SceneError(src, ptr, "is " + expectedName(kind) + ", it has no key " + quote(seg));
+            throw SceneError(src, ptr,
+                             "is " + expectedName(kind) + ", it has no key " + quote(seg));
         }
     }
     *node = value;
@@ -460,11 +512,14 @@ void applyOverride(Json& root, const std::string& text, std::vector<Applied>& ap
     // Switching between alternatives replaces the file's choice: the other of
     // spacing/radius, and keys that do not apply to a new shape/type/model.
     if (cur && parent) {
-        if (cur->path == "particles.spacing") parent->erase("radius");
-        if (cur->path == "particles.radius") parent->erase("spacing");
+        if (cur->path == "particles.spacing")
+            parent->erase("radius");
+        if (cur->path == "particles.radius")
+            parent->erase("spacing");
         if (cur->discriminator && value.is_string())
             for (const Param* k : scene::children(cur->parent()))
-                if (!k->appliesTo(value.get<std::string>())) parent->erase(k->key());
+                if (!k->appliesTo(value.get<std::string>()))
+                    parent->erase(k->key());
     }
 }
 
@@ -473,7 +528,8 @@ std::pair<std::size_t, std::size_t> lineColumn(const std::string& text, std::siz
     const std::size_t end = std::min(text.size(), byte > 0 ? byte - 1 : 0);
     std::size_t line = 1, lineStart = 0;
     for (std::size_t i = 0; i < end; ++i)
-        if (text[i] == '\n') ++line, lineStart = i + 1;
+        if (text[i] == '\n')
+            ++line, lineStart = i + 1;
     return {line, end - lineStart + 1};
 }
 
@@ -486,8 +542,12 @@ public:
     bool operator()(int, nlohmann::json::parse_event_t event, Json& parsed) {
         using E = nlohmann::json::parse_event_t;
         switch (event) {
-        case E::object_start: mFrames.push_back({false, 0, {}, {}}); break;
-        case E::array_start: mFrames.push_back({true, 0, {}, {}}); break;
+        case E::object_start:
+            mFrames.push_back({false, 0, {}, {}});
+            break;
+        case E::array_start:
+            mFrames.push_back({true, 0, {}, {}});
+            break;
         case E::object_end:
         case E::array_end:
             mFrames.pop_back();
@@ -500,7 +560,9 @@ public:
                 throw SceneError(mFile, pointer(), "duplicate key " + quote(top.key));
             break;
         }
-        case E::value: elementDone(); break;
+        case E::value:
+            elementDone();
+            break;
         }
         return true;
     }
@@ -514,7 +576,8 @@ private:
     };
 
     void elementDone() {
-        if (!mFrames.empty() && mFrames.back().array) ++mFrames.back().index;
+        if (!mFrames.empty() && mFrames.back().array)
+            ++mFrames.back().index;
     }
 
     std::string pointer() const {
@@ -537,7 +600,8 @@ Json parseText(const std::string& text, const std::string& file) {
         std::string what = e.what();
         const auto col = what.find("column ");
         const auto colon = col == std::string::npos ? col : what.find(": ", col);
-        if (colon != std::string::npos) what = what.substr(colon + 2);
+        if (colon != std::string::npos)
+            what = what.substr(colon + 2);
         throw SceneError(file, "",
                          "line " + std::to_string(line) + ", column " + std::to_string(column) +
                              ": not valid JSON: " + what);
@@ -550,7 +614,8 @@ Json parseText(const std::string& text, const std::string& file) {
             const auto at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
             if (at != std::string::npos) {
                 const auto [line, column] = lineColumn(text, at + 1);
-                where = "line " + std::to_string(line) + ", column " + std::to_string(column) + ": ";
+                where =
+                    "line " + std::to_string(line) + ", column " + std::to_string(column) + ": ";
             }
             what = "number out of range: " + what.substr(q1 + 1, q2 - q1 - 1);
         }
@@ -571,7 +636,8 @@ Scene readSceneText(const std::string& text, const std::string& sourceName,
     if (!root.is_object())
         throw SceneError(sourceName, "", "the scene must be a JSON object, got " + typeName(root));
     std::vector<Applied> applied;
-    for (const std::string& o : overrides) applyOverride(root, o, applied);
+    for (const std::string& o : overrides)
+        applyOverride(root, o, applied);
     try {
         return Reader(sourceName).run(root);
     } catch (const SceneError& e) {
@@ -587,10 +653,12 @@ Scene readScene(const std::string& path, const std::vector<std::string>& overrid
     if (std::filesystem::is_directory(path, ec))
         throw SceneError(path, "", "is a directory, not a scene file");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path, "", std::string("cannot open: ") + std::strerror(errno));
+    if (!in)
+        throw SceneError(path, "", std::string("cannot open: ") + std::strerror(errno));
     std::ostringstream text;
     text << in.rdbuf();
-    if (in.bad()) throw SceneError(path, "", "cannot read the file");
+    if (in.bad())
+        throw SceneError(path, "", "cannot read the file");
     return readSceneText(text.str(), path, overrides);
 }
 

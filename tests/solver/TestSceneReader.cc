@@ -197,7 +197,8 @@ TEST(SceneReader, RadiusInsteadOfSpacing) {
 }
 
 TEST(SceneReader, NumbersWrittenAsIntegersOrFloats) {
-    const Scene s = readSceneText(kMinimal, "t.json", {"time.frames=1.0e2", "fluid.restDensity=1000"});
+    const Scene s =
+        readSceneText(kMinimal, "t.json", {"time.frames=1.0e2", "fluid.restDensity=1000"});
     EXPECT_EQ(s.time.frames, 100);
     EXPECT_EQ(s.fluid.restDensity, 1000.0f);
 }
@@ -208,7 +209,8 @@ TEST(SceneReader, NumbersWrittenAsIntegersOrFloats) {
 TEST(SceneReader, BadScenesGiveTheirExpectedMessage) {
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(kScenes + "/bad"))
-        if (entry.path().extension() == ".json") files.push_back(entry.path());
+        if (entry.path().extension() == ".json")
+            files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     ASSERT_GE(files.size(), 25u);
     for (const fs::path& file : files) {
@@ -221,7 +223,8 @@ TEST(SceneReader, BadScenesGiveTheirExpectedMessage) {
             continue;
         }
         std::string expected = readFile(expectedPath.string());
-        while (!expected.empty() && expected.back() == '\n') expected.pop_back();
+        while (!expected.empty() && expected.back() == '\n')
+            expected.pop_back();
         const std::string contains = "contains: ";
         if (expected.rfind(contains, 0) == 0) {
             EXPECT_NE(actual.find(file.string() + ": "), std::string::npos) << actual;
@@ -268,12 +271,11 @@ TEST(SceneReader, KeysWithSlashesAreEscapedInPointers) {
 }
 
 TEST(SceneReader, OverrideNumberStringArrayNested) {
-    const Scene s = readSceneText(kMinimal, "t.json",
-                                  {"fluid.viscosity=0.005", "time.frames=10",
-                                   "fluid.surfaceTension.model=akinci2013",
-                                   "fluid.surfaceTension.coefficient=2",
-                                   "fluidBlocks.0.min=[0.1,0,0]", "gravity.1=-5",
-                                   "name=sweep_3", "fluid.negativePressure=allow"});
+    const Scene s = readSceneText(
+        kMinimal, "t.json",
+        {"fluid.viscosity=0.005", "time.frames=10", "fluid.surfaceTension.model=akinci2013",
+         "fluid.surfaceTension.coefficient=2", "fluidBlocks.0.min=[0.1,0,0]", "gravity.1=-5",
+         "name=sweep_3", "fluid.negativePressure=allow"});
     EXPECT_EQ(s.fluid.viscosity, 0.005f);
     EXPECT_EQ(s.time.frames, 10);
     EXPECT_EQ(s.fluid.surfaceTensionModel, SurfaceTensionModel::Akinci2013);
@@ -285,11 +287,11 @@ TEST(SceneReader, OverrideNumberStringArrayNested) {
 }
 
 TEST(SceneReader, OverridesApplyInOrderAndAppend) {
-    const Scene s = readSceneText(
-        kMinimal, "t.json",
-        {"time.frames=10", "time.frames=20",
-         R"(fluidBlocks.1={"shape":"sphere","center":[0.7,0.7,0.7],"radius":0.1})",
-         "obstacles.0={\"shape\":\"box\",\"min\":[0.8,0,0],\"max\":[1,0.1,0.1]}"});
+    const Scene s =
+        readSceneText(kMinimal, "t.json",
+                      {"time.frames=10", "time.frames=20",
+                       R"(fluidBlocks.1={"shape":"sphere","center":[0.7,0.7,0.7],"radius":0.1})",
+                       "obstacles.0={\"shape\":\"box\",\"min\":[0.8,0,0],\"max\":[1,0.1,0.1]}"});
     EXPECT_EQ(s.time.frames, 20);
     ASSERT_EQ(s.fluidBlocks.size(), 2u);
     EXPECT_EQ(s.fluidBlocks[1].shape.kind, Shape::Kind::Sphere);
@@ -305,9 +307,10 @@ TEST(SceneReader, OverrideReplacesAlternatives) {
                                   "t.json", {"particles.radius=0.02"});
     EXPECT_EQ(a.particleSpacing, 0.04f);
     // A new shape drops the keys of the old one.
-    const Scene b = readSceneText(kMinimal, "t.json",
-                                  {"fluidBlocks.0.shape=sphere", "fluidBlocks.0.center=[0.5,0.5,0.5]",
-                                   "fluidBlocks.0.radius=0.2"});
+    const Scene b =
+        readSceneText(kMinimal, "t.json",
+                      {"fluidBlocks.0.shape=sphere", "fluidBlocks.0.center=[0.5,0.5,0.5]",
+                       "fluidBlocks.0.radius=0.2"});
     EXPECT_EQ(b.fluidBlocks[0].shape.kind, Shape::Kind::Sphere);
     expectVec(b.fluidBlocks[0].shape.center, 0.5f, 0.5f, 0.5f);
 }
@@ -325,11 +328,13 @@ TEST(SceneReader, OverrideErrors) {
               "\"xsph\"; valid: \"mueller2003\"");
     EXPECT_EQ(errorOf(kMinimal, {"time.frames"}), "--set time.frames: expected key.path=value");
     EXPECT_EQ(errorOf(kMinimal, {"=3"}), "--set =3: expected key.path=value");
-    EXPECT_EQ(errorOf(kMinimal, {"time..frames=3"}), "--set time..frames=3: /time: empty key in the path");
+    EXPECT_EQ(errorOf(kMinimal, {"time..frames=3"}),
+              "--set time..frames=3: /time: empty key in the path");
     EXPECT_EQ(errorOf(kMinimal, {"fluid.viscosity.x=1"}),
               "--set fluid.viscosity.x=1: /fluid/viscosity: is a number, it has no key \"x\"");
-    EXPECT_EQ(errorOf(kMinimal, {"fluidBlocks.x.min=[0,0,0]"}),
-              "--set fluidBlocks.x.min=[0,0,0]: /fluidBlocks/x: expected an array index, got \"x\"");
+    EXPECT_EQ(
+        errorOf(kMinimal, {"fluidBlocks.x.min=[0,0,0]"}),
+        "--set fluidBlocks.x.min=[0,0,0]: /fluidBlocks/x: expected an array index, got \"x\"");
     EXPECT_EQ(errorOf(kMinimal, {"fluidBlocks.3.min=[0,0,0]"}),
               "--set fluidBlocks.3.min=[0,0,0]: /fluidBlocks/3: index 3 is past the end of the "
               "array (1 elements)");
@@ -354,13 +359,27 @@ TEST(SceneReader, OverrideErrors) {
 // Any value for any key gives a valid scene or a SceneError, never another exception.
 TEST(SceneReader, EveryKeyWithOddValuesFailsCleanly) {
     const std::string path = kScenes + "/good/full.json";
-    const std::vector<std::string> values = {
-        "null", "true", "x", "-1", "0", "0.5", "1e9", "-1e9", "1e-40", "[]", "[1,2]",
-        "[0,0,0]", "[1e9,1e9,1e9]", "{}", "[{}]", "{\"shape\":\"sphere\"}"};
+    const std::vector<std::string> values = {"null",
+                                             "true",
+                                             "x",
+                                             "-1",
+                                             "0",
+                                             "0.5",
+                                             "1e9",
+                                             "-1e9",
+                                             "1e-40",
+                                             "[]",
+                                             "[1,2]",
+                                             "[0,0,0]",
+                                             "[1e9,1e9,1e9]",
+                                             "{}",
+                                             "[{}]",
+                                             "{\"shape\":\"sphere\"}"};
     int errors = 0, valid = 0;
     for (const scene::Param& p : scene::params()) {
         std::string key = p.path;
-        for (std::size_t at; (at = key.find("[]")) != std::string::npos;) key.replace(at, 2, ".0");
+        for (std::size_t at; (at = key.find("[]")) != std::string::npos;)
+            key.replace(at, 2, ".0");
         for (const std::string& v : values) {
             const std::string set = key + "=" + v;
             try {
@@ -400,8 +419,8 @@ TEST(SceneFormatDoc, ExampleInTheDocumentIsValid) {
     ASSERT_NE(start, std::string::npos);
     const auto end = md.find("```", start + open.size());
     ASSERT_NE(end, std::string::npos);
-    const Scene s = readSceneText(md.substr(start + open.size(), end - start - open.size()),
-                                  "example.json");
+    const Scene s =
+        readSceneText(md.substr(start + open.size(), end - start - open.size()), "example.json");
     EXPECT_EQ(s.name, "dam_break_example");
     EXPECT_EQ(s.fluid.surfaceTensionModel, SurfaceTensionModel::Akinci2013);
 }
