@@ -592,7 +592,7 @@ std::string section(const Param& p) {
 } // namespace
 
 std::string sceneToJsonText(const Scene& scene) {
-    return writeObject("", scene, -1).dump(2) + "\n";
+    return writeObject("", scene, -1).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string sceneFormatMarkdown() {

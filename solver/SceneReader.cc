@@ -42,7 +42,8 @@ std::string escapeKey(const std::string& key) {
 }
 
 std::string quote(const std::string& s) {
-    return Json(s).dump();
+    // Invalid UTF-8 (possible in --set arguments) is shown as U+FFFD, never thrown.
+    return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 std::string quotedList(const std::vector<std::string>& names) {

@@ -398,6 +398,25 @@ TEST(SceneReader, EveryKeyWithOddValuesFailsCleanly) {
     EXPECT_GT(valid, 0);
 }
 
+TEST(SceneReader, HostileInputFailsCleanly) {
+    // Deep nesting where a string belongs: refused at the first level, no deep recursion.
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    EXPECT_EQ(errorOf(R"({"description": )" + deep + "}"),
+              "test.json: /description: expected a string, got an array");
+    // Invalid UTF-8 in the file is a syntax error; in a --set key it is shown, not thrown.
+    EXPECT_EQ(
+        errorOf("{\"name\": \"\xff\"}").rfind("test.json: line 1, column 11: not valid JSON: ", 0),
+        0u);
+    EXPECT_EQ(errorOf(kMinimal, {"fluid.\xff=1"}),
+              "--set fluid.\xff=1: /fluid/\xff: unknown key \"\xef\xbf\xbd\" (valid keys: "
+              "\"restDensity\", \"viscosity\", \"viscosityModel\", \"speedOfSound\", "
+              "\"taitGamma\", \"negativePressure\", \"negativePressureScale\", "
+              "\"surfaceTension\", \"adhesion\", \"boundaryViscosity\")");
+    const Scene s = readSceneText(kMinimal, "t.json", {"name=\xff"});
+    EXPECT_EQ(s.name, "\xff");
+    EXPECT_NE(sceneToJsonText(s).find("\"name\": \"\xef\xbf\xbd\""), std::string::npos);
+}
+
 TEST(SceneReader, RoundTripThroughJson) {
     const Scene a = readScene(kScenes + "/good/full.json");
     const std::string text = sceneToJsonText(a);
