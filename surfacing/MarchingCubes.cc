@@ -1,0 +1,348 @@
+#include "MarchingCubes.h"
+
+#include "Errors.h"
+#include "McTables.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace sph::surfacing {
+
+namespace {
+
+using openvdb::Coord;
+using LeafT = openvdb::FloatTree::LeafNodeType;
+constexpr int kDim = 8; // LeafT::DIM
+
+// A leaf's values from -1 to 9 in each axis (cell corners 0..8 and their central-difference
+// neighbours), read through an accessor from the leaf and its 26 neighbours.
+constexpr int kBlock = kDim + 3;
+inline int blockIndex(int i, int j, int k) { return ((i + 1) * kBlock + (j + 1)) * kBlock + k + 1; }
+
+// Keeps vertices off the cell corners, so no triangle is degenerate: three points strictly
+// inside three different edges of a cube are never collinear.
+constexpr float kEdgeMargin = 1e-4f;
+
+/// Where the work of one "owner" leaf (cells and edges whose minimum corner lies in it) goes.
+struct OwnerLeaf {
+    Coord origin;
+    std::uint64_t edgeBits[3][kDim] = {}; // crossed owned edges: [axis][x] bit (y*8 + z)
+    std::uint32_t wordStart[3][kDim] = {}; // vertices before word [axis][x] in this leaf
+    std::uint32_t vertexCount = 0;
+    std::uint32_t triangleCount = 0;
+    std::size_t firstVertex = 0;
+    std::size_t firstTriangle = 0;
+
+    std::uint32_t localVertex(int axis, int x, int y, int z) const
+    {
+        const int bit = y * kDim + z;
+        const std::uint64_t below = edgeBits[axis][x] & ((std::uint64_t(1) << bit) - 1);
+        return wordStart[axis][x] + static_cast<std::uint32_t>(std::bitset<64>(below).count());
+    }
+};
+
+class BlockReader {
+public:
+    BlockReader(const openvdb::FloatGrid& grid, const MarchingCubesSettings& s)
+        : mAcc(grid.tree()), mSign(s.levelSet ? -1.0f : 1.0f), mLevelSet(s.levelSet)
+    {
+    }
+
+    /// Fill @a block with the signed values (inside is > iso after the sign) around @a origin.
+    void read(const Coord& origin, float* block)
+    {
+        for (int dx = -1; dx <= 1; ++dx) {
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dz = -1; dz <= 1; ++dz) {
+                    readPart(origin, dx, dy, dz, block);
+                }
+            }
+        }
+    }
+
+private:
+    static void range(int d, int& lo, int& hi)
+    {
+        // Block coordinates (relative to the owner's origin) covered by neighbour d.
+        if (d < 0) { lo = -1; hi = -1; }
+        else if (d == 0) { lo = 0; hi = kDim - 1; }
+        else { lo = kDim; hi = kDim + 1; }
+    }
+
+    void readPart(const Coord& origin, int dx, int dy, int dz, float* block)
+    {
+        int x0, x1, y0, y1, z0, z1;
+        range(dx, x0, x1);
+        range(dy, y0, y1);
+        range(dz, z0, z1);
+        const Coord nbOrigin = origin.offsetBy(dx * kDim, dy * kDim, dz * kDim);
+        if (const LeafT* leaf = mAcc.probeConstLeaf(nbOrigin)) {
+            const float* data = leaf->buffer().data();
+            const auto& mask = leaf->getValueMask();
+            for (int i = x0; i <= x1; ++i) {
+                for (int j = y0; j <= y1; ++j) {
+                    for (int k = z0; k <= z1; ++k) {
+                        const openvdb::Index n = LeafT::coordToOffset(
+                            Coord(i - dx * kDim, j - dy * kDim, k - dz * kDim));
+                        float v = data[n];
+                        if (!mLevelSet && !mask.isOn(n)) v = 0.0f;
+                        block[blockIndex(i, j, k)] = mSign * v;
+                    }
+                }
+            }
+            return;
+        }
+        // No leaf: the region is one tile (active tiles were voxelized beforehand, so for a
+        // fog volume it is background 0; a level set keeps the tile's value).
+        const float v = mLevelSet ? mSign * mAcc.getValue(nbOrigin) : 0.0f;
+        for (int i = x0; i <= x1; ++i)
+            for (int j = y0; j <= y1; ++j)
+                for (int k = z0; k <= z1; ++k) block[blockIndex(i, j, k)] = v;
+    }
+
+    openvdb::FloatGrid::ConstAccessor mAcc;
+    float mSign;
+    bool mLevelSet;
+};
+
+inline int axisStep(int axis)
+{
+    return axis == 0 ? kBlock * kBlock : (axis == 1 ? kBlock : 1);
+}
+
+inline int cubeIndexAt(const float* block, int i, int j, int k, float iso)
+{
+    int index = 0;
+    for (int c = 0; c < 8; ++c) {
+        const int* o = mc::kCornerOffset[c];
+        if (block[blockIndex(i + o[0], j + o[1], k + o[2])] > iso) index |= 1 << c;
+    }
+    return index;
+}
+
+/// Pass 1: which owned edges are crossed, and how many triangles the owned cells make.
+void countLeaf(OwnerLeaf& leaf, const float* block, float iso)
+{
+    std::uint32_t vertices = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+        const int step = axisStep(axis);
+        for (int x = 0; x < kDim; ++x) {
+            std::uint64_t bits = 0;
+            for (int y = 0; y < kDim; ++y) {
+                for (int z = 0; z < kDim; ++z) {
+                    const int n = blockIndex(x, y, z);
+                    if ((block[n] > iso) != (block[n + step] > iso)) {
+                        bits |= std::uint64_t(1) << (y * kDim + z);
+                    }
+                }
+            }
+            leaf.edgeBits[axis][x] = bits;
+            leaf.wordStart[axis][x] = vertices;
+            vertices += static_cast<std::uint32_t>(std::bitset<64>(bits).count());
+        }
+    }
+    leaf.vertexCount = vertices;
+    std::uint32_t triangles = 0;
+    for (int x = 0; x < kDim; ++x)
+        for (int y = 0; y < kDim; ++y)
+            for (int z = 0; z < kDim; ++z)
+                triangles += mc::triangleCount(cubeIndexAt(block, x, y, z, iso));
+    leaf.triangleCount = triangles;
+}
+
+inline openvdb::Vec3d gradientAt(const float* block, int n)
+{
+    // Central differences in index space (seed eqs. 22-24); the map turns them into world.
+    const int sx = kBlock * kBlock, sy = kBlock;
+    return openvdb::Vec3d(0.5 * (block[n + sx] - block[n - sx]),
+                          0.5 * (block[n + sy] - block[n - sy]), 0.5 * (block[n + 1] - block[n - 1]));
+}
+
+struct MeshContext {
+    const openvdb::math::MapBase* map;
+    float iso;
+    bool flipWinding;
+    const std::vector<OwnerLeaf>* leaves;
+    TriangleMesh* mesh;
+};
+
+/// Pass 2: vertices of the owned crossed edges, then the triangles of the owned cells.
+void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const float* block,
+              const MeshContext& ctx)
+{
+    const std::vector<OwnerLeaf>& leaves = *ctx.leaves;
+    const OwnerLeaf& leaf = leaves[leafIndex];
+    TriangleMesh& mesh = *ctx.mesh;
+    std::size_t v = leaf.firstVertex;
+    for (int axis = 0; axis < 3; ++axis) {
+        const int step = axisStep(axis);
+        for (int x = 0; x < kDim; ++x) {
+            std::uint64_t bits = leaf.edgeBits[axis][x];
+            while (bits) {
+                const int bit = __builtin_ctzll(bits);
+                bits &= bits - 1;
+                const int y = bit / kDim, z = bit % kDim;
+                const int n = blockIndex(x, y, z);
+                const float a = block[n], b = block[n + step];
+                float t = (ctx.iso - a) / (b - a);
+                t = std::min(std::max(t, kEdgeMargin), 1.0f - kEdgeMargin);
+                openvdb::Vec3d ijk(leaf.origin.x() + x, leaf.origin.y() + y, leaf.origin.z() + z);
+                ijk[axis] += t;
+                const openvdb::Vec3d pos = ctx.map->applyMap(ijk);
+                openvdb::Vec3d g = gradientAt(block, n) * (1.0 - t) + gradientAt(block, n + step) * t;
+                if (g.lengthSqr() < 1e-24) {
+                    // Flat field at both ends: point along the edge, from inside to outside.
+                    g = openvdb::Vec3d(0.0);
+                    g[axis] = (b > a) ? 1.0 : -1.0;
+                }
+                openvdb::Vec3d normal = -ctx.map->applyIJT(g, ijk);
+                normal.normalize();
+                mesh.points[v] = {float(pos[0]), float(pos[1]), float(pos[2])};
+                mesh.normals[v] = {float(normal[0]), float(normal[1]), float(normal[2])};
+                ++v;
+            }
+        }
+    }
+
+    std::size_t tri = leaf.firstTriangle;
+    for (int x = 0; x < kDim; ++x) {
+        for (int y = 0; y < kDim; ++y) {
+            for (int z = 0; z < kDim; ++z) {
+                const int cube = cubeIndexAt(block, x, y, z, ctx.iso);
+                const std::int8_t* row = mc::kTriTable[cube];
+                for (int t = 0; t < 15 && row[t] >= 0; t += 3) {
+                    std::uint32_t idx[3];
+                    for (int c = 0; c < 3; ++c) {
+                        const int* e = mc::kEdgeStart[row[t + c]];
+                        const int px = x + e[0], py = y + e[1], pz = z + e[2];
+                        const int which = ((px >> 3) << 2) | ((py >> 3) << 1) | (pz >> 3);
+                        const OwnerLeaf& owner = leaves[neighbours[which]];
+                        idx[c] = static_cast<std::uint32_t>(
+                            owner.firstVertex + owner.localVertex(e[3], px & 7, py & 7, pz & 7));
+                    }
+                    if (ctx.flipWinding) std::swap(idx[1], idx[2]);
+                    mesh.triangles[tri++] = {idx[0], idx[1], idx[2]};
+                }
+            }
+        }
+    }
+}
+
+bool isLevelSet(const openvdb::FloatGrid& grid)
+{
+    return grid.getGridClass() == openvdb::GRID_LEVEL_SET;
+}
+
+} // namespace
+
+MarchingCubesSettings settingsFor(const openvdb::FloatGrid& grid, float isoValue)
+{
+    MarchingCubesSettings s;
+    s.isoValue = isoValue;
+    s.levelSet = isLevelSet(grid);
+    return s;
+}
+
+TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesSettings& settings)
+{
+    if (!std::isfinite(settings.isoValue) || (!settings.levelSet && settings.isoValue <= 0.0f)) {
+        throw SettingsError("", "iso value " + std::to_string(settings.isoValue) +
+                                    (settings.levelSet ? " is not finite"
+                                                       : " must be > 0 for a fog volume (inactive "
+                                                         "voxels count as 0)"));
+    }
+    const float iso = settings.levelSet ? -settings.isoValue : settings.isoValue;
+
+    // Active tiles hold fluid too: mesh them voxel by voxel (a copy only if there are any).
+    const openvdb::FloatGrid* grid = &input;
+    openvdb::FloatGrid::Ptr voxelized;
+    if (input.tree().hasActiveTiles()) {
+        voxelized = input.deepCopy();
+        voxelized->tree().voxelizeActiveTiles();
+        grid = voxelized.get();
+    }
+
+    // Owner leaves: every leaf and its neighbours below in x, y, z, since a cell whose
+    // minimum corner lies there may have a corner in the leaf.
+    std::vector<Coord> origins;
+    origins.reserve(grid->tree().leafCount() * 8);
+    for (auto it = grid->tree().cbeginLeaf(); it; ++it) {
+        const Coord o = it->origin();
+        for (int d = 0; d < 8; ++d) {
+            origins.push_back(o.offsetBy(-kDim * ((d >> 2) & 1), -kDim * ((d >> 1) & 1),
+                                         -kDim * (d & 1)));
+        }
+    }
+    std::sort(origins.begin(), origins.end());
+    origins.erase(std::unique(origins.begin(), origins.end()), origins.end());
+
+    std::vector<OwnerLeaf> leaves(origins.size());
+    MarchingCubesSettings readSettings = settings;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 8),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          BlockReader reader(*grid, readSettings);
+                          std::vector<float> block(kBlock * kBlock * kBlock);
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              leaves[i].origin = origins[i];
+                              reader.read(origins[i], block.data());
+                              countLeaf(leaves[i], block.data(), iso);
+                          }
+                      });
+
+    std::size_t vertexCount = 0, triangleCount = 0;
+    for (OwnerLeaf& leaf : leaves) {
+        leaf.firstVertex = vertexCount;
+        leaf.firstTriangle = triangleCount;
+        vertexCount += leaf.vertexCount;
+        triangleCount += leaf.triangleCount;
+    }
+    if (vertexCount > std::numeric_limits<std::uint32_t>::max()) {
+        throw SettingsError("", "mesh too large: " + std::to_string(vertexCount) + " vertices");
+    }
+
+    TriangleMesh mesh;
+    mesh.points.resize(vertexCount);
+    mesh.normals.resize(vertexCount);
+    mesh.triangles.resize(triangleCount);
+
+    // A map whose Jacobian flips handedness would turn the triangles inside out.
+    const openvdb::math::MapBase::ConstPtr map = grid->transform().baseMap();
+    const openvdb::Mat3d jac(map->applyJacobian(openvdb::Vec3d(1, 0, 0)),
+                             map->applyJacobian(openvdb::Vec3d(0, 1, 0)),
+                             map->applyJacobian(openvdb::Vec3d(0, 0, 1)));
+    MeshContext ctx{map.get(), iso, jac.det() < 0.0, &leaves, &mesh};
+
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, leaves.size(), 8),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            BlockReader reader(*grid, readSettings);
+            std::vector<float> block(kBlock * kBlock * kBlock);
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                const OwnerLeaf& leaf = leaves[i];
+                if (leaf.vertexCount == 0 && leaf.triangleCount == 0) continue;
+                std::size_t neighbours[8];
+                for (int d = 0; d < 8; ++d) {
+                    const Coord o = leaf.origin.offsetBy(kDim * ((d >> 2) & 1),
+                                                         kDim * ((d >> 1) & 1), kDim * (d & 1));
+                    const auto it = std::lower_bound(origins.begin(), origins.end(), o);
+                    // A neighbour that is not an owner leaf owns no crossed edge; point it at
+                    // this leaf so that a logic error shows as a wrong index, caught below.
+                    neighbours[d] = (it != origins.end() && *it == o)
+                                        ? static_cast<std::size_t>(it - origins.begin())
+                                        : i;
+                }
+                reader.read(leaf.origin, block.data());
+                meshLeaf(i, neighbours, block.data(), ctx);
+            }
+        });
+    return mesh;
+}
+
+} // namespace sph::surfacing

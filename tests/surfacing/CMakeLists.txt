@@ -1,0 +1,18 @@
+# sph::surfacing tests: analytic grids built in code, both meshers, file formats, the CLI.
+add_executable(sph_surfacing_tests
+    TestAnalyticShapes.cc
+    TestFrameNames.cc
+    TestMarchingCubes.cc
+    TestMcTables.cc
+    TestMeshIO.cc
+    TestSphSurfaceCli.cc
+    TestVdbIO.cc
+)
+target_link_libraries(sph_surfacing_tests PRIVATE sph::surfacing assimp::assimp GTest::gtest_main
+                                                  sph::warnings)
+if(TARGET sph_surface)
+    target_compile_definitions(sph_surfacing_tests PRIVATE
+        SPH_SURFACE_EXE="$<TARGET_FILE:sph_surface>")
+    add_dependencies(sph_surfacing_tests sph_surface)
+endif()
+gtest_discover_tests(sph_surfacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS surfacing)

@@ -1,0 +1,292 @@
+// sph_surface: frame files (.vdb) -> one mesh file per frame. See docs/surfacing.md.
+#include <surfacing/Errors.h>
+#include <surfacing/FrameNames.h>
+#include <surfacing/MeshIO.h>
+#include <surfacing/Surfacer.h>
+#include <surfacing/VdbIO.h>
+
+#include <sph/Version.h>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+namespace surf = sph::surfacing;
+
+namespace {
+
+struct Options {
+    std::vector<std::string> frames;
+    std::string outDir;
+    std::string gridName = "density";
+    std::optional<float> iso;
+    std::string mesher = "mc";
+    std::string format = "ply";
+    int threads = 0;
+    double adaptivity = 0.0;
+    std::string frameRange;
+    bool compare = false;
+};
+
+/// One frame's outcome.
+struct FrameOutcome {
+    bool ok = false;
+    std::string error;
+    surf::MeshSummary mesh;
+    std::optional<surf::Comparison> comparison;
+};
+
+/// Redraws a one-line bar on stderr when it is a terminal; silent otherwise.
+class Progress {
+public:
+    explicit Progress(std::size_t total) : mTotal(total), mEnabled(::isatty(STDERR_FILENO) != 0)
+    {
+        draw();
+    }
+    void advance()
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        ++mDone;
+        draw();
+    }
+    void finish()
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        if (mEnabled) std::fputs("\r\033[K", stderr);
+    }
+    /// Print a line above the bar.
+    void message(const std::string& line)
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        if (mEnabled) std::fputs("\r\033[K", stderr);
+        std::fprintf(stderr, "%s\n", line.c_str());
+        draw();
+    }
+
+private:
+    void draw()
+    {
+        if (!mEnabled) return;
+        const int width = 40;
+        const int filled = mTotal ? int(width * mDone / mTotal) : width;
+        std::string bar(std::size_t(filled), '#');
+        bar.resize(width, '.');
+        std::fprintf(stderr, "\r[%s] %zu/%zu frames", bar.c_str(), mDone, mTotal);
+        std::fflush(stderr);
+    }
+
+    std::size_t mTotal, mDone = 0;
+    bool mEnabled;
+    std::mutex mMutex;
+};
+
+FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
+                          const surf::SurfaceSettings& settings, bool compare)
+{
+    FrameOutcome out;
+    try {
+        if (!compare) {
+            out.mesh = surf::surfaceFrame(frame, meshPath, settings);
+        } else {
+            const auto grid = surf::readFloatGrid(frame, settings.gridName);
+            const float iso = settings.isoValue.value_or(surf::defaultIsoValue(*grid));
+            surf::TriangleMesh mc, vdb;
+            try {
+                out.comparison = surf::compareMeshers(*grid, iso, settings.adaptivity, &mc, &vdb);
+            } catch (const surf::SettingsError& e) {
+                throw surf::SettingsError(frame, e.what());
+            }
+            const bool ours = settings.mesher == surf::Mesher::MarchingCubes;
+            surf::writeMesh(ours ? mc : vdb, meshPath, settings.format);
+            out.mesh = ours ? out.comparison->mc : out.comparison->vdb;
+        }
+        out.ok = true;
+    } catch (const surf::Error& e) {
+        out.error = e.what();
+    } catch (const std::exception& e) {
+        out.error = frame + ": " + e.what();
+    }
+    return out;
+}
+
+void printComparison(const std::vector<std::string>& frames, const std::vector<std::size_t>& sel,
+                     const std::vector<FrameOutcome>& outcomes)
+{
+    std::printf("%-24s %9s %9s %8s %10s %10s %3s | %9s %8s %10s %10s %3s | %9s %9s\n",
+                "frame", "voxels", "mc tris", "mc s", "mc volume", "mc area", "wt",
+                "vdb tris", "vdb s", "vdb volume", "vdb area", "wt", "mean dist", "max dist");
+    for (std::size_t n = 0; n < sel.size(); ++n) {
+        const FrameOutcome& o = outcomes[n];
+        if (!o.comparison) continue;
+        const surf::Comparison& c = *o.comparison;
+        const std::string name = std::filesystem::path(frames[sel[n]]).filename().string();
+        std::printf("%-24s %9zu %9zu %8.4f %10.5g %10.5g %3s | %9zu %8.4f %10.5g %10.5g %3s | "
+                    "%9.3g %9.3g\n",
+                    name.c_str(), c.activeVoxels, c.mc.triangles, c.mc.seconds, c.mc.volume,
+                    c.mc.area, c.mc.edges.watertight() ? "yes" : "no", c.vdb.triangles,
+                    c.vdb.seconds, c.vdb.volume, c.vdb.area, c.vdb.edges.watertight() ? "yes" : "no",
+                    c.distance.mean, c.distance.max);
+    }
+}
+
+int run(const Options& opt)
+{
+    surf::SurfaceSettings settings;
+    settings.gridName = opt.gridName;
+    settings.isoValue = opt.iso;
+    settings.mesher = surf::parseMesher(opt.mesher);
+    settings.format = surf::parseMeshFormat(opt.format);
+    settings.adaptivity = opt.adaptivity;
+    if (!(opt.adaptivity >= 0.0 && opt.adaptivity <= 1.0)) {
+        throw surf::SettingsError("", "--adaptivity must lie in [0, 1]");
+    }
+    std::optional<surf::FrameRange> range;
+    if (!opt.frameRange.empty()) range = surf::parseFrameRange(opt.frameRange);
+
+    std::unique_ptr<tbb::global_control> threads;
+    if (opt.threads > 0) {
+        threads = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, std::size_t(opt.threads));
+    }
+
+    const std::vector<std::size_t> selected = surf::selectFrames(opt.frames, range);
+    if (selected.empty()) {
+        std::cerr << "sph_surface: --frames " << opt.frameRange << ": no frame in range\n";
+        return 1;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(opt.outDir, ec);
+    if (!std::filesystem::is_directory(opt.outDir)) {
+        std::cerr << opt.outDir << ": cannot create the output directory"
+                  << (ec ? ": " + ec.message() : "") << "\n";
+        return 1;
+    }
+
+    // Two frames with the same stem would overwrite each other's mesh.
+    std::vector<std::string> meshPaths;
+    std::map<std::string, std::string> owner;
+    for (std::size_t i : selected) {
+        meshPaths.push_back(surf::meshPathFor(opt.frames[i], opt.outDir, settings.format));
+        const auto [it, fresh] = owner.emplace(meshPaths.back(), opt.frames[i]);
+        if (!fresh) {
+            std::cerr << opt.frames[i] << ": same mesh name " << meshPaths.back() << " as "
+                      << it->second << "\n";
+            return 1;
+        }
+    }
+
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<FrameOutcome> outcomes(selected.size());
+    Progress progress(selected.size());
+    // Frames are independent: one task each (each mesher is itself parallel).
+    tbb::parallel_for(std::size_t(0), selected.size(), [&](std::size_t n) {
+        outcomes[n] = processFrame(opt.frames[selected[n]], meshPaths[n], settings, opt.compare);
+        if (!outcomes[n].ok) progress.message(outcomes[n].error);
+        progress.advance();
+    });
+    progress.finish();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    std::size_t failed = 0, triangles = 0;
+    for (const FrameOutcome& o : outcomes) {
+        if (!o.ok) ++failed;
+        triangles += o.mesh.triangles;
+    }
+
+    if (opt.compare) {
+        printComparison(opt.frames, selected, outcomes);
+        nlohmann::json doc = nlohmann::json::array();
+        for (std::size_t n = 0; n < selected.size(); ++n) {
+            if (!outcomes[n].comparison) continue;
+            nlohmann::json entry = surf::toJson(*outcomes[n].comparison);
+            entry["frame"] = opt.frames[selected[n]];
+            doc.push_back(entry);
+        }
+        const std::filesystem::path jsonPath = std::filesystem::path(opt.outDir) / "compare.json";
+        const std::filesystem::path tmp = jsonPath.string() + ".tmp" + std::to_string(::getpid());
+        {
+            std::ofstream f(tmp);
+            f << doc.dump(2) << "\n";
+            if (!f) {
+                std::cerr << tmp.string() << ": cannot write the comparison\n";
+                std::filesystem::remove(tmp, ec);
+                return 1;
+            }
+        }
+        std::filesystem::rename(tmp, jsonPath, ec);
+        if (ec) {
+            std::cerr << jsonPath.string() << ": cannot write the comparison: " << ec.message()
+                      << "\n";
+            return 1;
+        }
+        std::printf("comparison written to %s\n", jsonPath.string().c_str());
+    }
+
+    std::printf("sph_surface: %zu frames (%zu failed), %zu triangles, %.2f s, mesher %s, %s\n",
+                selected.size(), failed, triangles, seconds, opt.mesher.c_str(),
+                opt.format.c_str());
+    return failed ? 2 : 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    Options opt;
+    CLI::App app{"sph_surface: mesh the density grid of each frame file (.vdb), one mesh file "
+                 "per frame, named after it (frames/dam_0007.vdb -> DIR/dam_0007.ply)."};
+    app.set_version_flag("--version", std::string("sph_surface ") + sph::kVersion);
+    app.add_option("FRAMES", opt.frames, "frame files (.vdb)")->required();
+    app.add_option("-o,--output", opt.outDir, "output directory (created if missing)")
+        ->required();
+    app.add_option("--grid", opt.gridName, "name of the float grid to mesh")
+        ->capture_default_str();
+    app.add_option("--iso", opt.iso,
+                   "iso value (default: 0.5 for a fog density rho/rho0, 0 for a level set)");
+    app.add_option("--mesher", opt.mesher,
+                   "mc: our marching cubes; vdb: openvdb::tools::volumeToMesh")
+        ->check(CLI::IsMember({"mc", "vdb"}))
+        ->capture_default_str();
+    app.add_option("--format", opt.format, "ply: binary PLY; obj: Wavefront OBJ (text)")
+        ->check(CLI::IsMember({"ply", "obj"}))
+        ->capture_default_str();
+    app.add_option("--threads", opt.threads, "worker threads (0: all cores)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--adaptivity", opt.adaptivity, "volumeToMesh adaptivity in [0, 1]")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    app.add_option("--frames", opt.frameRange,
+                   "only frames A-B (or A): numbers from the last digits of each file name; "
+                   "a name without digits counts as its position in the list (from 0)");
+    app.add_flag("--compare", opt.compare,
+                 "run both meshers on every frame; print a table and write DIR/compare.json "
+                 "(the mesh written is still the --mesher one)");
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        return run(opt);
+    } catch (const surf::Error& e) {
+        std::cerr << "sph_surface: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "sph_surface: " << e.what() << "\n";
+        return 1;
+    }
+}
