@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -68,6 +69,18 @@ constexpr std::int64_t kKeyBias = std::int64_t(1) << (kKeyBits - 1);
 constexpr std::uint64_t kKeyMask = (std::uint64_t(1) << kKeyBits) - 1;
 /// Positions must lie within this many voxels of the origin (keeps block keys in range).
 constexpr double kMaxVoxelCoord = double(1 << 22);
+/// Four floats: half a leaf row along z (GCC/Clang vector extension, one SSE register).
+typedef float Quad __attribute__((vector_size(16)));
+
+Quad loadQuad(const float* p)
+{
+    Quad r;
+    std::memcpy(&r, p, sizeof(Quad));
+    return r;
+}
+
+void storeQuad(float* p, const Quad& r) { std::memcpy(p, &r, sizeof(Quad)); }
+
 /// Below this many elements sorts run serially.
 constexpr std::size_t kParallelSortMin = 1 << 14;
 
@@ -303,27 +316,22 @@ private:
     /// Adds particle p (sorted index) to the buffers; true if it reaches any voxel.
     bool splat(std::uint32_t p, const std::array<std::array<float, kLeafDim>, 3>& centre)
     {
-        // Squared distances per axis in units of h^2: r^2/h^2 = dx2 + dy2 + dz2 separates.
-        std::array<std::array<float, kLeafDim>, 3> d2;
+        const float* xp = &mBins.pos[3 * std::size_t(p)];
+        float x[3];
         for (int a = 0; a < 3; ++a) {
-            const float x = mBins.pos[3 * std::size_t(p) + a] * mInvH;
-            for (int i = 0; i < kLeafDim; ++i) {
-                const float d = centre[a][i] - x;
-                d2[a][i] = d * d;
+            x[a] = xp[a] * mInvH;
+            // Cheap reject: outside the leaf's box of voxel centres grown by h.
+            if (x[a] <= centre[a][0] - 1.0f || x[a] >= centre[a][kLeafDim - 1] + 1.0f) {
+                return false;
             }
         }
-        if (*std::min_element(d2[0].begin(), d2[0].end()) >= 1.0f ||
-            *std::min_element(d2[1].begin(), d2[1].end()) >= 1.0f ||
-            *std::min_element(d2[2].begin(), d2[2].end()) >= 1.0f) {
-            return false;
-        }
-        const float* dz2 = d2[2].data();
-        float vx = 0.0f, vy = 0.0f, vz = 0.0f, invRho = 0.0f;
-        if (mVelocity) {
-            vx = mBins.vel[3 * std::size_t(p)];
-            vy = mBins.vel[3 * std::size_t(p) + 1];
-            vz = mBins.vel[3 * std::size_t(p) + 2];
-            invRho = mBins.invRho[p];
+        // Squared distances per axis in units of h^2: r^2/h^2 = dx2 + dy2 + dz2 separates.
+        alignas(32) float d2[3][kLeafDim];
+        for (int a = 0; a < 3; ++a) {
+            for (int i = 0; i < kLeafDim; ++i) {
+                const float d = centre[a][i] - x[a];
+                d2[a][i] = d * d;
+            }
         }
         bool touched = false;
         for (int i = 0; i < kLeafDim; ++i) {
@@ -333,43 +341,57 @@ private:
                 if (dxy >= 1.0f) continue;
                 touched = true;
                 const int row = (i << (2 * kLeafLog2)) | (j << kLeafLog2);
-                float* dens = mDensity.data() + row;
-                // Voxels outside the support get q = 0 and add exactly +0: branch-free.
                 if (!mVelocity) {
-                    for (int k = 0; k < kLeafDim; ++k) {
-                        float q = 1.0f - (dxy + dz2[k]);
-                        q = q > 0.0f ? q : 0.0f;
-                        dens[k] += mScale * (q * q * q);
-                    }
+                    addDensityRow(mDensity.data() + row, d2[2], dxy, mScale);
                 } else {
-                    float* wsum = mWeight.data() + row;
-                    float* mx = mMomentum[0].data() + row;
-                    float* my = mMomentum[1].data() + row;
-                    float* mz = mMomentum[2].data() + row;
-                    for (int k = 0; k < kLeafDim; ++k) {
-                        float q = 1.0f - (dxy + dz2[k]);
-                        q = q > 0.0f ? q : 0.0f;
-                        const float w = q * q * q;
-                        dens[k] += mScale * w;
-                        const float wr = w * invRho;
-                        wsum[k] += wr;
-                        mx[k] += wr * vx;
-                        my[k] += wr * vy;
-                        mz[k] += wr * vz;
-                    }
+                    const float* v = &mBins.vel[3 * std::size_t(p)];
+                    addVelocityRow(row, d2[2], dxy, v, mBins.invRho[p]);
                 }
             }
         }
         return touched;
     }
 
+    /// W / (315 / (64 pi h^3)) = (1 - r^2/h^2)^3 for four voxels of a row. Voxels outside
+    /// the support get q = 0 and add exactly +0, which keeps the row branch-free without
+    /// changing any sum.
+    static Quad kernelQuad(const float* dz2, float dxy)
+    {
+        Quad q = 1.0f - (dxy + loadQuad(dz2));
+        q = q > 0.0f ? q : Quad{};
+        return q * q * q;
+    }
+
+    static void addDensityRow(float* dens, const float* dz2, float dxy, float scale)
+    {
+        for (int k = 0; k < kLeafDim; k += 4) {
+            storeQuad(dens + k, loadQuad(dens + k) + scale * kernelQuad(dz2 + k, dxy));
+        }
+    }
+
+    void addVelocityRow(int row, const float* dz2, float dxy, const float* v, float invRho)
+    {
+        for (int k = 0; k < kLeafDim; k += 4) {
+            const Quad w = kernelQuad(dz2 + k, dxy);
+            float* dens = mDensity.data() + row + k;
+            storeQuad(dens, loadQuad(dens) + mScale * w);
+            const Quad wr = w * invRho;
+            float* wsum = mWeight.data() + row + k;
+            storeQuad(wsum, loadQuad(wsum) + wr);
+            for (int a = 0; a < 3; ++a) {
+                float* m = mMomentum[a].data() + row + k;
+                storeQuad(m, loadQuad(m) + wr * v[a]);
+            }
+        }
+    }
+
     const Bins& mBins;
     const int mReach;
     const bool mVelocity;
     const float mVoxel, mInvH, mScale;
-    std::array<float, kLeafSize> mDensity{};
-    std::array<float, kLeafSize> mWeight{};
-    std::array<std::array<float, kLeafSize>, 3> mMomentum{};
+    alignas(64) std::array<float, kLeafSize> mDensity{};
+    alignas(64) std::array<float, kLeafSize> mWeight{};
+    alignas(64) std::array<std::array<float, kLeafSize>, 3> mMomentum{};
 };
 
 RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, bool withVelocity)

@@ -1,0 +1,167 @@
+/// @file BenchRasterize.cc
+/// Times sph::volume::rasterize against openvdb::tools::ParticlesToLevelSet on the same
+/// particles and voxel size, and prints the ratio. A plain timing program (one run of a few
+/// seconds per case is the measurement; Google Benchmark's repetitions would take minutes).
+///
+///   bench_rasterize                 the three standard cases (10k, 100k, 1M particles)
+///   bench_rasterize --case small    only 10k and 100k
+///   bench_rasterize N d r voxel h   one custom case: N particles of spacing d, PTLS radius r,
+///                                   voxel size, SPH support radius h (all m)
+/// Options: --reps K (best of K runs, default 3; 1M cases use 1), --no-ptls.
+
+#include "volume/Rasterize.h"
+
+#include <openvdb/tools/ParticlesToLevelSet.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Case {
+    std::size_t count;
+    float spacing, radius, voxel, support;
+};
+
+/// A dam-break-like column n x 2n x n on a lattice of spacing d, jittered by +-0.1 d
+/// (deterministically), with a velocity field.
+struct Block {
+    std::vector<float> pos, vel;
+    std::size_t count() const { return pos.size() / 3; }
+};
+
+Block makeBlock(std::size_t target, float d)
+{
+    const int n = std::max(1, int(std::lround(std::cbrt(double(target) / 2.0))));
+    Block b;
+    unsigned state = 12345u;
+    auto jitter = [&state, d] {
+        state = state * 1664525u + 1013904223u;
+        return (float(state >> 8) / float(1u << 24) - 0.5f) * 0.2f * d;
+    };
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < 2 * n; ++j)
+            for (int k = 0; k < n; ++k) {
+                const float x = i * d + jitter(), y = j * d + jitter(), z = k * d + jitter();
+                b.pos.insert(b.pos.end(), {x, y, z});
+                b.vel.insert(b.vel.end(), {0.1f * y, -1.0f, 0.2f * x});
+            }
+    return b;
+}
+
+/// The ParticleList concept of ParticlesToLevelSet over our arrays.
+class PtlsParticles {
+public:
+    using PosType = openvdb::Vec3R;
+    PtlsParticles(const Block& b, float radius) : mBlock(b), mRadius(radius) {}
+    size_t size() const { return mBlock.count(); }
+    void getPos(size_t i, openvdb::Vec3R& p) const
+    {
+        p = openvdb::Vec3R(mBlock.pos[3 * i], mBlock.pos[3 * i + 1], mBlock.pos[3 * i + 2]);
+    }
+    void getPosRad(size_t i, openvdb::Vec3R& p, openvdb::Real& r) const
+    {
+        getPos(i, p);
+        r = mRadius;
+    }
+
+private:
+    const Block& mBlock;
+    double mRadius;
+};
+
+double seconds(const std::function<void()>& f, int reps)
+{
+    double best = 1e300;
+    for (int r = 0; r < reps; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        const auto t1 = std::chrono::steady_clock::now();
+        best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+    }
+    return best;
+}
+
+void run(const Case& c, int reps, bool ptls)
+{
+    const Block block = makeBlock(c.count, c.spacing);
+    if (block.count() >= 500000) reps = 1;
+    sph::volume::ParticleView view;
+    view.count = block.count();
+    view.positions = block.pos.data();
+    view.velocities = block.vel.data();
+    sph::volume::RasterSettings s;
+    s.voxelSize = c.voxel;
+    s.supportRadius = c.support;
+    s.particleSpacing = c.spacing;
+    s.restDensity = 1000.0f;
+    s.particleMass = 1000.0f * c.spacing * c.spacing * c.spacing;
+
+    openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0;
+    const double tDensity = seconds([&] {
+        densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount();
+    }, reps);
+    const double tBoth = seconds([&] { sph::volume::rasterize(view, s); }, reps);
+    std::printf("%9zu particles  d %.3f  voxel %.4f  h %.3f: density %8.3f s (%llu voxels)"
+                "  density+vel %8.3f s\n",
+                view.count, c.spacing, c.voxel, c.support, tDensity,
+                (unsigned long long)densityVoxels, tBoth);
+    if (!ptls) return;
+    const double tPtls = seconds([&] {
+        auto ls = openvdb::createLevelSet<openvdb::FloatGrid>(c.voxel, 3.0);
+        openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*ls);
+        raster.rasterizeSpheres(PtlsParticles(block, c.radius));
+        raster.finalize();
+        ptlsVoxels = ls->activeVoxelCount();
+    }, reps);
+    std::printf("%9s ParticlesToLevelSet radius %.3f: %8.3f s (%llu voxels)"
+                "  ratio PTLS / density %.1fx, PTLS / density+vel %.1fx\n",
+                "", c.radius, tPtls, (unsigned long long)ptlsVoxels, tPtls / tDensity,
+                tPtls / tBoth);
+    std::fflush(stdout);
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    int reps = 3;
+    bool ptls = true, smallOnly = false;
+    std::vector<double> numbers;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--no-ptls")) ptls = false;
+        else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) {
+            smallOnly = !std::strcmp(argv[++i], "small");
+        } else numbers.push_back(std::atof(argv[i]));
+    }
+    sph::volume::initializeOpenVdb();
+    std::printf("threads: %d, OpenVDB %s\n", tbb::info::default_concurrency(),
+                openvdb::getLibraryVersionString());
+    if (numbers.size() == 5) {
+        run({std::size_t(numbers[0]), float(numbers[1]), float(numbers[2]), float(numbers[3]),
+             float(numbers[4])}, reps, ptls);
+        return 0;
+    }
+    if (!numbers.empty()) {
+        std::fprintf(stderr, "bench_rasterize: expected N d r voxel h, got %zu numbers\n",
+                     numbers.size());
+        return 1;
+    }
+    // spacing d, PTLS radius r = d / 2, SPH support h = 2 d (the solver's defaults).
+    run({10000, 0.02f, 0.01f, 0.005f, 0.04f}, reps, ptls);
+    run({100000, 0.02f, 0.01f, 0.005f, 0.04f}, reps, ptls);
+    if (smallOnly) return 0;
+    // The reference: 1M particles of radius 0.02 at voxel 0.005.
+    run({1000000, 0.02f, 0.02f, 0.005f, 0.04f}, reps, ptls);
+    return 0;
+}
