@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(sphvdb VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPH_BUILD_TOOLS "Build the command-line tools" ON)
+option(SPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SPH_BUILD_RENDER "Build the OpenGL viewer and renderer" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
+                              "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
+include(SphWarnings)
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenVDB REQUIRED)
+find_package(assimp REQUIRED)
+# FindOpenVDB.cmake sets BUILD_SHARED_LIBS ON; our libraries are static.
+set(BUILD_SHARED_LIBS OFF)
+
+configure_file(cmake/Version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/sph/Version.h" @ONLY)
+add_library(sph_version INTERFACE)
+target_include_directories(sph_version INTERFACE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+add_library(sph::version ALIAS sph_version)
+
+# Pipeline stages, each depending only on the ones before it:
+# solver -> volume -> surfacing -> render.
+add_subdirectory(solver)
+add_subdirectory(volume)
+add_subdirectory(surfacing)
+if(SPH_BUILD_RENDER)
+    add_subdirectory(render)
+endif()
+
+if(SPH_BUILD_TOOLS)
+    find_package(CLI11 REQUIRED)
+    add_subdirectory(tools)
+endif()
+
+if(SPH_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+    add_subdirectory(tests)
+endif()
+
+if(SPH_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+endif()

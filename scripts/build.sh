@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Configures and builds sphvdb (Release) into ${SPH_BUILD_DIR:-build}.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${SPH_BUILD_DIR:-$root/build}
+export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+jobs=${SPH_JOBS:-$(nproc)}
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
+cmake --build "$build" -j "$jobs" ${SPH_BUILD_TARGETS:+--target $SPH_BUILD_TARGETS}

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages sphvdb needs, only those that are missing.
+# Works as root (minimal Debian: no sudo) and as a user with sudo.
+set -euo pipefail
+
+packages=(
+    # toolchain
+    g++ make cmake ccache pkg-config ca-certificates
+    # libraries
+    libopenvdb-dev libboost-iostreams-dev libtbb-dev libeigen3-dev libassimp-dev
+    nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
+    # rendering (headless EGL through Mesa, GLFW window under Xvfb, PNG, video)
+    libglfw3-dev libegl-dev libgl-dev libgl1-mesa-dri libepoxy-dev libpng-dev ffmpeg xvfb xauth
+    # checks of the VDB files from Python
+    python3 python3-openvdb python3-numpy
+)
+if [ -n "${SPH_EXTRA_PACKAGES:-}" ]; then
+    read -r -a extra <<<"$SPH_EXTRA_PACKAGES"
+    packages+=("${extra[@]}")
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+    status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
+    [ "$status" = "installed" ] || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then
+    as_root=()
+elif command -v sudo >/dev/null 2>&1; then
+    as_root=(sudo)
+else
+    echo "install-deps: need root or sudo to install: ${missing[*]}" >&2
+    exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${as_root[@]}" apt-get update -q
+"${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

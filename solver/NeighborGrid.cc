@@ -1,0 +1,107 @@
+#include "NeighborGrid.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sph {
+
+std::size_t NeighborLists::pairs() const {
+    std::size_t total = 0;
+    for (std::uint32_t c : mCount) total += c;
+    return total;
+}
+
+NeighborGrid::NeighborGrid(const Box& domain, float cellSize)
+    : mOrigin(domain.min), mInvCell(1.0f / cellSize) {
+    if (!(cellSize > 0.0f)) throw std::invalid_argument("NeighborGrid: cell size must be > 0");
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) {
+        const float extent = std::max(domain.max[a] - domain.min[a], cellSize);
+        mDims[a] = std::max(1, static_cast<int>(std::ceil(extent * mInvCell)));
+        cells *= mDims[a];
+    }
+    if (cells > 4.0e8) throw std::length_error("NeighborGrid: domain too large for its cell size");
+    mCellStart.assign(static_cast<std::size_t>(cells) + 1, 0);
+}
+
+int NeighborGrid::clampCoord(float v, int axis) const {
+    const int c = static_cast<int>(std::floor((v - mOrigin[axis]) * mInvCell));
+    return std::min(std::max(c, 0), mDims[axis] - 1);
+}
+
+std::uint32_t NeighborGrid::cellOf(const Vec3& x) const {
+    const int cx = clampCoord(x[0], 0), cy = clampCoord(x[1], 1), cz = clampCoord(x[2], 2);
+    return static_cast<std::uint32_t>((cz * mDims[1] + cy) * mDims[0] + cx);
+}
+
+void NeighborGrid::sort(const std::vector<Vec3>& points, std::vector<std::uint32_t>& order) {
+    const std::size_t n = points.size();
+    mCellOfPoint.resize(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i)
+                              mCellOfPoint[i] = cellOf(points[i]);
+                      });
+    // Counting sort: stable, so equal cells keep their previous relative order.
+    std::fill(mCellStart.begin(), mCellStart.end(), 0u);
+    for (std::size_t i = 0; i < n; ++i) ++mCellStart[mCellOfPoint[i] + 1];
+    for (std::size_t c = 1; c < mCellStart.size(); ++c) mCellStart[c] += mCellStart[c - 1];
+    order.resize(n);
+    std::vector<std::uint32_t> cursor(mCellStart.begin(), mCellStart.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+        order[cursor[mCellOfPoint[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
+                              const std::vector<Vec3>& sortedPoints, float radius,
+                              NeighborLists& lists) const {
+    const std::size_t n = queries.size();
+    const std::size_t blocks = (n + NeighborLists::kBlock - 1) / NeighborLists::kBlock;
+    lists.mBlocks.resize(blocks);
+    lists.mBegin.resize(n);
+    lists.mCount.resize(n);
+    const float r2 = radius * radius;
+    const int nx = mDims[0], ny = mDims[1], nz = mDims[2];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& br) {
+        for (std::size_t b = br.begin(); b != br.end(); ++b) {
+            std::vector<std::uint32_t>& store = lists.mBlocks[b];
+            store.clear();
+            const std::size_t end = std::min(n, (b + 1) * NeighborLists::kBlock);
+            for (std::size_t i = b * NeighborLists::kBlock; i < end; ++i) {
+                const Vec3 q = queries[i];
+                const int cx = clampCoord(q[0], 0), cy = clampCoord(q[1], 1),
+                          cz = clampCoord(q[2], 2);
+                const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx - 1);
+                const std::size_t begin = store.size();
+                for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+                    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
+                        const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
+                        const std::uint32_t jb = mCellStart[row + x0];
+                        const std::uint32_t je = mCellStart[row + x1 + 1];
+                        for (std::uint32_t j = jb; j < je; ++j) {
+                            const Vec3 d = sortedPoints[j] - q;
+                            if (d.squaredNorm() < r2) store.push_back(j);
+                        }
+                    }
+                lists.mBegin[i] = static_cast<std::uint32_t>(begin);
+                lists.mCount[i] = static_cast<std::uint32_t>(store.size() - begin);
+            }
+        }
+    });
+}
+
+std::vector<std::uint32_t> NeighborGrid::bruteForce(const Vec3& q, const std::vector<Vec3>& points,
+                                                    float radius) {
+    std::vector<std::uint32_t> out;
+    for (std::size_t j = 0; j < points.size(); ++j)
+        if ((points[j] - q).squaredNorm() < radius * radius)
+            out.push_back(static_cast<std::uint32_t>(j));
+    return out;
+}
+
+} // namespace sph

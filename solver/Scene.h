@@ -1,0 +1,128 @@
+#pragma once
+/// @file Scene.h
+/// A scene as plain data: everything `sph_sim` needs to set up and run a simulation.
+/// Defaults live here, in the declarations; the JSON reader (SceneReader.h) fills these
+/// structs and validates them, and docs/scene-format.md documents every key.
+/// Units are SI throughout: metres, seconds, kilograms.
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+using Vec3 = Eigen::Vector3f;
+
+/// An axis-aligned box.
+struct Box {
+    Vec3 min = Vec3::Zero();
+    Vec3 max = Vec3::Zero();
+};
+
+/// A shape used for fluid blocks and obstacles.
+struct Shape {
+    enum class Kind { Box, Sphere };
+    Kind kind = Kind::Box;
+    Box box;                          ///< Kind::Box
+    Vec3 center = Vec3::Zero();       ///< Kind::Sphere
+    float radius = 0.0f;              ///< Kind::Sphere
+};
+
+/// A block of fluid particles, sampled on a cubic lattice of the scene's particle spacing.
+struct FluidBlock {
+    Shape shape;
+    Vec3 velocity = Vec3::Zero();     ///< initial velocity, m/s
+};
+
+/// How the Tait pressure is treated where the density falls below rest (free surface).
+enum class NegativePressure {
+    Clamp,   ///< p = max(p, 0): no tensile forces (default; avoids clumping at the surface)
+    Scale,   ///< p < 0 multiplied by negativePressureScale
+    Allow,   ///< p used as computed
+};
+
+/// Surface tension model names (strings in the scene file).
+enum class SurfaceTensionModel { None, Akinci2013 };
+
+/// Viscosity model names (strings in the scene file).
+enum class ViscosityModel {
+    Mueller2003,   ///< eq. (12) with the Mueller et al. 2003 viscosity-kernel Laplacian
+};
+
+struct FluidSettings {
+    float restDensity = 1000.0f;          ///< rho0, kg/m^3
+    float viscosity = 0.01f;              ///< dynamic viscosity mu, Pa s
+    ViscosityModel viscosityModel = ViscosityModel::Mueller2003;
+    float speedOfSound = 30.0f;           ///< c_s in the Tait equation, m/s
+    float tait_gamma = 7.0f;              ///< exponent gamma of the Tait equation
+    NegativePressure negativePressure = NegativePressure::Clamp;
+    float negativePressureScale = 0.0f;   ///< factor for NegativePressure::Scale, in [0, 1]
+    SurfaceTensionModel surfaceTensionModel = SurfaceTensionModel::None;
+    float surfaceTension = 0.0f;          ///< gamma of Akinci 2013, dimensionless
+    float adhesion = 0.0f;                ///< beta of Akinci 2013 (fluid-boundary), 0 = off
+    float boundaryViscosity = 0.0f;       ///< dynamic viscosity against walls, Pa s
+    /// alpha of the artificial viscosity of Monaghan 1992 as used by Becker and Teschner 2007
+    /// (WCSPH): damps the acoustic noise that the poly6/spiky kernel pair would otherwise
+    /// pump up; 0 = off. Dimensionless, typically 0.01 to 0.5.
+    float artificialViscosity = 0.05f;
+};
+
+/// An external force field, on top of gravity. Each acts as an acceleration (m/s^2).
+struct ForceField {
+    enum class Kind {
+        Uniform,   ///< constant acceleration `acceleration` (wind)
+        Point,     ///< towards `center` (strength > 0 attracts, < 0 repels)
+        Vortex,    ///< tangential about the line through `center` along `axis`
+    };
+    enum class Falloff {
+        None,          ///< full strength everywhere within `radius`
+        Linear,        ///< strength * (1 - d / radius)
+        InverseSquare, ///< strength * c^2 / (c^2 + d^2), c = coreRadius: ~(c/d)^2 far away
+    };
+    Kind kind = Kind::Uniform;
+    Vec3 acceleration = Vec3::Zero(); ///< Uniform
+    Vec3 center = Vec3::Zero();       ///< Point, Vortex
+    Vec3 axis = Vec3(0, 1, 0);        ///< Vortex (normalised by the reader)
+    float strength = 0.0f;            ///< Point, Vortex: m/s^2 at the reference distance
+    float radius = std::numeric_limits<float>::infinity(); ///< Point, Vortex: range, m
+    Falloff falloff = Falloff::None;
+    float coreRadius = 0.05f;         ///< InverseSquare: distance c of the soft core, m
+    float startTime = 0.0f;           ///< s, active for startTime <= t < endTime
+    float endTime = std::numeric_limits<float>::infinity();
+    bool hasRegion = false;           ///< if set, acts only on particles inside `region`
+    Box region;
+};
+
+struct TimeSettings {
+    double fps = 60.0;                ///< frames per simulated second
+    int frames = 120;                 ///< number of frames to write
+    float timeStepScale = 1.0f;       ///< factor on the sub-step rule (4.1.2), in (0, 1]
+    float maxTimeStep = 1.0f / 240.0f;///< upper bound on a sub-step, s
+};
+
+struct OutputSettings {
+    float voxelSize = 0.0f;           ///< m; 0 = half the particle spacing
+};
+
+struct Scene {
+    std::string name;                 ///< default: the scene file's stem
+    std::string sourcePath;           ///< the file it was read from (for messages)
+    std::string description;          ///< free text from the scene file
+    float particleSpacing = 0.02f;    ///< lattice spacing d of the initial fluid, m
+    float kernelRadiusFactor = 2.0f;  ///< support radius h = factor * spacing
+    Vec3 gravity = Vec3(0.0f, -9.81f, 0.0f); ///< m/s^2
+    Box container{Vec3(0, 0, 0), Vec3(1, 1, 1)}; ///< fluid stays inside this box
+    std::vector<FluidBlock> fluidBlocks;
+    std::vector<Shape> obstacles;     ///< static solids inside the container
+    std::vector<ForceField> forces;
+    FluidSettings fluid;
+    TimeSettings time;
+    OutputSettings output;
+
+    float supportRadius() const { return kernelRadiusFactor * particleSpacing; }
+    float voxelSize() const { return output.voxelSize > 0 ? output.voxelSize : 0.5f * particleSpacing; }
+};
+
+} // namespace sph

@@ -1,0 +1,299 @@
+#include "Simulation.h"
+
+#include "Sampling.h"
+#include "TimeStep.h"
+
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace sph {
+namespace {
+
+Box gridDomain(const Scene& scene) {
+    const float margin = (boundaryLayers(scene) + 1) * scene.particleSpacing;
+    return {scene.container.min - Vec3::Constant(margin),
+            scene.container.max + Vec3::Constant(margin)};
+}
+
+Vec3 initialVelocity(const Scene& scene, const Vec3& x) {
+    for (const FluidBlock& b : scene.fluidBlocks) {
+        const Shape& s = b.shape;
+        const bool inside = s.kind == Shape::Kind::Sphere
+                                ? (x - s.center).squaredNorm() <= s.radius * s.radius
+                                : (x.array() >= s.box.min.array()).all() &&
+                                      (x.array() < s.box.max.array()).all();
+        if (inside) return b.velocity;
+    }
+    return Vec3::Zero();
+}
+
+template <typename T>
+void permute(std::vector<T>& data, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
+    tmp.resize(data.size());
+    forEachParticle(data.size(), [&](std::size_t i) { tmp[i] = data[order[i]]; });
+    data.swap(tmp);
+}
+
+} // namespace
+
+float Simulation::latticeMass(float rho0, float d, const Kernels& k) {
+    const int reach = static_cast<int>(std::ceil(k.h() / d));
+    double sum = 0.0;
+    for (int z = -reach; z <= reach; ++z)
+        for (int y = -reach; y <= reach; ++y)
+            for (int x = -reach; x <= reach; ++x)
+                sum += k.poly6(d * d * static_cast<float>(x * x + y * y + z * z));
+    return static_cast<float>(rho0 / sum);
+}
+
+Simulation::Simulation(const Scene& scene)
+    : mScene(scene), mKernels(scene.supportRadius()), mEos(scene.fluid),
+      mMass(latticeMass(scene.fluid.restDensity, scene.particleSpacing, mKernels)),
+      mGrid(gridDomain(scene), scene.supportRadius()),
+      mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)) {
+    const std::vector<Vec3> x = sampleFluid(scene);
+    if (x.empty()) throw std::invalid_argument("the scene's fluid blocks hold no particles");
+    mFluid.resize(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        mFluid.x[i] = x[i];
+        mFluid.v[i] = initialVelocity(scene, x[i]);
+        mFluid.id[i] = static_cast<std::uint32_t>(i);
+    }
+    // Boundary particles: sorted once into their own grid. psi = rho0 V_b with the lattice
+    // volume V_b = m / rho0 (they sit on the fluid's lattice), see docs/physics.md.
+    mBoundary.x = sampleBoundary(scene);
+    std::vector<std::uint32_t> order;
+    mBoundaryGrid.sort(mBoundary.x, order);
+    std::vector<Vec3> sorted(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = mBoundary.x[order[i]];
+    mBoundary.x.swap(sorted);
+    mBoundary.psi.assign(mBoundary.x.size(), mMass);
+    updateDensities();
+}
+
+std::vector<std::string> Simulation::forceNames() const {
+    std::vector<std::string> names;
+    for (const ForcePtr& f : mForces) names.push_back(f->name());
+    return names;
+}
+
+void Simulation::findNeighbors() {
+    // Re-sort the fluid by cell every sub-step (counting sort, O(n)) for cache locality.
+    mGrid.sort(mFluid.x, mOrder);
+    std::vector<Vec3> tmp;
+    permute(mFluid.x, mOrder, tmp);
+    permute(mFluid.v, mOrder, tmp);
+    std::vector<std::uint32_t> tmpId;
+    permute(mFluid.id, mOrder, tmpId);
+    const float h = mKernels.h();
+    mGrid.buildLists(mFluid.x, mFluid.x, h, mFluidNeighbors);
+    mBoundaryGrid.buildLists(mFluid.x, mBoundary.x, h, mBoundaryNeighbors);
+}
+
+void Simulation::computeDensityAndPressure() {
+    FluidParticles& f = mFluid;
+    const float m = mMass, rho0 = mScene.fluid.restDensity;
+    mPressureTerm.resize(f.size());
+    forEachParticle(f.size(), [&](std::size_t i) {
+        const Vec3 xi = f.x[i];
+        float rho = 0.0f; // eq. (8), the particle itself included
+        const std::uint32_t* nb = mFluidNeighbors.data(i);
+        for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c)
+            rho += mKernels.poly6((xi - f.x[nb[c]]).squaredNorm());
+        rho *= m;
+        float rhoB = 0.0f; // boundary particles contribute psi_b W (Akinci et al. 2012)
+        const std::uint32_t* bn = mBoundaryNeighbors.data(i);
+        for (std::uint32_t c = 0, e = mBoundaryNeighbors.count(i); c < e; ++c)
+            rhoB += mBoundary.psi[bn[c]] * mKernels.poly6((xi - mBoundary.x[bn[c]]).squaredNorm());
+        rho += rhoB;
+        f.rho[i] = rho;
+        f.p[i] = mEos.pressure(rho); // eqs. (9), (10)
+        mPressureTerm[i] = f.p[i] / (rho * rho);
+    });
+    mStepMaxDensityError = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, f.size(), 4096), -1.0f,
+        [&](const tbb::blocked_range<std::size_t>& r, float acc) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) acc = std::max(acc, f.rho[i]);
+            return acc;
+        },
+        [](float a, float b) { return std::max(a, b); });
+    mStepMaxDensityError = mStepMaxDensityError / rho0 - 1.0f;
+}
+
+void Simulation::updateDensities() {
+    findNeighbors();
+    computeDensityAndPressure();
+}
+
+void Simulation::computeAccelerations() {
+    FluidParticles& f = mFluid;
+    std::fill(f.a.begin(), f.a.end(), Vec3::Zero());
+    StepContext ctx{f,       mBoundary, mFluidNeighbors, mBoundaryNeighbors,
+                    mKernels, mMass,    mScene.fluid.restDensity, mTime};
+    for (const ForcePtr& force : mForces) force->prepare(ctx);
+    for (const ForcePtr& force : mForces) force->addAccelerations(ctx);
+
+    // Pressure, eq. (11): a_i = -m sum_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_spiky(r_ij),
+    // and against boundary particles, Akinci et al. 2012 eq. (10):
+    // a_i = -sum_b psi_b p_i / rho_i^2 grad W_spiky(r_ib).
+    const float m = mMass;
+    forEachParticle(f.size(), [&](std::size_t i) {
+        const Vec3 xi = f.x[i];
+        const float pi = mPressureTerm[i];
+        Vec3 acc = Vec3::Zero();
+        const std::uint32_t* nb = mFluidNeighbors.data(i);
+        for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c) {
+            const std::uint32_t j = nb[c];
+            const Vec3 r = xi - f.x[j];
+            acc -= r * ((pi + mPressureTerm[j]) * mKernels.spikyGradFactor(r.norm()));
+        }
+        acc *= m;
+        if (pi != 0.0f) {
+            Vec3 wall = Vec3::Zero();
+            const std::uint32_t* bn = mBoundaryNeighbors.data(i);
+            for (std::uint32_t c = 0, e = mBoundaryNeighbors.count(i); c < e; ++c) {
+                const std::uint32_t b = bn[c];
+                const Vec3 r = xi - mBoundary.x[b];
+                wall -= r * (mBoundary.psi[b] * mKernels.spikyGradFactor(r.norm()));
+            }
+            acc += wall * pi;
+        }
+        f.a[i] += acc;
+    });
+    mMaxAcceleration = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, f.size(), 4096), 0.0f,
+        [&](const tbb::blocked_range<std::size_t>& r, float acc) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                acc = std::max(acc, f.a[i].squaredNorm());
+            return acc;
+        },
+        [](float a, float b) { return std::max(a, b); });
+    mMaxAcceleration = std::sqrt(mMaxAcceleration);
+}
+
+void Simulation::integrate(double dt) {
+    // Symplectic Euler, eqs. (13) to (15).
+    FluidParticles& f = mFluid;
+    const float h = static_cast<float>(dt);
+    forEachParticle(f.size(), [&](std::size_t i) {
+        f.v[i] += f.a[i] * h;
+        f.x[i] += f.v[i] * h;
+    });
+}
+
+void Simulation::resolveCollisions() {
+    // Step 4 of the seed's loop: a particle that got past the boundary particles is put back
+    // on the solid's surface and loses its velocity into the solid. With boundary particles
+    // this is a safety net that rarely acts; it makes leaks impossible.
+    FluidParticles& f = mFluid;
+    const Box& c = mScene.container;
+    const std::vector<Shape>& obstacles = mScene.obstacles;
+    forEachParticle(f.size(), [&](std::size_t i) {
+        Vec3& x = f.x[i];
+        Vec3& v = f.v[i];
+        for (int a = 0; a < 3; ++a) {
+            if (x[a] < c.min[a]) { x[a] = c.min[a]; v[a] = std::max(v[a], 0.0f); }
+            if (x[a] > c.max[a]) { x[a] = c.max[a]; v[a] = std::min(v[a], 0.0f); }
+        }
+        for (const Shape& o : obstacles) {
+            if (o.kind == Shape::Kind::Sphere) {
+                const Vec3 d = x - o.center;
+                const float len2 = d.squaredNorm();
+                if (len2 >= o.radius * o.radius) continue;
+                const float len = std::sqrt(len2);
+                const Vec3 nrm = len > 1e-9f ? Vec3(d / len) : Vec3(0, 1, 0);
+                x = o.center + nrm * o.radius;
+                const float vn = v.dot(nrm);
+                if (vn < 0.0f) v -= vn * nrm;
+            } else {
+                if ((x.array() <= o.box.min.array()).any() ||
+                    (x.array() >= o.box.max.array()).any())
+                    continue;
+                int axis = 0;
+                float best = std::numeric_limits<float>::max(), target = 0.0f;
+                for (int a = 0; a < 3; ++a) {
+                    if (x[a] - o.box.min[a] < best) { best = x[a] - o.box.min[a]; axis = a; target = o.box.min[a]; }
+                    if (o.box.max[a] - x[a] < best) { best = o.box.max[a] - x[a]; axis = a; target = o.box.max[a]; }
+                }
+                const bool low = target == o.box.min[axis];
+                x[axis] = target;
+                v[axis] = low ? std::min(v[axis], 0.0f) : std::max(v[axis], 0.0f);
+            }
+        }
+    });
+}
+
+double Simulation::step(double remaining) {
+    computeAccelerations();
+    const FluidSettings& fl = mScene.fluid;
+    double dt = stableTimeStep(mKernels.h(), fl.speedOfSound, mMaxAcceleration,
+                               mScene.time.timeStepScale, mScene.time.maxTimeStep);
+    dt = clipToFrame(dt, remaining);
+    integrate(dt);
+    resolveCollisions();
+    mTime += dt;
+    updateDensities(); // neighbours, density and pressure of the new positions
+    return dt;
+}
+
+void Simulation::checkStability(const char* where) const {
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < mFluid.size(); ++i)
+        if (!mFluid.x[i].allFinite() || !mFluid.v[i].allFinite() || !std::isfinite(mFluid.rho[i]))
+            ++bad;
+    std::ostringstream msg;
+    if (bad > 0) {
+        msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: " << bad
+            << " particles have non-finite position, velocity or density (" << where
+            << "); try a smaller time.timeStepScale or a higher fluid.speedOfSound";
+        throw SimulationError(msg.str());
+    }
+    if (mStepMaxDensityError > 1.0f) {
+        msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: density error "
+            << mStepMaxDensityError * 100.0f << "% exceeds 100% (" << where
+            << "); try a smaller time.timeStepScale or a higher fluid.speedOfSound";
+        throw SimulationError(msg.str());
+    }
+}
+
+FrameStats Simulation::advanceFrame() {
+    const auto start = std::chrono::steady_clock::now();
+    FrameStats s;
+    const double target = (mFrame + 1) / mScene.time.fps;
+    s.minTimeStep = 1e30;
+    while (target - mTime > 1e-9 * target) {
+        const double dt = step(target - mTime);
+        ++s.substeps;
+        s.minTimeStep = std::min(s.minTimeStep, dt);
+        s.maxTimeStep = std::max(s.maxTimeStep, dt);
+        s.maxDensityError = std::max(s.maxDensityError, mStepMaxDensityError);
+        if (s.substeps % 16 == 0) checkStability("during the frame");
+    }
+    mTime = target;
+    ++mFrame;
+    checkStability("at the end of the frame");
+
+    const float rho0 = mScene.fluid.restDensity;
+    double ke = 0.0, err = 0.0;
+    float vmax2 = 0.0f;
+    for (std::size_t i = 0; i < mFluid.size(); ++i) {
+        const float v2 = mFluid.v[i].squaredNorm();
+        ke += 0.5 * mMass * v2;
+        vmax2 = std::max(vmax2, v2);
+        err += std::max(0.0f, mFluid.rho[i] - rho0) / rho0;
+    }
+    s.frame = mFrame;
+    s.time = mTime;
+    s.kineticEnergy = ke;
+    s.maxSpeed = std::sqrt(vmax2);
+    s.meanDensityError = static_cast<float>(err / mFluid.size());
+    if (s.substeps == 0) s.minTimeStep = 0.0;
+    s.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+}
+
+} // namespace sph

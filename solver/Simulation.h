@@ -1,0 +1,94 @@
+#pragma once
+/// @file Simulation.h
+/// Weakly compressible SPH (seed section 2) with boundary particles, advanced one display
+/// frame at a time in adaptive sub-steps. See docs/physics.md for the model and its choices.
+
+#include "EquationOfState.h"
+#include "Kernels.h"
+#include "NeighborGrid.h"
+#include "ParticleSet.h"
+#include "Scene.h"
+#include "forces/Force.h"
+
+#include <stdexcept>
+#include <vector>
+
+namespace sph {
+
+/// Thrown when the simulation becomes unstable (NaN, runaway density error).
+class SimulationError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Statistics of one frame (written per frame to <stem>.stats.jsonl by sph_sim).
+struct FrameStats {
+    int frame = 0;                 ///< 1-based number of the frame just completed
+    double time = 0.0;             ///< simulated time at its end, s
+    int substeps = 0;
+    double minTimeStep = 0.0, maxTimeStep = 0.0; ///< s
+    float maxDensityError = 0.0f;  ///< max over sub-steps and particles of (rho - rho0) / rho0
+    float meanDensityError = 0.0f; ///< mean of max(rho - rho0, 0) / rho0 at the frame's end
+    double kineticEnergy = 0.0;    ///< sum m |v|^2 / 2 at the frame's end, J
+    float maxSpeed = 0.0f;         ///< m/s
+    double wallSeconds = 0.0;
+};
+
+class Simulation {
+public:
+    /// Samples the scene's fluid and boundaries; throws std::invalid_argument for a scene
+    /// without fluid particles.
+    explicit Simulation(const Scene& scene);
+
+    /// Advances to the next frame time (frame + 1) / fps exactly.
+    FrameStats advanceFrame();
+
+    /// One sub-step of at most `maxDt` (the rule of TimeStep.h may shorten it); returns
+    /// the step taken. Exposed for tests.
+    double step(double maxDt);
+
+    const Scene& scene() const { return mScene; }
+    const FluidParticles& fluid() const { return mFluid; }
+    const BoundaryParticles& boundary() const { return mBoundary; }
+    float particleMass() const { return mMass; }
+    float supportRadius() const { return mKernels.h(); }
+    double time() const { return mTime; }
+    int frame() const { return mFrame; }
+    /// Names of the active force models, in the order they are applied.
+    std::vector<std::string> forceNames() const;
+
+    /// Recomputes neighbours, densities and pressures for the current positions (what the
+    /// next sub-step starts with). Exposed for tests and diagnostics.
+    void updateDensities();
+
+    /// Mass that makes a particle in an infinite cubic lattice of spacing d have density
+    /// rho0 under the poly6 kernel: m = rho0 / sum_j W(x_j).
+    static float latticeMass(float rho0, float spacing, const Kernels& kernels);
+
+private:
+    void findNeighbors();
+    void computeDensityAndPressure();
+    void computeAccelerations();
+    void integrate(double dt);
+    void resolveCollisions();
+    void checkStability(const char* where) const;
+
+    Scene mScene;
+    Kernels mKernels;
+    TaitEquation mEos;
+    float mMass;
+    FluidParticles mFluid;
+    BoundaryParticles mBoundary;
+    NeighborGrid mGrid;
+    NeighborGrid mBoundaryGrid;
+    NeighborLists mFluidNeighbors, mBoundaryNeighbors;
+    std::vector<ForcePtr> mForces;
+    std::vector<std::uint32_t> mOrder;
+    std::vector<float> mPressureTerm; ///< p_i / rho_i^2
+    double mTime = 0.0;
+    int mFrame = 0;
+    float mStepMaxDensityError = 0.0f;
+    float mMaxAcceleration = 0.0f;
+};
+
+} // namespace sph

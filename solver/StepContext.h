@@ -1,0 +1,35 @@
+#pragma once
+/// @file StepContext.h
+/// What a force model sees during one sub-step, and the parallel loop they all use.
+
+#include "Kernels.h"
+#include "NeighborGrid.h"
+#include "ParticleSet.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace sph {
+
+struct StepContext {
+    FluidParticles& fluid;                 ///< forces add to fluid.a
+    const BoundaryParticles& boundary;
+    const NeighborLists& fluidNeighbors;   ///< fluid-fluid, the particle itself included
+    const NeighborLists& boundaryNeighbors;///< fluid-boundary
+    const Kernels& kernels;
+    float mass;                            ///< fluid particle mass m, kg
+    float restDensity;                     ///< rho0, kg/m^3
+    double time;                           ///< simulated time at the start of the sub-step, s
+};
+
+/// Runs body(i) for every i in [0, n) in parallel. Each i is written by exactly one task and
+/// reads only shared inputs, so results do not depend on the number of threads.
+template <typename Body>
+void forEachParticle(std::size_t n, const Body& body) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
+                      });
+}
+
+} // namespace sph

@@ -1,0 +1,6 @@
+# tests/ mirrors the source tree: one Test<Thing>.cc per unit, registered with ctest.
+foreach(dir solver volume surfacing render tools)
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+        add_subdirectory(${dir})
+    endif()
+endforeach()
