@@ -12,6 +12,7 @@ add_library(sph_renderer
     Mesh.cc
     Offscreen.cc
     Options.cc
+    PlyCheck.cc
     Renderer.cc
     RenderSequence.cc
     Sequence.cc

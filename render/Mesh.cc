@@ -1,11 +1,13 @@
 #include "Mesh.h"
 
 #include "Errors.h"
+#include "PlyCheck.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 
@@ -61,6 +63,9 @@ Mesh loadMesh(const std::string& path)
     if (!std::filesystem::is_regular_file(path, ec)) {
         throw MeshError(path, "no such file");
     }
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".ply") checkPly(path); // assimp hangs or crashes on malformed PLY files
     Assimp::Importer importer;
     // Points and lines are dropped so that only triangles reach the renderer.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

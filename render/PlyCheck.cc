@@ -1,0 +1,249 @@
+#include "PlyCheck.h"
+
+#include "Errors.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <vector>
+
+namespace sph {
+namespace render {
+
+namespace {
+
+enum class Format { Ascii, BinaryLittle, BinaryBig };
+
+struct Property {
+    std::string name;
+    int size = 0;       // bytes of the value (of each list item for lists)
+    int countSize = 0;  // bytes of the list count, 0 for a scalar
+    bool countSigned = false;
+    bool isSigned = false;
+    bool isFloat = false;
+};
+
+struct Element {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<Property> properties;
+};
+
+/// Size in bytes of a PLY scalar type, 0 if unknown; sets @a isFloat / @a isSigned.
+int typeSize(const std::string& type, bool& isFloat, bool& isSigned)
+{
+    isFloat = type == "float" || type == "float32" || type == "double" || type == "float64";
+    isSigned = type == "char" || type == "int8" || type == "short" || type == "int16" ||
+               type == "int" || type == "int32" || isFloat;
+    if (type == "char" || type == "int8" || type == "uchar" || type == "uint8") return 1;
+    if (type == "short" || type == "int16" || type == "ushort" || type == "uint16") return 2;
+    if (type == "int" || type == "int32" || type == "uint" || type == "uint32" ||
+        type == "float" || type == "float32") {
+        return 4;
+    }
+    if (type == "double" || type == "float64") return 8;
+    return 0;
+}
+
+/// Reads values of the body in order, ASCII or binary.
+class BodyReader {
+public:
+    BodyReader(const std::string& data, size_t offset, Format format, const std::string& path)
+        : mData(data), mPos(offset), mFormat(format), mPath(path)
+    {
+    }
+
+    /// The next value of @a size bytes (binary) or the next token (ASCII).
+    double read(int size, bool isSigned, bool isFloat, const std::string& what)
+    {
+        if (mFormat == Format::Ascii) return readToken(what);
+        if (mData.size() - mPos < size_t(size)) {
+            throw MeshError(mPath, "PLY body ends early, in " + what);
+        }
+        unsigned char bytes[8];
+        std::memcpy(bytes, mData.data() + mPos, size_t(size));
+        mPos += size_t(size);
+        const bool little = mFormat == Format::BinaryLittle;
+        uint64_t raw = 0;
+        for (int i = 0; i < size; ++i) {
+            raw |= uint64_t(bytes[little ? i : size - 1 - i]) << (8 * i);
+        }
+        if (isFloat) {
+            if (size == 4) {
+                float f;
+                const uint32_t r32 = uint32_t(raw);
+                std::memcpy(&f, &r32, 4);
+                return f;
+            }
+            double d;
+            std::memcpy(&d, &raw, 8);
+            return d;
+        }
+        if (isSigned && size < 8 && (raw >> (8 * size - 1)) & 1) {
+            return double(int64_t(raw) - (int64_t(1) << (8 * size)));
+        }
+        return double(raw);
+    }
+
+    /// Skips @a count values of @a size bytes.
+    void skip(uint64_t count, int size, const std::string& what)
+    {
+        if (mFormat == Format::Ascii) {
+            for (uint64_t i = 0; i < count; ++i) readToken(what);
+            return;
+        }
+        if (count > (mData.size() - mPos) / uint64_t(size)) {
+            throw MeshError(mPath, "PLY body ends early, in " + what);
+        }
+        mPos += size_t(count * uint64_t(size));
+    }
+
+private:
+    double readToken(const std::string& what)
+    {
+        while (mPos < mData.size() && std::isspace(static_cast<unsigned char>(mData[mPos]))) ++mPos;
+        if (mPos >= mData.size()) throw MeshError(mPath, "PLY body ends early, in " + what);
+        const char* begin = mData.c_str() + mPos;
+        char* end = nullptr;
+        const double value = std::strtod(begin, &end);
+        if (end == begin || (*end && !std::isspace(static_cast<unsigned char>(*end)))) {
+            throw MeshError(mPath, "PLY body: not a number in " + what);
+        }
+        mPos += size_t(end - begin);
+        return value;
+    }
+
+    const std::string& mData;
+    size_t mPos;
+    Format mFormat;
+    const std::string& mPath;
+};
+
+} // namespace
+
+void checkPly(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw MeshError(path, "cannot open the file");
+    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+    // Header: lines up to "end_header".
+    size_t pos = 0;
+    const auto nextLine = [&](std::string& line) {
+        if (pos >= data.size()) return false;
+        size_t end = data.find('\n', pos);
+        if (end == std::string::npos) end = data.size();
+        line = data.substr(pos, end - pos);
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        pos = end + 1;
+        return true;
+    };
+    std::string line;
+    if (!nextLine(line) || (line != "ply" && line != "PLY")) {
+        throw MeshError(path, "not a PLY file (no 'ply' on the first line)");
+    }
+    Format format = Format::Ascii;
+    bool haveFormat = false, ended = false;
+    std::vector<Element> elements;
+    int lineNumber = 1;
+    while (nextLine(line)) {
+        ++lineNumber;
+        const std::string where = "PLY header line " + std::to_string(lineNumber);
+        std::istringstream words(line);
+        std::string keyword;
+        words >> keyword;
+        if (keyword == "end_header") {
+            ended = true;
+            break;
+        }
+        if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+        if (keyword == "format") {
+            std::string name;
+            words >> name;
+            if (name == "ascii") format = Format::Ascii;
+            else if (name == "binary_little_endian") format = Format::BinaryLittle;
+            else if (name == "binary_big_endian") format = Format::BinaryBig;
+            else throw MeshError(path, where + ": unknown format '" + name + "'");
+            haveFormat = true;
+        } else if (keyword == "element") {
+            Element element;
+            long long count = -1;
+            words >> element.name >> count;
+            if (!words || count < 0 || count > (1LL << 31)) {
+                throw MeshError(path, where + ": bad element line '" + line + "'");
+            }
+            element.count = uint64_t(count);
+            elements.push_back(element);
+        } else if (keyword == "property") {
+            if (elements.empty()) throw MeshError(path, where + ": property before any element");
+            Property property;
+            std::string type;
+            words >> type;
+            if (type == "list") {
+                std::string countType, itemType;
+                words >> countType >> itemType >> property.name;
+                bool countFloat = false;
+                property.countSize = typeSize(countType, countFloat, property.countSigned);
+                property.size = typeSize(itemType, property.isFloat, property.isSigned);
+                if (!property.countSize || countFloat || !property.size) {
+                    throw MeshError(path, where + ": bad list property '" + line + "'");
+                }
+            } else {
+                words >> property.name;
+                property.size = typeSize(type, property.isFloat, property.isSigned);
+                if (!property.size) throw MeshError(path, where + ": unknown type '" + type + "'");
+            }
+            if (property.name.empty()) throw MeshError(path, where + ": property without a name");
+            elements.back().properties.push_back(property);
+        } else {
+            throw MeshError(path, where + ": unknown keyword '" + keyword + "'");
+        }
+    }
+    if (!ended) throw MeshError(path, "PLY header has no end_header line");
+    if (!haveFormat) throw MeshError(path, "PLY header has no format line");
+
+    uint64_t vertexCount = 0;
+    for (const Element& e : elements) {
+        if (e.name == "vertex") vertexCount = e.count;
+    }
+    BodyReader body(data, pos, format, path);
+    for (const Element& e : elements) {
+        if (e.properties.empty()) continue;
+        const bool isFace = e.name == "face";
+        for (uint64_t r = 0; r < e.count; ++r) {
+            for (const Property& p : e.properties) {
+                const std::string what = e.name + " " + std::to_string(r) + " " + p.name;
+                if (!p.countSize) {
+                    body.skip(1, p.size, what);
+                    continue;
+                }
+                const double count = body.read(p.countSize, p.countSigned, false, what);
+                if (count < 0 || count != std::floor(count) || count > 1e6) {
+                    throw MeshError(path, "PLY body: bad list length in " + what);
+                }
+                const bool indices = isFace && (p.name == "vertex_indices" ||
+                                                p.name == "vertex_index");
+                if (!indices) {
+                    body.skip(uint64_t(count), p.size, what);
+                    continue;
+                }
+                for (uint64_t k = 0; k < uint64_t(count); ++k) {
+                    const double index = body.read(p.size, p.isSigned, p.isFloat, what);
+                    if (!(index >= 0 && index < double(vertexCount))) {
+                        throw MeshError(path, "PLY body: " + what + " names vertex " +
+                                                  std::to_string(int64_t(index)) + " of " +
+                                                  std::to_string(vertexCount));
+                    }
+                }
+            }
+        }
+    }
+}
+
+} // namespace render
+} // namespace sph

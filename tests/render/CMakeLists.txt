@@ -1,0 +1,30 @@
+# Tests of sph::render: sequences, mesh loading, camera, PNGs, headless EGL renders checked
+# against the camera and the Phong model, sph_render and sph_view end to end (Xvfb).
+if(NOT TARGET sph::render)
+    return()
+endif()
+
+add_library(sph_render_test_meshes STATIC TestMeshes.cc)
+target_link_libraries(sph_render_test_meshes PUBLIC sph::render PRIVATE assimp::assimp sph::warnings)
+
+add_executable(TestRender
+    TestCamera.cc
+    TestImage.cc
+    TestMesh.cc
+    TestOffscreenRender.cc
+    TestRenderSequence.cc
+    TestSequence.cc
+)
+target_link_libraries(TestRender PRIVATE sph_render_test_meshes sph::render GTest::gtest_main
+                                         sph::warnings)
+gtest_discover_tests(TestRender DISCOVERY_TIMEOUT 60)
+
+if(TARGET sph_render AND TARGET sph_view)
+    add_executable(TestRenderTools TestTools.cc)
+    target_compile_definitions(TestRenderTools PRIVATE
+        SPH_RENDER_EXE="$<TARGET_FILE:sph_render>" SPH_VIEW_EXE="$<TARGET_FILE:sph_view>")
+    target_link_libraries(TestRenderTools PRIVATE sph_render_test_meshes sph::render
+                                                  GTest::gtest_main sph::warnings)
+    add_dependencies(TestRenderTools sph_render sph_view)
+    gtest_discover_tests(TestRenderTools DISCOVERY_TIMEOUT 60)
+endif()
