@@ -333,6 +333,10 @@ private:
                 d2[a][i] = d * d;
             }
         }
+        // Nearest z voxel of each half row: a half row whose nearest voxel is outside the
+        // support would only add zeros, so it is skipped (the sums are unchanged).
+        const float nearLow = *std::min_element(d2[2], d2[2] + 4);
+        const float nearHigh = *std::min_element(d2[2] + 4, d2[2] + 8);
         bool touched = false;
         for (int i = 0; i < kLeafDim; ++i) {
             if (d2[0][i] >= 1.0f) continue;
@@ -341,18 +345,22 @@ private:
                 if (dxy >= 1.0f) continue;
                 touched = true;
                 const int row = (i << (2 * kLeafLog2)) | (j << kLeafLog2);
-                if (!mVelocity) {
-                    addDensityRow(mDensity.data() + row, d2[2], dxy, mScale);
-                } else {
-                    const float* v = &mBins.vel[3 * std::size_t(p)];
-                    addVelocityRow(row, d2[2], dxy, v, mBins.invRho[p]);
+                for (int half = 0; half < 2; ++half) {
+                    if (dxy + (half ? nearHigh : nearLow) >= 1.0f) continue;
+                    const int k = 4 * half;
+                    if (!mVelocity) {
+                        addDensityQuad(mDensity.data() + row + k, d2[2] + k, dxy, mScale);
+                    } else {
+                        addVelocityQuad(row + k, d2[2] + k, dxy, &mBins.vel[3 * std::size_t(p)],
+                                        mBins.invRho[p]);
+                    }
                 }
             }
         }
         return touched;
     }
 
-    /// W / (315 / (64 pi h^3)) = (1 - r^2/h^2)^3 for four voxels of a row. Voxels outside
+    /// W / (315 / (64 pi h^3)) = (1 - r^2/h^2)^3 for four voxels of a z row. Voxels outside
     /// the support get q = 0 and add exactly +0, which keeps the row branch-free without
     /// changing any sum.
     static Quad kernelQuad(const float* dz2, float dxy)
@@ -362,26 +370,22 @@ private:
         return q * q * q;
     }
 
-    static void addDensityRow(float* dens, const float* dz2, float dxy, float scale)
+    static void addDensityQuad(float* dens, const float* dz2, float dxy, float scale)
     {
-        for (int k = 0; k < kLeafDim; k += 4) {
-            storeQuad(dens + k, loadQuad(dens + k) + scale * kernelQuad(dz2 + k, dxy));
-        }
+        storeQuad(dens, loadQuad(dens) + scale * kernelQuad(dz2, dxy));
     }
 
-    void addVelocityRow(int row, const float* dz2, float dxy, const float* v, float invRho)
+    void addVelocityQuad(int offset, const float* dz2, float dxy, const float* v, float invRho)
     {
-        for (int k = 0; k < kLeafDim; k += 4) {
-            const Quad w = kernelQuad(dz2 + k, dxy);
-            float* dens = mDensity.data() + row + k;
-            storeQuad(dens, loadQuad(dens) + mScale * w);
-            const Quad wr = w * invRho;
-            float* wsum = mWeight.data() + row + k;
-            storeQuad(wsum, loadQuad(wsum) + wr);
-            for (int a = 0; a < 3; ++a) {
-                float* m = mMomentum[a].data() + row + k;
-                storeQuad(m, loadQuad(m) + wr * v[a]);
-            }
+        const Quad w = kernelQuad(dz2, dxy);
+        float* dens = mDensity.data() + offset;
+        storeQuad(dens, loadQuad(dens) + mScale * w);
+        const Quad wr = w * invRho;
+        float* wsum = mWeight.data() + offset;
+        storeQuad(wsum, loadQuad(wsum) + wr);
+        for (int a = 0; a < 3; ++a) {
+            float* m = mMomentum[a].data() + offset;
+            storeQuad(m, loadQuad(m) + wr * v[a]);
         }
     }
 

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -79,14 +80,30 @@ private:
     double mRadius;
 };
 
-double seconds(const std::function<void()>& f, int reps)
+/// Wall and process CPU time of the fastest of `reps` runs. CPU time is the steadier
+/// measure on a shared machine (other jobs stretch wall time, not CPU time).
+struct Timing {
+    double wall = 1e300, cpu = 1e300;
+};
+
+double cpuNow()
 {
-    double best = 1e300;
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+Timing measure(const std::function<void()>& f, int reps)
+{
+    Timing best;
     for (int r = 0; r < reps; ++r) {
+        const double c0 = cpuNow();
         const auto t0 = std::chrono::steady_clock::now();
         f();
         const auto t1 = std::chrono::steady_clock::now();
-        best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+        const double c1 = cpuNow();
+        best.wall = std::min(best.wall, std::chrono::duration<double>(t1 - t0).count());
+        best.cpu = std::min(best.cpu, c1 - c0);
     }
     return best;
 }
@@ -107,26 +124,30 @@ void run(const Case& c, int reps, bool ptls)
     s.particleMass = 1000.0f * c.spacing * c.spacing * c.spacing;
 
     openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0;
-    const double tDensity = seconds([&] {
+    const Timing tDensity = measure([&] {
         densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount();
     }, reps);
-    const double tBoth = seconds([&] { sph::volume::rasterize(view, s); }, reps);
-    std::printf("%9zu particles  d %.3f  voxel %.4f  h %.3f: density %8.3f s (%llu voxels)"
-                "  density+vel %8.3f s\n",
-                view.count, c.spacing, c.voxel, c.support, tDensity,
-                (unsigned long long)densityVoxels, tBoth);
-    if (!ptls) return;
-    const double tPtls = seconds([&] {
-        auto ls = openvdb::createLevelSet<openvdb::FloatGrid>(c.voxel, 3.0);
-        openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*ls);
-        raster.rasterizeSpheres(PtlsParticles(block, c.radius));
-        raster.finalize();
-        ptlsVoxels = ls->activeVoxelCount();
-    }, reps);
-    std::printf("%9s ParticlesToLevelSet radius %.3f: %8.3f s (%llu voxels)"
-                "  ratio PTLS / density %.1fx, PTLS / density+vel %.1fx\n",
-                "", c.radius, tPtls, (unsigned long long)ptlsVoxels, tPtls / tDensity,
-                tPtls / tBoth);
+    const Timing tBoth = measure([&] { sph::volume::rasterize(view, s); }, reps);
+    std::printf("%8zu particles d %.3f voxel %.4f h %.3f (%llu voxels):\n"
+                "    density      wall %7.3f s  cpu %7.3f s\n"
+                "    density+vel  wall %7.3f s  cpu %7.3f s\n",
+                view.count, c.spacing, c.voxel, c.support, (unsigned long long)densityVoxels,
+                tDensity.wall, tDensity.cpu, tBoth.wall, tBoth.cpu);
+    if (ptls) {
+        const Timing tPtls = measure([&] {
+            auto ls = openvdb::createLevelSet<openvdb::FloatGrid>(c.voxel, 3.0);
+            openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*ls);
+            raster.rasterizeSpheres(PtlsParticles(block, c.radius));
+            raster.finalize();
+            ptlsVoxels = ls->activeVoxelCount();
+        }, reps);
+        std::printf("    PTLS r %.3f  wall %7.3f s  cpu %7.3f s (%llu voxels)\n"
+                    "    PTLS / density: wall %.1fx cpu %.1fx;"
+                    " PTLS / density+vel: wall %.1fx cpu %.1fx\n",
+                    c.radius, tPtls.wall, tPtls.cpu, (unsigned long long)ptlsVoxels,
+                    tPtls.wall / tDensity.wall, tPtls.cpu / tDensity.cpu,
+                    tPtls.wall / tBoth.wall, tPtls.cpu / tBoth.cpu);
+    }
     std::fflush(stdout);
 }
 
