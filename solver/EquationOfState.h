@@ -13,8 +13,8 @@ namespace sph {
 class TaitEquation {
 public:
     explicit TaitEquation(const FluidSettings& s)
-        : mRho0(s.restDensity), mGamma(s.tait_gamma),
-          mB(s.restDensity * s.speedOfSound * s.speedOfSound / s.tait_gamma),
+        : mRho0(s.restDensity), mGamma(s.taitGamma),
+          mB(s.restDensity * s.speedOfSound * s.speedOfSound / s.taitGamma),
           mMode(s.negativePressure), mNegScale(s.negativePressureScale) {}
 
     float stiffness() const { return mB; }

@@ -56,7 +56,7 @@ struct FluidSettings {
     float viscosity = 0.01f;              ///< dynamic viscosity mu, Pa s
     ViscosityModel viscosityModel = ViscosityModel::Mueller2003;
     float speedOfSound = 30.0f;           ///< c_s in the Tait equation, m/s
-    float tait_gamma = 7.0f;              ///< exponent gamma of the Tait equation
+    float taitGamma = 7.0f;              ///< exponent gamma of the Tait equation
     NegativePressure negativePressure = NegativePressure::Clamp;
     float negativePressureScale = 0.0f;   ///< factor for NegativePressure::Scale, in [0, 1]
     SurfaceTensionModel surfaceTensionModel = SurfaceTensionModel::None;

@@ -229,7 +229,7 @@ std::vector<Param> buildTable() {
                       "times the fastest flow keeps density errors near 1%.",
                       [](S& s, int) -> float& { return s.fluid.speedOfSound; }));
     add(number<float>("fluid.taitGamma", "", closed(1, 15), "Exponent gamma of the Tait equation.",
-                      [](S& s, int) -> float& { return s.fluid.tait_gamma; }));
+                      [](S& s, int) -> float& { return s.fluid.taitGamma; }));
     add(choice<NegativePressure>(
         "fluid.negativePressure",
         "Pressure below rest density (free surface): `clamp` sets it to 0, `scale` multiplies it "
@@ -263,6 +263,11 @@ std::vector<Param> buildTable() {
     add(number<float>("fluid.boundaryViscosity", "Pa s", atLeast(0),
                       "Dynamic viscosity against walls and obstacles; 0 is free slip.",
                       [](S& s, int) -> float& { return s.fluid.boundaryViscosity; }));
+    add(number<float>("fluid.artificialViscosity", "", atLeast(0),
+                      "alpha of the artificial viscosity of Monaghan 1992 as Becker and Teschner "
+                      "2007 use it with the Tait equation: damps the acoustic noise of weakly "
+                      "compressible SPH; 0 is off, typical 0.01 to 0.5.",
+                      [](S& s, int) -> float& { return s.fluid.artificialViscosity; }));
 
     add(array<FluidBlock>("fluidBlocks",
                           "The initial fluid: the union of these shapes, sampled on the lattice of "
@@ -314,11 +319,16 @@ std::vector<Param> buildTable() {
             .def("unlimited"));
     add(choice<F::Falloff>("forces[].falloff",
                            "`none`: full strength within `radius`; `linear`: strength (1 - d / "
-                           "radius); `inverseSquare`: strength (radius / max(d, radius / 10))^2.",
+                           "radius); `inverseSquare`: strength c^2 / (c^2 + d^2) with c = `coreRadius`.",
                            {{"none", F::Falloff::None},
                             {"linear", F::Falloff::Linear},
                             {"inverseSquare", F::Falloff::InverseSquare}},
                            [](S& s, int i) -> F::Falloff& { return s.forces[i].falloff; })
+            .only({"point", "vortex"}));
+    add(number<float>("forces[].coreRadius", "m", above(0),
+                      "Soft core c of the `inverseSquare` falloff: full strength at the centre, "
+                      "about strength (c / d)^2 far away.",
+                      [](S& s, int i) -> float& { return s.forces[i].coreRadius; })
             .only({"point", "vortex"}));
     add(number<float>("forces[].start", "s", atLeast(0), "Start of the active time window.",
                       [](S& s, int i) -> float& { return s.forces[i].startTime; }));

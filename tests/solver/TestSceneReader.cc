@@ -78,7 +78,7 @@ TEST(SceneReader, FullSceneHasExactValues) {
     EXPECT_EQ(s.fluid.viscosity, 0.005f);
     EXPECT_EQ(s.fluid.viscosityModel, ViscosityModel::Mueller2003);
     EXPECT_EQ(s.fluid.speedOfSound, 40.0f);
-    EXPECT_EQ(s.fluid.tait_gamma, 6.5f);
+    EXPECT_EQ(s.fluid.taitGamma, 6.5f);
     EXPECT_EQ(s.fluid.negativePressure, NegativePressure::Scale);
     EXPECT_EQ(s.fluid.negativePressureScale, 0.25f);
     EXPECT_EQ(s.fluid.surfaceTensionModel, SurfaceTensionModel::Akinci2013);
@@ -153,7 +153,7 @@ TEST(SceneReader, DefaultsApplied) {
     EXPECT_EQ(s.fluid.restDensity, d.fluid.restDensity);
     EXPECT_EQ(s.fluid.viscosity, d.fluid.viscosity);
     EXPECT_EQ(s.fluid.speedOfSound, d.fluid.speedOfSound);
-    EXPECT_EQ(s.fluid.tait_gamma, d.fluid.tait_gamma);
+    EXPECT_EQ(s.fluid.taitGamma, d.fluid.taitGamma);
     EXPECT_EQ(s.fluid.negativePressure, NegativePressure::Clamp);
     EXPECT_EQ(s.fluid.negativePressureScale, 0.0f);
     EXPECT_EQ(s.fluid.surfaceTensionModel, SurfaceTensionModel::None);
