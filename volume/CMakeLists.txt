@@ -7,6 +7,8 @@ add_library(sph_volume
     ParticleView.h
     Rasterize.cc
     Rasterize.h
+    Surface.cc
+    Surface.h
     VdbFile.cc
     VdbFile.h
 )

@@ -3,6 +3,7 @@
 #include "volume/FrameWriter.h"
 
 #include "volume/Rasterize.h"
+#include "volume/Surface.h"
 #include "volume/VdbFile.h"
 
 #include <sph/Version.h>
@@ -36,6 +37,7 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const RasterSettings& settings, const FrameMetadata& metadata,
                         const WriteOptions& options)
 {
+    if (options.surface) validateSurface(metadata.isoValue, options.surfaceHalfWidth);
     ParticleView particles = view;
     if (!options.velocity) particles.velocities = nullptr;
     const RasterGrids grids = rasterize(particles, settings);
@@ -52,9 +54,25 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
         out.push_back(grids.vel);
     }
 
+    if (options.surface) {
+        openvdb::FloatGrid::Ptr surface;
+        if (grids.density->empty()) {
+            surface = openvdb::createLevelSet<openvdb::FloatGrid>(settings.voxelSize,
+                                                                  options.surfaceHalfWidth);
+            surface->setName("surface");
+        } else {
+            surface = surfaceFromDensity(*grids.density, metadata.isoValue,
+                                         options.surfaceHalfWidth);
+        }
+        surface->setSaveFloatAsHalf(options.half);
+        describe(*surface, settings, metadata, view.count);
+        out.push_back(surface);
+    }
+
     FrameSummary summary;
     summary.activeVoxels = grids.density->activeVoxelCount();
     summary.hasVelocity = bool(grids.vel);
+    summary.hasSurface = options.surface;
     summary.fileBytes = writeVdbAtomically(path, out, fileMeta);
     return summary;
 }

@@ -3,8 +3,10 @@
 /// One simulation frame -> one .vdb file, written atomically. No OpenVDB in this header:
 /// tools call it with the plain structs of ParticleView.h.
 ///
-/// File contents: a `density` grid (fog volume, rho / rho0) and, when the particles have
-/// velocities and WriteOptions::velocity is set, a `vel` grid (m/s); see Rasterize.h.
+/// File contents: a `density` grid (fog volume, rho / rho0); when the particles have
+/// velocities and WriteOptions::velocity is set, a `vel` grid (m/s) (see Rasterize.h); when
+/// WriteOptions::surface is set, a `surface` narrow-band level set of density = isoValue
+/// (see Surface.h).
 /// Compression: Blosc (zip when OpenVDB lacks Blosc), plus active-mask compression.
 ///
 /// Metadata, on the file and on every grid (lowerCamel keys, OpenVDB's own `creator` key):
@@ -37,6 +39,8 @@ namespace sph::volume {
 struct WriteOptions {
     bool half = false;    ///< store float grids as 16-bit halves (smaller, ~3 digits)
     bool velocity = true; ///< write `vel` when the particles have velocities
+    bool surface = true;  ///< write `surface`, the level set of density = isoValue
+    float surfaceHalfWidth = 3.0f; ///< narrow-band half width of `surface`, voxels (>= 1)
 };
 
 /// What was written.
@@ -44,6 +48,7 @@ struct FrameSummary {
     std::uint64_t activeVoxels = 0; ///< active voxels of `density`
     std::uint64_t fileBytes = 0;    ///< size of the file written
     bool hasVelocity = false;       ///< a `vel` grid was written
+    bool hasSurface = false;        ///< a `surface` grid was written
 };
 
 /// Rasterises `view` and writes the grids to `path` (conventionally `<prefix>_NNNN.vdb`):

@@ -99,6 +99,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     const std::string path = file("frame_0007.vdb");
     const FrameSummary summary = writeFrame(path, mView, mSettings, mMeta);
     EXPECT_TRUE(summary.hasVelocity);
+    EXPECT_TRUE(summary.hasSurface);
     EXPECT_EQ(fs::file_size(path), summary.fileBytes);
     EXPECT_EQ(std::vector<std::string>{"frame_0007.vdb"}, entries());
 
@@ -107,12 +108,17 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     const openvdb::MetaMap::Ptr fileMeta = in.getMetadata();
     openvdb::GridPtrVecPtr grids = in.getGrids();
     in.close();
-    ASSERT_EQ(2u, grids->size());
+    ASSERT_EQ(3u, grids->size());
     auto density = openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids,
                                                                                     "density"));
     auto vel = openvdb::gridPtrCast<openvdb::Vec3fGrid>(openvdb::findGridByName(*grids, "vel"));
+    auto surface =
+        openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids, "surface"));
     ASSERT_TRUE(density);
     ASSERT_TRUE(vel);
+    ASSERT_TRUE(surface);
+    EXPECT_EQ(openvdb::GRID_LEVEL_SET, surface->getGridClass());
+    EXPECT_NEAR(0.03f, surface->background(), 1e-6f);
     EXPECT_EQ(openvdb::GRID_FOG_VOLUME, density->getGridClass());
     EXPECT_EQ(openvdb::VEC_CONTRAVARIANT_RELATIVE, vel->getVectorType());
     EXPECT_EQ(summary.activeVoxels, density->activeVoxelCount());
@@ -130,7 +136,8 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
 
     for (const openvdb::MetaMap* m : {fileMeta.get(), static_cast<openvdb::MetaMap*>(
                                                           density.get()),
-                                      static_cast<openvdb::MetaMap*>(vel.get())}) {
+                                      static_cast<openvdb::MetaMap*>(vel.get()),
+                                      static_cast<openvdb::MetaMap*>(surface.get())}) {
         EXPECT_EQ(7, m->metaValue<openvdb::Int32>("frame"));
         EXPECT_EQ(0.1, m->metaValue<double>("time"));
         EXPECT_EQ(60.0, m->metaValue<double>("fps"));
@@ -157,11 +164,17 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
 TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose)
 {
     const std::string full = file("full.vdb"), half = file("half.vdb");
-    writeFrame(full, mView, mSettings, mMeta);
     WriteOptions options;
+    options.surface = false; // density and vel: half the float payload
+    writeFrame(full, mView, mSettings, mMeta, options);
     options.half = true;
     writeFrame(half, mView, mSettings, mMeta, options);
     EXPECT_LT(fs::file_size(half), fs::file_size(full) * 3 / 4);
+    // With the surface too it is still smaller.
+    writeFrame(full, mView, mSettings, mMeta);
+    options.surface = true;
+    writeFrame(half, mView, mSettings, mMeta, options);
+    EXPECT_LT(fs::file_size(half), fs::file_size(full) * 9 / 10);
 
     openvdb::io::File in(half);
     in.open();
@@ -179,13 +192,17 @@ TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted)
     ParticleView still = mView;
     still.velocities = nullptr;
     EXPECT_FALSE(writeFrame(file("a.vdb"), still, mSettings, mMeta).hasVelocity);
-    WriteOptions noVel;
-    noVel.velocity = false;
-    EXPECT_FALSE(writeFrame(file("b.vdb"), mView, mSettings, mMeta, noVel).hasVelocity);
+    WriteOptions densityOnly;
+    densityOnly.velocity = false;
+    densityOnly.surface = false;
+    const FrameSummary summary = writeFrame(file("b.vdb"), mView, mSettings, mMeta, densityOnly);
+    EXPECT_FALSE(summary.hasVelocity);
+    EXPECT_FALSE(summary.hasSurface);
     openvdb::io::File in(file("b.vdb"));
     in.open();
     EXPECT_TRUE(in.hasGrid("density"));
     EXPECT_FALSE(in.hasGrid("vel"));
+    EXPECT_FALSE(in.hasGrid("surface"));
     in.close();
 }
 
@@ -242,4 +259,26 @@ TEST_F(FrameWriterTest, BadParticlesThrowRasterErrorAndWriteNothing)
     mPos[4] = NAN;
     EXPECT_THROW(writeFrame(file("x.vdb"), mView, mSettings, mMeta), RasterError);
     EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(FrameWriterTest, BadIsoValueThrowsRasterErrorOnlyWhenTheSurfaceIsWanted)
+{
+    mMeta.isoValue = -1.0f;
+    EXPECT_THROW(writeFrame(file("x.vdb"), mView, mSettings, mMeta), RasterError);
+    EXPECT_TRUE(entries().empty());
+    WriteOptions noSurface;
+    noSurface.surface = false;
+    EXPECT_NO_THROW(writeFrame(file("x.vdb"), mView, mSettings, mMeta, noSurface));
+}
+
+TEST_F(FrameWriterTest, NoParticlesGiveEmptyGridsAndAnEmptySurface)
+{
+    const FrameSummary summary = writeFrame(file("empty.vdb"), ParticleView{}, mSettings, mMeta);
+    EXPECT_EQ(0u, summary.activeVoxels);
+    openvdb::io::File in(file("empty.vdb"));
+    in.open();
+    const auto surface = in.readGrid("surface");
+    in.close();
+    EXPECT_EQ(openvdb::GRID_LEVEL_SET, surface->getGridClass());
+    EXPECT_EQ(0u, surface->activeVoxelCount());
 }

@@ -1,0 +1,22 @@
+#pragma once
+/// @file Surface.h
+/// The density iso surface as a narrow-band level set (`surface`), for renderers and DCC
+/// tools that want a level set rather than a fog volume.
+
+#include "volume/Errors.h"
+
+#include <openvdb/openvdb.h>
+
+namespace sph::volume {
+
+/// Throws RasterError unless isoValue is finite and > 0 and halfWidth is finite and >= 1.
+void validateSurface(float isoValue, float halfWidth);
+
+/// A narrow-band signed distance field (class GRID_LEVEL_SET, name `surface`, negative
+/// inside, background halfWidth * voxel size, same transform as `density`) of the surface
+/// density(x) = isoValue, where inside is density > isoValue.
+/// @throw RasterError if isoValue is not in (0, inf) or halfWidth < 1.
+openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, float isoValue,
+                                           float halfWidth = 3.0f);
+
+} // namespace sph::volume
