@@ -86,6 +86,17 @@ private:
         if (const LeafT* leaf = mAcc.probeConstLeaf(nbOrigin)) {
             const float* data = leaf->buffer().data();
             const auto& mask = leaf->getValueMask();
+            if (mLevelSet || mask.isOn()) {
+                // Every value counts: a plain copy, row by row.
+                for (int i = x0; i <= x1; ++i) {
+                    for (int j = y0; j <= y1; ++j) {
+                        const float* src = data + (((i - dx * kDim) << 6) | ((j - dy * kDim) << 3));
+                        float* dst = block + blockIndex(i, j, 0);
+                        for (int k = z0; k <= z1; ++k) dst[k] = mSign * src[k - dz * kDim];
+                    }
+                }
+                return;
+            }
             for (int i = x0; i <= x1; ++i) {
                 for (int j = y0; j <= y1; ++j) {
                     for (int k = z0; k <= z1; ++k) {
@@ -165,8 +176,41 @@ inline openvdb::Vec3d gradientAt(const float* block, int n)
                           0.5 * (block[n + sy] - block[n - sy]), 0.5 * (block[n + 1] - block[n - 1]));
 }
 
+constexpr std::size_t kNoLeaf = std::numeric_limits<std::size_t>::max();
+
+/// Index space -> world: the map itself, or for linear maps (the usual case) its matrix.
+struct IndexToWorld {
+    explicit IndexToWorld(const openvdb::math::MapBase& map) : mMap(&map), mLinear(map.isLinear())
+    {
+        mOrigin = map.applyMap(openvdb::Vec3d(0.0));
+        for (int a = 0; a < 3; ++a) {
+            openvdb::Vec3d e(0.0);
+            e[a] = 1.0;
+            mAxis[a] = map.applyMap(e) - mOrigin;
+            mIjt[a] = map.applyIJT(e, openvdb::Vec3d(0.0));
+        }
+    }
+    openvdb::Vec3d point(const openvdb::Vec3d& ijk) const
+    {
+        if (!mLinear) return mMap->applyMap(ijk);
+        return mOrigin + mAxis[0] * ijk[0] + mAxis[1] * ijk[1] + mAxis[2] * ijk[2];
+    }
+    /// An index-space gradient as a world-space one (inverse transpose of the Jacobian).
+    openvdb::Vec3d gradient(const openvdb::Vec3d& g, const openvdb::Vec3d& ijk) const
+    {
+        if (!mLinear) return mMap->applyIJT(g, ijk);
+        return mIjt[0] * g[0] + mIjt[1] * g[1] + mIjt[2] * g[2];
+    }
+    /// The Jacobian's determinant is negative (the map mirrors).
+    bool mirrors() const { return mAxis[0].dot(mAxis[1].cross(mAxis[2])) < 0.0; }
+
+    const openvdb::math::MapBase* mMap;
+    bool mLinear;
+    openvdb::Vec3d mOrigin, mAxis[3], mIjt[3];
+};
+
 struct MeshContext {
-    const openvdb::math::MapBase* map;
+    const IndexToWorld* map;
     float iso;
     bool flipWinding;
     const std::vector<OwnerLeaf>* leaves;
@@ -195,14 +239,14 @@ void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const floa
                 t = std::min(std::max(t, kEdgeMargin), 1.0f - kEdgeMargin);
                 openvdb::Vec3d ijk(leaf.origin.x() + x, leaf.origin.y() + y, leaf.origin.z() + z);
                 ijk[axis] += t;
-                const openvdb::Vec3d pos = ctx.map->applyMap(ijk);
+                const openvdb::Vec3d pos = ctx.map->point(ijk);
                 openvdb::Vec3d g = gradientAt(block, n) * (1.0 - t) + gradientAt(block, n + step) * t;
                 if (g.lengthSqr() < 1e-24) {
                     // Flat field at both ends: point along the edge, from inside to outside.
                     g = openvdb::Vec3d(0.0);
                     g[axis] = (b > a) ? 1.0 : -1.0;
                 }
-                openvdb::Vec3d normal = -ctx.map->applyIJT(g, ijk);
+                openvdb::Vec3d normal = -ctx.map->gradient(g, ijk);
                 normal.normalize();
                 mesh.points[v] = {float(pos[0]), float(pos[1]), float(pos[2])};
                 mesh.normals[v] = {float(normal[0]), float(normal[1]), float(normal[2])};
@@ -223,6 +267,9 @@ void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const floa
                         const int* e = mc::kEdgeStart[row[t + c]];
                         const int px = x + e[0], py = y + e[1], pz = z + e[2];
                         const int which = ((px >> 3) << 2) | ((py >> 3) << 1) | (pz >> 3);
+                        if (neighbours[which] == kNoLeaf) {
+                            throw std::logic_error("marchingCubes: crossed edge without owner");
+                        }
                         const OwnerLeaf& owner = leaves[neighbours[which]];
                         idx[c] = static_cast<std::uint32_t>(
                             owner.firstVertex + owner.localVertex(e[3], px & 7, py & 7, pz & 7));
@@ -269,19 +316,70 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
         grid = voxelized.get();
     }
 
+    // Classify the grid's leaves: any inside voxel, and all 512 voxels inside.
+    std::vector<const LeafT*> gridLeaves;
+    gridLeaves.reserve(grid->tree().leafCount());
+    for (auto it = grid->tree().cbeginLeaf(); it; ++it) gridLeaves.push_back(it.getLeaf());
+    std::sort(gridLeaves.begin(), gridLeaves.end(),
+              [](const LeafT* a, const LeafT* b) { return a->origin() < b->origin(); });
+    std::vector<std::uint8_t> leafState(gridLeaves.size()); // bit 0: any inside, bit 1: all
+    const float sign = settings.levelSet ? -1.0f : 1.0f;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gridLeaves.size(), 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              const LeafT& leaf = *gridLeaves[i];
+                              const float* data = leaf.buffer().data();
+                              const bool allActive = leaf.getValueMask().isOn();
+                              int inside = 0;
+                              for (openvdb::Index n = 0; n < LeafT::SIZE; ++n) {
+                                  const bool used = settings.levelSet || leaf.isValueOn(n);
+                                  inside += (used && sign * data[n] > iso) ? 1 : 0;
+                              }
+                              leafState[i] = std::uint8_t((inside > 0 ? 1 : 0) |
+                                                          (inside == int(LeafT::SIZE) &&
+                                                                   (allActive || settings.levelSet)
+                                                               ? 2
+                                                               : 0));
+                          }
+                      });
+    openvdb::FloatGrid::ConstAccessor tileAcc(grid->tree());
+    auto stateAt = [&](const Coord& origin) -> int {
+        const auto it = std::lower_bound(
+            gridLeaves.begin(), gridLeaves.end(), origin,
+            [](const LeafT* leaf, const Coord& o) { return leaf->origin() < o; });
+        if (it != gridLeaves.end() && (*it)->origin() == origin) {
+            return leafState[std::size_t(it - gridLeaves.begin())];
+        }
+        // A tile: inactive (0) for a fog volume; a level set's tiles keep their sign.
+        return (settings.levelSet && sign * tileAcc.getValue(origin) > iso) ? 3 : 0;
+    };
+
     // Owner leaves: every leaf and its neighbours below in x, y, z, since a cell whose
-    // minimum corner lies there may have a corner in the leaf.
-    std::vector<Coord> origins;
-    origins.reserve(grid->tree().leafCount() * 8);
-    for (auto it = grid->tree().cbeginLeaf(); it; ++it) {
-        const Coord o = it->origin();
+    // minimum corner lies there may have a corner in the leaf. Keep those whose cells can be
+    // crossed: the eight leaves holding their corners are neither all outside nor all inside.
+    std::vector<Coord> candidates;
+    candidates.reserve(gridLeaves.size() * 8);
+    for (const LeafT* leaf : gridLeaves) {
+        const Coord o = leaf->origin();
         for (int d = 0; d < 8; ++d) {
-            origins.push_back(o.offsetBy(-kDim * ((d >> 2) & 1), -kDim * ((d >> 1) & 1),
-                                         -kDim * (d & 1)));
+            candidates.push_back(o.offsetBy(-kDim * ((d >> 2) & 1), -kDim * ((d >> 1) & 1),
+                                            -kDim * (d & 1)));
         }
     }
-    std::sort(origins.begin(), origins.end());
-    origins.erase(std::unique(origins.begin(), origins.end()), origins.end());
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<Coord> origins;
+    origins.reserve(candidates.size());
+    for (const Coord& o : candidates) {
+        int any = 0, all = 2;
+        for (int d = 0; d < 8; ++d) {
+            const int st = stateAt(o.offsetBy(kDim * ((d >> 2) & 1), kDim * ((d >> 1) & 1),
+                                              kDim * (d & 1)));
+            any |= st & 1;
+            all &= st & 2;
+        }
+        if (any && !all) origins.push_back(o);
+    }
 
     std::vector<OwnerLeaf> leaves(origins.size());
     MarchingCubesSettings readSettings = settings;
@@ -313,11 +411,8 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
     mesh.triangles.resize(triangleCount);
 
     // A map whose Jacobian flips handedness would turn the triangles inside out.
-    const openvdb::math::MapBase::ConstPtr map = grid->transform().baseMap();
-    const openvdb::Mat3d jac(map->applyJacobian(openvdb::Vec3d(1, 0, 0)),
-                             map->applyJacobian(openvdb::Vec3d(0, 1, 0)),
-                             map->applyJacobian(openvdb::Vec3d(0, 0, 1)));
-    MeshContext ctx{map.get(), iso, jac.det() < 0.0, &leaves, &mesh};
+    const IndexToWorld map(*grid->transform().baseMap());
+    MeshContext ctx{&map, iso, map.mirrors(), &leaves, &mesh};
 
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, leaves.size(), 8),
@@ -332,11 +427,10 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
                     const Coord o = leaf.origin.offsetBy(kDim * ((d >> 2) & 1),
                                                          kDim * ((d >> 1) & 1), kDim * (d & 1));
                     const auto it = std::lower_bound(origins.begin(), origins.end(), o);
-                    // A neighbour that is not an owner leaf owns no crossed edge; point it at
-                    // this leaf so that a logic error shows as a wrong index, caught below.
+                    // A neighbour that is not an owner leaf owns no crossed edge.
                     neighbours[d] = (it != origins.end() && *it == o)
                                         ? static_cast<std::size_t>(it - origins.begin())
-                                        : i;
+                                        : kNoLeaf;
                 }
                 reader.read(leaf.origin, block.data());
                 meshLeaf(i, neighbours, block.data(), ctx);

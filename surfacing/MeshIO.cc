@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <system_error>
 
@@ -86,7 +87,20 @@ void writeMesh(const TriangleMesh& mesh, const std::string& path, MeshFormat for
     }
 
     const std::string tmp = temporaryName(target);
-    {
+    if (mesh.points.empty() && format == MeshFormat::Ply) {
+        // assimp refuses to export a PLY without vertices; a frame without fluid above the
+        // iso value still gets its (empty, valid) mesh so that sequences have no gaps.
+        std::ofstream f(tmp, std::ios::binary);
+        f << "ply\nformat binary_little_endian 1.0\ncomment Created by sph_surface (empty)\n"
+             "element vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
+             "property float nx\nproperty float ny\nproperty float nz\n"
+             "element face 0\nproperty list uchar int vertex_indices\nend_header\n";
+        f.close();
+        if (!f) {
+            std::filesystem::remove(tmp, ec);
+            throw MeshWriteError(path, "cannot write " + tmp);
+        }
+    } else {
         const std::unique_ptr<aiScene> scene = makeScene(mesh);
         Assimp::Exporter exporter;
         // "objnomtl": OBJ without a material library beside it.

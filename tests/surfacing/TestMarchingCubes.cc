@@ -214,3 +214,28 @@ TEST(MarchingCubes, LevelSetsMeshTheNegativeSide)
     EXPECT_TRUE(isCleanClosedMesh(m));
     EXPECT_NEAR(4.0 / 3.0 * M_PI, enclosedVolume(m), 0.02 * 4.0 / 3.0 * M_PI);
 }
+
+TEST(MarchingCubes, FollowsTheGridTransform)
+{
+    analytic::FogSettings fs;
+    fs.voxelSize = 0.05;
+    auto grid = analytic::makeFogSphere(openvdb::Vec3d(0.0), 0.5, fs);
+    const TriangleMesh plain = mesh(*grid);
+    // Mirror x and move: the mesh moves with it and stays outward-facing.
+    auto mirrored = grid->deepCopy();
+    openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+    m.preScale(openvdb::Vec3d(-0.05, 0.05, 0.05));
+    m.postTranslate(openvdb::Vec3d(1.0, 2.0, 3.0));
+    mirrored->setTransform(openvdb::math::Transform::createLinearTransform(m));
+    const TriangleMesh moved = mesh(*mirrored);
+    ASSERT_EQ(plain.points.size(), moved.points.size());
+    EXPECT_TRUE(isCleanClosedMesh(moved));
+    EXPECT_NEAR(enclosedVolume(plain), enclosedVolume(moved), 1e-6);
+    EXPECT_GT(enclosedVolume(moved), 0.0);
+    for (std::size_t i = 0; i < plain.points.size(); ++i) {
+        EXPECT_NEAR(-plain.points[i][0] + 1.0f, moved.points[i][0], 1e-5f);
+        EXPECT_NEAR(plain.points[i][1] + 2.0f, moved.points[i][1], 1e-5f);
+        EXPECT_NEAR(-plain.normals[i][0], moved.normals[i][0], 1e-5f);
+        EXPECT_NEAR(plain.normals[i][2], moved.normals[i][2], 1e-5f);
+    }
+}

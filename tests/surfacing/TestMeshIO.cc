@@ -121,3 +121,25 @@ TEST(MeshIO, ParsesFormats)
     EXPECT_THROW(parseMeshFormat("stl"), SettingsError);
     EXPECT_EQ(".ply", extension(MeshFormat::Ply));
 }
+
+TEST(MeshIO, EmptyMeshGivesAValidEmptyFile)
+{
+    const auto dir = scratchDir("meshio_empty");
+    for (MeshFormat format : {MeshFormat::Ply, MeshFormat::Obj}) {
+        const std::string path = (dir / ("e" + extension(format))).string();
+        writeMesh(TriangleMesh{}, path, format);
+        ASSERT_TRUE(std::filesystem::exists(path));
+        std::ifstream f(path, std::ios::binary);
+        std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        if (format == MeshFormat::Ply) {
+            EXPECT_EQ(0u, text.find("ply\nformat binary_little_endian 1.0\n"));
+            EXPECT_NE(std::string::npos, text.find("element vertex 0\n"));
+            EXPECT_NE(std::string::npos, text.find("element face 0\n"));
+            EXPECT_EQ(text.size() - std::string("end_header\n").size(), text.find("end_header\n"));
+        } else {
+            EXPECT_EQ(std::string::npos, text.find("\nf "));
+            EXPECT_EQ(std::string::npos, text.find("\nv "));
+        }
+    }
+    EXPECT_EQ(2u, filesIn(dir));
+}

@@ -1,0 +1,7 @@
+# Our marching cubes against openvdb::tools::volumeToMesh (docs/performance.md, "Surfacing").
+add_executable(bench_surfacing BenchMeshers.cc)
+target_link_libraries(bench_surfacing PRIVATE sph::surfacing benchmark::benchmark sph::warnings)
+
+# Analytic frames (sphere, torus, two spheres) for `sph_surface --compare` in docs/surfacing.md.
+add_executable(make_analytic_frames MakeAnalyticFrames.cc)
+target_link_libraries(make_analytic_frames PRIVATE sph::surfacing sph::warnings)
