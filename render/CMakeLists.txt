@@ -12,7 +12,7 @@ add_library(sph_renderer
     Mesh.cc
     Offscreen.cc
     Options.cc
-    PlyCheck.cc
+    PlyReader.cc
     Renderer.cc
     RenderSequence.cc
     Sequence.cc

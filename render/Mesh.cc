@@ -1,8 +1,9 @@
 #include "Mesh.h"
 
 #include "Errors.h"
-#include "PlyCheck.h"
+#include "PlyReader.h"
 
+#include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -48,6 +49,42 @@ void appendMesh(const aiMesh& in, Mesh& out, const std::string& path)
 
 } // namespace
 
+void computeNormals(Mesh& mesh, bool keepGiven)
+{
+    const size_t n = mesh.vertexCount();
+    mesh.normals.resize(n * 3, 0.0f);
+    std::vector<bool> given(n, false);
+    for (size_t i = 0; keepGiven && i < n; ++i) {
+        Eigen::Map<Eigen::Vector3f> v(&mesh.normals[3 * i]);
+        const float len = v.norm();
+        if (std::isfinite(len) && len > 0.0f) {
+            v /= len;
+            given[i] = true;
+        }
+    }
+    std::vector<Eigen::Vector3f> sum(n, Eigen::Vector3f::Zero());
+    const auto position = [&mesh](uint32_t i) {
+        return Eigen::Vector3f(mesh.positions[3 * i], mesh.positions[3 * i + 1],
+                               mesh.positions[3 * i + 2]);
+    };
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+        // Twice the area times the unit normal: larger faces weigh more.
+        const Eigen::Vector3f f = (position(b) - position(a)).cross(position(c) - position(a));
+        sum[a] += f;
+        sum[b] += f;
+        sum[c] += f;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        if (given[i]) continue;
+        const float len = sum[i].norm();
+        const Eigen::Vector3f v = len > 0.0f ? Eigen::Vector3f(sum[i] / len) : Eigen::Vector3f::UnitY();
+        mesh.normals[3 * i] = v.x();
+        mesh.normals[3 * i + 1] = v.y();
+        mesh.normals[3 * i + 2] = v.z();
+    }
+}
+
 void computeBounds(Mesh& mesh)
 {
     mesh.bounds = Bounds();
@@ -65,7 +102,7 @@ Mesh loadMesh(const std::string& path)
     }
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".ply") checkPly(path); // assimp hangs or crashes on malformed PLY files
+    if (ext == ".ply") return readPly(path); // see PlyReader.h for why not assimp
     Assimp::Importer importer;
     // Points and lines are dropped so that only triangles reach the renderer.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

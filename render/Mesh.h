@@ -51,11 +51,17 @@ struct Mesh {
     size_t triangleCount() const { return indices.size() / 3; }
 };
 
-/// Loads a mesh file (PLY, OBJ, STL or anything assimp reads) and concatenates all its meshes.
+/// Loads a mesh file: PLY through readPly() (PlyReader.h), OBJ, STL, OFF and the rest through
+/// assimp, concatenating all its meshes.
 /// Faces are triangulated; normals are generated (smooth) where the file has none.
 /// A file with no faces loads as an empty mesh.
 /// @throw MeshError if the file is missing, unreadable, or holds non-finite coordinates.
 Mesh loadMesh(const std::string& path);
+
+/// Sets mesh.normals to area-weighted face normals at each vertex; with @a keepGiven, only
+/// where the normal present is zero or not finite (the others are normalised). Vertices of no
+/// face get +y.
+void computeNormals(Mesh& mesh, bool keepGiven);
 
 /// Computes the bounds of the positions of @a mesh into mesh.bounds.
 void computeBounds(Mesh& mesh);

@@ -166,3 +166,55 @@ TEST(Mesh, PlyFaceNamingAMissingVertexIsAnError)
     EXPECT_FLOAT_EQ(1.0f, mesh.bounds.max.x());
     fs::remove_all(folder);
 }
+
+TEST(Mesh, EmptyPlyIsAnEmptyMesh)
+{
+    const std::string folder = test::makeTempFolder("emptyply");
+    const std::string path = folder + "/dam_0009.ply";
+    // As a writer would leave it for a frame with no surface (assimp refuses to export one).
+    std::ofstream(path, std::ios::binary)
+        << "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+           "property float y\nproperty float z\nelement face 0\n"
+           "property list uchar int vertex_indices\nend_header\n";
+    const Mesh mesh = loadMesh(path);
+    EXPECT_EQ(0u, mesh.triangleCount());
+    EXPECT_TRUE(mesh.bounds.empty());
+    fs::remove_all(folder);
+}
+
+// Assimp 5.2's own PLY reader drops a 0x0A byte right after end_header (assimp issue #5341)
+// and scrambles such files; the PLY reader must give back exactly what assimp's exporter wrote.
+TEST(Mesh, BinaryPlyStartingWithANewlineByteReadsExactly)
+{
+    const std::string folder = test::makeTempFolder("newline");
+    Mesh sphere = test::makeSphere(Eigen::Vector3f::Zero(), 1.0f, 12, 6);
+    uint32_t bits = 0x3f80000a; // 1.0000012f: its first byte in little-endian order is '\n'
+    std::memcpy(&sphere.positions[0], &bits, 4);
+    const std::string path = folder + "/dam_0001.ply";
+    test::writeMesh(path, sphere, "plyb");
+    const std::string bytes = readAll(path);
+    ASSERT_EQ('\n', bytes[bytes.find("end_header\n") + 11]);
+    const Mesh loaded = loadMesh(path);
+    EXPECT_EQ(sphere.positions, loaded.positions);
+    EXPECT_EQ(sphere.indices, loaded.indices);
+    ASSERT_EQ(sphere.normals.size(), loaded.normals.size());
+    for (size_t i = 0; i < sphere.normals.size(); ++i) {
+        EXPECT_NEAR(sphere.normals[i], loaded.normals[i], 1e-6f);
+    }
+    fs::remove_all(folder);
+}
+
+TEST(Mesh, PlyWithoutNormalsGetsAreaWeightedOnes)
+{
+    const std::string folder = test::makeTempFolder("plynormals");
+    const std::string path = folder + "/q.ply";
+    // A unit square as one quad, counter-clockwise from +z: fanned into two triangles.
+    std::ofstream(path) << "ply\nformat ascii 1.0\ncomment no normals\nelement vertex 4\n"
+                           "property double x\nproperty double y\nproperty double z\n"
+                           "element face 1\nproperty list uchar uint vertex_index\nend_header\n"
+                           "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+    const Mesh mesh = loadMesh(path);
+    EXPECT_EQ((std::vector<uint32_t>{0, 1, 2, 0, 2, 3}), mesh.indices);
+    EXPECT_EQ((std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}), mesh.normals);
+    fs::remove_all(folder);
+}

@@ -1,4 +1,4 @@
-#include "PlyCheck.h"
+#include "PlyReader.h"
 
 #include "Errors.h"
 
@@ -59,11 +59,12 @@ public:
     }
 
     /// The next value of @a size bytes (binary) or the next token (ASCII).
-    double read(int size, bool isSigned, bool isFloat, const std::string& what)
+    template <typename What>
+    double read(int size, bool isSigned, bool isFloat, const What& what)
     {
         if (mFormat == Format::Ascii) return readToken(what);
         if (mData.size() - mPos < size_t(size)) {
-            throw MeshError(mPath, "PLY body ends early, in " + what);
+            throw MeshError(mPath, "PLY body ends early, in " + what());
         }
         unsigned char bytes[8];
         std::memcpy(bytes, mData.data() + mPos, size_t(size));
@@ -91,28 +92,30 @@ public:
     }
 
     /// Skips @a count values of @a size bytes.
-    void skip(uint64_t count, int size, const std::string& what)
+    template <typename What>
+    void skip(uint64_t count, int size, const What& what)
     {
         if (mFormat == Format::Ascii) {
             for (uint64_t i = 0; i < count; ++i) readToken(what);
             return;
         }
         if (count > (mData.size() - mPos) / uint64_t(size)) {
-            throw MeshError(mPath, "PLY body ends early, in " + what);
+            throw MeshError(mPath, "PLY body ends early, in " + what());
         }
         mPos += size_t(count * uint64_t(size));
     }
 
 private:
-    double readToken(const std::string& what)
+    template <typename What>
+    double readToken(const What& what)
     {
         while (mPos < mData.size() && std::isspace(static_cast<unsigned char>(mData[mPos]))) ++mPos;
-        if (mPos >= mData.size()) throw MeshError(mPath, "PLY body ends early, in " + what);
+        if (mPos >= mData.size()) throw MeshError(mPath, "PLY body ends early, in " + what());
         const char* begin = mData.c_str() + mPos;
         char* end = nullptr;
         const double value = std::strtod(begin, &end);
         if (end == begin || (*end && !std::isspace(static_cast<unsigned char>(*end)))) {
-            throw MeshError(mPath, "PLY body: not a number in " + what);
+            throw MeshError(mPath, "PLY body: not a number in " + what());
         }
         mPos += size_t(end - begin);
         return value;
@@ -126,7 +129,7 @@ private:
 
 } // namespace
 
-void checkPly(const std::string& path)
+Mesh readPly(const std::string& path)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw MeshError(path, "cannot open the file");
@@ -211,20 +214,49 @@ void checkPly(const std::string& path)
     for (const Element& e : elements) {
         if (e.name == "vertex") vertexCount = e.count;
     }
+    Mesh mesh;
+    mesh.positions.reserve(size_t(vertexCount) * 3);
+    bool haveNormals = false;
     BodyReader body(data, pos, format, path);
     for (const Element& e : elements) {
         if (e.properties.empty()) continue;
-        const bool isFace = e.name == "face";
+        const bool isVertex = e.name == "vertex", isFace = e.name == "face";
+        // Where each vertex property goes: 0-2 position, 3-5 normal, -1 nowhere.
+        std::vector<int> slot(e.properties.size(), -1);
+        if (isVertex) {
+            const char* names[6] = {"x", "y", "z", "nx", "ny", "nz"};
+            bool found[6] = {};
+            for (size_t k = 0; k < e.properties.size(); ++k) {
+                for (int n = 0; n < 6; ++n) {
+                    if (e.properties[k].name == names[n] && !e.properties[k].countSize) {
+                        slot[k] = n;
+                        found[n] = true;
+                    }
+                }
+            }
+            if (!found[0] || !found[1] || !found[2]) {
+                throw MeshError(path, "PLY vertex element lacks an x, y or z property");
+            }
+            haveNormals = found[3] && found[4] && found[5];
+            if (haveNormals) mesh.normals.reserve(size_t(vertexCount) * 3);
+        }
+        std::vector<uint32_t> polygon;
         for (uint64_t r = 0; r < e.count; ++r) {
-            for (const Property& p : e.properties) {
-                const std::string what = e.name + " " + std::to_string(r) + " " + p.name;
+            float values[6] = {0, 0, 0, 0, 0, 0};
+            for (size_t k = 0; k < e.properties.size(); ++k) {
+                const Property& p = e.properties[k];
+                const auto what = [&] { return e.name + " " + std::to_string(r) + " " + p.name; };
                 if (!p.countSize) {
-                    body.skip(1, p.size, what);
+                    if (slot[k] >= 0) {
+                        values[slot[k]] = float(body.read(p.size, p.isSigned, p.isFloat, what));
+                    } else {
+                        body.skip(1, p.size, what);
+                    }
                     continue;
                 }
                 const double count = body.read(p.countSize, p.countSigned, false, what);
                 if (count < 0 || count != std::floor(count) || count > 1e6) {
-                    throw MeshError(path, "PLY body: bad list length in " + what);
+                    throw MeshError(path, "PLY body: bad list length in " + what());
                 }
                 const bool indices = isFace && (p.name == "vertex_indices" ||
                                                 p.name == "vertex_index");
@@ -232,17 +264,40 @@ void checkPly(const std::string& path)
                     body.skip(uint64_t(count), p.size, what);
                     continue;
                 }
-                for (uint64_t k = 0; k < uint64_t(count); ++k) {
+                polygon.clear();
+                for (uint64_t j = 0; j < uint64_t(count); ++j) {
                     const double index = body.read(p.size, p.isSigned, p.isFloat, what);
                     if (!(index >= 0 && index < double(vertexCount))) {
-                        throw MeshError(path, "PLY body: " + what + " names vertex " +
+                        throw MeshError(path, "PLY body: " + what() + " names vertex " +
                                                   std::to_string(int64_t(index)) + " of " +
                                                   std::to_string(vertexCount));
                     }
+                    polygon.push_back(uint32_t(index));
+                }
+                for (size_t j = 1; j + 1 < polygon.size(); ++j) { // fan; points and lines drop
+                    mesh.indices.insert(mesh.indices.end(),
+                                        {polygon[0], polygon[j], polygon[j + 1]});
+                }
+            }
+            if (isVertex) {
+                for (int n = 0; n < 3; ++n) {
+                    if (!std::isfinite(values[n])) {
+                        throw MeshError(path, "vertex " + std::to_string(r) +
+                                                  ": non-finite coordinate");
+                    }
+                }
+                mesh.positions.insert(mesh.positions.end(), {values[0], values[1], values[2]});
+                if (haveNormals) {
+                    mesh.normals.insert(mesh.normals.end(), {values[3], values[4], values[5]});
                 }
             }
         }
     }
+    if (mesh.indices.empty()) return Mesh();
+    if (!haveNormals) mesh.normals.assign(mesh.positions.size(), 0.0f);
+    computeNormals(mesh, haveNormals);
+    computeBounds(mesh);
+    return mesh;
 }
 
 } // namespace render

@@ -1,0 +1,26 @@
+#pragma once
+/// @file PlyReader.h  A strict reader of PLY meshes (ASCII and binary, either byte order).
+///
+/// Assimp 5.2 (Debian 12) cannot be trusted with PLY: it loops forever on a header without
+/// `end_header`, crashes on a short binary body, and drops 0x0A bytes of a valid binary body
+/// that fall where its line reader looks (assimp issues #5341 and #5692, fixed upstream in
+/// 2025), which scrambles the faces of some of the very files its exporter writes. Meshes in
+/// .ply therefore come through this reader; other formats through assimp.
+
+#include "Mesh.h"
+
+#include <string>
+
+namespace sph {
+namespace render {
+
+/// Reads the vertices (x, y, z and, if present, nx, ny, nz) and faces (vertex_indices or
+/// vertex_index lists; polygons are fanned into triangles, shorter lists dropped) of the PLY
+/// file @a path. Missing or zero normals are computed from the faces (area-weighted). A file
+/// with no faces gives an empty mesh.
+/// @throw MeshError naming the file and what is wrong: not a PLY, a malformed header, a body
+///        shorter than the header says, a face naming a missing vertex, a non-finite coordinate.
+Mesh readPly(const std::string& path);
+
+} // namespace render
+} // namespace sph
