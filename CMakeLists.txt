@@ -13,10 +13,15 @@ option(SPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPH_BUILD_TOOLS "Build the command-line tools" ON)
 option(SPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SPH_BUILD_RENDER "Build the OpenGL viewer and renderer" ON)
+option(SPH_NATIVE "Optimise for this machine's processor (-march=native)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
     set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(SPH_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_compile_options(-march=native)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"

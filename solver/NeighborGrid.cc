@@ -56,6 +56,25 @@ void NeighborGrid::sort(const std::vector<Vec3>& points, std::vector<std::uint32
         order[cursor[mCellOfPoint[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+namespace {
+
+/// Candidate points of one cell's 27-cell neighbourhood, as structure of arrays so that the
+/// distance test below vectorises.
+struct Candidates {
+    std::vector<float> x, y, z;
+    std::vector<std::uint32_t> index;
+    std::size_t size = 0;
+    void reserve(std::size_t n) {
+        if (x.size() >= n) return;
+        x.resize(n);
+        y.resize(n);
+        z.resize(n);
+        index.resize(n);
+    }
+};
+
+} // namespace
+
 void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
                               const std::vector<Vec3>& sortedPoints, float radius,
                               NeighborLists& lists) const {
@@ -68,28 +87,61 @@ void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
     const int nx = mDims[0], ny = mDims[1], nz = mDims[2];
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
                       [&](const tbb::blocked_range<std::size_t>& br) {
+        Candidates cand;
+        std::vector<std::uint8_t> hit;
         for (std::size_t b = br.begin(); b != br.end(); ++b) {
+            // The block's storage only grows, so steady-state sub-steps allocate nothing.
             std::vector<std::uint32_t>& store = lists.mBlocks[b];
-            store.clear();
+            std::size_t used = 0;
             const std::size_t end = std::min(n, (b + 1) * NeighborLists::kBlock);
+            int lastCell[3] = {-1, -1, -1};
             for (std::size_t i = b * NeighborLists::kBlock; i < end; ++i) {
                 const Vec3 q = queries[i];
                 const int cx = clampCoord(q[0], 0), cy = clampCoord(q[1], 1),
                           cz = clampCoord(q[2], 2);
-                const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx - 1);
-                const std::size_t begin = store.size();
-                for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
-                    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
-                        const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
-                        const std::uint32_t jb = mCellStart[row + x0];
-                        const std::uint32_t je = mCellStart[row + x1 + 1];
-                        for (std::uint32_t j = jb; j < je; ++j) {
-                            const Vec3 d = sortedPoints[j] - q;
-                            if (d.squaredNorm() < r2) store.push_back(j);
+                if (cx != lastCell[0] || cy != lastCell[1] || cz != lastCell[2]) {
+                    // Gather the neighbourhood once for every run of queries in one cell
+                    // (queries sorted by cell come in such runs).
+                    lastCell[0] = cx, lastCell[1] = cy, lastCell[2] = cz;
+                    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx - 1);
+                    cand.size = 0;
+                    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+                        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
+                            const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
+                            const std::uint32_t jb = mCellStart[row + x0];
+                            const std::uint32_t je = mCellStart[row + x1 + 1];
+                            cand.reserve(cand.size + (je - jb));
+                            for (std::uint32_t j = jb; j < je; ++j, ++cand.size) {
+                                cand.x[cand.size] = sortedPoints[j][0];
+                                cand.y[cand.size] = sortedPoints[j][1];
+                                cand.z[cand.size] = sortedPoints[j][2];
+                                cand.index[cand.size] = j;
+                            }
                         }
-                    }
+                    hit.resize(cand.size);
+                }
+                const float qx = q[0], qy = q[1], qz = q[2];
+                const std::size_t m = cand.size;
+                const float* __restrict px = cand.x.data();
+                const float* __restrict py = cand.y.data();
+                const float* __restrict pz = cand.z.data();
+                std::uint8_t* __restrict h = hit.data();
+                for (std::size_t c = 0; c < m; ++c) {
+                    const float dx = px[c] - qx, dy = py[c] - qy, dz = pz[c] - qz;
+                    h[c] = dx * dx + dy * dy + dz * dz < r2;
+                }
+                const std::size_t begin = used;
+                if (store.size() < begin + m) store.resize(2 * (begin + m));
+                std::uint32_t* __restrict out = store.data() + begin;
+                const std::uint32_t* __restrict idx = cand.index.data();
+                std::size_t k = 0;
+                for (std::size_t c = 0; c < m; ++c) {
+                    out[k] = idx[c];
+                    k += h[c];
+                }
+                used = begin + k;
                 lists.mBegin[i] = static_cast<std::uint32_t>(begin);
-                lists.mCount[i] = static_cast<std::uint32_t>(store.size() - begin);
+                lists.mCount[i] = static_cast<std::uint32_t>(k);
             }
         }
     });

@@ -138,18 +138,26 @@ void Simulation::computeAccelerations() {
     for (const ForcePtr& force : mForces) force->addAccelerations(ctx);
 
     // Pressure, eq. (11): a_i = -m sum_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_spiky(r_ij),
+    // with the artificial viscosity Pi_ij of Becker and Teschner 2007 (their eq. 6, after
+    // Monaghan 1992) inside the same sum:
+    //   Pi_ij = -nu min(v_ij . r_ij, 0) / (|r_ij|^2 + 0.01 h^2), nu = 2 alpha h c_s / (rho_i + rho_j),
     // and against boundary particles, Akinci et al. 2012 eq. (10):
-    // a_i = -sum_b psi_b p_i / rho_i^2 grad W_spiky(r_ib).
+    //   a_i = -sum_b psi_b p_i / rho_i^2 grad W_spiky(r_ib).
     const float m = mMass;
+    const float h = mKernels.h(), eps = 0.01f * h * h;
+    const float nuScale = 2.0f * mScene.fluid.artificialViscosity * h * mScene.fluid.speedOfSound;
     forEachParticle(f.size(), [&](std::size_t i) {
-        const Vec3 xi = f.x[i];
-        const float pi = mPressureTerm[i];
+        const Vec3 xi = f.x[i], vi = f.v[i];
+        const float pi = mPressureTerm[i], rhoi = f.rho[i];
         Vec3 acc = Vec3::Zero();
         const std::uint32_t* nb = mFluidNeighbors.data(i);
         for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c) {
             const std::uint32_t j = nb[c];
             const Vec3 r = xi - f.x[j];
-            acc -= r * ((pi + mPressureTerm[j]) * mKernels.spikyGradFactor(r.norm()));
+            const float r2 = r.squaredNorm();
+            const float approach = std::min((vi - f.v[j]).dot(r), 0.0f);
+            const float visc = -nuScale * approach / ((rhoi + f.rho[j]) * (r2 + eps));
+            acc -= r * ((pi + mPressureTerm[j] + visc) * mKernels.spikyGradFactor(std::sqrt(r2)));
         }
         acc *= m;
         if (pi != 0.0f) {

@@ -17,9 +17,6 @@ std::vector<ForcePtr> makeForces(const Scene& scene) {
                 std::make_unique<ViscosityMueller2003>(fl.viscosity, fl.boundaryViscosity));
         break;
     }
-    if (fl.artificialViscosity > 0.0f)
-        forces.push_back(std::make_unique<ArtificialViscosityMonaghan1992>(fl.artificialViscosity,
-                                                                           fl.speedOfSound));
     switch (fl.surfaceTensionModel) {
     case SurfaceTensionModel::None: break;
     case SurfaceTensionModel::Akinci2013:

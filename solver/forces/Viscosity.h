@@ -20,21 +20,4 @@ private:
     float mMu, mBoundaryMu;
 };
 
-/// Artificial viscosity (Monaghan 1992), as Becker and Teschner 2007 use it with the Tait
-/// equation (their eq. 10):
-///   a_i = -m sum_j Pi_ij grad W_spiky(r_ij),  Pi_ij = -nu min(v_ij . r_ij, 0) / (|r_ij|^2 + 0.01 h^2),
-///   nu = 2 alpha h c_s / (rho_i + rho_j).
-/// It acts only between approaching particles and conserves linear and angular momentum.
-/// @see M. Becker, M. Teschner, SCA 2007; J. J. Monaghan, Annu. Rev. Astron. Astrophys. 1992.
-class ArtificialViscosityMonaghan1992 : public Force {
-public:
-    ArtificialViscosityMonaghan1992(float alpha, float speedOfSound)
-        : mAlpha(alpha), mSpeedOfSound(speedOfSound) {}
-    std::string name() const override { return "viscosity/monaghan1992"; }
-    void addAccelerations(StepContext& ctx) const override;
-
-private:
-    float mAlpha, mSpeedOfSound;
-};
-
 } // namespace sph

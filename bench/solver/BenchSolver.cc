@@ -1,0 +1,68 @@
+/// bench_solver: fluid particle-steps per second of the WCSPH solver on a dam break (the
+/// SPlisHSPlasH reference geometry: a cube of water of edge `--cube` metres in a
+/// 4 x 3 x 1.5 box scaled to it), with and without surface tension.
+///   bench_solver [--spacing D] [--cube L] [--steps N] [--simulate SECONDS] [--surface-tension G]
+/// Prints one JSON line per run. See docs/performance.md.
+#include "solver/Simulation.h"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+int main(int argc, char** argv) {
+    double spacing = 0.025, cube = 1.0, simulate = 0.0, gamma = 0.0;
+    int steps = 50, threads = 0;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const std::string a = argv[i];
+        const double v = std::atof(argv[i + 1]);
+        if (a == "--spacing") spacing = v;
+        else if (a == "--cube") cube = v;
+        else if (a == "--steps") steps = static_cast<int>(v);
+        else if (a == "--simulate") simulate = v;
+        else if (a == "--surface-tension") gamma = v;
+        else if (a == "--threads") threads = static_cast<int>(v);
+        else { std::fprintf(stderr, "bench_solver: unknown option %s\n", argv[i]); return 2; }
+    }
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              threads > 0 ? threads : tbb::info::default_concurrency());
+    sph::Scene s;
+    s.name = "bench_dam_break";
+    s.particleSpacing = static_cast<float>(spacing);
+    const float L = static_cast<float>(cube);
+    s.container = {sph::Vec3(0, 0, 0), sph::Vec3(4 * L, 3 * L, 1.5f * L)};
+    sph::FluidBlock block;
+    block.shape.box = {sph::Vec3(0, 0, 0), sph::Vec3(L, L, L)};
+    s.fluidBlocks.push_back(block);
+    s.fluid.viscosity = 0.01f;
+    s.fluid.speedOfSound = 10.0f * std::sqrt(2.0f * 9.81f * L); // ~10 x the fastest flow
+    if (gamma > 0) {
+        s.fluid.surfaceTensionModel = sph::SurfaceTensionModel::Akinci2013;
+        s.fluid.surfaceTension = static_cast<float>(gamma);
+    }
+    s.time.maxTimeStep = 1.0f;
+
+    const auto t0 = std::chrono::steady_clock::now();
+    sph::Simulation sim(s);
+    const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
+    long taken = 0;
+    double simulated = 0.0;
+    while (simulate > 0 ? simulated < simulate : taken < steps) {
+        simulated += sim.step(1e9);
+        ++taken;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    std::printf("{\"fluidParticles\":%zu,\"boundaryParticles\":%zu,\"spacing\":%g,"
+                "\"surfaceTension\":%g,\"threads\":%d,\"steps\":%ld,\"simulatedSeconds\":%.6g,"
+                "\"wallSeconds\":%.4g,\"setupSeconds\":%.3g,\"particleStepsPerSecond\":%.4g,"
+                "\"wallPerSimulatedSecond\":%.4g,\"meanTimeStep\":%.4g}\n",
+                sim.fluid().size(), sim.boundary().size(), spacing, gamma,
+                tbb::info::default_concurrency(), taken, simulated, wall, setup,
+                taken * double(sim.fluid().size()) / wall, wall / simulated, simulated / taken);
+    return 0;
+}
