@@ -6,3 +6,12 @@ target_compile_definitions(test_scene_reader PRIVATE
     SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
     SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_scene_reader)
+# --- solver unit tests: kernels, neighbour grid, sampling, time step, forces, conservation,
+# determinism (one executable per file) ---
+foreach(unit Kernels NeighborGrid Sampling TimeStep Forces Conservation Determinism)
+    string(TOLOWER "${unit}" lower)
+    set(target "test_solver_${lower}")
+    add_executable(${target} Test${unit}.cc)
+    target_link_libraries(${target} PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
+    gtest_discover_tests(${target})
+endforeach()

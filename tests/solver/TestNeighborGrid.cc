@@ -1,0 +1,182 @@
+// Tests of the uniform-grid neighbour search (solver/NeighborGrid.h): the sort is a stable
+// permutation by cell, and after reordering, buildLists gives exactly the brute-force
+// neighbours of every query, in increasing index order, also for points outside the grid's
+// domain (clamped into the border cells) and for queries that are not points.
+
+#include "solver/NeighborGrid.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+using namespace sph;
+
+namespace {
+
+std::vector<Vec3> randomPoints(std::size_t n, const Box& box, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<Vec3> out(n);
+    for (Vec3& p : out)
+        for (int a = 0; a < 3; ++a)
+            p[a] = std::uniform_real_distribution<float>(box.min[a], box.max[a])(rng);
+    return out;
+}
+
+std::vector<std::uint32_t> listOf(const NeighborLists& lists, std::size_t i) {
+    return {lists.data(i), lists.data(i) + lists.count(i)};
+}
+
+/// Sorts `points` with `grid`, checks the permutation, returns the reordered points.
+std::vector<Vec3> sortAndReorder(NeighborGrid& grid, const std::vector<Vec3>& points) {
+    std::vector<std::uint32_t> order;
+    grid.sort(points, order);
+    EXPECT_EQ(order.size(), points.size());
+    std::vector<std::uint32_t> seen(order);
+    std::sort(seen.begin(), seen.end());
+    for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], i) << "not a permutation";
+    std::vector<Vec3> sorted(points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = points[order[i]];
+    return sorted;
+}
+
+void expectListsEqualBruteForce(const NeighborGrid& grid, const std::vector<Vec3>& queries,
+                                const std::vector<Vec3>& sorted, float radius) {
+    NeighborLists lists;
+    grid.buildLists(queries, sorted, radius, lists);
+    ASSERT_EQ(lists.size(), queries.size());
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+        const std::vector<std::uint32_t> got = listOf(lists, i);
+        const std::vector<std::uint32_t> want = NeighborGrid::bruteForce(queries[i], sorted, radius);
+        // bruteForce is in index order, so equal vectors = equal sets in increasing order.
+        EXPECT_TRUE(std::is_sorted(got.begin(), got.end())) << "query " << i;
+        EXPECT_EQ(got, want) << "query " << i;
+        pairs += want.size();
+    }
+    EXPECT_EQ(lists.pairs(), pairs);
+}
+
+} // namespace
+
+TEST(NeighborGrid, CellCount) {
+    // 1 x 0.5 x 0.25 with cells of 0.1: 10 x 5 x 3 (0.25 / 0.1 rounds up).
+    EXPECT_EQ(NeighborGrid(Box{Vec3(0, 0, 0), Vec3(1, 0.5f, 0.25f)}, 0.1f).cellCount(), 150u);
+    // Exact multiples: 4 x 2 x 2.
+    EXPECT_EQ(NeighborGrid(Box{Vec3(-1, -1, -1), Vec3(1, 0, 0)}, 0.5f).cellCount(), 16u);
+    // A flat or inverted domain still has one cell per axis.
+    EXPECT_EQ(NeighborGrid(Box{Vec3(0, 0, 0), Vec3(0, 0, 0)}, 0.1f).cellCount(), 1u);
+    EXPECT_EQ(NeighborGrid(Box{Vec3(1, 1, 1), Vec3(0, 0, 0)}, 0.1f).cellCount(), 1u);
+    EXPECT_THROW(NeighborGrid(Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, 0.0f), std::invalid_argument);
+    EXPECT_THROW(NeighborGrid(Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, -1.0f), std::invalid_argument);
+    EXPECT_THROW(NeighborGrid(Box{Vec3(0, 0, 0), Vec3(1000, 1000, 1000)}, 0.001f),
+                 std::length_error);
+}
+
+TEST(NeighborGrid, SortIsStableByCell) {
+    // Cells of size 1 over [0, 3) x [0, 1) x [0, 1): cell = floor(x). Points outside are
+    // clamped into the first and last cells.
+    NeighborGrid grid(Box{Vec3(0, 0, 0), Vec3(3, 1, 1)}, 1.0f);
+    ASSERT_EQ(grid.cellCount(), 3u);
+    const std::vector<Vec3> points = {Vec3(2.5f, 0.5f, 0.5f), Vec3(0.2f, 0.5f, 0.5f),
+                                      Vec3(1.5f, 0.5f, 0.5f), Vec3(-4.0f, 0.5f, 0.5f),
+                                      Vec3(9.0f, 0.5f, 0.5f), Vec3(0.7f, 0.1f, 0.9f)};
+    std::vector<std::uint32_t> order;
+    grid.sort(points, order);
+    // cell 0: points 1, 3, 5 (in input order); cell 1: 2; cell 2: 0, 4.
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{1, 3, 5, 2, 0, 4}));
+}
+
+TEST(NeighborGrid, ListsEqualBruteForce) {
+    const Box domain{Vec3(0, 0, 0), Vec3(1.0f, 0.6f, 0.4f)};
+    const float h = 0.1f;
+    // Points in a box a bit larger than the domain: some are clamped into border cells.
+    const Box spread{Vec3(-0.15f, -0.2f, -0.1f), Vec3(1.2f, 0.75f, 0.5f)};
+    std::vector<Vec3> points = randomPoints(3000, spread, 12345u);
+    // Plus a few far outside, and exact duplicates.
+    points.push_back(Vec3(-5, 0.3f, 0.2f));
+    points.push_back(Vec3(-5.05f, 0.3f, 0.2f));
+    points.push_back(Vec3(0.5f, 40, -7));
+    points.push_back(points[17]);
+    points.push_back(points[17]);
+    NeighborGrid grid(domain, h);
+    const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+    // Queries = the points themselves (each finds itself), with radius h and smaller.
+    expectListsEqualBruteForce(grid, sorted, sorted, h);
+    expectListsEqualBruteForce(grid, sorted, sorted, 0.5f * h);
+    // Other queries, also outside the domain.
+    expectListsEqualBruteForce(grid, randomPoints(500, spread, 777u), sorted, h);
+    NeighborLists lists;
+    grid.buildLists(sorted, sorted, h, lists);
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+        const std::vector<std::uint32_t> l = listOf(lists, i);
+        EXPECT_TRUE(std::binary_search(l.begin(), l.end(), std::uint32_t(i))) << i;
+    }
+    // The far-away pair finds each other and nothing else.
+    const auto far = std::find_if(sorted.begin(), sorted.end(),
+                                  [](const Vec3& p) { return p.x() == -5.0f; });
+    ASSERT_NE(far, sorted.end());
+    EXPECT_EQ(lists.count(std::size_t(far - sorted.begin())), 2u);
+}
+
+TEST(NeighborGrid, ListsEqualBruteForceAfterResort) {
+    // The grid is re-sorted every sub-step: sort the reordered points again after moving them.
+    const Box domain{Vec3(-0.5f, -0.5f, -0.5f), Vec3(0.5f, 0.5f, 0.5f)};
+    NeighborGrid grid(domain, 0.08f);
+    std::vector<Vec3> points = sortAndReorder(grid, randomPoints(2000, domain, 99u));
+    const std::vector<Vec3> shift = randomPoints(points.size(), Box{Vec3::Constant(-0.05f),
+                                                                    Vec3::Constant(0.05f)}, 5u);
+    for (std::size_t i = 0; i < points.size(); ++i) points[i] += shift[i];
+    const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+    expectListsEqualBruteForce(grid, sorted, sorted, 0.08f);
+}
+
+TEST(NeighborGrid, EmptyInput) {
+    NeighborGrid grid(Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, 0.1f);
+    std::vector<std::uint32_t> order{7, 8};
+    grid.sort({}, order);
+    EXPECT_TRUE(order.empty());
+    NeighborLists lists;
+    grid.buildLists({}, {}, 0.1f, lists);
+    EXPECT_EQ(lists.size(), 0u);
+    EXPECT_EQ(lists.pairs(), 0u);
+    // Queries against no points: every list is empty.
+    grid.buildLists(randomPoints(300, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, 3u), {}, 0.1f, lists);
+    ASSERT_EQ(lists.size(), 300u);
+    for (std::size_t i = 0; i < lists.size(); ++i) EXPECT_EQ(lists.count(i), 0u);
+    EXPECT_EQ(lists.pairs(), 0u);
+    // Reusing lists for fewer queries shrinks them.
+    grid.buildLists({Vec3(0.5f, 0.5f, 0.5f)}, {}, 0.1f, lists);
+    EXPECT_EQ(lists.size(), 1u);
+    EXPECT_TRUE(NeighborGrid::bruteForce(Vec3(0, 0, 0), {}, 1.0f).empty());
+}
+
+TEST(NeighborGrid, HandBuiltNeighbours) {
+    // Four points on a line, 0.06 apart, radius 0.1: each sees itself and its direct
+    // neighbours only (0.12 > 0.1). Strict inequality: a point exactly at the radius is out.
+    NeighborGrid grid(Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, 0.1f);
+    const std::vector<Vec3> points = {Vec3(0.10f, 0.5f, 0.5f), Vec3(0.16f, 0.5f, 0.5f),
+                                      Vec3(0.22f, 0.5f, 0.5f), Vec3(0.28f, 0.5f, 0.5f),
+                                      Vec3(0.5f, 0.5f, 0.5f), Vec3(0.5f, 0.5f, 0.75f)};
+    const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+    NeighborLists lists;
+    grid.buildLists(sorted, sorted, 0.1f, lists);
+    std::vector<std::size_t> counts;
+    for (std::size_t i = 0; i < sorted.size(); ++i) counts.push_back(lists.count(i));
+    std::vector<std::size_t> want(sorted.size());
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+        const float x = sorted[i].x();
+        want[i] = x > 0.4f ? 1 : (x < 0.12f || x > 0.26f ? 2 : 3);
+    }
+    EXPECT_EQ(counts, want);
+    // Radius 0.25 exactly: the two points 0.25 apart in z do not see each other.
+    const std::vector<Vec3> two = {Vec3(0.5f, 0.5f, 0.5f), Vec3(0.5f, 0.5f, 0.75f)};
+    NeighborGrid coarse(Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, 0.25f);
+    const std::vector<Vec3> s2 = sortAndReorder(coarse, two);
+    coarse.buildLists(s2, s2, 0.25f, lists);
+    EXPECT_EQ(lists.count(0), 1u);
+    EXPECT_EQ(lists.count(1), 1u);
+}

@@ -1,0 +1,265 @@
+// Tests of the initial particle placement (solver/Sampling.h): fluid blocks on the lattice
+// x = container.min + (i + 1/2) d (exact positions and counts, union of overlapping blocks,
+// spheres, obstacles cut out, clipping to the container), boundary layers (exact counts,
+// nothing inside the container) and the estimates being upper bounds.
+
+#include "solver/Sampling.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <tuple>
+#include <vector>
+
+using namespace sph;
+
+namespace {
+
+Shape boxShape(const Vec3& lo, const Vec3& hi) {
+    Shape s;
+    s.kind = Shape::Kind::Box;
+    s.box = {lo, hi};
+    return s;
+}
+
+Shape sphereShape(const Vec3& c, float r) {
+    Shape s;
+    s.kind = Shape::Kind::Sphere;
+    s.center = c;
+    s.radius = r;
+    return s;
+}
+
+Scene makeScene(float d, const Box& container) {
+    Scene s;
+    s.particleSpacing = d;
+    s.container = container;
+    return s;
+}
+
+void addBlock(Scene& s, const Shape& shape) {
+    FluidBlock b;
+    b.shape = shape;
+    s.fluidBlocks.push_back(b);
+}
+
+/// Positions as exact tuples (for set comparisons).
+std::set<std::tuple<float, float, float>> asSet(const std::vector<Vec3>& v) {
+    std::set<std::tuple<float, float, float>> out;
+    for (const Vec3& p : v) out.emplace(p.x(), p.y(), p.z());
+    return out;
+}
+
+bool strictlyInsideBox(const Vec3& x, const Box& b, float inflate) {
+    return (x.array() > (b.min.array() - inflate)).all() &&
+           (x.array() < (b.max.array() + inflate)).all();
+}
+
+} // namespace
+
+TEST(Sampling, BoxBlockOnLattice) {
+    // A block of exactly 4d x 3d x 2d starting on a cell boundary: 24 particles at the cell
+    // centres, in z, then y, then x order.
+    const float d = 0.05f;
+    Scene s = makeScene(d, Box{Vec3(-0.2f, -0.1f, 0.0f), Vec3(0.8f, 0.6f, 0.5f)});
+    const Vec3 cmin = s.container.min;
+    const Vec3 lo = cmin + d * Vec3(2, 3, 1);
+    addBlock(s, boxShape(lo, lo + d * Vec3(4, 3, 2)));
+    const std::vector<Vec3> x = sampleFluid(s);
+    ASSERT_EQ(x.size(), 24u);
+    std::size_t n = 0;
+    for (long k = 1; k < 3; ++k)
+        for (long j = 3; j < 6; ++j)
+            for (long i = 2; i < 6; ++i, ++n) {
+                const Vec3 want = cmin + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
+                EXPECT_NEAR((x[n] - want).norm(), 0.0f, 1e-6f) << "particle " << n;
+            }
+    EXPECT_GE(estimateFluidParticles(s), 24.0);
+}
+
+TEST(Sampling, OffLatticeBlockKeepsCellCentres) {
+    // A block of 4d x 3d x 2d not aligned with the lattice still holds 24 cell centres.
+    const float d = 0.04f;
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    const Vec3 lo(0.111f, 0.207f, 0.333f);
+    addBlock(s, boxShape(lo, lo + d * Vec3(4, 3, 2)));
+    const std::vector<Vec3> x = sampleFluid(s);
+    EXPECT_EQ(x.size(), 24u);
+    for (const Vec3& p : x) {
+        EXPECT_TRUE((p.array() >= lo.array()).all() && (p.array() < (lo + d * Vec3(4, 3, 2)).array()).all());
+        // On the lattice: (p - cmin) / d - 1/2 is an integer.
+        for (int a = 0; a < 3; ++a) {
+            const float q = p[a] / d - 0.5f;
+            EXPECT_NEAR(q, std::round(q), 1e-4f);
+        }
+    }
+}
+
+TEST(Sampling, OverlappingBlocksAreNotDuplicated) {
+    const float d = 0.05f;
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    // [0, 6d)^3 and [2d, 8d)^3: 216 + 216 - 64 (the overlap [2d, 6d)^3) = 368.
+    addBlock(s, boxShape(Vec3::Zero(), Vec3::Constant(6 * d)));
+    addBlock(s, boxShape(Vec3::Constant(2 * d), Vec3::Constant(8 * d)));
+    // The same block twice adds nothing.
+    addBlock(s, boxShape(Vec3::Zero(), Vec3::Constant(6 * d)));
+    const std::vector<Vec3> x = sampleFluid(s);
+    EXPECT_EQ(x.size(), 368u);
+    EXPECT_EQ(asSet(x).size(), x.size());
+    EXPECT_GE(estimateFluidParticles(s), 368.0);
+}
+
+TEST(Sampling, BlocksAreClippedToTheContainer) {
+    const float d = 0.05f;
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(0.2f, 0.3f, 0.25f)});
+    // A block much larger than the container fills it: 4 x 6 x 5 cells.
+    addBlock(s, boxShape(Vec3::Constant(-1), Vec3::Constant(2)));
+    const std::vector<Vec3> x = sampleFluid(s);
+    EXPECT_EQ(x.size(), 120u);
+    for (const Vec3& p : x) EXPECT_TRUE(strictlyInsideBox(p, s.container, 0.0f));
+    // A block entirely outside gives nothing.
+    Scene out = makeScene(d, s.container);
+    addBlock(out, boxShape(Vec3(0.5f, 0, 0), Vec3(0.9f, 0.2f, 0.2f)));
+    EXPECT_TRUE(sampleFluid(out).empty());
+}
+
+TEST(Sampling, SphereBlock) {
+    const float d = 0.025f, r = 0.2f; // r = 8 d
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    const Vec3 c(0.5f, 0.45f, 0.52f);
+    addBlock(s, sphereShape(c, r));
+    const std::vector<Vec3> x = sampleFluid(s);
+    const double want = 4.0 / 3.0 * 3.14159265358979 * std::pow(r / d, 3.0); // 2144.7
+    EXPECT_NEAR(double(x.size()), want, 0.03 * want);
+    for (const Vec3& p : x) EXPECT_LT((p - c).norm(), r);
+    EXPECT_EQ(asSet(x).size(), x.size());
+    EXPECT_GE(estimateFluidParticles(s), double(x.size()));
+}
+
+TEST(Sampling, ObstaclesAreCutOut) {
+    const float d = 0.05f;
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    addBlock(s, boxShape(Vec3::Zero(), Vec3::Constant(0.5f))); // 10^3 = 1000 particles
+    // A box obstacle: inflated by d/2 it covers the centres 0.225 and 0.275 per axis: -8.
+    s.obstacles.push_back(boxShape(Vec3::Constant(0.21f), Vec3::Constant(0.29f)));
+    EXPECT_EQ(sampleFluid(s).size(), 992u);
+    // Plus a sphere obstacle: compare with a brute-force count over the lattice.
+    const Shape ball = sphereShape(Vec3(0.1f, 0.4f, 0.3f), 0.12f);
+    s.obstacles.push_back(ball);
+    const std::vector<Vec3> x = sampleFluid(s);
+    std::size_t want = 0;
+    for (int k = 0; k < 10; ++k)
+        for (int j = 0; j < 10; ++j)
+            for (int i = 0; i < 10; ++i) {
+                const Vec3 p = d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
+                const bool inBox = strictlyInsideBox(p, s.obstacles[0].box, 0.5f * d);
+                const bool inBall = (p - ball.center).norm() < ball.radius + 0.5f * d;
+                if (!inBox && !inBall) ++want;
+            }
+    EXPECT_LT(want, 992u - 20u); // the sphere really removes particles
+    EXPECT_EQ(x.size(), want);
+    for (const Vec3& p : x) {
+        EXPECT_FALSE(strictlyInsideBox(p, s.obstacles[0].box, 0.0f));
+        EXPECT_GE((p - ball.center).norm(), ball.radius);
+    }
+}
+
+TEST(Sampling, BoundaryLayers) {
+    Scene s = makeScene(0.05f, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    s.kernelRadiusFactor = 2.0f;
+    EXPECT_EQ(boundaryLayers(s), 2);
+    s.kernelRadiusFactor = 1.2f;
+    EXPECT_EQ(boundaryLayers(s), 2);
+    s.kernelRadiusFactor = 2.5f;
+    EXPECT_EQ(boundaryLayers(s), 3);
+    s.kernelRadiusFactor = 1.0f;
+    EXPECT_EQ(boundaryLayers(s), 1);
+    s.kernelRadiusFactor = 3.0f;
+    EXPECT_EQ(boundaryLayers(s), 3);
+}
+
+TEST(Sampling, ContainerBoundaryCount) {
+    // A container of 4 x 3 x 2 cells: (4 + 2L)(3 + 2L)(2 + 2L) - 24 particles for L layers.
+    const float d = 0.05f;
+    const Box c{Vec3(0.1f, -0.05f, 0.3f), Vec3(0.1f + 4 * d, -0.05f + 3 * d, 0.3f + 2 * d)};
+    for (float factor : {1.0f, 2.0f, 2.5f}) {
+        Scene s = makeScene(d, c);
+        s.kernelRadiusFactor = factor;
+        const long layers = boundaryLayers(s);
+        const std::vector<Vec3> x = sampleBoundary(s);
+        const long want = (4 + 2 * layers) * (3 + 2 * layers) * (2 + 2 * layers) - 24;
+        EXPECT_EQ(long(x.size()), want) << "factor " << factor;
+        EXPECT_EQ(estimateBoundaryParticles(s), double(want)) << "factor " << factor;
+        EXPECT_EQ(asSet(x).size(), x.size()) << "duplicates";
+        const float reach = layers * d;
+        for (const Vec3& p : x) {
+            // Outside the container, within `layers` spacings of it.
+            EXPECT_FALSE((p.array() >= c.min.array()).all() && (p.array() <= c.max.array()).all())
+                << p.transpose();
+            EXPECT_TRUE(strictlyInsideBox(p, c, reach)) << p.transpose();
+        }
+    }
+}
+
+TEST(Sampling, ObstacleBoundaryShell) {
+    // A box obstacle of 8 cells per axis, 2 layers: lattice points inside it but not deeper
+    // than 2 d: 8^3 - 4^3 = 448 on top of the container's walls.
+    const float d = 0.05f;
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    const std::size_t walls = sampleBoundary(s).size();
+    EXPECT_EQ(double(walls), estimateBoundaryParticles(s));
+    s.obstacles.push_back(boxShape(Vec3::Constant(0.3f), Vec3::Constant(0.7f)));
+    const std::vector<Vec3> x = sampleBoundary(s);
+    EXPECT_EQ(x.size(), walls + 448u);
+    for (std::size_t i = walls; i < x.size(); ++i) {
+        EXPECT_TRUE(strictlyInsideBox(x[i], s.obstacles[0].box, 0.0f));
+        EXPECT_FALSE(strictlyInsideBox(x[i], s.obstacles[0].box, -2 * d));
+    }
+    EXPECT_GE(estimateBoundaryParticles(s), double(x.size()));
+    // A sphere obstacle: a shell of thickness 2 d inside its surface.
+    const Shape ball = sphereShape(Vec3(0.5f, 0.5f, 0.5f), 0.2f);
+    s.obstacles = {ball};
+    const std::vector<Vec3> y = sampleBoundary(s);
+    ASSERT_GT(y.size(), walls);
+    for (std::size_t i = walls; i < y.size(); ++i) {
+        const float r = (y[i] - ball.center).norm();
+        EXPECT_LT(r, ball.radius);
+        EXPECT_GE(r, ball.radius - 2 * d - 1e-6f);
+    }
+    EXPECT_GE(estimateBoundaryParticles(s), double(y.size()));
+}
+
+TEST(Sampling, EstimatesAreUpperBounds) {
+    // Random small scenes (fixed seed): blocks and obstacles of random shape, size and
+    // position, also on lattice-aligned coordinates and partly outside the container.
+    std::mt19937 rng(2024u);
+    auto uni = [&](float a, float b) { return std::uniform_real_distribution<float>(a, b)(rng); };
+    for (int trial = 0; trial < 150; ++trial) {
+        const float d = trial % 3 == 0 ? 0.05f : uni(0.02f, 0.06f);
+        const Vec3 cmin(uni(-0.3f, 0.3f), uni(-0.3f, 0.3f), uni(-0.3f, 0.3f));
+        const Vec3 size(uni(0.1f, 0.5f), uni(0.1f, 0.5f), uni(0.1f, 0.5f));
+        Scene s = makeScene(d, Box{cmin, cmin + size});
+        s.kernelRadiusFactor = uni(1.0f, 3.0f);
+        auto randomShape = [&]() {
+            Vec3 lo = cmin + Vec3(uni(-0.1f, 0.4f), uni(-0.1f, 0.4f), uni(-0.1f, 0.4f));
+            Vec3 ext(uni(0.0f, 0.3f), uni(0.0f, 0.3f), uni(0.0f, 0.3f));
+            if (trial % 2 == 0) { // on lattice cell centres or faces
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = cmin[a] + d * (std::round((lo[a] - cmin[a]) / d) + 0.5f * (trial % 4 == 0));
+                    ext[a] = d * std::round(ext[a] / d);
+                }
+            }
+            if (rng() % 2) return boxShape(lo, lo + ext);
+            return sphereShape(lo, 0.5f * ext.maxCoeff());
+        };
+        const int blocks = 1 + int(rng() % 3), obstacles = int(rng() % 3);
+        for (int b = 0; b < blocks; ++b) addBlock(s, randomShape());
+        for (int o = 0; o < obstacles; ++o) s.obstacles.push_back(randomShape());
+        const std::size_t fluid = sampleFluid(s).size(), boundary = sampleBoundary(s).size();
+        EXPECT_GE(estimateFluidParticles(s), double(fluid)) << "trial " << trial;
+        EXPECT_GE(estimateBoundaryParticles(s), double(boundary)) << "trial " << trial;
+    }
+}
