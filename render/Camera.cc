@@ -12,21 +12,24 @@ namespace render {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-float radians(float degrees) { return degrees * kPi / 180.0f; }
-float degrees(float radians) { return radians * 180.0f / kPi; }
+float radians(float degrees) {
+    return degrees * kPi / 180.0f;
+}
+float degrees(float radians) {
+    return radians * 180.0f / kPi;
+}
 constexpr float kMaxElevation = 89.0f;
 
 } // namespace
 
-Eigen::Vector3f Camera::eye() const
-{
+Eigen::Vector3f Camera::eye() const {
     const float az = radians(azimuth), el = radians(elevation);
-    const Eigen::Vector3f dir(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+    const Eigen::Vector3f dir(std::cos(el) * std::sin(az), std::sin(el),
+                              std::cos(el) * std::cos(az));
     return target + distance * dir;
 }
 
-Eigen::Matrix4f Camera::view() const
-{
+Eigen::Matrix4f Camera::view() const {
     const Eigen::Vector3f e = eye();
     const Eigen::Vector3f f = (target - e).normalized();
     const Eigen::Vector3f s = f.cross(Eigen::Vector3f::UnitY()).normalized();
@@ -41,9 +44,9 @@ Eigen::Matrix4f Camera::view() const
     return m;
 }
 
-Eigen::Matrix4f Camera::projection(float aspect) const
-{
-    const float nearPlane = std::max(1e-4f, std::max(distance - 4.0f * sceneRadius, distance * 0.01f));
+Eigen::Matrix4f Camera::projection(float aspect) const {
+    const float nearPlane =
+        std::max(1e-4f, std::max(distance - 4.0f * sceneRadius, distance * 0.01f));
     const float farPlane = distance + 8.0f * sceneRadius;
     const float t = 1.0f / std::tan(radians(fovY) * 0.5f);
     Eigen::Matrix4f m = Eigen::Matrix4f::Zero();
@@ -55,10 +58,9 @@ Eigen::Matrix4f Camera::projection(float aspect) const
     return m;
 }
 
-Eigen::Vector2f Camera::project(const Eigen::Vector3f& p, int width, int height) const
-{
-    const Eigen::Vector4f clip =
-        projection(float(width) / float(height)) * view() * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
+Eigen::Vector2f Camera::project(const Eigen::Vector3f& p, int width, int height) const {
+    const Eigen::Vector4f clip = projection(float(width) / float(height)) * view() *
+                                 Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
     if (clip.w() <= 0.0f) {
         return Eigen::Vector2f::Constant(std::numeric_limits<float>::quiet_NaN());
     }
@@ -66,9 +68,9 @@ Eigen::Vector2f Camera::project(const Eigen::Vector3f& p, int width, int height)
     return Eigen::Vector2f((x + 1.0f) * 0.5f * float(width), (1.0f - y) * 0.5f * float(height));
 }
 
-void Camera::frame(const Bounds& bounds, float aspect)
-{
-    if (bounds.empty()) return;
+void Camera::frame(const Bounds& bounds, float aspect) {
+    if (bounds.empty())
+        return;
     target = bounds.center();
     sceneRadius = std::max(bounds.radius(), 1e-3f);
     const float halfY = radians(fovY) * 0.5f;
@@ -76,8 +78,7 @@ void Camera::frame(const Bounds& bounds, float aspect)
     distance = 1.05f * sceneRadius / std::sin(std::min(halfX, halfY));
 }
 
-void Camera::lookAt(const Eigen::Vector3f& eyePosition, const Eigen::Vector3f& targetPosition)
-{
+void Camera::lookAt(const Eigen::Vector3f& eyePosition, const Eigen::Vector3f& targetPosition) {
     target = targetPosition;
     const Eigen::Vector3f d = eyePosition - targetPosition;
     distance = std::max(d.norm(), 1e-6f);
@@ -86,21 +87,18 @@ void Camera::lookAt(const Eigen::Vector3f& eyePosition, const Eigen::Vector3f& t
     azimuth = degrees(std::atan2(d.x(), d.z()));
 }
 
-void Camera::orbit(float deltaAzimuth, float deltaElevation)
-{
+void Camera::orbit(float deltaAzimuth, float deltaElevation) {
     azimuth = std::fmod(azimuth + deltaAzimuth, 360.0f);
     elevation = std::clamp(elevation + deltaElevation, -kMaxElevation, kMaxElevation);
 }
 
-void Camera::zoom(float factor)
-{
+void Camera::zoom(float factor) {
     if (factor > 0.0f && std::isfinite(factor)) {
         distance = std::clamp(distance * factor, 1e-3f * sceneRadius, 100.0f * sceneRadius);
     }
 }
 
-void Camera::pan(float dx, float dy)
-{
+void Camera::pan(float dx, float dy) {
     const Eigen::Matrix4f v = view();
     const Eigen::Vector3f right = v.block<1, 3>(0, 0).transpose();
     const Eigen::Vector3f up = v.block<1, 3>(1, 0).transpose();

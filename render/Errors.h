@@ -41,13 +41,15 @@ public:
 /// An image that cannot be written or read.
 class ImageError : public RenderError {
 public:
-    ImageError(const std::string& file, const std::string& what) : RenderError(file + ": " + what) {}
+    ImageError(const std::string& file, const std::string& what)
+        : RenderError(file + ": " + what) {}
 };
 
 /// ffmpeg missing or failing while making a video.
 class VideoError : public RenderError {
 public:
-    VideoError(const std::string& file, const std::string& what) : RenderError(file + ": " + what) {}
+    VideoError(const std::string& file, const std::string& what)
+        : RenderError(file + ": " + what) {}
 };
 
 } // namespace render

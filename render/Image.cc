@@ -15,8 +15,7 @@ namespace fs = std::filesystem;
 namespace sph {
 namespace render {
 
-void writePng(const std::string& path, const Image& image)
-{
+void writePng(const std::string& path, const Image& image) {
     if (image.width <= 0 || image.height <= 0 ||
         image.pixels.size() != size_t(image.width) * size_t(image.height) * 4) {
         throw ImageError(path, "cannot write an empty or malformed image");
@@ -47,8 +46,7 @@ void writePng(const std::string& path, const Image& image)
     }
 }
 
-Image readPng(const std::string& path)
-{
+Image readPng(const std::string& path) {
     png_image png;
     std::memset(&png, 0, sizeof(png));
     png.version = PNG_IMAGE_VERSION;

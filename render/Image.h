@@ -18,8 +18,7 @@ struct Image {
     Image(int w, int h) : width(w), height(h), pixels(size_t(w) * size_t(h) * 4, 0) {}
     /// Address of pixel (x, y), y counted from the top.
     uint8_t* at(int x, int y) { return &pixels[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
-    const uint8_t* at(int x, int y) const
-    {
+    const uint8_t* at(int x, int y) const {
         return &pixels[(size_t(y) * size_t(width) + size_t(x)) * 4];
     }
 };

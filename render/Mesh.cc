@@ -17,8 +17,7 @@ namespace render {
 
 namespace {
 
-void appendMesh(const aiMesh& in, Mesh& out, const std::string& path)
-{
+void appendMesh(const aiMesh& in, Mesh& out, const std::string& path) {
     const uint32_t base = static_cast<uint32_t>(out.vertexCount());
     for (unsigned i = 0; i < in.mNumVertices; ++i) {
         const aiVector3D& p = in.mVertices[i];
@@ -31,13 +30,15 @@ void appendMesh(const aiMesh& in, Mesh& out, const std::string& path)
             const aiVector3D& m = in.mNormals[i];
             const Eigen::Vector3f v(m.x, m.y, m.z);
             const float len = v.norm();
-            if (std::isfinite(len) && len > 0.0f) n = v / len;
+            if (std::isfinite(len) && len > 0.0f)
+                n = v / len;
         }
         out.normals.insert(out.normals.end(), {n.x(), n.y(), n.z()});
     }
     for (unsigned f = 0; f < in.mNumFaces; ++f) {
         const aiFace& face = in.mFaces[f];
-        if (face.mNumIndices != 3) continue; // points and lines left by triangulation
+        if (face.mNumIndices != 3)
+            continue; // points and lines left by triangulation
         for (unsigned k = 0; k < 3; ++k) {
             if (face.mIndices[k] >= in.mNumVertices) {
                 throw MeshError(path, "face " + std::to_string(f) + ": index out of range");
@@ -49,8 +50,7 @@ void appendMesh(const aiMesh& in, Mesh& out, const std::string& path)
 
 } // namespace
 
-void computeNormals(Mesh& mesh, bool keepGiven)
-{
+void computeNormals(Mesh& mesh, bool keepGiven) {
     const size_t n = mesh.vertexCount();
     mesh.normals.resize(n * 3, 0.0f);
     std::vector<bool> given(n, false);
@@ -76,36 +76,39 @@ void computeNormals(Mesh& mesh, bool keepGiven)
         sum[c] += f;
     }
     for (size_t i = 0; i < n; ++i) {
-        if (given[i]) continue;
+        if (given[i])
+            continue;
         const float len = sum[i].norm();
-        const Eigen::Vector3f v = len > 0.0f ? Eigen::Vector3f(sum[i] / len) : Eigen::Vector3f::UnitY();
+        const Eigen::Vector3f v =
+            len > 0.0f ? Eigen::Vector3f(sum[i] / len) : Eigen::Vector3f::UnitY();
         mesh.normals[3 * i] = v.x();
         mesh.normals[3 * i + 1] = v.y();
         mesh.normals[3 * i + 2] = v.z();
     }
 }
 
-void computeBounds(Mesh& mesh)
-{
+void computeBounds(Mesh& mesh) {
     mesh.bounds = Bounds();
     for (size_t i = 0; i + 2 < mesh.positions.size(); i += 3) {
-        mesh.bounds.add(Eigen::Vector3f(mesh.positions[i], mesh.positions[i + 1],
-                                        mesh.positions[i + 2]));
+        mesh.bounds.add(
+            Eigen::Vector3f(mesh.positions[i], mesh.positions[i + 1], mesh.positions[i + 2]));
     }
 }
 
-Mesh loadMesh(const std::string& path)
-{
+Mesh loadMesh(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         throw MeshError(path, "no such file");
     }
     std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".ply") return readPly(path); // see PlyReader.h for why not assimp
+    for (char& c : ext)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".ply")
+        return readPly(path); // see PlyReader.h for why not assimp
     Assimp::Importer importer;
     // Points and lines are dropped so that only triangles reach the renderer.
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     const aiScene* scene = importer.ReadFile(
         path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_SortByPType);
     if (!scene) {

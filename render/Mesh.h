@@ -19,14 +19,12 @@ struct Bounds {
     /// True until the first point or non-empty box is added.
     bool empty() const { return min.x() > max.x(); }
     /// Grows the box to contain @a p.
-    void add(const Eigen::Vector3f& p)
-    {
+    void add(const Eigen::Vector3f& p) {
         min = min.cwiseMin(p);
         max = max.cwiseMax(p);
     }
     /// Grows the box to contain @a other (an empty @a other changes nothing).
-    void add(const Bounds& other)
-    {
+    void add(const Bounds& other) {
         if (!other.empty()) {
             add(other.min);
             add(other.max);
@@ -40,10 +38,10 @@ struct Bounds {
 
 /// Indexed triangles with one normal per vertex. Positions and normals are packed xyz.
 struct Mesh {
-    std::vector<float> positions;   ///< 3 floats per vertex
-    std::vector<float> normals;     ///< 3 floats per vertex, unit length
-    std::vector<uint32_t> indices;  ///< 3 indices per triangle
-    Bounds bounds;                  ///< bounds of the positions
+    std::vector<float> positions;  ///< 3 floats per vertex
+    std::vector<float> normals;    ///< 3 floats per vertex, unit length
+    std::vector<uint32_t> indices; ///< 3 indices per triangle
+    Bounds bounds;                 ///< bounds of the positions
 
     /// Number of vertices.
     size_t vertexCount() const { return positions.size() / 3; }

@@ -9,8 +9,7 @@
 namespace sph {
 namespace render {
 
-std::pair<int, int> parseSize(const std::string& text, const std::string& option)
-{
+std::pair<int, int> parseSize(const std::string& text, const std::string& option) {
     const size_t x = text.find_first_of("xX");
     const auto parsePart = [&](const std::string& part) {
         char* end = nullptr;
@@ -28,15 +27,14 @@ std::pair<int, int> parseSize(const std::string& text, const std::string& option
     return {parsePart(text.substr(0, x)), parsePart(text.substr(x + 1))};
 }
 
-std::vector<float> parseNumbers(const std::string& text, const std::string& option,
-                                size_t minCount, size_t maxCount)
-{
+std::vector<float> parseNumbers(const std::string& text, const std::string& option, size_t minCount,
+                                size_t maxCount) {
     std::vector<float> values;
     size_t begin = 0;
     while (true) {
         const size_t comma = text.find(',', begin);
-        const std::string part = text.substr(begin, comma == std::string::npos ? std::string::npos
-                                                                              : comma - begin);
+        const std::string part =
+            text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
         char* end = nullptr;
         errno = 0;
         const float value = std::strtof(part.c_str(), &end);
@@ -44,21 +42,21 @@ std::vector<float> parseNumbers(const std::string& text, const std::string& opti
             throw RenderError(option + ": '" + text + "': '" + part + "' is not a number");
         }
         values.push_back(value);
-        if (comma == std::string::npos) break;
+        if (comma == std::string::npos)
+            break;
         begin = comma + 1;
     }
     if (values.size() < minCount || values.size() > maxCount) {
-        const std::string count = minCount == maxCount
-                                      ? std::to_string(minCount)
-                                      : std::to_string(minCount) + " to " + std::to_string(maxCount);
+        const std::string count =
+            minCount == maxCount ? std::to_string(minCount)
+                                 : std::to_string(minCount) + " to " + std::to_string(maxCount);
         throw RenderError(option + ": '" + text + "' needs " + count +
                           " numbers separated by commas");
     }
     return values;
 }
 
-Eigen::Vector3f parseVector3(const std::string& text, const std::string& option)
-{
+Eigen::Vector3f parseVector3(const std::string& text, const std::string& option) {
     const std::vector<float> v = parseNumbers(text, option, 3, 3);
     return Eigen::Vector3f(v[0], v[1], v[2]);
 }

@@ -15,8 +15,8 @@ std::pair<int, int> parseSize(const std::string& text, const std::string& option
 
 /// "1,2.5,-3" -> {1, 2.5, -3}: between @a minCount and @a maxCount finite numbers separated by
 /// commas. @throw RenderError naming @a option otherwise.
-std::vector<float> parseNumbers(const std::string& text, const std::string& option,
-                                size_t minCount, size_t maxCount);
+std::vector<float> parseNumbers(const std::string& text, const std::string& option, size_t minCount,
+                                size_t maxCount);
 
 /// Three numbers as a vector. @throw RenderError naming @a option.
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option);

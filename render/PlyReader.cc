@@ -21,8 +21,8 @@ enum class Format { Ascii, BinaryLittle, BinaryBig };
 
 struct Property {
     std::string name;
-    int size = 0;       // bytes of the value (of each list item for lists)
-    int countSize = 0;  // bytes of the list count, 0 for a scalar
+    int size = 0;      // bytes of the value (of each list item for lists)
+    int countSize = 0; // bytes of the list count, 0 for a scalar
     bool countSigned = false;
     bool isSigned = false;
     bool isFloat = false;
@@ -35,18 +35,20 @@ struct Element {
 };
 
 /// Size in bytes of a PLY scalar type, 0 if unknown; sets @a isFloat / @a isSigned.
-int typeSize(const std::string& type, bool& isFloat, bool& isSigned)
-{
+int typeSize(const std::string& type, bool& isFloat, bool& isSigned) {
     isFloat = type == "float" || type == "float32" || type == "double" || type == "float64";
     isSigned = type == "char" || type == "int8" || type == "short" || type == "int16" ||
                type == "int" || type == "int32" || isFloat;
-    if (type == "char" || type == "int8" || type == "uchar" || type == "uint8") return 1;
-    if (type == "short" || type == "int16" || type == "ushort" || type == "uint16") return 2;
-    if (type == "int" || type == "int32" || type == "uint" || type == "uint32" ||
-        type == "float" || type == "float32") {
+    if (type == "char" || type == "int8" || type == "uchar" || type == "uint8")
+        return 1;
+    if (type == "short" || type == "int16" || type == "ushort" || type == "uint16")
+        return 2;
+    if (type == "int" || type == "int32" || type == "uint" || type == "uint32" || type == "float" ||
+        type == "float32") {
         return 4;
     }
-    if (type == "double" || type == "float64") return 8;
+    if (type == "double" || type == "float64")
+        return 8;
     return 0;
 }
 
@@ -54,15 +56,12 @@ int typeSize(const std::string& type, bool& isFloat, bool& isSigned)
 class BodyReader {
 public:
     BodyReader(const std::string& data, size_t offset, Format format, const std::string& path)
-        : mData(data), mPos(offset), mFormat(format), mPath(path)
-    {
-    }
+        : mData(data), mPos(offset), mFormat(format), mPath(path) {}
 
     /// The next value of @a size bytes (binary) or the next token (ASCII).
-    template <typename What>
-    double read(int size, bool isSigned, bool isFloat, const What& what)
-    {
-        if (mFormat == Format::Ascii) return readToken(what);
+    template <typename What> double read(int size, bool isSigned, bool isFloat, const What& what) {
+        if (mFormat == Format::Ascii)
+            return readToken(what);
         if (mData.size() - mPos < size_t(size)) {
             throw MeshError(mPath, "PLY body ends early, in " + what());
         }
@@ -92,11 +91,10 @@ public:
     }
 
     /// Skips @a count values of @a size bytes.
-    template <typename What>
-    void skip(uint64_t count, int size, const What& what)
-    {
+    template <typename What> void skip(uint64_t count, int size, const What& what) {
         if (mFormat == Format::Ascii) {
-            for (uint64_t i = 0; i < count; ++i) readToken(what);
+            for (uint64_t i = 0; i < count; ++i)
+                readToken(what);
             return;
         }
         if (count > (mData.size() - mPos) / uint64_t(size)) {
@@ -106,11 +104,11 @@ public:
     }
 
 private:
-    template <typename What>
-    double readToken(const What& what)
-    {
-        while (mPos < mData.size() && std::isspace(static_cast<unsigned char>(mData[mPos]))) ++mPos;
-        if (mPos >= mData.size()) throw MeshError(mPath, "PLY body ends early, in " + what());
+    template <typename What> double readToken(const What& what) {
+        while (mPos < mData.size() && std::isspace(static_cast<unsigned char>(mData[mPos])))
+            ++mPos;
+        if (mPos >= mData.size())
+            throw MeshError(mPath, "PLY body ends early, in " + what());
         const char* begin = mData.c_str() + mPos;
         char* end = nullptr;
         const double value = std::strtod(begin, &end);
@@ -129,20 +127,30 @@ private:
 
 } // namespace
 
-Mesh readPly(const std::string& path)
-{
+Mesh readPly(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw MeshError(path, "cannot open the file");
-    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in)
+        throw MeshError(path, "cannot open the file");
+    in.seekg(0, std::ios::end);
+    const std::streamoff length = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (length < 0)
+        throw MeshError(path, "cannot read the file");
+    std::string data(size_t(length), '\0');
+    if (!in.read(data.data(), length))
+        throw MeshError(path, "cannot read the file");
 
     // Header: lines up to "end_header".
     size_t pos = 0;
     const auto nextLine = [&](std::string& line) {
-        if (pos >= data.size()) return false;
+        if (pos >= data.size())
+            return false;
         size_t end = data.find('\n', pos);
-        if (end == std::string::npos) end = data.size();
+        if (end == std::string::npos)
+            end = data.size();
         line = data.substr(pos, end - pos);
-        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
         pos = end + 1;
         return true;
     };
@@ -164,14 +172,19 @@ Mesh readPly(const std::string& path)
             ended = true;
             break;
         }
-        if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+        if (keyword.empty() || keyword == "comment" || keyword == "obj_info")
+            continue;
         if (keyword == "format") {
             std::string name;
             words >> name;
-            if (name == "ascii") format = Format::Ascii;
-            else if (name == "binary_little_endian") format = Format::BinaryLittle;
-            else if (name == "binary_big_endian") format = Format::BinaryBig;
-            else throw MeshError(path, where + ": unknown format '" + name + "'");
+            if (name == "ascii")
+                format = Format::Ascii;
+            else if (name == "binary_little_endian")
+                format = Format::BinaryLittle;
+            else if (name == "binary_big_endian")
+                format = Format::BinaryBig;
+            else
+                throw MeshError(path, where + ": unknown format '" + name + "'");
             haveFormat = true;
         } else if (keyword == "element") {
             Element element;
@@ -183,7 +196,8 @@ Mesh readPly(const std::string& path)
             element.count = uint64_t(count);
             elements.push_back(element);
         } else if (keyword == "property") {
-            if (elements.empty()) throw MeshError(path, where + ": property before any element");
+            if (elements.empty())
+                throw MeshError(path, where + ": property before any element");
             Property property;
             std::string type;
             words >> type;
@@ -199,27 +213,33 @@ Mesh readPly(const std::string& path)
             } else {
                 words >> property.name;
                 property.size = typeSize(type, property.isFloat, property.isSigned);
-                if (!property.size) throw MeshError(path, where + ": unknown type '" + type + "'");
+                if (!property.size)
+                    throw MeshError(path, where + ": unknown type '" + type + "'");
             }
-            if (property.name.empty()) throw MeshError(path, where + ": property without a name");
+            if (property.name.empty())
+                throw MeshError(path, where + ": property without a name");
             elements.back().properties.push_back(property);
         } else {
             throw MeshError(path, where + ": unknown keyword '" + keyword + "'");
         }
     }
-    if (!ended) throw MeshError(path, "PLY header has no end_header line");
-    if (!haveFormat) throw MeshError(path, "PLY header has no format line");
+    if (!ended)
+        throw MeshError(path, "PLY header has no end_header line");
+    if (!haveFormat)
+        throw MeshError(path, "PLY header has no format line");
 
     uint64_t vertexCount = 0;
     for (const Element& e : elements) {
-        if (e.name == "vertex") vertexCount = e.count;
+        if (e.name == "vertex")
+            vertexCount = e.count;
     }
     Mesh mesh;
     mesh.positions.reserve(size_t(vertexCount) * 3);
     bool haveNormals = false;
     BodyReader body(data, pos, format, path);
     for (const Element& e : elements) {
-        if (e.properties.empty()) continue;
+        if (e.properties.empty())
+            continue;
         const bool isVertex = e.name == "vertex", isFace = e.name == "face";
         // Where each vertex property goes: 0-2 position, 3-5 normal, -1 nowhere.
         std::vector<int> slot(e.properties.size(), -1);
@@ -238,7 +258,8 @@ Mesh readPly(const std::string& path)
                 throw MeshError(path, "PLY vertex element lacks an x, y or z property");
             }
             haveNormals = found[3] && found[4] && found[5];
-            if (haveNormals) mesh.normals.reserve(size_t(vertexCount) * 3);
+            if (haveNormals)
+                mesh.normals.reserve(size_t(vertexCount) * 3);
         }
         std::vector<uint32_t> polygon;
         for (uint64_t r = 0; r < e.count; ++r) {
@@ -258,8 +279,8 @@ Mesh readPly(const std::string& path)
                 if (count < 0 || count != std::floor(count) || count > 1e6) {
                     throw MeshError(path, "PLY body: bad list length in " + what());
                 }
-                const bool indices = isFace && (p.name == "vertex_indices" ||
-                                                p.name == "vertex_index");
+                const bool indices =
+                    isFace && (p.name == "vertex_indices" || p.name == "vertex_index");
                 if (!indices) {
                     body.skip(uint64_t(count), p.size, what);
                     continue;
@@ -282,8 +303,8 @@ Mesh readPly(const std::string& path)
             if (isVertex) {
                 for (int n = 0; n < 3; ++n) {
                     if (!std::isfinite(values[n])) {
-                        throw MeshError(path, "vertex " + std::to_string(r) +
-                                                  ": non-finite coordinate");
+                        throw MeshError(path,
+                                        "vertex " + std::to_string(r) + ": non-finite coordinate");
                     }
                 }
                 mesh.positions.insert(mesh.positions.end(), {values[0], values[1], values[2]});
@@ -293,8 +314,10 @@ Mesh readPly(const std::string& path)
             }
         }
     }
-    if (mesh.indices.empty()) return Mesh();
-    if (!haveNormals) mesh.normals.assign(mesh.positions.size(), 0.0f);
+    if (mesh.indices.empty())
+        return Mesh();
+    if (!haveNormals)
+        mesh.normals.assign(mesh.positions.size(), 0.0f);
     computeNormals(mesh, haveNormals);
     computeBounds(mesh);
     return mesh;

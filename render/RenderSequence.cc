@@ -16,8 +16,7 @@ namespace fs = std::filesystem;
 namespace sph {
 namespace render {
 
-Camera sequenceCamera(const Bounds& bounds, float aspect, const CameraOptions& options)
-{
+Camera sequenceCamera(const Bounds& bounds, float aspect, const CameraOptions& options) {
     Camera camera;
     camera.fovY = options.fovY;
     camera.azimuth = options.azimuth;
@@ -28,12 +27,15 @@ Camera sequenceCamera(const Bounds& bounds, float aspect, const CameraOptions& o
         framed.add(Eigen::Vector3f(0.5f, 0.5f, 0.5f));
     }
     camera.frame(framed, aspect);
-    if (options.target) camera.target = *options.target;
-    if (options.distance) camera.distance = *options.distance;
-    if (options.eye) camera.lookAt(*options.eye, camera.target);
+    if (options.target)
+        camera.target = *options.target;
+    if (options.distance)
+        camera.distance = *options.distance;
+    if (options.eye)
+        camera.lookAt(*options.eye, camera.target);
     // Near and far planes must still hold the whole scene seen from wherever the eye went.
-    camera.sceneRadius = std::max(framed.radius(), (camera.target - framed.center()).norm() +
-                                                       framed.radius());
+    camera.sceneRadius =
+        std::max(framed.radius(), (camera.target - framed.center()).norm() + framed.radius());
     return camera;
 }
 
@@ -44,8 +46,7 @@ struct Loaded {
     std::string error;
 };
 
-Loaded tryLoad(const std::string& path)
-{
+Loaded tryLoad(const std::string& path) {
     Loaded result;
     try {
         result.mesh = std::make_unique<Mesh>(loadMesh(path));
@@ -58,10 +59,10 @@ Loaded tryLoad(const std::string& path)
 } // namespace
 
 SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
-                                    const std::function<void(const std::string&)>& log)
-{
+                                    const std::function<void(const std::string&)>& log) {
     const auto say = [&log](const std::string& message) {
-        if (log) log(message);
+        if (log)
+            log(message);
     };
     const std::vector<FrameFile> frames = listSequence(options.inputFolder);
     if (options.width <= 0 || options.height <= 0) {
@@ -108,8 +109,8 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     Framebuffer target(options.width, options.height, options.samples);
     Renderer renderer;
     renderer.setFloor(result.bounds);
-    result.camera = sequenceCamera(result.bounds, float(options.width) / float(options.height),
-                                   options.camera);
+    result.camera =
+        sequenceCamera(result.bounds, float(options.width) / float(options.height), options.camera);
     std::unique_ptr<VideoWriter> video;
     if (!options.videoPath.empty()) {
         video = std::make_unique<VideoWriter>(options.videoPath, options.width, options.height,
@@ -134,10 +135,12 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
         renderer.draw(result.camera, options.width, options.height, options.look);
         const Image image = target.read();
         writePng(picturePath(options.outputFolder, frame), image);
-        if (video) video->addFrame(image);
+        if (video)
+            video->addFrame(image);
         ++result.rendered;
     }
-    if (video) video->finish();
+    if (video)
+        video->finish();
     return result;
 }
 

@@ -18,12 +18,12 @@ namespace render {
 /// Where the camera of a sequence goes. By default it is framed on the bounds of every mesh of
 /// the sequence and looks from (azimuth, elevation); each field set here overrides that.
 struct CameraOptions {
-    float azimuth = 30.0f;            ///< degrees around +y, 0 looks from +z
-    float elevation = 25.0f;          ///< degrees above the horizon
-    std::optional<float> distance;    ///< eye to target; unset: fit the bounds
+    float azimuth = 30.0f;                 ///< degrees around +y, 0 looks from +z
+    float elevation = 25.0f;               ///< degrees above the horizon
+    std::optional<float> distance;         ///< eye to target; unset: fit the bounds
     std::optional<Eigen::Vector3f> target; ///< unset: centre of the bounds
     std::optional<Eigen::Vector3f> eye;    ///< if set, replaces azimuth/elevation/distance
-    float fovY = 40.0f;               ///< vertical field of view, degrees
+    float fovY = 40.0f;                    ///< vertical field of view, degrees
 };
 
 /// The camera for a sequence whose meshes span @a bounds, seen in a picture of @a aspect.
@@ -31,24 +31,24 @@ Camera sequenceCamera(const Bounds& bounds, float aspect, const CameraOptions& o
 
 /// What sph_render does.
 struct SequenceRenderOptions {
-    std::string inputFolder;   ///< folder of meshes, one a frame
-    std::string outputFolder;  ///< created if missing; gets <mesh stem>.png per mesh
+    std::string inputFolder;  ///< folder of meshes, one a frame
+    std::string outputFolder; ///< created if missing; gets <mesh stem>.png per mesh
     int width = 1280;
     int height = 720;
-    int samples = 4;           ///< multisampling
+    int samples = 4; ///< multisampling
     CameraOptions camera;
     RenderSettings look;
-    std::string videoPath;     ///< empty: no video
-    double fps = 30.0;         ///< video frame rate
+    std::string videoPath; ///< empty: no video
+    double fps = 30.0;     ///< video frame rate
 };
 
 /// What happened.
 struct SequenceRenderResult {
-    int rendered = 0;                  ///< PNGs written
-    std::vector<std::string> skipped;  ///< one message per mesh that could not be loaded
-    Bounds bounds;                     ///< of every mesh that loaded
-    Camera camera;                     ///< the camera used for every frame
-    std::string glDescription;         ///< GL renderer and version
+    int rendered = 0;                 ///< PNGs written
+    std::vector<std::string> skipped; ///< one message per mesh that could not be loaded
+    Bounds bounds;                    ///< of every mesh that loaded
+    Camera camera;                    ///< the camera used for every frame
+    std::string glDescription;        ///< GL renderer and version
 };
 
 /// Renders every mesh of options.inputFolder with one fixed camera into options.outputFolder

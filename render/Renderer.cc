@@ -17,14 +17,12 @@ struct Renderer::Buffers {
     GLuint ebo = 0;
     GLsizei indexCount = 0;
 
-    Buffers()
-    {
+    Buffers() {
         glGenVertexArrays(1, &vao);
         glGenBuffers(1, &vbo);
         glGenBuffers(1, &ebo);
     }
-    ~Buffers()
-    {
+    ~Buffers() {
         glDeleteBuffers(1, &ebo);
         glDeleteBuffers(1, &vbo);
         glDeleteVertexArrays(1, &vao);
@@ -34,15 +32,16 @@ struct Renderer::Buffers {
 
     /// Positions first, then normals, in one buffer.
     void upload(const std::vector<float>& positions, const std::vector<float>& normals,
-                const std::vector<uint32_t>& indices)
-    {
+                const std::vector<uint32_t>& indices) {
         const GLsizeiptr posBytes = GLsizeiptr(positions.size() * sizeof(float));
         const GLsizeiptr nrmBytes = GLsizeiptr(normals.size() * sizeof(float));
         glBindVertexArray(vao);
         glBindBuffer(GL_ARRAY_BUFFER, vbo);
         glBufferData(GL_ARRAY_BUFFER, posBytes + nrmBytes, nullptr, GL_STATIC_DRAW);
-        if (posBytes > 0) glBufferSubData(GL_ARRAY_BUFFER, 0, posBytes, positions.data());
-        if (nrmBytes > 0) glBufferSubData(GL_ARRAY_BUFFER, posBytes, nrmBytes, normals.data());
+        if (posBytes > 0)
+            glBufferSubData(GL_ARRAY_BUFFER, 0, posBytes, positions.data());
+        if (nrmBytes > 0)
+            glBufferSubData(GL_ARRAY_BUFFER, posBytes, nrmBytes, normals.data());
         glEnableVertexAttribArray(0);
         glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
         glEnableVertexAttribArray(1);
@@ -56,8 +55,7 @@ struct Renderer::Buffers {
     }
 };
 
-void checkGl(const char* where)
-{
+void checkGl(const char* where) {
     const GLenum error = glGetError();
     if (error != GL_NO_ERROR) {
         char code[16];
@@ -66,31 +64,27 @@ void checkGl(const char* where)
     }
 }
 
-Eigen::Vector3f defaultLightDirection(const Camera& camera)
-{
+Eigen::Vector3f defaultLightDirection(const Camera& camera) {
     const Eigen::Matrix4f v = camera.view();
     const Eigen::Vector3f right = v.block<1, 3>(0, 0).transpose();
     const Eigen::Vector3f back = v.block<1, 3>(2, 0).transpose();
-    return (-0.5f * right + 1.0f * Eigen::Vector3f::UnitY() + 0.7f * back).normalized();
+    return (-0.25f * right + 1.0f * Eigen::Vector3f::UnitY() + 0.7f * back).normalized();
 }
 
 Renderer::Renderer()
     : mProgram(std::make_unique<ShaderProgram>(kSurfaceVertexShader, kSurfaceFragmentShader)),
-      mMesh(std::make_unique<Buffers>()), mFloor(std::make_unique<Buffers>())
-{
+      mMesh(std::make_unique<Buffers>()), mFloor(std::make_unique<Buffers>()) {
     checkGl("creating the renderer");
 }
 
 Renderer::~Renderer() = default;
 
-void Renderer::setMesh(const Mesh& mesh)
-{
+void Renderer::setMesh(const Mesh& mesh) {
     mMesh->upload(mesh.positions, mesh.normals, mesh.indices);
     checkGl("uploading a mesh");
 }
 
-void Renderer::setFloor(const Bounds& sceneBounds)
-{
+void Renderer::setFloor(const Bounds& sceneBounds) {
     if (sceneBounds.empty()) {
         mHasFloor = false;
         return;
@@ -100,9 +94,9 @@ void Renderer::setFloor(const Bounds& sceneBounds)
     const float half = 2.5f * std::max({size.x(), size.z(), sceneBounds.radius(), 1e-3f});
     // A hair below the lowest point, so that fluid resting on the floor does not z-fight it.
     const float y = sceneBounds.min.y() - 2e-3f * std::max(sceneBounds.radius(), 1e-3f);
-    const std::vector<float> positions = {c.x() - half, y, c.z() - half, c.x() + half, y,
-                                          c.z() - half, c.x() + half, y, c.z() + half,
-                                          c.x() - half, y, c.z() + half};
+    const std::vector<float> positions = {
+        c.x() - half, y, c.z() - half, c.x() + half, y, c.z() - half,
+        c.x() + half, y, c.z() + half, c.x() - half, y, c.z() + half};
     const std::vector<float> normals = {0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0};
     const std::vector<uint32_t> indices = {0, 2, 1, 0, 3, 2};
     mFloor->upload(positions, normals, indices);
@@ -115,16 +109,15 @@ void Renderer::setFloor(const Bounds& sceneBounds)
     checkGl("uploading the floor");
 }
 
-void Renderer::drawBuffers(const Buffers& buffers) const
-{
-    if (buffers.indexCount == 0) return;
+void Renderer::drawBuffers(const Buffers& buffers) const {
+    if (buffers.indexCount == 0)
+        return;
     glBindVertexArray(buffers.vao);
     glDrawElements(GL_TRIANGLES, buffers.indexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);
 }
 
-void Renderer::draw(const Camera& camera, int width, int height, const RenderSettings& settings)
-{
+void Renderer::draw(const Camera& camera, int width, int height, const RenderSettings& settings) {
     glViewport(0, 0, width, height);
     glClearColor(settings.background.x(), settings.background.y(), settings.background.z(), 1.0f);
     glClearDepth(1.0);
@@ -139,9 +132,8 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
     const Eigen::Matrix4f viewProjection =
         camera.projection(float(width) / float(std::max(height, 1))) * camera.view();
     const Eigen::Vector3f eye = camera.eye();
-    const Eigen::Vector3f light =
-        settings.lightDirection ? settings.lightDirection->normalized()
-                                : defaultLightDirection(camera);
+    const Eigen::Vector3f light = settings.lightDirection ? settings.lightDirection->normalized()
+                                                          : defaultLightDirection(camera);
 
     mProgram->use();
     glUniformMatrix4fv(mProgram->uniform("uViewProjection"), 1, GL_FALSE, viewProjection.data());
@@ -160,7 +152,8 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
     glUniform3fv(mProgram->uniform("uColor"), 1, settings.color.data());
     glUniform1f(mProgram->uniform("uAlpha"), settings.alpha);
     glUniform1i(mProgram->uniform("uChecker"), 0);
-    if (settings.wireframe) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    if (settings.wireframe)
+        glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     if (settings.alpha < 1.0f) {
         // Without sorting: far faces first, then near ones, both blended over what is behind.
         glEnable(GL_BLEND);

@@ -16,15 +16,15 @@ namespace render {
 
 /// How a frame looks. Colours are linear RGB in [0, 1].
 struct RenderSettings {
-    Eigen::Vector3f color = Eigen::Vector3f(0.20f, 0.45f, 0.85f);  ///< object colour (water)
-    float alpha = 1.0f;                                             ///< 1 opaque, < 1 blended
+    Eigen::Vector3f color = Eigen::Vector3f(0.20f, 0.45f, 0.85f); ///< object colour (water)
+    float alpha = 1.0f;                                           ///< 1 opaque, < 1 blended
     Eigen::Vector3f lightColor = Eigen::Vector3f::Ones();
     /// Direction towards the light in world space; unset: above and to the left of the camera.
     std::optional<Eigen::Vector3f> lightDirection;
-    bool floor = true;                                              ///< checker floor under it
+    bool floor = true; ///< checker floor under it
     Eigen::Vector3f floorColor = Eigen::Vector3f(0.75f, 0.75f, 0.72f);
     Eigen::Vector3f background = Eigen::Vector3f(0.16f, 0.18f, 0.22f);
-    bool wireframe = false;                                         ///< mesh edges only
+    bool wireframe = false; ///< mesh edges only
 };
 
 /// The direction towards the light used when RenderSettings::lightDirection is unset:

@@ -12,61 +12,68 @@ namespace fs = std::filesystem;
 namespace sph {
 namespace render {
 
-long frameNumber(const std::string& fileName)
-{
+long frameNumber(const std::string& fileName) {
     const std::string stem = fs::path(fileName).stem().string();
     size_t end = stem.size();
-    while (end > 0 && !std::isdigit(static_cast<unsigned char>(stem[end - 1]))) --end;
-    if (end == 0) return -1;
+    while (end > 0 && !std::isdigit(static_cast<unsigned char>(stem[end - 1])))
+        --end;
+    if (end == 0)
+        return -1;
     size_t begin = end;
-    while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+    while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1])))
+        --begin;
     long value = 0;
     for (size_t i = begin; i < end; ++i) {
         const long digit = stem[i] - '0';
-        if (value > (std::numeric_limits<long>::max() - digit) / 10) return -1;
+        if (value > (std::numeric_limits<long>::max() - digit) / 10)
+            return -1;
         value = value * 10 + digit;
     }
     return value;
 }
 
-bool isMeshFile(const std::string& fileName)
-{
+bool isMeshFile(const std::string& fileName) {
     std::string ext = fs::path(fileName).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return ext == ".ply" || ext == ".obj" || ext == ".stl" || ext == ".off";
 }
 
-std::vector<FrameFile> listSequence(const std::string& folder)
-{
+std::vector<FrameFile> listSequence(const std::string& folder) {
     std::error_code ec;
     const fs::file_status status = fs::status(folder, ec);
-    if (ec || !fs::exists(status)) throw SequenceError(folder, "no such folder");
-    if (!fs::is_directory(status)) throw SequenceError(folder, "not a folder");
+    if (ec || !fs::exists(status))
+        throw SequenceError(folder, "no such folder");
+    if (!fs::is_directory(status))
+        throw SequenceError(folder, "not a folder");
 
     std::vector<FrameFile> frames;
     fs::directory_iterator it(folder, ec);
-    if (ec) throw SequenceError(folder, "cannot read the folder: " + ec.message());
+    if (ec)
+        throw SequenceError(folder, "cannot read the folder: " + ec.message());
     for (; it != fs::directory_iterator(); it.increment(ec)) {
-        if (ec) throw SequenceError(folder, "cannot read the folder: " + ec.message());
+        if (ec)
+            throw SequenceError(folder, "cannot read the folder: " + ec.message());
         std::error_code fileEc;
-        if (!it->is_regular_file(fileEc)) continue;
+        if (!it->is_regular_file(fileEc))
+            continue;
         const std::string name = it->path().filename().string();
-        if (!isMeshFile(name)) continue;
+        if (!isMeshFile(name))
+            continue;
         frames.push_back({it->path().string(), it->path().stem().string(), frameNumber(name)});
     }
     if (frames.empty()) {
         throw SequenceError(folder, "no meshes (.ply, .obj, .stl, .off) in the folder");
     }
     std::sort(frames.begin(), frames.end(), [](const FrameFile& a, const FrameFile& b) {
-        if (a.number != b.number) return a.number < b.number;
+        if (a.number != b.number)
+            return a.number < b.number;
         return a.path < b.path;
     });
     return frames;
 }
 
-std::string picturePath(const std::string& outputFolder, const FrameFile& frame)
-{
+std::string picturePath(const std::string& outputFolder, const FrameFile& frame) {
     return (fs::path(outputFolder) / (frame.stem + ".png")).string();
 }
 

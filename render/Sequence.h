@@ -9,9 +9,9 @@ namespace render {
 
 /// One mesh file of a sequence.
 struct FrameFile {
-    std::string path;  ///< full path of the mesh file
-    std::string stem;  ///< file name without extension, e.g. "dam_0007"
-    long number = -1;  ///< the last run of digits in the stem, -1 if there is none
+    std::string path; ///< full path of the mesh file
+    std::string stem; ///< file name without extension, e.g. "dam_0007"
+    long number = -1; ///< the last run of digits in the stem, -1 if there is none
 };
 
 /// The frame number in a file name: the last run of decimal digits in its stem

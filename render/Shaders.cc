@@ -57,8 +57,7 @@ void main()
 
 namespace {
 
-GLuint compileStage(GLenum type, const char* source)
-{
+GLuint compileStage(GLenum type, const char* source) {
     const GLuint shader = glCreateShader(type);
     glShaderSource(shader, 1, &source, nullptr);
     glCompileShader(shader);
@@ -78,8 +77,7 @@ GLuint compileStage(GLenum type, const char* source)
 
 } // namespace
 
-ShaderProgram::ShaderProgram(const char* vertexSource, const char* fragmentSource)
-{
+ShaderProgram::ShaderProgram(const char* vertexSource, const char* fragmentSource) {
     const GLuint vs = compileStage(GL_VERTEX_SHADER, vertexSource);
     GLuint fs = 0;
     try {
@@ -106,9 +104,9 @@ ShaderProgram::ShaderProgram(const char* vertexSource, const char* fragmentSourc
     }
 }
 
-ShaderProgram::~ShaderProgram()
-{
-    if (mId) glDeleteProgram(mId);
+ShaderProgram::~ShaderProgram() {
+    if (mId)
+        glDeleteProgram(mId);
 }
 
 } // namespace render

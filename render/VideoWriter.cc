@@ -22,8 +22,7 @@ namespace render {
 namespace {
 
 /// write() that reports a closed pipe as EPIPE without letting SIGPIPE end the process.
-bool writeAll(int fd, const uint8_t* data, size_t size)
-{
+bool writeAll(int fd, const uint8_t* data, size_t size) {
     sigset_t pipeSet, oldSet;
     sigemptyset(&pipeSet);
     sigaddset(&pipeSet, SIGPIPE);
@@ -32,7 +31,8 @@ bool writeAll(int fd, const uint8_t* data, size_t size)
     while (size > 0) {
         const ssize_t n = ::write(fd, data, size);
         if (n < 0) {
-            if (errno == EINTR) continue;
+            if (errno == EINTR)
+                continue;
             if (errno == EPIPE) {
                 const timespec zero{0, 0};
                 sigtimedwait(&pipeSet, nullptr, &zero);
@@ -50,27 +50,50 @@ bool writeAll(int fd, const uint8_t* data, size_t size)
 } // namespace
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
-    : mPath(path), mWidth(width), mHeight(height)
-{
-    if (width <= 0 || height <= 0) throw VideoError(path, "video size is not positive");
-    if (!(fps > 0.0)) throw VideoError(path, "frame rate must be positive");
+    : mPath(path), mWidth(width), mHeight(height) {
+    if (width <= 0 || height <= 0)
+        throw VideoError(path, "video size is not positive");
+    if (!(fps > 0.0))
+        throw VideoError(path, "frame rate must be positive");
     const fs::path target(path);
     mTempPath = (target.parent_path() /
                  ("." + target.filename().string() + ".tmp" + std::to_string(::getpid())))
                     .string();
 
     int fds[2];
-    if (::pipe(fds) != 0) throw VideoError(path, std::string("pipe: ") + std::strerror(errno));
+    if (::pipe(fds) != 0)
+        throw VideoError(path, std::string("pipe: ") + std::strerror(errno));
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
     const std::string rate = std::to_string(fps);
-    std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y",
-                                     "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size,
-                                     "-framerate", rate, "-i", "pipe:0",
-                                     "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                     "-c:v", "libx264", "-pix_fmt", "yuv420p",
-                                     "-movflags", "+faststart", "-f", "mp4", mTempPath};
+    std::vector<std::string> args = {"ffmpeg",
+                                     "-hide_banner",
+                                     "-loglevel",
+                                     "error",
+                                     "-y",
+                                     "-f",
+                                     "rawvideo",
+                                     "-pix_fmt",
+                                     "rgba",
+                                     "-s",
+                                     size,
+                                     "-framerate",
+                                     rate,
+                                     "-i",
+                                     "pipe:0",
+                                     "-vf",
+                                     "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                     "-c:v",
+                                     "libx264",
+                                     "-pix_fmt",
+                                     "yuv420p",
+                                     "-movflags",
+                                     "+faststart",
+                                     "-f",
+                                     "mp4",
+                                     mTempPath};
     std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
+    for (auto& a : args)
+        argv.push_back(a.data());
     argv.push_back(nullptr);
 
     posix_spawn_file_actions_t actions;
@@ -90,10 +113,11 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     mPipe = fds[1];
 }
 
-VideoWriter::~VideoWriter() { abort(); }
+VideoWriter::~VideoWriter() {
+    abort();
+}
 
-void VideoWriter::abort()
-{
+void VideoWriter::abort() {
     if (mPipe >= 0) {
         ::close(mPipe);
         mPipe = -1;
@@ -108,8 +132,7 @@ void VideoWriter::abort()
     }
 }
 
-void VideoWriter::addFrame(const Image& image)
-{
+void VideoWriter::addFrame(const Image& image) {
     if (image.width != mWidth || image.height != mHeight) {
         throw VideoError(mPath, "frame " + std::to_string(mFrames) + " is " +
                                     std::to_string(image.width) + "x" +
@@ -123,9 +146,9 @@ void VideoWriter::addFrame(const Image& image)
     ++mFrames;
 }
 
-void VideoWriter::finish()
-{
-    if (mChild <= 0) throw VideoError(mPath, "the video was already finished or aborted");
+void VideoWriter::finish() {
+    if (mChild <= 0)
+        throw VideoError(mPath, "the video was already finished or aborted");
     if (mFrames == 0) {
         abort();
         throw VideoError(mPath, "no frame to put in the video");

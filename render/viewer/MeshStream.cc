@@ -7,15 +7,13 @@ namespace render {
 
 MeshStream::MeshStream(std::vector<FrameFile> frames, size_t lookahead,
                        std::function<void(const std::string&)> log)
-    : mFrames(std::move(frames)), mLookahead(lookahead == 0 ? mFrames.size()
-                                                            : std::min(lookahead, mFrames.size())),
-      mLog(std::move(log)), mBroken(mFrames.size(), false), mEverTried(mFrames.size(), false)
-{
+    : mFrames(std::move(frames)),
+      mLookahead(lookahead == 0 ? mFrames.size() : std::min(lookahead, mFrames.size())),
+      mLog(std::move(log)), mBroken(mFrames.size(), false), mEverTried(mFrames.size(), false) {
     mThread = std::thread([this] { run(); });
 }
 
-MeshStream::~MeshStream()
-{
+MeshStream::~MeshStream() {
     {
         std::lock_guard<std::mutex> lock(mMutex);
         mStop = true;
@@ -24,14 +22,12 @@ MeshStream::~MeshStream()
     mThread.join();
 }
 
-bool MeshStream::inWindow(size_t index) const
-{
+bool MeshStream::inWindow(size_t index) const {
     const size_t n = mFrames.size();
     return (index + n - mPosition) % n < mLookahead;
 }
 
-void MeshStream::seek(size_t index)
-{
+void MeshStream::seek(size_t index) {
     {
         std::lock_guard<std::mutex> lock(mMutex);
         mPosition = index % mFrames.size();
@@ -44,8 +40,7 @@ void MeshStream::seek(size_t index)
     mChanged.notify_all();
 }
 
-std::shared_ptr<const Mesh> MeshStream::get(size_t index, State& state) const
-{
+std::shared_ptr<const Mesh> MeshStream::get(size_t index, State& state) const {
     std::lock_guard<std::mutex> lock(mMutex);
     if (index < mBroken.size() && mBroken[index]) {
         state = State::Broken;
@@ -60,36 +55,33 @@ std::shared_ptr<const Mesh> MeshStream::get(size_t index, State& state) const
     return it->second;
 }
 
-MeshStream::State MeshStream::wait(size_t index) const
-{
+MeshStream::State MeshStream::wait(size_t index) const {
     std::unique_lock<std::mutex> lock(mMutex);
     mChanged.wait(lock, [&] { return mStop || mBroken[index] || mLoaded.count(index) > 0; });
-    if (mBroken[index]) return State::Broken;
+    if (mBroken[index])
+        return State::Broken;
     return mLoaded.count(index) ? State::Ready : State::Pending;
 }
 
-void MeshStream::waitAll() const
-{
+void MeshStream::waitAll() const {
     std::unique_lock<std::mutex> lock(mMutex);
     mChanged.wait(lock, [&] { return mStop || mTried == mFrames.size(); });
 }
 
-Bounds MeshStream::bounds() const
-{
+Bounds MeshStream::bounds() const {
     std::lock_guard<std::mutex> lock(mMutex);
     return mBounds;
 }
 
-size_t MeshStream::brokenCount() const
-{
+size_t MeshStream::brokenCount() const {
     std::lock_guard<std::mutex> lock(mMutex);
     size_t count = 0;
-    for (bool b : mBroken) count += b ? 1 : 0;
+    for (bool b : mBroken)
+        count += b ? 1 : 0;
     return count;
 }
 
-void MeshStream::run()
-{
+void MeshStream::run() {
     std::unique_lock<std::mutex> lock(mMutex);
     while (!mStop) {
         // The first frame of the window, in play order, that is neither loaded nor broken.
@@ -121,7 +113,8 @@ void MeshStream::run()
         }
         if (mesh) {
             mBounds.add(mesh->bounds);
-            if (inWindow(todo)) mLoaded[todo] = std::move(mesh);
+            if (inWindow(todo))
+                mLoaded[todo] = std::move(mesh);
         } else {
             mBroken[todo] = true;
             if (mLog) {

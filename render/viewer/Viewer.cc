@@ -28,15 +28,13 @@ namespace {
 
 std::string gGlfwError; // last GLFW error; GLFW reports errors through a C callback
 
-void onGlfwError(int code, const char* description)
-{
+void onGlfwError(int code, const char* description) {
     gGlfwError = std::string(description) + " (GLFW error " + std::to_string(code) + ")";
 }
 
 /// GLFW's init/terminate as a scope.
 struct GlfwSession {
-    GlfwSession()
-    {
+    GlfwSession() {
         glfwSetErrorCallback(onGlfwError);
         if (!glfwInit()) {
             throw GlError("cannot open a window: " + gGlfwError +
@@ -51,37 +49,56 @@ using Clock = std::chrono::steady_clock;
 /// Everything the input callbacks change.
 struct Player {
     Camera camera;
-    bool cameraMoved = false;   // the user took the camera: stop reframing it automatically
+    bool cameraMoved = false; // the user took the camera: stop reframing it automatically
     bool paused = false;
     bool wireframe = false;
-    long step = 0;              // frames to step by from the keyboard
+    long step = 0; // frames to step by from the keyboard
     bool reframe = false;
-    bool dirty = true;          // something changed: draw again
+    bool dirty = true; // something changed: draw again
     int dragButton = -1;
     double lastX = 0, lastY = 0;
 };
 
-Player& player(GLFWwindow* window) { return *static_cast<Player*>(glfwGetWindowUserPointer(window)); }
+Player& player(GLFWwindow* window) {
+    return *static_cast<Player*>(glfwGetWindowUserPointer(window));
+}
 
-void onKey(GLFWwindow* window, int key, int, int action, int)
-{
-    if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+void onKey(GLFWwindow* window, int key, int, int action, int) {
+    if (action != GLFW_PRESS && action != GLFW_REPEAT)
+        return;
     Player& p = player(window);
     switch (key) {
-    case GLFW_KEY_SPACE: if (action == GLFW_PRESS) p.paused = !p.paused; break;
-    case GLFW_KEY_RIGHT: p.paused = true; ++p.step; break;
-    case GLFW_KEY_LEFT: p.paused = true; --p.step; break;
-    case GLFW_KEY_W: if (action == GLFW_PRESS) p.wireframe = !p.wireframe; break;
-    case GLFW_KEY_R: p.reframe = true; p.cameraMoved = false; break;
+    case GLFW_KEY_SPACE:
+        if (action == GLFW_PRESS)
+            p.paused = !p.paused;
+        break;
+    case GLFW_KEY_RIGHT:
+        p.paused = true;
+        ++p.step;
+        break;
+    case GLFW_KEY_LEFT:
+        p.paused = true;
+        --p.step;
+        break;
+    case GLFW_KEY_W:
+        if (action == GLFW_PRESS)
+            p.wireframe = !p.wireframe;
+        break;
+    case GLFW_KEY_R:
+        p.reframe = true;
+        p.cameraMoved = false;
+        break;
     case GLFW_KEY_Q:
-    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window, GLFW_TRUE); break;
-    default: return;
+    case GLFW_KEY_ESCAPE:
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
+        break;
+    default:
+        return;
     }
     p.dirty = true;
 }
 
-void onMouseButton(GLFWwindow* window, int button, int action, int)
-{
+void onMouseButton(GLFWwindow* window, int button, int action, int) {
     Player& p = player(window);
     if (action == GLFW_PRESS && p.dragButton < 0) {
         p.dragButton = button;
@@ -91,10 +108,10 @@ void onMouseButton(GLFWwindow* window, int button, int action, int)
     }
 }
 
-void onCursor(GLFWwindow* window, double x, double y)
-{
+void onCursor(GLFWwindow* window, double x, double y) {
     Player& p = player(window);
-    if (p.dragButton < 0) return;
+    if (p.dragButton < 0)
+        return;
     int width = 1, height = 1;
     glfwGetWindowSize(window, &width, &height);
     const float dx = float(x - p.lastX), dy = float(y - p.lastY);
@@ -109,21 +126,22 @@ void onCursor(GLFWwindow* window, double x, double y)
     p.dirty = true;
 }
 
-void onScroll(GLFWwindow* window, double, double yOffset)
-{
+void onScroll(GLFWwindow* window, double, double yOffset) {
     Player& p = player(window);
     p.camera.zoom(std::pow(0.9f, float(yOffset)));
     p.cameraMoved = true;
     p.dirty = true;
 }
 
-void onResize(GLFWwindow* window, int, int) { player(window).dirty = true; }
+void onResize(GLFWwindow* window, int, int) {
+    player(window).dirty = true;
+}
 
 } // namespace
 
-long runViewer(const ViewerOptions& options)
-{
-    if (!(options.fps > 0.0)) throw RenderError("frame rate must be positive");
+long runViewer(const ViewerOptions& options) {
+    if (!(options.fps > 0.0))
+        throw RenderError("frame rate must be positive");
     std::vector<FrameFile> frames = listSequence(options.folder);
     const size_t frameCount = frames.size();
 
@@ -168,13 +186,14 @@ long runViewer(const ViewerOptions& options)
     glfwSetFramebufferSizeCallback(window, onResize);
 
     Renderer renderer;
-    if (options.samples > 1) glEnable(GL_MULTISAMPLE);
+    if (options.samples > 1)
+        glEnable(GL_MULTISAMPLE);
     Bounds floorBounds;
 
     const double period = 1.0 / options.fps;
-    size_t current = 0;          // frame index being shown (or waited for)
+    size_t current = 0;             // frame index being shown (or waited for)
     size_t shownIndex = frameCount; // frame uploaded to the GPU
-    long shown = 0;              // frames shown so far
+    long shown = 0;                 // frames shown so far
     Clock::time_point start, nextAdvance;
     bool started = false;
     std::deque<Clock::time_point> advances; // for the measured rate in the title
@@ -187,7 +206,8 @@ long runViewer(const ViewerOptions& options)
             current = (current + frameCount + size_t(by % long(frameCount))) % frameCount;
             MeshStream::State state;
             stream.get(current, state);
-            if (state != MeshStream::State::Broken) break;
+            if (state != MeshStream::State::Broken)
+                break;
         }
         stream.seek(current);
     };
@@ -225,7 +245,8 @@ long runViewer(const ViewerOptions& options)
         if (!seen.empty() && (seen.min != floorBounds.min || seen.max != floorBounds.max)) {
             floorBounds = seen;
             renderer.setFloor(floorBounds);
-            if (!p.cameraMoved) p.reframe = true;
+            if (!p.cameraMoved)
+                p.reframe = true;
             p.dirty = true;
         }
         int fbWidth = 0, fbHeight = 0;
@@ -247,7 +268,8 @@ long runViewer(const ViewerOptions& options)
             glfwSwapBuffers(window);
             p.dirty = false;
             char title[512];
-            std::snprintf(title, sizeof(title), "sph_view: %s  frame %ld (%zu/%zu)  %.1f/%.1f fps%s",
+            std::snprintf(title, sizeof(title),
+                          "sph_view: %s  frame %ld (%zu/%zu)  %.1f/%.1f fps%s",
                           stream.frame(shownIndex).stem.c_str(), stream.frame(shownIndex).number,
                           shownIndex + 1, frameCount, double(advances.size()), options.fps,
                           p.paused ? "  [paused]" : "");
@@ -255,19 +277,21 @@ long runViewer(const ViewerOptions& options)
         }
 
         const bool framesDone = options.exitAfterFrames >= 0 && shown >= options.exitAfterFrames;
-        const bool timeDone = options.exitAfterSeconds >= 0 && started &&
-                              std::chrono::duration<double>(now - start).count() >=
-                                  options.exitAfterSeconds;
-        if ((framesDone || timeDone) && !p.dirty) break;
+        const bool timeDone =
+            options.exitAfterSeconds >= 0 && started &&
+            std::chrono::duration<double>(now - start).count() >= options.exitAfterSeconds;
+        if ((framesDone || timeDone) && !p.dirty)
+            break;
 
         // What to do next: step from the keyboard, play on, or wait for the loader.
         if (p.step != 0) {
             advance(p.step);
             p.step = 0;
         } else if (!p.paused && started && shownIndex == current && now >= nextAdvance) {
-            nextAdvance += std::chrono::duration_cast<Clock::duration>(
-                std::chrono::duration<double>(period));
-            if (nextAdvance < now) nextAdvance = now; // fell behind: don't rush to catch up
+            nextAdvance +=
+                std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+            if (nextAdvance < now)
+                nextAdvance = now; // fell behind: don't rush to catch up
             advance(1);
         }
         if (shownIndex != current || !started) {

@@ -11,16 +11,16 @@ namespace render {
 
 /// What sph_view does.
 struct ViewerOptions {
-    std::string folder;            ///< folder of meshes, one a frame
-    bool preload = false;          ///< load every mesh before playing (otherwise stream)
-    double fps = 30.0;             ///< playback rate, sequence frames per second
-    int width = 1280;              ///< window size in screen coordinates
+    std::string folder;   ///< folder of meshes, one a frame
+    bool preload = false; ///< load every mesh before playing (otherwise stream)
+    double fps = 30.0;    ///< playback rate, sequence frames per second
+    int width = 1280;     ///< window size in screen coordinates
     int height = 720;
-    int samples = 4;               ///< multisampling of the window
-    long exitAfterFrames = -1;     ///< quit after showing this many frames (< 0: never)
-    double exitAfterSeconds = -1;  ///< quit after this many seconds of playing (< 0: never)
-    std::string screenshot;        ///< PNG of the last frame drawn, written on quitting
-    size_t lookahead = 8;          ///< frames loaded ahead while streaming
+    int samples = 4;              ///< multisampling of the window
+    long exitAfterFrames = -1;    ///< quit after showing this many frames (< 0: never)
+    double exitAfterSeconds = -1; ///< quit after this many seconds of playing (< 0: never)
+    std::string screenshot;       ///< PNG of the last frame drawn, written on quitting
+    size_t lookahead = 8;         ///< frames loaded ahead while streaming
     RenderSettings look;
 };
 

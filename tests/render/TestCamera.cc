@@ -6,8 +6,7 @@
 
 using namespace sph::render;
 
-TEST(Camera, EyeFollowsAzimuthAndElevation)
-{
+TEST(Camera, EyeFollowsAzimuthAndElevation) {
     Camera camera;
     camera.target = Eigen::Vector3f(1, 2, 3);
     camera.distance = 2.0f;
@@ -20,16 +19,14 @@ TEST(Camera, EyeFollowsAzimuthAndElevation)
     EXPECT_NEAR(2.0f + 1.0f, camera.eye().y(), 1e-5f); // 2 * sin(30 deg) above the target
 }
 
-TEST(Camera, LookAtInvertsEye)
-{
+TEST(Camera, LookAtInvertsEye) {
     Camera camera;
     camera.lookAt(Eigen::Vector3f(4, 3, -2), Eigen::Vector3f(1, 1, 1));
     EXPECT_TRUE(camera.eye().isApprox(Eigen::Vector3f(4, 3, -2), 1e-5f));
     EXPECT_TRUE(camera.target.isApprox(Eigen::Vector3f(1, 1, 1)));
 }
 
-TEST(Camera, TargetProjectsToTheCentreAndUpIsUp)
-{
+TEST(Camera, TargetProjectsToTheCentreAndUpIsUp) {
     Camera camera;
     camera.target = Eigen::Vector3f(0.5f, -1.0f, 2.0f);
     camera.azimuth = 37.0f;
@@ -42,8 +39,7 @@ TEST(Camera, TargetProjectsToTheCentreAndUpIsUp)
     EXPECT_LT(above.y(), c.y()); // image y grows downwards
 }
 
-TEST(Camera, FrameFitsEveryCornerOfTheBounds)
-{
+TEST(Camera, FrameFitsEveryCornerOfTheBounds) {
     Bounds bounds;
     bounds.add(Eigen::Vector3f(-1, 0, -0.5f));
     bounds.add(Eigen::Vector3f(3, 1, 0.5f));
@@ -67,8 +63,7 @@ TEST(Camera, FrameFitsEveryCornerOfTheBounds)
     }
 }
 
-TEST(Camera, OrbitKeepsElevationOffThePoles)
-{
+TEST(Camera, OrbitKeepsElevationOffThePoles) {
     Camera camera;
     camera.orbit(0.0f, 500.0f);
     EXPECT_FLOAT_EQ(89.0f, camera.elevation);

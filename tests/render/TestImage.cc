@@ -11,8 +11,7 @@
 namespace fs = std::filesystem;
 using namespace sph::render;
 
-TEST(Image, PngRoundTripsAndLeavesNoTemporaryFile)
-{
+TEST(Image, PngRoundTripsAndLeavesNoTemporaryFile) {
     const std::string folder = test::makeTempFolder("png");
     Image image(5, 3);
     for (int y = 0; y < 3; ++y) {
@@ -38,8 +37,7 @@ TEST(Image, PngRoundTripsAndLeavesNoTemporaryFile)
     fs::remove_all(folder);
 }
 
-TEST(Image, UnwritablePathThrowsAndLeavesNothing)
-{
+TEST(Image, UnwritablePathThrowsAndLeavesNothing) {
     const std::string folder = test::makeTempFolder("pngbad");
     EXPECT_THROW(writePng(folder + "/no/such/dir/a.png", Image(2, 2)), ImageError);
     EXPECT_THROW(writePng(folder + "/empty.png", Image()), ImageError);
@@ -48,8 +46,7 @@ TEST(Image, UnwritablePathThrowsAndLeavesNothing)
     fs::remove_all(folder);
 }
 
-TEST(Options, SizesAndVectors)
-{
+TEST(Options, SizesAndVectors) {
     EXPECT_EQ(std::make_pair(1280, 720), parseSize("1280x720", "--size"));
     EXPECT_EQ(std::make_pair(3, 5), parseSize("3X5", "--size"));
     for (const char* bad : {"1280", "0x10", "x10", "10x", "-5x5", "10x10x", "ax2", "99999x2"}) {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -15,8 +15,7 @@ using namespace sph::render;
 
 namespace {
 
-float maxNormalError(const Mesh& mesh, const Eigen::Vector3f& center)
-{
+float maxNormalError(const Mesh& mesh, const Eigen::Vector3f& center) {
     float worst = 0.0f;
     for (size_t i = 0; i < mesh.vertexCount(); ++i) {
         const Eigen::Vector3f p(mesh.positions[3 * i], mesh.positions[3 * i + 1],
@@ -30,8 +29,7 @@ float maxNormalError(const Mesh& mesh, const Eigen::Vector3f& center)
 
 } // namespace
 
-TEST(Mesh, BinaryPlyFromAssimpRoundTrips)
-{
+TEST(Mesh, BinaryPlyFromAssimpRoundTrips) {
     const std::string folder = test::makeTempFolder("ply");
     const Eigen::Vector3f center(1.0f, 2.0f, -0.5f);
     const Mesh sphere = test::makeSphere(center, 0.25f, 16, 8);
@@ -47,8 +45,7 @@ TEST(Mesh, BinaryPlyFromAssimpRoundTrips)
     fs::remove_all(folder);
 }
 
-TEST(Mesh, ObjWithoutNormalsGetsThemGenerated)
-{
+TEST(Mesh, ObjWithoutNormalsGetsThemGenerated) {
     const std::string folder = test::makeTempFolder("obj");
     // A unit right triangle in the xy plane, counter-clockwise from +z: normal +z.
     std::ofstream(folder + "/tri_0001.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
@@ -63,16 +60,14 @@ TEST(Mesh, ObjWithoutNormalsGetsThemGenerated)
     fs::remove_all(folder);
 }
 
-TEST(Mesh, QuadsAreTriangulated)
-{
+TEST(Mesh, QuadsAreTriangulated) {
     const std::string folder = test::makeTempFolder("quad");
     std::ofstream(folder + "/q.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
     EXPECT_EQ(2u, loadMesh(folder + "/q.obj").triangleCount());
     fs::remove_all(folder);
 }
 
-TEST(Mesh, BrokenAndMissingFilesThrowMeshErrorNamingTheFile)
-{
+TEST(Mesh, BrokenAndMissingFilesThrowMeshErrorNamingTheFile) {
     const std::string folder = test::makeTempFolder("broken");
     const std::string garbage = folder + "/dam_0002.ply";
     std::ofstream(garbage) << "ply\nformat binary_little_endian 1.0\nelement vertex 100\n";
@@ -95,14 +90,12 @@ TEST(Mesh, BrokenAndMissingFilesThrowMeshErrorNamingTheFile)
 
 namespace {
 
-std::string readAll(const std::string& path)
-{
+std::string readAll(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-void writeAll(const std::string& path, const std::string& bytes)
-{
+void writeAll(const std::string& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;
 }
 
@@ -110,8 +103,7 @@ void writeAll(const std::string& path, const std::string& bytes)
 
 // Assimp 5.2 hangs on a PLY header without end_header and crashes on a short binary body;
 // loadMesh must turn every such file into a MeshError.
-TEST(Mesh, TruncatedBinaryPlyIsAnErrorAtEveryCut)
-{
+TEST(Mesh, TruncatedBinaryPlyIsAnErrorAtEveryCut) {
     const std::string folder = test::makeTempFolder("cut");
     const std::string good = folder + "/good.ply";
     test::writeMesh(good, test::makeSphere(Eigen::Vector3f::Zero(), 1.0f, 8, 4), "plyb");
@@ -128,8 +120,7 @@ TEST(Mesh, TruncatedBinaryPlyIsAnErrorAtEveryCut)
     fs::remove_all(folder);
 }
 
-TEST(Mesh, PlyFaceNamingAMissingVertexIsAnError)
-{
+TEST(Mesh, PlyFaceNamingAMissingVertexIsAnError) {
     const std::string folder = test::makeTempFolder("plyindex");
     const std::string path = folder + "/bad.ply";
     std::ofstream(path) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
@@ -156,10 +147,12 @@ TEST(Mesh, PlyFaceNamingAMissingVertexIsAnError)
     for (float f : v) {
         uint32_t u;
         std::memcpy(&u, &f, 4);
-        for (int b = 3; b >= 0; --b) big += char((u >> (8 * b)) & 0xff);
+        for (int b = 3; b >= 0; --b)
+            big += char((u >> (8 * b)) & 0xff);
     }
     big += char(3);
-    for (int i : {0, 1, 2}) big += std::string({0, 0, 0, char(i)});
+    for (int i : {0, 1, 2})
+        big += std::string({0, 0, 0, char(i)});
     writeAll(path, big);
     const Mesh mesh = loadMesh(path);
     EXPECT_EQ(1u, mesh.triangleCount());
@@ -167,8 +160,7 @@ TEST(Mesh, PlyFaceNamingAMissingVertexIsAnError)
     fs::remove_all(folder);
 }
 
-TEST(Mesh, EmptyPlyIsAnEmptyMesh)
-{
+TEST(Mesh, EmptyPlyIsAnEmptyMesh) {
     const std::string folder = test::makeTempFolder("emptyply");
     const std::string path = folder + "/dam_0009.ply";
     // As a writer would leave it for a frame with no surface (assimp refuses to export one).
@@ -184,8 +176,7 @@ TEST(Mesh, EmptyPlyIsAnEmptyMesh)
 
 // Assimp 5.2's own PLY reader drops a 0x0A byte right after end_header (assimp issue #5341)
 // and scrambles such files; the PLY reader must give back exactly what assimp's exporter wrote.
-TEST(Mesh, BinaryPlyStartingWithANewlineByteReadsExactly)
-{
+TEST(Mesh, BinaryPlyStartingWithANewlineByteReadsExactly) {
     const std::string folder = test::makeTempFolder("newline");
     Mesh sphere = test::makeSphere(Eigen::Vector3f::Zero(), 1.0f, 12, 6);
     uint32_t bits = 0x3f80000a; // 1.0000012f: its first byte in little-endian order is '\n'
@@ -204,8 +195,7 @@ TEST(Mesh, BinaryPlyStartingWithANewlineByteReadsExactly)
     fs::remove_all(folder);
 }
 
-TEST(Mesh, PlyWithoutNormalsGetsAreaWeightedOnes)
-{
+TEST(Mesh, PlyWithoutNormalsGetsAreaWeightedOnes) {
     const std::string folder = test::makeTempFolder("plynormals");
     const std::string path = folder + "/q.ply";
     // A unit square as one quad, counter-clockwise from +z: fanned into two triangles.

@@ -12,8 +12,7 @@ namespace sph {
 namespace render {
 namespace test {
 
-Mesh makeSphere(const Eigen::Vector3f& center, float r, int segments, int rings)
-{
+Mesh makeSphere(const Eigen::Vector3f& center, float r, int segments, int rings) {
     Mesh mesh;
     const float pi = 3.14159265358979f;
     for (int j = 0; j <= rings; ++j) {
@@ -37,8 +36,7 @@ Mesh makeSphere(const Eigen::Vector3f& center, float r, int segments, int rings)
     return mesh;
 }
 
-Mesh makeBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi)
-{
+Mesh makeBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
     Mesh mesh;
     // For each axis and side: the normal and the four corners, counter-clockwise from outside.
     for (int axis = 0; axis < 3; ++axis) {
@@ -57,9 +55,11 @@ Mesh makeBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi)
                 mesh.normals.insert(mesh.normals.end(), {n.x(), n.y(), n.z()});
             }
             if (side) {
-                mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+                mesh.indices.insert(mesh.indices.end(),
+                                    {base, base + 1, base + 2, base, base + 2, base + 3});
             } else {
-                mesh.indices.insert(mesh.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+                mesh.indices.insert(mesh.indices.end(),
+                                    {base, base + 2, base + 1, base, base + 3, base + 2});
             }
         }
     }
@@ -67,8 +67,7 @@ Mesh makeBox(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi)
     return mesh;
 }
 
-Mesh makeQuad(float h, float z)
-{
+Mesh makeQuad(float h, float z) {
     Mesh mesh;
     mesh.positions = {-h, -h, z, h, -h, z, h, h, z, -h, h, z};
     mesh.normals = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
@@ -77,34 +76,33 @@ Mesh makeQuad(float h, float z)
     return mesh;
 }
 
-void writeMesh(const std::string& path, const Mesh& mesh, const std::string& format)
-{
+void writeMesh(const std::string& path, const Mesh& mesh, const std::string& format) {
     aiScene scene;
     scene.mRootNode = new aiNode();
     scene.mRootNode->mNumMeshes = 1;
     scene.mRootNode->mMeshes = new unsigned[1]{0};
     scene.mNumMaterials = 1;
-    scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
     scene.mNumMeshes = 1;
     auto* out = new aiMesh();
-    scene.mMeshes = new aiMesh*[1]{out};
+    scene.mMeshes = new aiMesh* [1] { out };
     out->mMaterialIndex = 0;
     out->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
     out->mNumVertices = unsigned(mesh.vertexCount());
     out->mVertices = new aiVector3D[out->mNumVertices];
     out->mNormals = new aiVector3D[out->mNumVertices];
     for (unsigned i = 0; i < out->mNumVertices; ++i) {
-        out->mVertices[i] = aiVector3D(mesh.positions[3 * i], mesh.positions[3 * i + 1],
-                                       mesh.positions[3 * i + 2]);
-        out->mNormals[i] = aiVector3D(mesh.normals[3 * i], mesh.normals[3 * i + 1],
-                                      mesh.normals[3 * i + 2]);
+        out->mVertices[i] =
+            aiVector3D(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
+        out->mNormals[i] =
+            aiVector3D(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
     }
     out->mNumFaces = unsigned(mesh.triangleCount());
     out->mFaces = new aiFace[out->mNumFaces];
     for (unsigned f = 0; f < out->mNumFaces; ++f) {
         out->mFaces[f].mNumIndices = 3;
-        out->mFaces[f].mIndices = new unsigned[3]{mesh.indices[3 * f], mesh.indices[3 * f + 1],
-                                                  mesh.indices[3 * f + 2]};
+        out->mFaces[f].mIndices =
+            new unsigned[3]{mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
     }
     Assimp::Exporter exporter;
     if (exporter.Export(&scene, format, path) != AI_SUCCESS) {
@@ -112,8 +110,7 @@ void writeMesh(const std::string& path, const Mesh& mesh, const std::string& for
     }
 }
 
-std::string makeTempFolder(const std::string& name)
-{
+std::string makeTempFolder(const std::string& name) {
     static int counter = 0;
     const std::filesystem::path folder =
         std::filesystem::temp_directory_path() /

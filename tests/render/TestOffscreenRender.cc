@@ -18,20 +18,17 @@ namespace {
 
 class OffscreenRender : public ::testing::Test {
 protected:
-    static void SetUpTestSuite()
-    {
+    static void SetUpTestSuite() {
         sContext = std::make_unique<OffscreenContext>();
         sRenderer = std::make_unique<Renderer>();
     }
-    static void TearDownTestSuite()
-    {
+    static void TearDownTestSuite() {
         sRenderer.reset();
         sContext.reset();
     }
 
     static Image render(const Mesh& mesh, const Camera& camera, const RenderSettings& look,
-                        int width, int height, int samples = 0)
-    {
+                        int width, int height, int samples = 0) {
         Framebuffer target(width, height, samples);
         sRenderer->setMesh(mesh);
         sRenderer->setFloor(mesh.bounds);
@@ -41,8 +38,7 @@ protected:
     }
 
     /// A black background, no floor, white light, grey object: values easy to predict.
-    static RenderSettings plainLook()
-    {
+    static RenderSettings plainLook() {
         RenderSettings look;
         look.background = Eigen::Vector3f::Zero();
         look.floor = false;
@@ -58,8 +54,7 @@ protected:
 std::unique_ptr<OffscreenContext> OffscreenRender::sContext;
 std::unique_ptr<Renderer> OffscreenRender::sRenderer;
 
-size_t countDifferent(const Image& image, const uint8_t* background)
-{
+size_t countDifferent(const Image& image, const uint8_t* background) {
     size_t n = 0;
     for (size_t i = 0; i < image.pixels.size(); i += 4) {
         if (image.pixels[i] != background[0] || image.pixels[i + 1] != background[1] ||
@@ -71,8 +66,7 @@ size_t countDifferent(const Image& image, const uint8_t* background)
 }
 
 /// Mean of channel @a c over a square window around (x, y).
-double meanAround(const Image& image, const Eigen::Vector2f& at, int half, int c)
-{
+double meanAround(const Image& image, const Eigen::Vector2f& at, int half, int c) {
     double sum = 0.0;
     int n = 0;
     for (int y = int(at.y()) - half; y <= int(at.y()) + half; ++y) {
@@ -86,16 +80,14 @@ double meanAround(const Image& image, const Eigen::Vector2f& at, int half, int c
 
 } // namespace
 
-TEST_F(OffscreenRender, ContextIsCoreProfile)
-{
+TEST_F(OffscreenRender, ContextIsCoreProfile) {
     GLint major = 0, minor = 0;
     glGetIntegerv(GL_MAJOR_VERSION, &major);
     glGetIntegerv(GL_MINOR_VERSION, &minor);
     EXPECT_GE(major * 10 + minor, 33) << sContext->description();
 }
 
-TEST_F(OffscreenRender, SphereIsNotBlankAndCoversItsProjectedDisc)
-{
+TEST_F(OffscreenRender, SphereIsNotBlankAndCoversItsProjectedDisc) {
     const float r = 1.0f, d = 5.0f;
     const Mesh sphere = test::makeSphere(Eigen::Vector3f::Zero(), r, 192, 96);
     Camera camera;
@@ -135,8 +127,7 @@ TEST_F(OffscreenRender, SphereIsNotBlankAndCoversItsProjectedDisc)
     EXPECT_GT(levels.size(), 50u);
 }
 
-TEST_F(OffscreenRender, PhongTermsMatchTheThesisConstants)
-{
+TEST_F(OffscreenRender, PhongTermsMatchTheThesisConstants) {
     // Light from the eye: at the centre of the sphere n = l = v, so the colour is
     // (ambient 0.1 + diffuse 1 + specular 0.5) * 0.5 = 0.8.
     const Mesh sphere = test::makeSphere(Eigen::Vector3f::Zero(), 1.0f, 192, 96);
@@ -153,10 +144,9 @@ TEST_F(OffscreenRender, PhongTermsMatchTheThesisConstants)
     EXPECT_EQ(centre[0], centre[2]);
 }
 
-TEST_F(OffscreenRender, FaceTurnedToTheLightIsBrighterThanOneTurnedAway)
-{
-    const Mesh box = test::makeBox(Eigen::Vector3f(-0.5f, -0.5f, -0.5f),
-                                   Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+TEST_F(OffscreenRender, FaceTurnedToTheLightIsBrighterThanOneTurnedAway) {
+    const Mesh box =
+        test::makeBox(Eigen::Vector3f(-0.5f, -0.5f, -0.5f), Eigen::Vector3f(0.5f, 0.5f, 0.5f));
     Camera camera;
     camera.azimuth = 45.0f; // sees the +x, +z and +y faces
     camera.elevation = 30.0f;
@@ -177,8 +167,7 @@ TEST_F(OffscreenRender, FaceTurnedToTheLightIsBrighterThanOneTurnedAway)
     EXPECT_NEAR(0.1 * 0.5 * 255.0, unlit, 1.5);
 }
 
-TEST_F(OffscreenRender, AlphaBlendsOverTheBackground)
-{
+TEST_F(OffscreenRender, AlphaBlendsOverTheBackground) {
     const Mesh quad = test::makeQuad(10.0f, 0.0f); // fills the view
     Camera camera;
     camera.azimuth = 0.0f;
@@ -197,8 +186,7 @@ TEST_F(OffscreenRender, AlphaBlendsOverTheBackground)
     EXPECT_NEAR(0.5 * 255.0, p[2], 2.0);
 }
 
-TEST_F(OffscreenRender, FloorShowsUnderTheMeshAndWireframeCoversLess)
-{
+TEST_F(OffscreenRender, FloorShowsUnderTheMeshAndWireframeCoversLess) {
     const Mesh sphere = test::makeSphere(Eigen::Vector3f(0, 1, 0), 0.5f, 48, 24);
     Camera camera;
     camera.frame(sphere.bounds, 1.0f);
@@ -214,8 +202,8 @@ TEST_F(OffscreenRender, FloorShowsUnderTheMeshAndWireframeCoversLess)
     EXPECT_GT(floorImage.at(64, 127)[0], 20);
 
     // A box drawn as lines: its edges and face diagonals, a small part of its filled area.
-    const Mesh box = test::makeBox(Eigen::Vector3f(-0.5f, 0.5f, -0.5f),
-                                   Eigen::Vector3f(0.5f, 1.5f, 0.5f));
+    const Mesh box =
+        test::makeBox(Eigen::Vector3f(-0.5f, 0.5f, -0.5f), Eigen::Vector3f(0.5f, 1.5f, 0.5f));
     look.floor = false;
     const size_t filled = countDifferent(render(box, camera, look, 128, 128), black);
     look.wireframe = true;
@@ -224,8 +212,7 @@ TEST_F(OffscreenRender, FloorShowsUnderTheMeshAndWireframeCoversLess)
     EXPECT_LT(wire, filled / 2);
 }
 
-TEST_F(OffscreenRender, MultisamplingSoftensEdgesOnly)
-{
+TEST_F(OffscreenRender, MultisamplingSoftensEdgesOnly) {
     const Mesh sphere = test::makeSphere(Eigen::Vector3f::Zero(), 1.0f, 96, 48);
     Camera camera;
     camera.azimuth = 0.0f;

@@ -17,26 +17,27 @@ using namespace sph::render;
 
 namespace {
 
-std::string run(const std::string& command)
-{
+std::string run(const std::string& command) {
     std::string out;
     FILE* pipe = ::popen(command.c_str(), "r");
-    if (!pipe) return out;
+    if (!pipe)
+        return out;
     char buffer[256];
-    while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
+    while (std::fgets(buffer, sizeof(buffer), pipe))
+        out += buffer;
     ::pclose(pipe);
     return out;
 }
 
 /// A sphere falling past the floor: three frames in binary PLY, one broken one.
-std::string makeSequence()
-{
+std::string makeSequence() {
     const std::string folder = test::makeTempFolder("seq");
     for (int k = 1; k <= 3; ++k) {
         char name[64];
         std::snprintf(name, sizeof(name), "/dam_%04d.ply", k * 5);
-        test::writeMesh(folder + name,
-                        test::makeSphere(Eigen::Vector3f(0.2f * k, 1.0f - 0.25f * k, 0), 0.3f, 32, 16));
+        test::writeMesh(
+            folder + name,
+            test::makeSphere(Eigen::Vector3f(0.2f * k, 1.0f - 0.25f * k, 0), 0.3f, 32, 16));
     }
     std::ofstream(folder + "/dam_0007.ply") << "not a mesh\n";
     return folder;
@@ -44,8 +45,7 @@ std::string makeSequence()
 
 } // namespace
 
-TEST(RenderSequence, OnePngPerMeshNamedAfterItAndBrokenMeshesSkipped)
-{
+TEST(RenderSequence, OnePngPerMeshNamedAfterItAndBrokenMeshesSkipped) {
     const std::string input = makeSequence();
     const std::string output = test::makeTempFolder("out") + "/renders";
     SequenceRenderOptions options;
@@ -87,8 +87,7 @@ TEST(RenderSequence, OnePngPerMeshNamedAfterItAndBrokenMeshesSkipped)
     fs::remove_all(fs::path(output).parent_path());
 }
 
-TEST(RenderSequence, VideoHasEveryFrameAtEvenSize)
-{
+TEST(RenderSequence, VideoHasEveryFrameAtEvenSize) {
     const std::string input = makeSequence();
     const std::string output = test::makeTempFolder("video");
     SequenceRenderOptions options;
@@ -117,8 +116,7 @@ TEST(RenderSequence, VideoHasEveryFrameAtEvenSize)
     fs::remove_all(output);
 }
 
-TEST(RenderSequence, NoLoadableMeshIsAnErrorNamingTheFolder)
-{
+TEST(RenderSequence, NoLoadableMeshIsAnErrorNamingTheFolder) {
     const std::string input = test::makeTempFolder("allbroken");
     std::ofstream(input + "/a_0001.obj") << "garbage\n";
     SequenceRenderOptions options;
@@ -134,8 +132,7 @@ TEST(RenderSequence, NoLoadableMeshIsAnErrorNamingTheFolder)
     fs::remove_all(input);
 }
 
-TEST(RenderSequence, CameraOptionsOverrideTheFraming)
-{
+TEST(RenderSequence, CameraOptionsOverrideTheFraming) {
     Bounds bounds;
     bounds.add(Eigen::Vector3f(0, 0, 0));
     bounds.add(Eigen::Vector3f(2, 2, 2));

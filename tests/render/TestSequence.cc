@@ -13,10 +13,11 @@ using namespace sph::render;
 
 namespace {
 
-void touch(const fs::path& path) { std::ofstream(path) << "x\n"; }
+void touch(const fs::path& path) {
+    std::ofstream(path) << "x\n";
+}
 
-std::string errorOf(const std::string& folder)
-{
+std::string errorOf(const std::string& folder) {
     try {
         listSequence(folder);
     } catch (const SequenceError& e) {
@@ -27,8 +28,7 @@ std::string errorOf(const std::string& folder)
 
 } // namespace
 
-TEST(Sequence, FrameNumberIsTheLastRunOfDigitsInTheStem)
-{
+TEST(Sequence, FrameNumberIsTheLastRunOfDigitsInTheStem) {
     EXPECT_EQ(7, frameNumber("dam_0007.ply"));
     EXPECT_EQ(7, frameNumber("/some/where2/dam_0007.ply"));
     EXPECT_EQ(13, frameNumber("a2b_013.obj"));
@@ -37,11 +37,10 @@ TEST(Sequence, FrameNumberIsTheLastRunOfDigitsInTheStem)
     EXPECT_EQ(-1, frameNumber("mesh.ply"));
 }
 
-TEST(Sequence, OrdersByFrameNumberNotByName)
-{
+TEST(Sequence, OrdersByFrameNumberNotByName) {
     const std::string folder = test::makeTempFolder("order");
-    for (const char* name : {"dam_10.ply", "dam_2.ply", "dam_0001.ply", "notes.txt", "dam_3.OBJ",
-                             "still.ply"}) {
+    for (const char* name :
+         {"dam_10.ply", "dam_2.ply", "dam_0001.ply", "notes.txt", "dam_3.OBJ", "still.ply"}) {
         touch(fs::path(folder) / name);
     }
     fs::create_directory(fs::path(folder) / "dam_0.ply"); // a folder, not a mesh
@@ -57,15 +56,13 @@ TEST(Sequence, OrdersByFrameNumberNotByName)
     fs::remove_all(folder);
 }
 
-TEST(Sequence, PictureIsNamedAfterTheMesh)
-{
+TEST(Sequence, PictureIsNamedAfterTheMesh) {
     const FrameFile frame{"meshes/dam_0007.ply", "dam_0007", 7};
     EXPECT_EQ("renders/dam_0007.png", picturePath("renders", frame));
     EXPECT_EQ("renders/dam_0007.png", picturePath("renders/", frame));
 }
 
-TEST(Sequence, BadFoldersAreRejectedWithTheirName)
-{
+TEST(Sequence, BadFoldersAreRejectedWithTheirName) {
     const std::string root = test::makeTempFolder("bad");
     const std::string missing = root + "/missing";
     EXPECT_EQ(missing + ": no such folder", errorOf(missing));

@@ -12,8 +12,7 @@
 #include <cstdio>
 #include <iostream>
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     using namespace sph::render;
     CLI::App app{"Renders a folder of meshes (one a frame, e.g. dam_0001.ply, dam_0002.ply ...) "
                  "to one PNG per mesh, with Phong shading over a floor and one camera framed on "
@@ -25,27 +24,36 @@ int main(int argc, char** argv)
     float alpha = 1.0f, fov = 40.0f;
     int samples = 4;
     bool noFloor = false, quiet = false;
-    app.add_option("meshes", input, "Folder of meshes (.ply, .obj, .stl, .off), ordered by the "
-                                    "frame number in their names")->required();
-    app.add_option("-o,--output", output, "Folder for the PNGs (created if missing); "
-                                          "dam_0007.ply -> OUTPUT/dam_0007.png")->required();
+    app.add_option("meshes", input,
+                   "Folder of meshes (.ply, .obj, .stl, .off), ordered by the "
+                   "frame number in their names")
+        ->required();
+    app.add_option("-o,--output", output,
+                   "Folder for the PNGs (created if missing); "
+                   "dam_0007.ply -> OUTPUT/dam_0007.png")
+        ->required();
     app.add_option("--size", size, "Picture size WIDTHxHEIGHT")->capture_default_str();
-    app.add_option("--camera", camera, "AZIMUTH,ELEVATION[,DISTANCE]: degrees around +y (0 looks "
-                                       "from +z), degrees above the horizon, distance to the "
-                                       "target (default: framed on the sequence; 30,25)");
+    app.add_option("--camera", camera,
+                   "AZIMUTH,ELEVATION[,DISTANCE]: degrees around +y (0 looks "
+                   "from +z), degrees above the horizon, distance to the "
+                   "target (default: framed on the sequence; 30,25)");
     app.add_option("--eye", eye, "X,Y,Z: eye position, replaces --camera");
     app.add_option("--target", target, "X,Y,Z: point looked at (default: centre of the bounds)");
-    app.add_option("--fov", fov, "Vertical field of view, degrees")->capture_default_str()
+    app.add_option("--fov", fov, "Vertical field of view, degrees")
+        ->capture_default_str()
         ->check(CLI::Range(1.0f, 170.0f));
     app.add_option("--video", video, "Also make this MP4 (ffmpeg, libx264, yuv420p)");
-    app.add_option("--fps", fps, "Video frame rate")->capture_default_str()
+    app.add_option("--fps", fps, "Video frame rate")
+        ->capture_default_str()
         ->check(CLI::PositiveNumber);
     app.add_option("--color", color, "R,G,B object colour in [0,1] (default 0.2,0.45,0.85)");
-    app.add_option("--alpha", alpha, "Opacity of the surface, 1 opaque")->capture_default_str()
+    app.add_option("--alpha", alpha, "Opacity of the surface, 1 opaque")
+        ->capture_default_str()
         ->check(CLI::Range(0.0f, 1.0f));
     app.add_option("--background", background, "R,G,B background colour in [0,1]");
     app.add_flag("--no-floor", noFloor, "Leave out the checker floor");
-    app.add_option("--samples", samples, "Multisampling (0 for none)")->capture_default_str()
+    app.add_option("--samples", samples, "Multisampling (0 for none)")
+        ->capture_default_str()
         ->check(CLI::Range(0, 16));
     app.add_flag("-q,--quiet", quiet, "Print only errors");
     CLI11_PARSE(app, argc, argv);
@@ -60,15 +68,20 @@ int main(int argc, char** argv)
             options.camera.azimuth = v[0];
             options.camera.elevation = v[1];
             if (v.size() == 3) {
-                if (!(v[2] > 0.0f)) throw RenderError("--camera: distance must be positive");
+                if (!(v[2] > 0.0f))
+                    throw RenderError("--camera: distance must be positive");
                 options.camera.distance = v[2];
             }
         }
-        if (!eye.empty()) options.camera.eye = parseVector3(eye, "--eye");
-        if (!target.empty()) options.camera.target = parseVector3(target, "--target");
+        if (!eye.empty())
+            options.camera.eye = parseVector3(eye, "--eye");
+        if (!target.empty())
+            options.camera.target = parseVector3(target, "--target");
         options.camera.fovY = fov;
-        if (!color.empty()) options.look.color = parseVector3(color, "--color");
-        if (!background.empty()) options.look.background = parseVector3(background, "--background");
+        if (!color.empty())
+            options.look.color = parseVector3(color, "--color");
+        if (!background.empty())
+            options.look.background = parseVector3(background, "--background");
         options.look.alpha = alpha;
         options.look.floor = !noFloor;
         options.samples = samples;
@@ -76,8 +89,9 @@ int main(int argc, char** argv)
         options.fps = fps;
 
         const auto begin = std::chrono::steady_clock::now();
-        const SequenceRenderResult result = renderSequence(
-            options, [](const std::string& message) { std::cerr << "sph_render: " << message << "\n"; });
+        const SequenceRenderResult result = renderSequence(options, [](const std::string& message) {
+            std::cerr << "sph_render: " << message << "\n";
+        });
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
         if (!quiet) {

@@ -14,8 +14,7 @@
 namespace {
 
 /// "120" -> 120 frames, "2.5s" -> 2.5 seconds.
-void parseExitAfter(const std::string& text, sph::render::ViewerOptions& options)
-{
+void parseExitAfter(const std::string& text, sph::render::ViewerOptions& options) {
     const bool seconds = !text.empty() && (text.back() == 's' || text.back() == 'S');
     const std::string number = seconds ? text.substr(0, text.size() - 1) : text;
     char* end = nullptr;
@@ -35,39 +34,49 @@ void parseExitAfter(const std::string& text, sph::render::ViewerOptions& options
 
 } // namespace
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     using namespace sph::render;
     CLI::App app{"Plays a folder of meshes (one a frame, e.g. dam_0001.ply, dam_0002.ply ...) as "
-                 "a looping animation with Phong shading.\n" + std::string(kViewerControls),
+                 "a looping animation with Phong shading.\n" +
+                     std::string(kViewerControls),
                  "sph_view"};
     app.set_version_flag("--version", std::string("sph_view ") + sph::kVersion);
     ViewerOptions options;
     std::string size = "1280x720", exitAfter, color;
-    app.add_option("meshes", options.folder, "Folder of meshes (.ply, .obj, .stl, .off), ordered "
-                                             "by the frame number in their names")->required();
-    app.add_flag("-p,--preload", options.preload, "Load every mesh before playing (otherwise "
-                                                  "they stream in the background)");
+    app.add_option("meshes", options.folder,
+                   "Folder of meshes (.ply, .obj, .stl, .off), ordered "
+                   "by the frame number in their names")
+        ->required();
+    app.add_flag("-p,--preload", options.preload,
+                 "Load every mesh before playing (otherwise "
+                 "they stream in the background)");
     app.add_option("--fps", options.fps, "Playback rate, frames per second")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     app.add_option("--size", size, "Window size WIDTHxHEIGHT")->capture_default_str();
-    app.add_option("--exit-after", exitAfter, "Quit after N frames shown (e.g. 120) or a time "
-                                              "of playing (e.g. 2.5s)");
-    app.add_option("--screenshot", options.screenshot, "Write the last frame drawn to this PNG "
-                                                       "on quitting");
+    app.add_option("--exit-after", exitAfter,
+                   "Quit after N frames shown (e.g. 120) or a time "
+                   "of playing (e.g. 2.5s)");
+    app.add_option("--screenshot", options.screenshot,
+                   "Write the last frame drawn to this PNG "
+                   "on quitting");
     app.add_option("--color", color, "R,G,B object colour in [0,1]");
     app.add_option("--alpha", options.look.alpha, "Opacity of the surface, 1 opaque")
-        ->capture_default_str()->check(CLI::Range(0.0f, 1.0f));
+        ->capture_default_str()
+        ->check(CLI::Range(0.0f, 1.0f));
     app.add_option("--samples", options.samples, "Multisampling (0 for none)")
-        ->capture_default_str()->check(CLI::Range(0, 16));
+        ->capture_default_str()
+        ->check(CLI::Range(0, 16));
     bool noFloor = false;
     app.add_flag("--no-floor", noFloor, "Leave out the checker floor");
     CLI11_PARSE(app, argc, argv);
 
     try {
         std::tie(options.width, options.height) = parseSize(size, "--size");
-        if (!exitAfter.empty()) parseExitAfter(exitAfter, options);
-        if (!color.empty()) options.look.color = parseVector3(color, "--color");
+        if (!exitAfter.empty())
+            parseExitAfter(exitAfter, options);
+        if (!color.empty())
+            options.look.color = parseVector3(color, "--color");
         options.look.floor = !noFloor;
         runViewer(options);
         return 0;
