@@ -5,6 +5,8 @@
 #include "solver/EquationOfState.h"
 #include "solver/Simulation.h"
 #include "solver/forces/ExternalForces.h"
+#include "solver/forces/SurfaceTension.h"
+#include "solver/forces/Viscosity.h"
 
 #include <gtest/gtest.h>
 
@@ -35,6 +37,55 @@ ForceField pointField(float strength, ForceField::Falloff falloff, float radius)
     f.radius = radius;
     return f;
 }
+
+/// A hand-built sub-step context: fluid and boundary particles sorted by a neighbour grid of
+/// cell size h over [0, 1]^3, their neighbour lists, and the kernels.
+struct Context {
+    explicit Context(float h) : kernels(h) {}
+
+    /// Sorts the particles, builds the lists; positions change order, so look them up with
+    /// indexOf(). Velocities and densities are given per input position.
+    void build(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+               const std::vector<float>& rho, const std::vector<Vec3>& boundaryX,
+               float psi) {
+        const Box domain{Vec3::Zero(), Vec3::Ones()};
+        NeighborGrid grid(domain, kernels.h()), boundaryGrid(domain, kernels.h());
+        std::vector<std::uint32_t> order;
+        grid.sort(x, order);
+        fluid.resize(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            fluid.x[i] = x[order[i]];
+            fluid.v[i] = v[order[i]];
+            fluid.rho[i] = rho[order[i]];
+            fluid.a[i] = Vec3::Zero();
+            fluid.n[i] = Vec3::Zero();
+            fluid.id[i] = order[i];
+        }
+        boundaryGrid.sort(boundaryX, order);
+        boundary.x.clear();
+        for (std::uint32_t o : order) boundary.x.push_back(boundaryX[o]);
+        boundary.psi.assign(boundary.x.size(), psi);
+        grid.buildLists(fluid.x, fluid.x, kernels.h(), fluidNeighbors);
+        boundaryGrid.buildLists(fluid.x, boundary.x, kernels.h(), boundaryNeighbors);
+    }
+    /// Sorted index of the particle given as input number `id`.
+    std::size_t indexOf(std::uint32_t id) const {
+        return std::size_t(std::find(fluid.id.begin(), fluid.id.end(), id) - fluid.id.begin());
+    }
+    StepContext context(double time = 0.0) {
+        return StepContext{fluid,   boundary, fluidNeighbors, boundaryNeighbors,
+                           kernels, mass,     restDensity,    time};
+    }
+
+    Kernels kernels;
+    float mass = 0.001f;
+    float restDensity = 1000.0f;
+    FluidParticles fluid;
+    BoundaryParticles boundary;
+    NeighborLists fluidNeighbors, boundaryNeighbors;
+};
+
+using Vec3d = Eigen::Vector3d;
 
 } // namespace
 
@@ -210,4 +261,179 @@ TEST(TaitEquation, BelowRestDensity) {
     EXPECT_EQ(TaitEquation(s).pressure(1010.0f), above);
     s.negativePressure = NegativePressure::Allow;
     EXPECT_EQ(TaitEquation(s).pressure(1010.0f), above);
+}
+
+TEST(ExternalForces, AddsGravityAndFieldsAtTheStepTime) {
+    Context c(0.1f);
+    c.build({Vec3(0.2f, 0.2f, 0.2f), Vec3(0.8f, 0.5f, 0.5f)}, {Vec3::Zero(), Vec3::Zero()},
+            {1000.0f, 1000.0f}, {}, 0.0f);
+    ForceField wind;
+    wind.acceleration = Vec3(2, 0, 0);
+    wind.hasRegion = true;
+    wind.region = Box{Vec3(0.5f, 0, 0), Vec3(1, 1, 1)};
+    wind.startTime = 1.0f;
+    const ExternalForces ext(Vec3(0, -9.81f, 0), {wind});
+    c.fluid.a[0] = Vec3(0, 0, 1); // forces add to what is there
+    StepContext early = c.context(0.5);
+    ext.addAccelerations(early);
+    const std::size_t inside = c.indexOf(1), outside = c.indexOf(0);
+    EXPECT_EQ(c.fluid.a[inside], Vec3(0, -9.81f, 0) + (inside == 0 ? Vec3(0, 0, 1) : Vec3::Zero()));
+    std::fill(c.fluid.a.begin(), c.fluid.a.end(), Vec3::Zero());
+    StepContext late = c.context(1.5);
+    ext.addAccelerations(late);
+    EXPECT_EQ(c.fluid.a[inside], Vec3(2, -9.81f, 0));
+    EXPECT_EQ(c.fluid.a[outside], Vec3(0, -9.81f, 0));
+}
+
+TEST(ViscosityMueller2003, TwoParticlesExact) {
+    // a_i = (mu / rho_i) m (v_j - v_i) / rho_j lap W(r), r = 0.5 h; the forces m a_i cancel.
+    const float h = 0.1f, mu = 0.3f;
+    Context c(h);
+    const Vec3 x0(0.5f, 0.5f, 0.5f), x1 = x0 + Vec3(0.3f * h, 0.4f * h, 0.0f);
+    const Vec3 v0(0.1f, 0.0f, 0.0f), v1(1.0f, -2.0f, 0.5f);
+    c.build({x0, x1}, {v0, v1}, {1000.0f, 1100.0f}, {}, 0.0f);
+    StepContext ctx = c.context();
+    ViscosityMueller2003(mu, 0.0f).addAccelerations(ctx);
+    const double lap = 45.0 / (3.14159265358979 * std::pow(0.1, 6.0)) * (0.1 - 0.05);
+    const Vec3d want0 = (v1 - v0).cast<double>() * (mu / 1000.0 * c.mass / 1100.0 * lap);
+    const Vec3d want1 = (v0 - v1).cast<double>() * (mu / 1100.0 * c.mass / 1000.0 * lap);
+    const Vec3d got0 = c.fluid.a[c.indexOf(0)].cast<double>();
+    const Vec3d got1 = c.fluid.a[c.indexOf(1)].cast<double>();
+    EXPECT_LT((got0 - want0).norm(), 1e-5 * want0.norm()) << got0.transpose();
+    EXPECT_LT((got1 - want1).norm(), 1e-5 * want1.norm()) << got1.transpose();
+    EXPECT_LT((got0 + got1).norm(), 1e-6 * got0.norm());
+    // Beyond h nothing happens.
+    c.build({x0, x0 + Vec3(1.01f * h, 0, 0)}, {v0, v1}, {1000.0f, 1000.0f}, {}, 0.0f);
+    StepContext far = c.context();
+    ViscosityMueller2003(mu, 0.0f).addAccelerations(far);
+    EXPECT_EQ(c.fluid.a[0], Vec3::Zero());
+    EXPECT_EQ(c.fluid.a[1], Vec3::Zero());
+}
+
+TEST(ViscosityMueller2003, WallsAreFluidAtRest) {
+    // One particle moving along a wall particle 0.25 h away: a = -(mu_b / rho) v psi / rho lap W.
+    const float h = 0.1f, muB = 0.2f, psi = 0.002f;
+    Context c(h);
+    const Vec3 x0(0.5f, 0.5f, 0.5f), v0(0.5f, 0.0f, -0.25f);
+    c.build({x0}, {v0}, {1050.0f}, {x0 - Vec3(0, 0.25f * h, 0)}, psi);
+    StepContext ctx = c.context();
+    ViscosityMueller2003(0.0f, muB).addAccelerations(ctx);
+    const double lap = 45.0 / (3.14159265358979 * std::pow(0.1, 6.0)) * (0.1 - 0.025);
+    const Vec3d want = -v0.cast<double>() * (muB / 1050.0 * psi / 1050.0 * lap);
+    EXPECT_LT((c.fluid.a[0].cast<double>() - want).norm(), 1e-5 * want.norm());
+    // Free slip without boundary viscosity.
+    c.fluid.a[0] = Vec3::Zero();
+    ViscosityMueller2003(0.3f, 0.0f).addAccelerations(ctx);
+    EXPECT_EQ(c.fluid.a[0], Vec3::Zero());
+}
+
+TEST(SurfaceTensionAkinci2013, TwoParticlesExact) {
+    // n_i = -h m r_ij gradFactor(r^2) / rho_j (outward: away from the other particle), and
+    // a_i = gamma K_ij (-(n_i - n_j) - m C(r) r_ij / r), K_ij = 2 rho0 / (rho_i + rho_j).
+    const float h = 0.1f, gamma = 0.7f;
+    for (float q : {0.3f, 0.45f, 0.6f, 0.85f}) {
+        Context c(h);
+        const Vec3 x0(0.5f, 0.5f, 0.5f), x1 = x0 + q * h * Vec3(0.6f, 0.0f, 0.8f);
+        const float rho0 = 980.0f, rho1 = 1030.0f;
+        c.build({x0, x1}, {Vec3::Zero(), Vec3::Zero()}, {rho0, rho1}, {}, 0.0f);
+        SurfaceTensionAkinci2013 st(gamma);
+        StepContext ctx = c.context();
+        st.prepare(ctx);
+        st.addAccelerations(ctx);
+        const std::size_t i0 = c.indexOf(0), i1 = c.indexOf(1);
+        const Vec3d r01 = (x0 - x1).cast<double>();
+        const double r = r01.norm();
+        const double g = c.kernels.poly6GradFactor(float(r * r));
+        const Vec3d n0 = -double(h) * c.mass * r01 * g / rho1;
+        const Vec3d n1 = -double(h) * c.mass * (-r01) * g / rho0;
+        EXPECT_LT((c.fluid.n[i0].cast<double>() - n0).norm(), 1e-5 * n0.norm()) << q;
+        EXPECT_LT((c.fluid.n[i1].cast<double>() - n1).norm(), 1e-5 * n1.norm()) << q;
+        EXPECT_GT(c.fluid.n[i0].cast<double>().dot(r01), 0.0) << "normal points outward";
+        const double k = 2.0 * c.restDensity / (rho0 + rho1);
+        const double coh = c.kernels.cohesion(float(r));
+        const Vec3d a0 = gamma * k * (-(n0 - n1) - c.mass * coh * r01 / r);
+        const Vec3d got0 = c.fluid.a[i0].cast<double>(), got1 = c.fluid.a[i1].cast<double>();
+        EXPECT_LT((got0 - a0).norm(), 1e-5 * a0.norm()) << q << ": " << got0.transpose();
+        EXPECT_LT((got0 + got1).norm(), 1e-6 * got0.norm()) << q;
+        // Both terms attract at these distances except cohesion below ~0.39 h.
+        if (q > 0.5f) {
+            EXPECT_LT(got0.dot(r01), 0.0) << q;
+        }
+    }
+}
+
+TEST(SurfaceTensionAkinci2013, DropNormalsOutwardAndPullIn) {
+    // A drop of radius 4.5 d on the lattice (d = h / 2): the normals of the surface particles
+    // point out of the drop, and surface tension pulls the surface layer in on average.
+    const float h = 0.1f, d = 0.05f;
+    Context c(h);
+    c.mass = 1000.0f * d * d * d;
+    const Vec3 centre(0.5f, 0.5f, 0.5f);
+    std::vector<Vec3> x;
+    for (int k = -5; k <= 5; ++k)
+        for (int j = -5; j <= 5; ++j)
+            for (int i = -5; i <= 5; ++i) {
+                const Vec3 p = centre + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
+                if ((p - centre).norm() < 4.5f * d) x.push_back(p);
+            }
+    c.build(x, std::vector<Vec3>(x.size(), Vec3::Zero()), std::vector<float>(x.size(), 0.0f),
+            {}, 0.0f);
+    for (std::size_t i = 0; i < x.size(); ++i) { // densities by eq. (8)
+        float rho = 0.0f;
+        for (std::uint32_t n = 0; n < c.fluidNeighbors.count(i); ++n) {
+            const std::uint32_t j = c.fluidNeighbors.data(i)[n];
+            rho += c.mass * c.kernels.poly6((c.fluid.x[i] - c.fluid.x[j]).squaredNorm());
+        }
+        c.fluid.rho[i] = rho;
+    }
+    SurfaceTensionAkinci2013 st(1.0f);
+    StepContext ctx = c.context();
+    st.prepare(ctx);
+    st.addAccelerations(ctx);
+    double radial = 0.0;
+    int surface = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const Vec3 out = (c.fluid.x[i] - centre).normalized();
+        if ((c.fluid.x[i] - centre).norm() < 3.5f * d) continue;
+        ++surface;
+        // Outward (the lattice drop has flat facets, so only the hemisphere is asserted).
+        EXPECT_GT(c.fluid.n[i].dot(out), 0.0f) << "particle " << i;
+        radial += c.fluid.a[i].dot(out);
+    }
+    ASSERT_GT(surface, 100);
+    EXPECT_LT(radial, 0.0);
+    // The outermost layer has clearly non-zero normals, the centre almost none.
+    const std::size_t middle = std::size_t(std::min_element(c.fluid.x.begin(), c.fluid.x.end(),
+        [&](const Vec3& a, const Vec3& b) {
+            return (a - centre).norm() < (b - centre).norm();
+        }) - c.fluid.x.begin());
+    EXPECT_LT(c.fluid.n[middle].norm(), 1e-3f);
+    // And the net force on the drop is zero.
+    Vec3d total = Vec3d::Zero();
+    double scale = 0.0;
+    for (const Vec3& a : c.fluid.a) {
+        total += a.cast<double>();
+        scale += a.norm();
+    }
+    EXPECT_LT(total.norm(), 1e-6 * scale);
+}
+
+TEST(AdhesionAkinci2013, PullsTowardsWalls) {
+    // a_i = -beta psi A(|r|) r / |r|, r = x_i - x_b: towards the wall particle, for h/2 < r < h.
+    const float h = 0.1f, beta = 2.0f, psi = 0.003f;
+    Context c(h);
+    const Vec3 x0(0.5f, 0.5f, 0.5f);
+    c.build({x0}, {Vec3::Zero()}, {1000.0f}, {x0 + Vec3(0.75f * h, 0, 0)}, psi);
+    StepContext ctx = c.context();
+    AdhesionAkinci2013(beta).addAccelerations(ctx);
+    const double want = beta * psi * c.kernels.adhesion(0.75f * h);
+    EXPECT_GT(want, 0.0);
+    EXPECT_NEAR(c.fluid.a[0].x(), want, 1e-5 * want);
+    EXPECT_EQ(c.fluid.a[0].y(), 0.0f);
+    EXPECT_EQ(c.fluid.a[0].z(), 0.0f);
+    // Closer than h/2: no adhesion.
+    c.build({x0}, {Vec3::Zero()}, {1000.0f}, {x0 + Vec3(0, 0, -0.3f * h)}, psi);
+    StepContext near = c.context();
+    AdhesionAkinci2013(beta).addAccelerations(near);
+    EXPECT_EQ(c.fluid.a[0], Vec3::Zero());
 }

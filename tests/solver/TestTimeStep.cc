@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -122,4 +123,46 @@ TEST(Simulation, FrameTimingIsExact) {
     Scene empty = s;
     empty.fluidBlocks.clear();
     EXPECT_THROW(Simulation{empty}, std::invalid_argument);
+}
+
+TEST(Simulation, FluidStaysInsideContainerAndOutOfObstacles) {
+    // A block thrown at 4 m/s against a wall, past a sphere and a box obstacle, under gravity:
+    // after every frame every particle is inside the container and outside the solids.
+    Scene s;
+    s.particleSpacing = 0.04f;
+    s.container = Box{Vec3(0, 0, 0), Vec3(0.6f, 0.4f, 0.32f)};
+    FluidBlock b;
+    b.shape.box = Box{Vec3(0.0f, 0.08f, 0.0f), Vec3(0.24f, 0.32f, 0.24f)};
+    b.velocity = Vec3(4.0f, -1.0f, 0.5f);
+    s.fluidBlocks.push_back(b);
+    Shape ball;
+    ball.kind = Shape::Kind::Sphere;
+    ball.center = Vec3(0.45f, 0.1f, 0.16f);
+    ball.radius = 0.08f;
+    Shape block;
+    block.box = Box{Vec3(0.3f, 0.0f, 0.0f), Vec3(0.38f, 0.12f, 0.1f)};
+    s.obstacles = {ball, block};
+    s.time.fps = 50.0;
+    Simulation sim(s);
+    const std::size_t n = sim.fluid().size();
+    ASSERT_GT(n, 100u);
+    for (int frame = 0; frame < 4; ++frame) {
+        sim.advanceFrame();
+        ASSERT_EQ(sim.fluid().size(), n);
+        std::size_t outside = 0, inBall = 0, inBox = 0;
+        for (const Vec3& x : sim.fluid().x) {
+            outside += (x.array() < s.container.min.array()).any() ||
+                       (x.array() > s.container.max.array()).any();
+            inBall += (x - ball.center).norm() < ball.radius * (1.0f - 1e-5f);
+            inBox += (x.array() > block.box.min.array() + 1e-6f).all() &&
+                     (x.array() < block.box.max.array() - 1e-6f).all();
+        }
+        EXPECT_EQ(outside, 0u) << "frame " << frame + 1;
+        EXPECT_EQ(inBall, 0u) << "frame " << frame + 1;
+        EXPECT_EQ(inBox, 0u) << "frame " << frame + 1;
+    }
+    // The fluid did reach the far wall region (the test is not vacuous).
+    float maxX = 0.0f;
+    for (const Vec3& x : sim.fluid().x) maxX = std::max(maxX, x.x());
+    EXPECT_GT(maxX, 0.5f);
 }
