@@ -194,6 +194,7 @@ long runViewer(const ViewerOptions& options) {
     size_t current = 0;             // frame index being shown (or waited for)
     size_t shownIndex = frameCount; // frame uploaded to the GPU
     long shown = 0;                 // frames shown so far
+    long wanted = 1, displayed = 0; // advances asked for / done (one mesh may loop on itself)
     Clock::time_point start, nextAdvance;
     bool started = false;
     std::deque<Clock::time_point> advances; // for the measured rate in the title
@@ -210,6 +211,7 @@ long runViewer(const ViewerOptions& options) {
                 break;
         }
         stream.seek(current);
+        ++wanted;
     };
 
     while (!glfwWindowShouldClose(window)) {
@@ -224,9 +226,11 @@ long runViewer(const ViewerOptions& options) {
             advance(p.step < 0 ? -1 : 1);
             continue;
         }
-        if (mesh && shownIndex != current) {
-            renderer.setMesh(*mesh);
+        if (mesh && displayed != wanted) {
+            if (shownIndex != current)
+                renderer.setMesh(*mesh);
             shownIndex = current;
+            displayed = wanted;
             ++shown;
             advances.push_back(now);
             while (!advances.empty() && now - advances.front() > std::chrono::seconds(1)) {
@@ -287,14 +291,14 @@ long runViewer(const ViewerOptions& options) {
         if (p.step != 0) {
             advance(p.step);
             p.step = 0;
-        } else if (!p.paused && started && shownIndex == current && now >= nextAdvance) {
+        } else if (!p.paused && started && displayed == wanted && now >= nextAdvance) {
             nextAdvance +=
                 std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
             if (nextAdvance < now)
                 nextAdvance = now; // fell behind: don't rush to catch up
             advance(1);
         }
-        if (shownIndex != current || !started) {
+        if (displayed != wanted || !started) {
             glfwPollEvents();
             if (stream.get(current, state) == nullptr && state == MeshStream::State::Pending) {
                 std::this_thread::sleep_for(std::chrono::milliseconds(2));

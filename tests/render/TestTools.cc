@@ -31,7 +31,8 @@ struct Outcome {
 
 Outcome run(const std::string& command) {
     Outcome result;
-    FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+    // A hung tool fails the test instead of stalling the suite.
+    FILE* pipe = ::popen(("timeout 60 " + command + " 2>&1").c_str(), "r");
     if (!pipe)
         return result;
     char buffer[512];
@@ -218,6 +219,19 @@ TEST(SphView, PlaysInOrderSkipsBrokenMeshesAndLoops) {
         ASSERT_GT(rows[k], 0.0) << "no water in " << shot;
     }
     EXPECT_GT(rows[1], rows[0] + 5.0); // drop_0001 sits lower in the picture than drop_0004
+    fs::remove_all(input);
+}
+
+TEST(SphView, OneMeshLoopsOnItselfUntilExitAfter)
+{
+    const Xvfb server;
+    ASSERT_FALSE(server.display().empty()) << "Xvfb did not start (package xvfb)";
+    const std::string input = makeSequence(1);
+    const std::string shot = input + "/shot.png";
+    const Outcome r = run("env DISPLAY=" + server.display() + " " + quoted(SPH_VIEW_EXE) + " " +
+                          input + " --fps 60 --exit-after 5 --size 160x120 --screenshot " + shot);
+    ASSERT_EQ(0, r.status) << r.output;
+    EXPECT_GT(content(readPng(shot)).first, 160u * 120u / 4u);
     fs::remove_all(input);
 }
 
