@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
@@ -179,4 +180,83 @@ TEST(NeighborGrid, HandBuiltNeighbours) {
     coarse.buildLists(s2, s2, 0.25f, lists);
     EXPECT_EQ(lists.count(0), 1u);
     EXPECT_EQ(lists.count(1), 1u);
+}
+
+TEST(NeighborGrid, LatticeTiesAndSymmetry) {
+    // The initial fluid is a lattice of spacing h / 2: many pairs sit at exactly h (in real
+    // numbers). Whatever rounding decides for them, the relation must be symmetric (pair
+    // forces need both sides) and agree with the brute-force reference.
+    const float d = 0.02f, h = 2.0f * d;
+    std::vector<Vec3> points;
+    for (int k = 0; k < 8; ++k)
+        for (int j = 0; j < 8; ++j)
+            for (int i = 0; i < 8; ++i)
+                points.push_back(Vec3(0.1f, 0.2f, 0.3f) + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f));
+    NeighborGrid grid(Box{Vec3(0.06f, 0.14f, 0.22f), Vec3(0.5f, 0.5f, 0.5f)}, h);
+    const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+    expectListsEqualBruteForce(grid, sorted, sorted, h);
+    NeighborLists lists;
+    grid.buildLists(sorted, sorted, h, lists);
+    for (std::size_t i = 0; i < sorted.size(); ++i)
+        for (std::uint32_t c = 0; c < lists.count(i); ++c) {
+            const std::uint32_t j = lists.data(i)[c];
+            const std::vector<std::uint32_t> back = listOf(lists, j);
+            EXPECT_TRUE(std::binary_search(back.begin(), back.end(), std::uint32_t(i)))
+                << i << " sees " << j << " but not the other way round";
+        }
+    // An interior particle sees the 27 lattice points with |n|^2 < 4 (1 + 6 + 12 + 8), plus
+    // those of the 6 at exactly 2 d that rounding puts inside.
+    const Vec3 inner = Vec3(0.1f, 0.2f, 0.3f) + d * Vec3(4.5f, 4.5f, 4.5f);
+    const auto it = std::find(sorted.begin(), sorted.end(), inner);
+    ASSERT_NE(it, sorted.end());
+    const std::size_t count = lists.count(std::size_t(it - sorted.begin()));
+    EXPECT_GE(count, 27u);
+    EXPECT_LE(count, 33u);
+}
+
+TEST(NeighborGrid, PairJustInsideRadiusAcrossTwoCellBoundaries) {
+    // Two points 0.04 - 4e-9 apart in x (in float: |d|^2 = 0.00159999961 < 0.04^2), with
+    // cells of 0.04 from x = -0.08 (the grid domain of a container at 0 with a margin). In
+    // float, (0.0799999908 - -0.08) rounds to exactly 0.16, so the second point lands in cell
+    // 4 while the first is in cell 2 (0.11999999 * 25 = 2.9999998): a query scans cells 1 to 3
+    // and misses a neighbour that bruteForce finds. (Physically harmless, W(h - 1e-7 h) ~ 0,
+    // but the lists are no longer the points closer than the radius.)
+    const float h = 0.04f;
+    NeighborGrid grid(Box{Vec3(-0.08f, 0.0f, 0.0f), Vec3(1, 1, 1)}, h);
+    const std::vector<Vec3> points = {Vec3(0x1.47ae12p-5f, 0.5f, 0.5f),
+                                      Vec3(0x1.47ae12p-4f, 0.5f, 0.5f)};
+    ASSERT_LT((points[1] - points[0]).squaredNorm(), h * h);
+    const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+    expectListsEqualBruteForce(grid, sorted, sorted, h);
+}
+
+TEST(NeighborGrid, ListsEqualBruteForceNearCellBoundaries) {
+    // Points within a few ulps of cell boundaries, with a domain origin and cell sizes that
+    // are not exact in binary: the rounding of the cell index must not lose pairs closer
+    // than the radius (fixed seeds).
+    std::mt19937 rng(1u);
+    for (int trial = 0; trial < 60; ++trial) {
+        const float h = std::uniform_real_distribution<float>(0.01f, 0.2f)(rng);
+        const Vec3 o(std::uniform_real_distribution<float>(-3, 3)(rng),
+                     std::uniform_real_distribution<float>(-3, 3)(rng), -0.08f);
+        NeighborGrid grid(Box{o, o + Vec3::Constant(10 * h)}, h);
+        std::vector<Vec3> points;
+        for (int n = 0; n < 300; ++n) {
+            Vec3 p;
+            for (int a = 0; a < 3; ++a) {
+                float v = o[a] + float(rng() % 10) * h;
+                const int ulps = int(rng() % 9) - 4;
+                for (int u = 0; u < std::abs(ulps); ++u)
+                    v = std::nextafter(v, ulps > 0 ? 1e9f : -1e9f);
+                p[a] = v;
+            }
+            points.push_back(p);
+        }
+        const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+        expectListsEqualBruteForce(grid, sorted, sorted, h);
+        if (HasFailure()) {
+            ADD_FAILURE() << "trial " << trial << ", h = " << h << ", origin " << o.transpose();
+            break;
+        }
+    }
 }
