@@ -16,7 +16,10 @@ std::size_t NeighborLists::pairs() const {
 }
 
 NeighborGrid::NeighborGrid(const Box& domain, float cellSize)
-    : mOrigin(domain.min), mInvCell(1.0f / cellSize) {
+    // Cells 1e-6 larger than asked, and cell coordinates in double (clampCoord): then two
+    // points whose float distance is below cellSize are never two cells apart after rounding
+    // (test NeighborGrid.PairJustInsideRadiusAcrossTwoCellBoundaries).
+    : mOrigin(domain.min), mInvCell(static_cast<float>(1.0 / (double(cellSize) * (1.0 + 1e-6)))) {
     if (!(cellSize > 0.0f)) throw std::invalid_argument("NeighborGrid: cell size must be > 0");
     double cells = 1;
     for (int a = 0; a < 3; ++a) {
@@ -29,7 +32,7 @@ NeighborGrid::NeighborGrid(const Box& domain, float cellSize)
 }
 
 int NeighborGrid::clampCoord(float v, int axis) const {
-    const int c = static_cast<int>(std::floor((v - mOrigin[axis]) * mInvCell));
+    const int c = static_cast<int>(std::floor((double(v) - mOrigin[axis]) * double(mInvCell)));
     return std::min(std::max(c, 0), mDims[axis] - 1);
 }
 
