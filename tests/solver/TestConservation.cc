@@ -151,3 +151,50 @@ TEST(Conservation, AngularMomentumAllForcesApproximately) {
     EXPECT_LT(dl.norm(), 1e-2 * r.before.angularMomentum.norm())
         << "dL = " << dl.transpose() << ", L = " << r.before.angularMomentum.transpose();
 }
+
+TEST(Conservation, RestingBlockWithoutGravityStaysAtRest) {
+    // A block on the lattice, touching the floor and two walls, no gravity: the walls
+    // complete the lattice, every density is rho0 or below (free surface, clamped to p = 0),
+    // so nothing moves beyond rounding noise.
+    Scene s;
+    s.particleSpacing = 0.04f;
+    s.gravity = Vec3::Zero();
+    s.container = Box{Vec3::Zero(), Vec3(0.4f, 0.4f, 0.4f)};
+    FluidBlock b;
+    b.shape.box = Box{Vec3::Zero(), Vec3(0.24f, 0.2f, 0.24f)};
+    s.fluidBlocks = {b};
+    Simulation sim(s);
+    const std::vector<Vec3> start = sim.fluid().x;
+    double speed = 0.0;
+    for (int f = 0; f < 3; ++f) speed = std::max(speed, double(sim.advanceFrame().maxSpeed));
+    EXPECT_LT(speed, 1e-3);
+}
+
+TEST(Conservation, HydrostaticColumnStaysBounded) {
+    // A 0.4 m column under gravity started from the uncompressed lattice: it oscillates while
+    // pressure builds up (hydrostatic rho g H / (gamma B) ~ 0.44% at the bottom) and its top
+    // corner particles bounce (measured over 0.2 s: up to 0.9 m/s, top at most 0.417 m), but
+    // it must neither blow up nor collapse nor leak. Loose bounds, stated here:
+    Scene s;
+    s.particleSpacing = 0.04f;
+    s.container = Box{Vec3::Zero(), Vec3(0.24f, 0.6f, 0.24f)};
+    FluidBlock b;
+    b.shape.box = Box{Vec3::Zero(), Vec3(0.24f, 0.4f, 0.24f)};
+    s.fluidBlocks = {b};
+    Simulation sim(s);
+    ASSERT_EQ(sim.fluid().size(), 360u);
+    for (int f = 0; f < 12; ++f) {
+        const FrameStats st = sim.advanceFrame();
+        EXPECT_LT(st.maxSpeed, 1.5f) << "frame " << f + 1;          // free fall from 0.1 m
+        EXPECT_LT(st.maxDensityError, 0.05f) << "frame " << f + 1;  // 5%
+        EXPECT_LT(st.meanDensityError, 0.01f) << "frame " << f + 1; // 1%
+        float top = 0.0f;
+        for (const Vec3& x : sim.fluid().x) {
+            top = std::max(top, x.y());
+            EXPECT_TRUE((x.array() >= s.container.min.array()).all() &&
+                        (x.array() <= s.container.max.array()).all());
+        }
+        EXPECT_GT(top, 0.33f) << "frame " << f + 1; // started at 0.38
+        EXPECT_LT(top, 0.45f) << "frame " << f + 1;
+    }
+}

@@ -300,3 +300,30 @@ TEST(Sampling, BoundaryCompletesTheLattice) {
     EXPECT_EQ(sim.particleMass(), Simulation::latticeMass(rho0, d, Kernels(h)));
     EXPECT_NEAR(sim.particleMass(), rho0 * d * d * d, 0.05f * rho0 * d * d * d);
 }
+
+TEST(Sampling, AdjacentBlocksTileExactly) {
+    // Splitting a block in two at any plane (on cell faces, on cell centres or in between)
+    // gives the same particles as the whole block: no gap, no duplicate.
+    const float d = 0.02f;
+    std::mt19937 rng(7u);
+    for (int trial = 0; trial < 60; ++trial) {
+        const Vec3 cmin(-0.1f * float(trial % 3), 0.03f * float(trial % 5), 0.0f);
+        Scene whole = makeScene(d, Box{cmin, cmin + Vec3(0.6f, 0.4f, 0.4f)});
+        const Vec3 lo = cmin + Vec3(0.04f, 0.02f, 0.06f), hi = cmin + Vec3(0.5f, 0.3f, 0.2f);
+        addBlock(whole, boxShape(lo, hi));
+        const int axis = trial % 3;
+        float cut = lo[axis] + std::uniform_real_distribution<float>(0.1f, 0.9f)(rng) * (hi[axis] - lo[axis]);
+        const float cell = std::floor((cut - cmin[axis]) / d);
+        if (trial % 4 == 1) cut = cmin[axis] + cell * d;          // on a cell face
+        if (trial % 4 == 2) cut = cmin[axis] + (cell + 0.5f) * d; // on a cell centre
+        Scene split = makeScene(d, whole.container);
+        Vec3 mid1 = hi, mid2 = lo;
+        mid1[axis] = cut;
+        mid2[axis] = cut;
+        addBlock(split, boxShape(lo, mid1));
+        addBlock(split, boxShape(mid2, hi));
+        const std::vector<Vec3> a = sampleFluid(whole), b = sampleFluid(split);
+        EXPECT_EQ(a.size(), b.size()) << "trial " << trial << ", axis " << axis << ", cut " << cut;
+        EXPECT_EQ(asSet(a), asSet(b)) << "trial " << trial;
+    }
+}
