@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <bitset>
 #include <cmath>
 #include <limits>
@@ -138,6 +139,17 @@ inline int cubeIndexAt(const float* block, int i, int j, int k, float iso)
     return index;
 }
 
+/// Triangles per case, as a flat table for the counting pass.
+const std::array<std::uint8_t, 256>& triangleCounts()
+{
+    static const std::array<std::uint8_t, 256> counts = [] {
+        std::array<std::uint8_t, 256> c{};
+        for (int i = 0; i < 256; ++i) c[std::size_t(i)] = std::uint8_t(mc::triangleCount(i));
+        return c;
+    }();
+    return counts;
+}
+
 /// Pass 1: which owned edges are crossed, and how many triangles the owned cells make.
 void countLeaf(OwnerLeaf& leaf, const float* block, float iso)
 {
@@ -161,10 +173,11 @@ void countLeaf(OwnerLeaf& leaf, const float* block, float iso)
     }
     leaf.vertexCount = vertices;
     std::uint32_t triangles = 0;
+    const std::array<std::uint8_t, 256>& counts = triangleCounts();
     for (int x = 0; x < kDim; ++x)
         for (int y = 0; y < kDim; ++y)
             for (int z = 0; z < kDim; ++z)
-                triangles += mc::triangleCount(cubeIndexAt(block, x, y, z, iso));
+                triangles += counts[std::size_t(cubeIndexAt(block, x, y, z, iso))];
     leaf.triangleCount = triangles;
 }
 

@@ -7,15 +7,19 @@
 //
 // Sizes are targets of active voxels (the real counts are reported as counters), each with
 // 1 and 2 TBB threads.
-//   build-<dir>/bench/surfacing/bench_surfacing [--benchmark_filter=solid]
+//   build-<dir>/bench/surfacing/bench_surfacing [--benchmark_filter=solid] [FRAME.vdb ...]
+// Frame files given after the flags are benchmarked too (their `density` grid).
 #include <surfacing/AnalyticGrids.h>
 #include <surfacing/Surfacer.h>
+#include <surfacing/VdbIO.h>
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
@@ -53,9 +57,20 @@ openvdb::FloatGrid::Ptr grid(const std::string& shape, double targetVoxels)
     return g;
 }
 
+/// With --benchmark_repetitions: the fastest repetition, the best estimate of the work on a
+/// machine shared with other jobs (they only ever add time).
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+std::vector<openvdb::FloatGrid::Ptr>& frames()
+{
+    static std::vector<openvdb::FloatGrid::Ptr> list;
+    return list;
+}
+
 void run(benchmark::State& state, surf::Mesher mesher, const std::string& shape)
 {
-    const auto g = grid(shape, double(state.range(0)));
+    const auto g = shape == "frame" ? frames()[std::size_t(state.range(0))]
+                                    : grid(shape, double(state.range(0)));
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                                 std::size_t(state.range(1)));
     std::size_t triangles = 0;
@@ -71,32 +86,46 @@ void run(benchmark::State& state, surf::Mesher mesher, const std::string& shape)
         benchmark::Counter::kIsRate);
 }
 
-/// Collects real times to print the ratio table after the normal console output.
+/// Collects times (the minimum when --benchmark_repetitions is given) to print the vdb/mc
+/// ratios after the normal console output: wall-clock, and CPU time of the calling thread
+/// (equal to the work with threads:1, and steadier than wall-clock on a shared machine).
 class RatioReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override
     {
         for (const Run& r : runs) {
-            if (r.run_type == Run::RT_Iteration && r.error_occurred == false) {
-                mTimes[r.benchmark_name()] = r.GetAdjustedRealTime();
+            if (r.error_occurred) continue;
+            const bool best = r.run_type == Run::RT_Aggregate && r.aggregate_name == "min";
+            if (r.run_type == Run::RT_Iteration || best) {
+                Times& t = mTimes[r.run_name.str()];
+                if (best || !t.best) t = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(), best};
             }
         }
         ConsoleReporter::ReportRuns(runs);
     }
     void printRatios() const
     {
-        std::printf("\n%-44s %10s %10s %8s\n", "grid", "mc ms", "vdb ms", "vdb/mc");
+        std::printf("\n%-34s %9s %9s %7s | %9s %9s %7s\n", "grid", "mc wall", "vdb wall",
+                    "vdb/mc", "mc cpu", "vdb cpu", "vdb/mc");
         for (const auto& [name, mc] : mTimes) {
             if (name.rfind("mc/", 0) != 0) continue;
             const auto vdb = mTimes.find("vdb/" + name.substr(3));
             if (vdb == mTimes.end()) continue;
-            std::printf("%-44s %10.1f %10.1f %8.2f\n", name.substr(3).c_str(), mc, vdb->second,
-                        vdb->second / mc);
+            std::string label = name.substr(3);
+            label = label.substr(0, label.find("/min_time"));
+            std::printf("%-34s %9.1f %9.1f %7.2f | %9.1f %9.1f %7.2f\n", label.c_str(), mc.real,
+                        vdb->second.real, vdb->second.real / mc.real, mc.cpu, vdb->second.cpu,
+                        vdb->second.cpu / mc.cpu);
         }
+        std::printf("(milliseconds; ratio > 1: our marching cubes is faster)\n");
     }
 
 private:
-    std::map<std::string, double> mTimes;
+    struct Times {
+        double real = 0.0, cpu = 0.0;
+        bool best = false;
+    };
+    std::map<std::string, Times> mTimes;
 };
 
 } // namespace
@@ -114,10 +143,29 @@ int main(int argc, char** argv)
                 ->ArgNames({"voxels", "threads"})
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime()
-                ->MinTime(1.0);
+                ->MinTime(0.5)
+                ->ComputeStatistics("min", minimum);
         }
     }
     benchmark::Initialize(&argc, argv);
+    // Arguments left after Google Benchmark's own flags: solver frame files (grid `density`).
+    for (int i = 1; i < argc; ++i) {
+        frames().push_back(surf::readFloatGrid(argv[i], "density"));
+        const std::string stem = std::filesystem::path(argv[i]).stem().string();
+        for (const auto& [name, mesher] :
+             {std::pair{"mc", surf::Mesher::MarchingCubes}, std::pair{"vdb", surf::Mesher::Vdb}}) {
+            benchmark::RegisterBenchmark((std::string(name) + "/frame:" + stem).c_str(),
+                                         [mesher = mesher](benchmark::State& s) {
+                                             run(s, mesher, "frame");
+                                         })
+                ->ArgsProduct({{long(frames().size() - 1)}, {1, 2}})
+                ->ArgNames({"index", "threads"})
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(0.5)
+                ->ComputeStatistics("min", minimum);
+        }
+    }
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     reporter.printRatios();
