@@ -268,37 +268,43 @@ TEST(Sampling, EstimatesAreUpperBounds) {
 TEST(Sampling, BoundaryCompletesTheLattice) {
     // The wall layers continue the fluid's lattice with psi = m, so a fluid particle next to
     // a wall, an edge or a corner has the same density as one deep inside: rho0 (to float
-    // rounding), as long as its support does not reach the free surface.
+    // rounding), as long as its support does not reach the free surface. For several h / d.
     const float d = 0.05f;
-    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(0.5f, 0.5f, 0.5f)});
-    s.kernelRadiusFactor = 2.0f;
-    addBlock(s, boxShape(Vec3::Zero(), Vec3(0.5f, 0.3f, 0.5f))); // 10 x 6 x 10
-    const Simulation sim(s);
-    const FluidParticles& f = sim.fluid();
-    ASSERT_EQ(f.size(), 600u);
-    const float rho0 = s.fluid.restDensity, h = sim.supportRadius();
-    const float stiffness = TaitEquation(s.fluid).stiffness();
-    std::size_t checked = 0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-        // The missing lattice layer above the top (y = 0.325) lies within h (strictly) of the
-        // top layer only: those are lighter.
-        if (f.x[i].y() + h > 0.325f + 1e-4f) {
-            EXPECT_LT(f.rho[i], rho0 * (1.0f - 1e-3f)) << f.x[i].transpose();
-            continue;
+    for (float factor : {1.5f, 2.0f, 2.5f, 3.0f}) {
+        Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(0.5f, 0.5f, 0.5f)});
+        s.kernelRadiusFactor = factor;
+        addBlock(s, boxShape(Vec3::Zero(), Vec3(0.5f, 0.3f, 0.5f))); // 10 x 6 x 10
+        const Simulation sim(s);
+        const FluidParticles& f = sim.fluid();
+        ASSERT_EQ(f.size(), 600u);
+        const float rho0 = s.fluid.restDensity, h = sim.supportRadius();
+        const float stiffness = TaitEquation(s.fluid).stiffness();
+        // The nearest missing lattice point of a particle is straight above the top layer
+        // (0.275), at y = 0.325: the support is complete when 0.325 - y >= h.
+        const int layers = int(std::floor((0.325f - 0.025f - h) / d + 1e-3f)) + 1;
+        std::size_t checked = 0;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+            if (0.325f - f.x[i].y() < h - 1e-4f) {
+                EXPECT_LT(f.rho[i], rho0 * (1.0f - 1e-4f)) << factor << ": " << f.x[i].transpose();
+                continue;
+            }
+            ++checked;
+            EXPECT_NEAR(f.rho[i], rho0, 1e-4f * rho0) << factor << ": " << f.x[i].transpose();
+            // p = B ((rho / rho0)^7 - 1) ~ 7 B (rho - rho0) / rho0.
+            EXPECT_LE(std::abs(f.p[i]), 7e-4f * stiffness) << f.x[i].transpose();
         }
-        ++checked;
-        EXPECT_NEAR(f.rho[i], rho0, 1e-4f * rho0) << f.x[i].transpose();
-        // p = B ((rho / rho0)^7 - 1) ~ 7 B (rho - rho0) / rho0.
-        EXPECT_LE(std::abs(f.p[i]), 7e-4f * stiffness) << f.x[i].transpose();
+        // Whole layers of 100, walls, edges and corners included.
+        EXPECT_EQ(checked, 100u * std::size_t(layers)) << "h / d = " << factor;
+        // Boundary particles carry psi = m.
+        ASSERT_FALSE(sim.boundary().psi.empty());
+        for (float psi : sim.boundary().psi) EXPECT_EQ(psi, sim.particleMass());
+        // m = rho0 / sum_j W(x_j) over the lattice: close to rho0 d^3, since the lattice sum
+        // approximates the kernel's integral (1) divided by the cell volume (a coarse sum for
+        // h = 1.5 d: 5.3% off there; within 2% from h = 2 d).
+        EXPECT_EQ(sim.particleMass(), Simulation::latticeMass(rho0, d, Kernels(h)));
+        EXPECT_NEAR(sim.particleMass(), rho0 * d * d * d,
+                    (factor < 2.0f ? 0.1f : 0.02f) * rho0 * d * d * d) << factor;
     }
-    EXPECT_EQ(checked, 500u); // five of the six layers, walls, edges and corners included
-    // Boundary particles carry psi = m.
-    ASSERT_FALSE(sim.boundary().psi.empty());
-    for (float psi : sim.boundary().psi) EXPECT_EQ(psi, sim.particleMass());
-    // m = rho0 / sum_j W(x_j) over the lattice: close to rho0 d^3, since the lattice sum
-    // approximates the kernel's integral (1) divided by the cell volume.
-    EXPECT_EQ(sim.particleMass(), Simulation::latticeMass(rho0, d, Kernels(h)));
-    EXPECT_NEAR(sim.particleMass(), rho0 * d * d * d, 0.05f * rho0 * d * d * d);
 }
 
 TEST(Sampling, AdjacentBlocksTileExactly) {
