@@ -333,3 +333,50 @@ TEST(Sampling, AdjacentBlocksTileExactly) {
         EXPECT_EQ(asSet(a), asSet(b)) << "trial " << trial;
     }
 }
+
+TEST(Sampling, ContainerFilledUpToEveryWall) {
+    // A block larger than a container of exactly n cells in x (2 x 2 in y, z) fills all
+    // 4 n cells: the last lattice layer, at container.max - d/2, is inside the container.
+    // Regression: rounding in the inclusive range end container.max - d/2 dropped it
+    // (e.g. d = 0.05, n = 7, container [0, 0.35]: 24 particles instead of 28).
+    int bad = 0;
+    for (float d : {0.05f, 0.02f, 0.04f, 0.025f, 0.01f, 0.03f, 0.015f})
+        for (int n = 2; n <= 40; ++n)
+            for (float cmin : {0.0f, -0.5f, 0.1f}) {
+                Scene s = makeScene(d, Box{Vec3(cmin, 0, 0), Vec3(cmin + n * d, 2 * d, 2 * d)});
+                addBlock(s, boxShape(Vec3::Constant(-10), Vec3::Constant(10)));
+                const std::size_t got = sampleFluid(s).size();
+                if (got != 4u * n && bad++ < 5)
+                    ADD_FAILURE() << "d " << d << ", n " << n << ", container.min.x " << cmin
+                                  << ": " << got << " particles, want " << 4 * n;
+            }
+    EXPECT_EQ(bad, 0);
+}
+
+TEST(Sampling, ObstacleOnCellFacesRemovesOnlyItsCells) {
+    // An obstacle whose faces lie on lattice cell faces removes exactly the cells inside it:
+    // the fluid cells d/2 from its faces stay (as they do at the container walls), so fluid
+    // and the obstacle's boundary particles form one gapless lattice. Container of n + 4
+    // cells in x, obstacle over cells 2 .. n+1: 2 x 2 x 2 + 2 x 2 x 2 = 16 fluid particles.
+    // Regression: rounding of "closer than d/2" removed a whole extra layer on some faces
+    // (e.g. d = 0.04, obstacle [0.2, 0.4]^3: 216 cells removed instead of 125).
+    int bad = 0;
+    for (float d : {0.05f, 0.02f, 0.04f, 0.025f, 0.01f, 0.03f, 0.015f})
+        for (int n = 2; n <= 40; ++n)
+            for (float cmin : {0.0f, -0.5f, 0.1f}) {
+                Scene s = makeScene(d, Box{Vec3(cmin, 0, 0), Vec3(cmin + (n + 4) * d, 2 * d, 2 * d)});
+                addBlock(s, boxShape(Vec3::Constant(-10), Vec3::Constant(10)));
+                s.obstacles.push_back(boxShape(Vec3(cmin + 2 * d, -1, -1), Vec3(cmin + (n + 2) * d, 1, 1)));
+                const std::size_t got = sampleFluid(s).size();
+                if (got != 16u && bad++ < 5)
+                    ADD_FAILURE() << "d " << d << ", n " << n << ", container.min.x " << cmin
+                                  << ": " << got << " fluid particles, want 16";
+            }
+    EXPECT_EQ(bad, 0);
+    // The 3D case from the message above.
+    Scene s = makeScene(0.04f, Box{Vec3::Zero(), Vec3::Ones()});
+    addBlock(s, boxShape(Vec3::Zero(), Vec3::Constant(0.6f)));
+    const std::size_t all = sampleFluid(s).size();
+    s.obstacles.push_back(boxShape(Vec3::Constant(0.2f), Vec3::Constant(0.4f)));
+    EXPECT_EQ(all - sampleFluid(s).size(), 125u);
+}
