@@ -42,7 +42,10 @@ std::uint64_t packKey(long i, long j, long k) {
 std::vector<Vec3> sampleFluid(const Scene& scene) {
     const float d = scene.particleSpacing;
     const Vec3& cmin = scene.container.min;
-    const float half = 0.5f * d;
+    // A hair under d/2, so that lattice points exactly d/2 from a container wall or an
+    // obstacle face stay whatever the rounding (tests Sampling.ContainerFilledUpToEveryWall,
+    // Sampling.ObstacleOnCellFacesRemovesOnlyItsCells).
+    const float half = 0.499f * d;
     std::vector<std::uint64_t> keys;
     for (const FluidBlock& block : scene.fluidBlocks) {
         const Box b = shapeBounds(block.shape);
