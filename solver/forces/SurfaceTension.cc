@@ -5,7 +5,7 @@ namespace sph {
 void SurfaceTensionAkinci2013::prepare(StepContext& ctx) {
     FluidParticles& f = ctx.fluid;
     const Kernels& k = ctx.kernels;
-    const float scale = -k.h() * ctx.mass; // minus: outward normal
+    const float scale = k.h() * ctx.mass;
     forEachParticle(f.size(), [&](std::size_t i) {
         const Vec3 xi = f.x[i];
         Vec3 n = Vec3::Zero();

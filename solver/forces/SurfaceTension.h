@@ -2,11 +2,11 @@
 /// @file SurfaceTension.h
 /// Surface tension after Akinci, Akinci and Teschner 2013 (seed section 2.5):
 ///   cohesion  (16)  F_coh(i<-j)  = -gamma m_i m_j C(|r_ij|) r_ij / |r_ij|
-///   normal    (18)  n_i          =  h sum_j m_j / rho_j grad W(r_ij), taken outward
+///   normal    (18)  n_i          =  h sum_j m_j / rho_j grad W(r_ij)
 ///   curvature (19)  F_curv(i<-j) = -gamma m_i (n_i - n_j)
 ///   total     (20, 21) F_st(i<-j) = K_ij (F_coh + F_curv), K_ij = 2 rho0 / (rho_i + rho_j)
-/// The normal uses the poly6 gradient (the density kernel), negated so that n points out of
-/// the fluid; with that sign the curvature term pulls convex surfaces in, as it must.
+/// The normal uses the poly6 gradient (the density kernel) and the paper's sign: it points
+/// into the fluid, and with it the curvature term rounds a cube into a sphere (TestPhysics).
 /// @see N. Akinci, G. Akinci, M. Teschner, ACM TOG 32(6) 182, 2013, eqs. (1) to (5).
 
 #include "Force.h"
