@@ -15,3 +15,8 @@ foreach(unit Kernels NeighborGrid Sampling TimeStep Forces Conservation Determin
     target_link_libraries(${target} PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
     gtest_discover_tests(${target})
 endforeach()
+# --- physics against analytic results and experiments (lead) ---
+add_executable(test_solver_physics TestPhysics.cc)
+target_link_libraries(test_solver_physics PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
+target_compile_definitions(test_solver_physics PRIVATE SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_solver_physics DISCOVERY_TIMEOUT 30)
