@@ -5,6 +5,8 @@ add_library(sph_volume
     FrameWriter.cc
     FrameWriter.h
     ParticleView.h
+    Points.cc
+    Points.h
     Rasterize.cc
     Rasterize.h
     Surface.cc

@@ -2,6 +2,7 @@
 
 #include "volume/FrameWriter.h"
 
+#include "volume/Points.h"
 #include "volume/Rasterize.h"
 #include "volume/Surface.h"
 #include "volume/VdbFile.h"
@@ -69,10 +70,18 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
         out.push_back(surface);
     }
 
+    if (options.points) {
+        auto points = pointsFromParticles(view, options.pointsCellInSpacings *
+                                                    settings.particleSpacing);
+        describe(*points, settings, metadata, view.count);
+        out.push_back(points);
+    }
+
     FrameSummary summary;
     summary.activeVoxels = grids.density->activeVoxelCount();
     summary.hasVelocity = bool(grids.vel);
     summary.hasSurface = options.surface;
+    summary.hasPoints = options.points;
     summary.fileBytes = writeVdbAtomically(path, out, fileMeta);
     return summary;
 }

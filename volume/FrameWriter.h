@@ -6,7 +6,8 @@
 /// File contents: a `density` grid (fog volume, rho / rho0); when the particles have
 /// velocities and WriteOptions::velocity is set, a `vel` grid (m/s) (see Rasterize.h); when
 /// WriteOptions::surface is set, a `surface` narrow-band level set of density = isoValue
-/// (see Surface.h).
+/// (see Surface.h); when WriteOptions::points is set, a `points` PointDataGrid with the
+/// particles' position, `v`, `density` and `id` (see Points.h).
 /// Compression: Blosc (zip when OpenVDB lacks Blosc), plus active-mask compression.
 ///
 /// Metadata, on the file and on every grid (lowerCamel keys, OpenVDB's own `creator` key):
@@ -41,6 +42,9 @@ struct WriteOptions {
     bool velocity = true; ///< write `vel` when the particles have velocities
     bool surface = true;  ///< write `surface`, the level set of density = isoValue
     float surfaceHalfWidth = 3.0f; ///< narrow-band half width of `surface`, voxels (>= 1)
+    bool points = true;   ///< write `points`, the particles as a PointDataGrid
+    /// Voxel size of `points` in particle spacings (about 8 points a voxel at 2).
+    float pointsCellInSpacings = 2.0f;
 };
 
 /// What was written.
@@ -49,6 +53,7 @@ struct FrameSummary {
     std::uint64_t fileBytes = 0;    ///< size of the file written
     bool hasVelocity = false;       ///< a `vel` grid was written
     bool hasSurface = false;        ///< a `surface` grid was written
+    bool hasPoints = false;         ///< a `points` grid was written
 };
 
 /// Rasterises `view` and writes the grids to `path` (conventionally `<prefix>_NNNN.vdb`):

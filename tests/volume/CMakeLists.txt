@@ -1,5 +1,5 @@
 # sph::volume tests: one executable per unit.
-foreach(test Rasterize FrameWriter Surface)
+foreach(test Rasterize FrameWriter Surface Points)
     add_executable(test_volume_${test} Test${test}.cc)
     target_link_libraries(test_volume_${test} PRIVATE sph::volume sph::version sph::warnings
                           GTest::gtest_main)

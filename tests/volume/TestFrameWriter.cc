@@ -2,6 +2,7 @@
 /// Frame files: round trip of grids and metadata, compression, half floats, atomic writes.
 
 #include "volume/FrameWriter.h"
+#include "volume/Points.h"
 #include "volume/Rasterize.h"
 #include "volume/VdbFile.h"
 
@@ -100,6 +101,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     const FrameSummary summary = writeFrame(path, mView, mSettings, mMeta);
     EXPECT_TRUE(summary.hasVelocity);
     EXPECT_TRUE(summary.hasSurface);
+    EXPECT_TRUE(summary.hasPoints);
     EXPECT_EQ(fs::file_size(path), summary.fileBytes);
     EXPECT_EQ(std::vector<std::string>{"frame_0007.vdb"}, entries());
 
@@ -108,7 +110,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     const openvdb::MetaMap::Ptr fileMeta = in.getMetadata();
     openvdb::GridPtrVecPtr grids = in.getGrids();
     in.close();
-    ASSERT_EQ(3u, grids->size());
+    ASSERT_EQ(4u, grids->size());
     auto density = openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids,
                                                                                     "density"));
     auto vel = openvdb::gridPtrCast<openvdb::Vec3fGrid>(openvdb::findGridByName(*grids, "vel"));
@@ -117,6 +119,10 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     ASSERT_TRUE(density);
     ASSERT_TRUE(vel);
     ASSERT_TRUE(surface);
+    auto points = openvdb::findGridByName(*grids, "points");
+    ASSERT_TRUE(points);
+    EXPECT_TRUE(points->isType<openvdb::points::PointDataGrid>());
+    EXPECT_NEAR(0.04, points->voxelSize().x(), 1e-6); // 2 particle spacings
     EXPECT_EQ(openvdb::GRID_LEVEL_SET, surface->getGridClass());
     EXPECT_NEAR(0.03f, surface->background(), 1e-6f);
     EXPECT_EQ(openvdb::GRID_FOG_VOLUME, density->getGridClass());
@@ -137,7 +143,8 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     for (const openvdb::MetaMap* m : {fileMeta.get(), static_cast<openvdb::MetaMap*>(
                                                           density.get()),
                                       static_cast<openvdb::MetaMap*>(vel.get()),
-                                      static_cast<openvdb::MetaMap*>(surface.get())}) {
+                                      static_cast<openvdb::MetaMap*>(surface.get()),
+                                      static_cast<openvdb::MetaMap*>(points.get())}) {
         EXPECT_EQ(7, m->metaValue<openvdb::Int32>("frame"));
         EXPECT_EQ(0.1, m->metaValue<double>("time"));
         EXPECT_EQ(60.0, m->metaValue<double>("fps"));
@@ -166,6 +173,7 @@ TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose)
     const std::string full = file("full.vdb"), half = file("half.vdb");
     WriteOptions options;
     options.surface = false; // density and vel: half the float payload
+    options.points = false;
     writeFrame(full, mView, mSettings, mMeta, options);
     options.half = true;
     writeFrame(half, mView, mSettings, mMeta, options);
@@ -173,6 +181,7 @@ TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose)
     // With the surface too it is still smaller.
     writeFrame(full, mView, mSettings, mMeta);
     options.surface = true;
+    options.points = true;
     writeFrame(half, mView, mSettings, mMeta, options);
     EXPECT_LT(fs::file_size(half), fs::file_size(full) * 9 / 10);
 
@@ -195,6 +204,7 @@ TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted)
     WriteOptions densityOnly;
     densityOnly.velocity = false;
     densityOnly.surface = false;
+    densityOnly.points = false;
     const FrameSummary summary = writeFrame(file("b.vdb"), mView, mSettings, mMeta, densityOnly);
     EXPECT_FALSE(summary.hasVelocity);
     EXPECT_FALSE(summary.hasSurface);
@@ -203,6 +213,7 @@ TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted)
     EXPECT_TRUE(in.hasGrid("density"));
     EXPECT_FALSE(in.hasGrid("vel"));
     EXPECT_FALSE(in.hasGrid("surface"));
+    EXPECT_FALSE(in.hasGrid("points"));
     in.close();
 }
 

@@ -1,0 +1,22 @@
+#pragma once
+/// @file Points.h
+/// The particles themselves as an OpenVDB points grid (`points`), for DCC tools that
+/// instance or re-mesh particles.
+
+#include "volume/Errors.h"
+#include "volume/ParticleView.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/points/PointDataGrid.h>
+
+namespace sph::volume {
+
+/// A PointDataGrid named `points` holding every particle: position `P` (world space, m,
+/// full float precision), and, when the view has them, `v` (Vec3f, m/s) and `density`
+/// (float, kg/m^3); `id` (int32) is the view's id, or the particle index when ids are null.
+/// `cellSize` is the grid's voxel size (m): points are bucketed into voxels of that size.
+/// @throw RasterError if cellSize is not finite and > 0, or a position is not finite.
+openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view,
+                                                        float cellSize);
+
+} // namespace sph::volume
