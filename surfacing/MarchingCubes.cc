@@ -355,7 +355,7 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
                                                                : 0));
                           }
                       });
-    openvdb::FloatGrid::ConstAccessor tileAcc(grid->tree());
+    const openvdb::FloatTree& tree = grid->tree();
     auto stateAt = [&](const Coord& origin) -> int {
         const auto it = std::lower_bound(
             gridLeaves.begin(), gridLeaves.end(), origin,
@@ -364,7 +364,7 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
             return leafState[std::size_t(it - gridLeaves.begin())];
         }
         // A tile: inactive (0) for a fog volume; a level set's tiles keep their sign.
-        return (settings.levelSet && sign * tileAcc.getValue(origin) > iso) ? 3 : 0;
+        return (settings.levelSet && sign * tree.getValue(origin) > iso) ? 3 : 0;
     };
 
     // Owner leaves: every leaf and its neighbours below in x, y, z, since a cell whose
@@ -381,17 +381,25 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
     }
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<std::uint8_t> keep(candidates.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                              int any = 0, all = 2;
+                              for (int d = 0; d < 8; ++d) {
+                                  const int st = stateAt(candidates[c].offsetBy(
+                                      kDim * ((d >> 2) & 1), kDim * ((d >> 1) & 1),
+                                      kDim * (d & 1)));
+                                  any |= st & 1;
+                                  all &= st & 2;
+                              }
+                              keep[c] = (any && !all) ? 1 : 0;
+                          }
+                      });
     std::vector<Coord> origins;
     origins.reserve(candidates.size());
-    for (const Coord& o : candidates) {
-        int any = 0, all = 2;
-        for (int d = 0; d < 8; ++d) {
-            const int st = stateAt(o.offsetBy(kDim * ((d >> 2) & 1), kDim * ((d >> 1) & 1),
-                                              kDim * (d & 1)));
-            any |= st & 1;
-            all &= st & 2;
-        }
-        if (any && !all) origins.push_back(o);
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (keep[c]) origins.push_back(candidates[c]);
     }
 
     std::vector<OwnerLeaf> leaves(origins.size());
