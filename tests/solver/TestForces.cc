@@ -327,9 +327,29 @@ TEST(ViscosityMueller2003, WallsAreFluidAtRest) {
     EXPECT_EQ(c.fluid.a[0], Vec3::Zero());
 }
 
+namespace {
+
+/// The cohesion part of the Akinci acceleration of sorted particle i (eq. 16 with K_ij),
+/// per unit gamma, from the context's positions and densities.
+Vec3d cohesionPart(const Context& c, std::size_t i) {
+    Vec3d acc = Vec3d::Zero();
+    const std::uint32_t* nb = c.fluidNeighbors.data(i);
+    for (std::uint32_t n = 0; n < c.fluidNeighbors.count(i); ++n) {
+        const std::uint32_t j = nb[n];
+        if (j == i) continue;
+        const Vec3d r = (c.fluid.x[i] - c.fluid.x[j]).cast<double>();
+        const double k = 2.0 * c.restDensity / (double(c.fluid.rho[i]) + c.fluid.rho[j]);
+        acc -= k * c.mass * c.kernels.cohesion(float(r.norm())) * r / r.norm();
+    }
+    return acc;
+}
+
+} // namespace
+
 TEST(SurfaceTensionAkinci2013, TwoParticlesExact) {
-    // n_i = -h m r_ij gradFactor(r^2) / rho_j (outward: away from the other particle), and
-    // a_i = gamma K_ij (-(n_i - n_j) - m C(r) r_ij / r), K_ij = 2 rho0 / (rho_i + rho_j).
+    // Eq. (18): n_i = h m sum_j grad W(r_ij) / rho_j, so |n_i| = h m |gradFactor(r^2)| r / rho_j
+    // along r_ij; eqs. (16, 19 to 21): a_i = gamma K_ij (-(n_i - n_j) - m C(r) r_ij / r),
+    // K_ij = 2 rho0 / (rho_i + rho_j); the pair's accelerations cancel (equal masses).
     const float h = 0.1f, gamma = 0.7f;
     for (float q : {0.3f, 0.45f, 0.6f, 0.85f}) {
         Context c(h);
@@ -343,28 +363,34 @@ TEST(SurfaceTensionAkinci2013, TwoParticlesExact) {
         const std::size_t i0 = c.indexOf(0), i1 = c.indexOf(1);
         const Vec3d r01 = (x0 - x1).cast<double>();
         const double r = r01.norm();
-        const double g = c.kernels.poly6GradFactor(float(r * r));
-        const Vec3d n0 = -double(h) * c.mass * r01 * g / rho1;
-        const Vec3d n1 = -double(h) * c.mass * (-r01) * g / rho0;
-        EXPECT_LT((c.fluid.n[i0].cast<double>() - n0).norm(), 1e-5 * n0.norm()) << q;
-        EXPECT_LT((c.fluid.n[i1].cast<double>() - n1).norm(), 1e-5 * n1.norm()) << q;
-        EXPECT_GT(c.fluid.n[i0].cast<double>().dot(r01), 0.0) << "normal points outward";
+        const double g = std::abs(c.kernels.poly6GradFactor(float(r * r)));
+        const Vec3d n0 = c.fluid.n[i0].cast<double>(), n1 = c.fluid.n[i1].cast<double>();
+        EXPECT_NEAR(n0.norm(), double(h) * c.mass * g * r / rho1, 1e-5 * n0.norm()) << q;
+        EXPECT_NEAR(n1.norm(), double(h) * c.mass * g * r / rho0, 1e-5 * n1.norm()) << q;
+        EXPECT_NEAR(std::abs(n0.dot(r01)), n0.norm() * r, 1e-5 * n0.norm() * r) << q;
         const double k = 2.0 * c.restDensity / (rho0 + rho1);
         const double coh = c.kernels.cohesion(float(r));
         const Vec3d a0 = gamma * k * (-(n0 - n1) - c.mass * coh * r01 / r);
         const Vec3d got0 = c.fluid.a[i0].cast<double>(), got1 = c.fluid.a[i1].cast<double>();
         EXPECT_LT((got0 - a0).norm(), 1e-5 * a0.norm()) << q << ": " << got0.transpose();
         EXPECT_LT((got0 + got1).norm(), 1e-6 * got0.norm()) << q;
-        // Both terms attract at these distances except cohesion below ~0.39 h.
+        // Physics: the curvature term of an isolated pair (the smallest convex drop) pulls
+        // the two together, like cohesion does beyond ~0.39 h.
+        const Vec3d curvature = got0 - gamma * cohesionPart(c, i0);
+        EXPECT_LT(curvature.dot(r01), 0.0) << q << ": curvature term pushes the pair apart";
         if (q > 0.5f) {
             EXPECT_LT(got0.dot(r01), 0.0) << q;
         }
     }
 }
 
-TEST(SurfaceTensionAkinci2013, DropNormalsOutwardAndPullIn) {
-    // A drop of radius 4.5 d on the lattice (d = h / 2): the normals of the surface particles
-    // point out of the drop, and surface tension pulls the surface layer in on average.
+TEST(SurfaceTensionAkinci2013, DropIsPulledIn) {
+    // A drop of radius 4.5 d on the lattice (d = h / 2). Surface tension must compress a
+    // convex drop (Laplace pressure): on the outer layer both the total acceleration and its
+    // curvature part (eq. 19, total minus the cohesion of eq. 16) point inward on average.
+    // The curvature part does so only if the normals of eq. (18) point out of the fluid:
+    // with the colour-field gradient (into the fluid) it pushes the surface out, measured
+    // +9.2 m/s^2 mean radial against -68.9 for cohesion, gamma = 1.
     const float h = 0.1f, d = 0.05f;
     Context c(h);
     c.mass = 1000.0f * d * d * d;
@@ -386,26 +412,28 @@ TEST(SurfaceTensionAkinci2013, DropNormalsOutwardAndPullIn) {
         }
         c.fluid.rho[i] = rho;
     }
-    SurfaceTensionAkinci2013 st(1.0f);
+    const float gamma = 1.0f;
+    SurfaceTensionAkinci2013 st(gamma);
     StepContext ctx = c.context();
     st.prepare(ctx);
     st.addAccelerations(ctx);
-    double radial = 0.0;
+    double radial = 0.0, curvature = 0.0;
     int surface = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
-        const Vec3 out = (c.fluid.x[i] - centre).normalized();
+        const Vec3d out = (c.fluid.x[i] - centre).cast<double>().normalized();
         if ((c.fluid.x[i] - centre).norm() < 3.5f * d) continue;
         ++surface;
-        // Outward (the lattice drop has flat facets, so only the hemisphere is asserted).
-        EXPECT_GT(c.fluid.n[i].dot(out), 0.0f) << "particle " << i;
-        radial += c.fluid.a[i].dot(out);
+        const Vec3d a = c.fluid.a[i].cast<double>();
+        radial += a.dot(out);
+        curvature += (a - gamma * cohesionPart(c, i)).dot(out);
     }
     ASSERT_GT(surface, 100);
-    EXPECT_LT(radial, 0.0);
-    // The outermost layer has clearly non-zero normals, the centre almost none.
+    EXPECT_LT(radial / surface, 0.0) << "surface tension pushes the drop's surface out";
+    EXPECT_LT(curvature / surface, 0.0) << "the curvature term pushes the drop's surface out";
+    // Normals vanish where the neighbourhood is complete (the centre) and not at the surface.
     const std::size_t middle = std::size_t(std::min_element(c.fluid.x.begin(), c.fluid.x.end(),
-        [&](const Vec3& a, const Vec3& b) {
-            return (a - centre).norm() < (b - centre).norm();
+        [&](const Vec3& p, const Vec3& q) {
+            return (p - centre).norm() < (q - centre).norm();
         }) - c.fluid.x.begin());
     EXPECT_LT(c.fluid.n[middle].norm(), 1e-3f);
     // And the net force on the drop is zero.
