@@ -7,8 +7,10 @@
 ///   bench_rasterize --case small    only 10k and 100k
 ///   bench_rasterize N d r voxel h   one custom case: N particles of spacing d, PTLS radius r,
 ///                                   voxel size, SPH support radius h (all m)
+///   bench_rasterize --frame DIR     writeFrame of the 100k case into DIR, per option set
 /// Options: --reps K (best of K runs, default 3; 1M cases use 1), --no-ptls.
 
+#include "volume/FrameWriter.h"
 #include "volume/Rasterize.h"
 
 #include <openvdb/tools/ParticlesToLevelSet.h>
@@ -151,16 +153,56 @@ void run(const Case& c, int reps, bool ptls)
     std::fflush(stdout);
 }
 
+/// Times writeFrame (rasterise + surface + points + Blosc + atomic write) on 100k particles.
+void runFrames(const std::string& dir, int reps)
+{
+    const Block block = makeBlock(100000, 0.02f);
+    sph::volume::ParticleView view;
+    view.count = block.count();
+    view.positions = block.pos.data();
+    view.velocities = block.vel.data();
+    sph::volume::RasterSettings s;
+    s.voxelSize = 0.005f;
+    s.supportRadius = 0.04f;
+    s.particleSpacing = 0.02f;
+    s.particleMass = 1000.0f * 0.02f * 0.02f * 0.02f;
+    sph::volume::FrameMetadata meta;
+    struct Variant {
+        const char* name;
+        sph::volume::WriteOptions options;
+    };
+    std::vector<Variant> variants(4);
+    variants[0].name = "default (density, vel, surface, points)";
+    variants[1].name = "density + vel only";
+    variants[1].options.surface = variants[1].options.points = false;
+    variants[2].name = "density + vel + surface";
+    variants[2].options.points = false;
+    variants[3].name = "default, half floats";
+    variants[3].options.half = true;
+    std::printf("writeFrame, %zu particles, voxel 0.005, h 0.04:\n", view.count);
+    for (const Variant& v : variants) {
+        sph::volume::FrameSummary summary;
+        const Timing t = measure([&] {
+            summary = sph::volume::writeFrame(dir + "/bench_frame.vdb", view, s, meta, v.options);
+        }, reps);
+        std::printf("    %-42s wall %7.3f s  cpu %7.3f s  %7.1f MB\n", v.name, t.wall, t.cpu,
+                    double(summary.fileBytes) / 1e6);
+    }
+    std::remove((dir + "/bench_frame.vdb").c_str());
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
     int reps = 3;
     bool ptls = true, smallOnly = false;
+    std::string frameDir;
     std::vector<double> numbers;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--no-ptls")) ptls = false;
+        else if (!std::strcmp(argv[i], "--frame") && i + 1 < argc) frameDir = argv[++i];
         else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) {
             smallOnly = !std::strcmp(argv[++i], "small");
         } else numbers.push_back(std::atof(argv[i]));
@@ -168,6 +210,10 @@ int main(int argc, char** argv)
     sph::volume::initializeOpenVdb();
     std::printf("threads: %d, OpenVDB %s\n", tbb::info::default_concurrency(),
                 openvdb::getLibraryVersionString());
+    if (!frameDir.empty()) {
+        runFrames(frameDir, reps);
+        return 0;
+    }
     if (numbers.size() == 5) {
         run({std::size_t(numbers[0]), float(numbers[1]), float(numbers[2]), float(numbers[3]),
              float(numbers[4])}, reps, ptls);
