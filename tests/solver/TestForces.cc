@@ -374,10 +374,13 @@ TEST(SurfaceTensionAkinci2013, TwoParticlesExact) {
         const Vec3d got0 = c.fluid.a[i0].cast<double>(), got1 = c.fluid.a[i1].cast<double>();
         EXPECT_LT((got0 - a0).norm(), 1e-5 * a0.norm()) << q << ": " << got0.transpose();
         EXPECT_LT((got0 + got1).norm(), 1e-6 * got0.norm()) << q;
-        // Physics: the curvature term of an isolated pair (the smallest convex drop) pulls
-        // the two together, like cohesion does beyond ~0.39 h.
+        // The paper's sign (as in SPlisHSPlasH): the normal is the colour-field gradient,
+        // pointing into the fluid, i.e. from particle 0 towards particle 1.
+        EXPECT_LT(n0.dot(r01), 0.0) << q;
+        // With it the curvature term alone pushes the pair apart (measured; cohesion is what
+        // pulls a drop together, see DropIsPulledIn).
         const Vec3d curvature = got0 - gamma * cohesionPart(c, i0);
-        EXPECT_LT(curvature.dot(r01), 0.0) << q << ": curvature term pushes the pair apart";
+        EXPECT_GT(curvature.dot(r01), 0.0) << q;
         if (q > 0.5f) {
             EXPECT_LT(got0.dot(r01), 0.0) << q;
         }
@@ -386,11 +389,11 @@ TEST(SurfaceTensionAkinci2013, TwoParticlesExact) {
 
 TEST(SurfaceTensionAkinci2013, DropIsPulledIn) {
     // A drop of radius 4.5 d on the lattice (d = h / 2). Surface tension must compress a
-    // convex drop (Laplace pressure): on the outer layer both the total acceleration and its
-    // curvature part (eq. 19, total minus the cohesion of eq. 16) point inward on average.
-    // The curvature part does so only if the normals of eq. (18) point out of the fluid:
-    // with the colour-field gradient (into the fluid) it pushes the surface out, measured
-    // +9.2 m/s^2 mean radial against -68.9 for cohesion, gamma = 1.
+    // convex drop (Laplace pressure): on the outer layer the total acceleration points inward
+    // on average. The normals of eq. (18) point into the fluid (the paper's sign). Measured
+    // for the record, gamma = 1: the mean radial acceleration of the outer layer is -68.9
+    // m/s^2 from cohesion and +9.2 (outward) from the curvature term, which with this sign
+    // pushes a convex surface out; cohesion dominates.
     const float h = 0.1f, d = 0.05f;
     Context c(h);
     c.mass = 1000.0f * d * d * d;
@@ -417,7 +420,7 @@ TEST(SurfaceTensionAkinci2013, DropIsPulledIn) {
     StepContext ctx = c.context();
     st.prepare(ctx);
     st.addAccelerations(ctx);
-    double radial = 0.0, curvature = 0.0;
+    double radial = 0.0, curvature = 0.0, cohesion = 0.0;
     int surface = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
         const Vec3d out = (c.fluid.x[i] - centre).cast<double>().normalized();
@@ -425,11 +428,15 @@ TEST(SurfaceTensionAkinci2013, DropIsPulledIn) {
         ++surface;
         const Vec3d a = c.fluid.a[i].cast<double>();
         radial += a.dot(out);
+        cohesion += gamma * cohesionPart(c, i).dot(out);
         curvature += (a - gamma * cohesionPart(c, i)).dot(out);
+        // Into the fluid (the lattice drop has flat facets, so only the hemisphere).
+        EXPECT_LT(c.fluid.n[i].cast<double>().dot(out), 0.0) << "particle " << i;
     }
     ASSERT_GT(surface, 100);
     EXPECT_LT(radial / surface, 0.0) << "surface tension pushes the drop's surface out";
-    EXPECT_LT(curvature / surface, 0.0) << "the curvature term pushes the drop's surface out";
+    EXPECT_LT(cohesion / surface, -50.0);
+    EXPECT_LT(std::abs(curvature / surface), 0.25 * std::abs(cohesion / surface));
     // Normals vanish where the neighbourhood is complete (the centre) and not at the surface.
     const std::size_t middle = std::size_t(std::min_element(c.fluid.x.begin(), c.fluid.x.end(),
         [&](const Vec3& p, const Vec3& q) {
