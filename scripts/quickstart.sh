@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Quick start, command one: installs what is missing, builds, and runs the main job: the
+# default scene through the whole pipeline (simulate -> VDB frames -> meshes -> pictures).
+#   scripts/quickstart.sh [SCENE.json]      (default: scenes/dam_break.json)
+# Output: out/<scene>/frames/*.vdb, meshes/*.ply, renders/*.png and out/<scene>/<scene>.mp4
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+scene=${1:-$root/scenes/dam_break.json}
+"$root/scripts/install-deps.sh"
+"$root/scripts/build.sh"
+
+bin=${SPH_BUILD_DIR:-$root/build}/tools
+stem=$(basename "$scene" .json)
+out=${SPH_OUT:-$root/out}/$stem
+rm -rf "$out/frames" "$out/meshes" "$out/renders"
+mkdir -p "$out"
+"$bin/sph_sim/sph_sim" "$scene" -o "$out/frames" ${SPH_SIM_ARGS:-}
+"$bin/sph_surface/sph_surface" "$out/frames/${stem}"_*.vdb -o "$out/meshes"
+"$bin/sph_render/sph_render" "$out/meshes" -o "$out/renders" --video "$out/$stem.mp4"
+echo "quickstart: pictures in $out/renders, video $out/$stem.mp4"
