@@ -71,6 +71,7 @@ constexpr std::uint64_t kKeyMask = (std::uint64_t(1) << kKeyBits) - 1;
 constexpr double kMaxVoxelCoord = double(1 << 22);
 /// Four floats: half a leaf row along z (GCC/Clang vector extension, one SSE register).
 typedef float Quad __attribute__((vector_size(16)));
+typedef std::int32_t QuadMask __attribute__((vector_size(16)));
 
 Quad loadQuad(const float* p)
 {
@@ -366,7 +367,8 @@ private:
     static Quad kernelQuad(const float* dz2, float dxy)
     {
         Quad q = 1.0f - (dxy + loadQuad(dz2));
-        q = q > 0.0f ? q : Quad{};
+        // Lanes with q <= 0 become +0 (a comparison gives all-ones or zero bits per lane).
+        q = Quad(QuadMask(q > 0.0f) & QuadMask(q));
         return q * q * q;
     }
 
