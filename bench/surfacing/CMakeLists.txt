@@ -5,3 +5,7 @@ target_link_libraries(bench_surfacing PRIVATE sph::surfacing benchmark::benchmar
 # Analytic frames (sphere, torus, two spheres) for `sph_surface --compare` in docs/surfacing.md.
 add_executable(make_analytic_frames MakeAnalyticFrames.cc)
 target_link_libraries(make_analytic_frames PRIVATE sph::surfacing sph::warnings)
+
+# Alternating mc / vdb runs on the same grids: ratios robust to load from other jobs.
+add_executable(paired_timing PairedTiming.cc)
+target_link_libraries(paired_timing PRIVATE sph::surfacing sph::warnings)
