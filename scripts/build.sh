@@ -4,6 +4,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SPH_BUILD_DIR:-$root/build}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+# Paths relative to the source folder, so that clones elsewhere share the cache.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
 jobs=${SPH_JOBS:-$(nproc)}
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
 cmake --build "$build" -j "$jobs" ${SPH_BUILD_TARGETS:+--target $SPH_BUILD_TARGETS}

@@ -267,7 +267,7 @@ TEST(SceneReader, KeysWithSlashesAreEscapedInPointers) {
               "test.json: /fluid/a~1b~0c: unknown key \"a/b~c\" (valid keys: \"restDensity\", "
               "\"viscosity\", \"viscosityModel\", \"speedOfSound\", \"taitGamma\", "
               "\"negativePressure\", \"negativePressureScale\", \"surfaceTension\", "
-              "\"adhesion\", \"boundaryViscosity\")");
+              "\"adhesion\", \"boundaryViscosity\", \"artificialViscosity\")");
 }
 
 TEST(SceneReader, OverrideNumberStringArrayNested) {
@@ -411,7 +411,8 @@ TEST(SceneReader, HostileInputFailsCleanly) {
               "--set fluid.\xff=1: /fluid/\xff: unknown key \"\xef\xbf\xbd\" (valid keys: "
               "\"restDensity\", \"viscosity\", \"viscosityModel\", \"speedOfSound\", "
               "\"taitGamma\", \"negativePressure\", \"negativePressureScale\", "
-              "\"surfaceTension\", \"adhesion\", \"boundaryViscosity\")");
+              "\"surfaceTension\", \"adhesion\", \"boundaryViscosity\", "
+              "\"artificialViscosity\")");
     const Scene s = readSceneText(kMinimal, "t.json", {"name=\xff"});
     EXPECT_EQ(s.name, "\xff");
     EXPECT_NE(sceneToJsonText(s).find("\"name\": \"\xef\xbf\xbd\""), std::string::npos);
