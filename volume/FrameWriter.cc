@@ -14,8 +14,7 @@ namespace sph::volume {
 namespace {
 
 void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata& f,
-              std::size_t particleCount)
-{
+              std::size_t particleCount) {
     m.insertMeta("frame", openvdb::Int32Metadata(f.frame));
     m.insertMeta("time", openvdb::DoubleMetadata(f.time));
     m.insertMeta("fps", openvdb::DoubleMetadata(f.fps));
@@ -36,11 +35,12 @@ void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata&
 
 FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const RasterSettings& settings, const FrameMetadata& metadata,
-                        const WriteOptions& options)
-{
-    if (options.surface) validateSurface(metadata.isoValue, options.surfaceHalfWidth);
+                        const WriteOptions& options) {
+    if (options.surface)
+        validateSurface(metadata.isoValue, options.surfaceHalfWidth);
     ParticleView particles = view;
-    if (!options.velocity) particles.velocities = nullptr;
+    if (!options.velocity)
+        particles.velocities = nullptr;
     const RasterGrids grids = rasterize(particles, settings);
 
     openvdb::MetaMap fileMeta;
@@ -62,8 +62,8 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                                                                   options.surfaceHalfWidth);
             surface->setName("surface");
         } else {
-            surface = surfaceFromDensity(*grids.density, metadata.isoValue,
-                                         options.surfaceHalfWidth);
+            surface =
+                surfaceFromDensity(*grids.density, metadata.isoValue, options.surfaceHalfWidth);
         }
         surface->setSaveFloatAsHalf(options.half);
         describe(*surface, settings, metadata, view.count);
@@ -71,8 +71,8 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
     }
 
     if (options.points) {
-        auto points = pointsFromParticles(view, options.pointsCellInSpacings *
-                                                    settings.particleSpacing);
+        auto points =
+            pointsFromParticles(view, options.pointsCellInSpacings * settings.particleSpacing);
         describe(*points, settings, metadata, view.count);
         out.push_back(points);
     }

@@ -38,11 +38,11 @@ namespace sph::volume {
 
 /// What goes into a frame file besides `density`.
 struct WriteOptions {
-    bool half = false;    ///< store float grids as 16-bit halves (smaller, ~3 digits)
-    bool velocity = true; ///< write `vel` when the particles have velocities
-    bool surface = true;  ///< write `surface`, the level set of density = isoValue
+    bool half = false;             ///< store float grids as 16-bit halves (smaller, ~3 digits)
+    bool velocity = true;          ///< write `vel` when the particles have velocities
+    bool surface = true;           ///< write `surface`, the level set of density = isoValue
     float surfaceHalfWidth = 3.0f; ///< narrow-band half width of `surface`, voxels (>= 1)
-    bool points = true;   ///< write `points`, the particles as a PointDataGrid
+    bool points = true;            ///< write `points`, the particles as a PointDataGrid
     /// Voxel size of `points` in particle spacings (about 8 points a voxel at 2).
     float pointsCellInSpacings = 2.0f;
 };

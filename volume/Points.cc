@@ -13,9 +13,7 @@
 
 namespace sph::volume {
 
-openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view,
-                                                        float cellSize)
-{
+openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view, float cellSize) {
     namespace pts = openvdb::points;
     initializeOpenVdb();
     if (!std::isfinite(cellSize) || !(cellSize > 0.0f)) {
@@ -23,7 +21,8 @@ openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view
         msg << "points: cell size " << cellSize << " is not a finite positive number";
         throw RasterError(msg.str());
     }
-    if (view.count > 0 && !view.positions) throw RasterError("particles: positions is null");
+    if (view.count > 0 && !view.positions)
+        throw RasterError("particles: positions is null");
     const std::size_t n = view.count;
     std::vector<openvdb::Vec3f> positions(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -39,11 +38,12 @@ openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view
     const pts::PointAttributeVector<openvdb::Vec3f> positionList(positions);
     const auto index = openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(
         positionList, *transform);
-    auto grid = pts::createPointDataGrid<pts::NullCodec, pts::PointDataGrid>(
-        *index, positionList, *transform);
+    auto grid = pts::createPointDataGrid<pts::NullCodec, pts::PointDataGrid>(*index, positionList,
+                                                                             *transform);
     grid->setName("points");
     auto& tree = grid->tree();
-    if (n == 0 || !tree.cbeginLeaf()) return grid;
+    if (n == 0 || !tree.cbeginLeaf())
+        return grid;
 
     if (view.velocities) {
         std::vector<openvdb::Vec3f> v(n);
@@ -66,8 +66,7 @@ openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view
         ids[i] = view.ids ? std::int32_t(view.ids[i]) : std::int32_t(i);
     }
     pts::appendAttribute<std::int32_t>(tree, "id");
-    pts::populateAttribute(tree, index->tree(), "id",
-                           pts::PointAttributeVector<std::int32_t>(ids));
+    pts::populateAttribute(tree, index->tree(), "id", pts::PointAttributeVector<std::int32_t>(ids));
     return grid;
 }
 

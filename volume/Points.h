@@ -16,7 +16,6 @@ namespace sph::volume {
 /// (float, kg/m^3); `id` (int32) is the view's id, or the particle index when ids are null.
 /// `cellSize` is the grid's voxel size (m): points are bucketed into voxels of that size.
 /// @throw RasterError if cellSize is not finite and > 0, or a position is not finite.
-openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view,
-                                                        float cellSize);
+openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view, float cellSize);
 
 } // namespace sph::volume

@@ -26,14 +26,12 @@
 
 namespace sph::volume {
 
-void initializeOpenVdb()
-{
+void initializeOpenVdb() {
     static std::once_flag once;
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-void validate(const RasterSettings& s)
-{
+void validate(const RasterSettings& s) {
     auto check = [](const char* name, float value) {
         if (!std::isfinite(value) || value <= 0.0f) {
             std::ostringstream msg;
@@ -73,61 +71,60 @@ constexpr double kMaxVoxelCoord = double(1 << 22);
 typedef float Quad __attribute__((vector_size(16)));
 typedef std::int32_t QuadMask __attribute__((vector_size(16)));
 
-Quad loadQuad(const float* p)
-{
+Quad loadQuad(const float* p) {
     Quad r;
     std::memcpy(&r, p, sizeof(Quad));
     return r;
 }
 
-void storeQuad(float* p, const Quad& r) { std::memcpy(p, &r, sizeof(Quad)); }
+void storeQuad(float* p, const Quad& r) {
+    std::memcpy(p, &r, sizeof(Quad));
+}
 
 /// Below this many elements sorts run serially.
 constexpr std::size_t kParallelSortMin = 1 << 14;
 
-std::uint64_t packKey(std::int64_t bx, std::int64_t by, std::int64_t bz)
-{
+std::uint64_t packKey(std::int64_t bx, std::int64_t by, std::int64_t bz) {
     return (std::uint64_t(bx + kKeyBias) << (2 * kKeyBits)) |
            (std::uint64_t(by + kKeyBias) << kKeyBits) | std::uint64_t(bz + kKeyBias);
 }
 
-Coord leafOrigin(std::uint64_t key)
-{
+Coord leafOrigin(std::uint64_t key) {
     const auto axis = [key](int shift) {
         return int(std::int64_t((key >> shift) & kKeyMask) - kKeyBias) * kLeafDim;
     };
     return Coord(axis(2 * kKeyBits), axis(kKeyBits), axis(0));
 }
 
-template<typename T>
-void sortVector(std::vector<T>& v)
-{
-    if (v.size() >= kParallelSortMin) tbb::parallel_sort(v.begin(), v.end());
-    else std::sort(v.begin(), v.end());
+template <typename T> void sortVector(std::vector<T>& v) {
+    if (v.size() >= kParallelSortMin)
+        tbb::parallel_sort(v.begin(), v.end());
+    else
+        std::sort(v.begin(), v.end());
 }
 
 /// The lowest particle index failing `bad`, or count if none (deterministic error reports).
-template<typename Pred>
-std::size_t firstBad(std::size_t count, const Pred& bad)
-{
+template <typename Pred> std::size_t firstBad(std::size_t count, const Pred& bad) {
     return tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, count, 4096), count,
         [&](const tbb::blocked_range<std::size_t>& r, std::size_t found) {
             for (std::size_t i = r.begin(); i < r.end() && i < found; ++i) {
-                if (bad(i)) return i;
+                if (bad(i))
+                    return i;
             }
             return found;
         },
         [](std::size_t a, std::size_t b) { return std::min(a, b); });
 }
 
-void validate(const ParticleView& view, bool withVelocity)
-{
-    if (view.count == 0) return;
+void validate(const ParticleView& view, bool withVelocity) {
+    if (view.count == 0)
+        return;
     if (view.count > std::size_t(std::numeric_limits<std::uint32_t>::max())) {
         throw RasterError("particles: more than 2^32 - 1 particles");
     }
-    if (!view.positions) throw RasterError("particles: positions is null");
+    if (!view.positions)
+        throw RasterError("particles: positions is null");
     auto fail = [](std::size_t i, const char* what) {
         std::ostringstream msg;
         msg << "particle " << i << ": " << what;
@@ -138,21 +135,23 @@ void validate(const ParticleView& view, bool withVelocity)
         return !std::isfinite(p[3 * k]) || !std::isfinite(p[3 * k + 1]) ||
                !std::isfinite(p[3 * k + 2]);
     });
-    if (i < view.count) fail(i, "position is not finite");
+    if (i < view.count)
+        fail(i, "position is not finite");
     if (withVelocity && view.velocities) {
         const float* v = view.velocities;
         i = firstBad(view.count, [v](std::size_t k) {
             return !std::isfinite(v[3 * k]) || !std::isfinite(v[3 * k + 1]) ||
                    !std::isfinite(v[3 * k + 2]);
         });
-        if (i < view.count) fail(i, "velocity is not finite");
+        if (i < view.count)
+            fail(i, "velocity is not finite");
     }
     if (withVelocity && view.velocities && view.densities) {
         const float* d = view.densities;
-        i = firstBad(view.count, [d](std::size_t k) {
-            return !std::isfinite(d[k]) || !(d[k] > 0.0f);
-        });
-        if (i < view.count) fail(i, "density is not a finite positive number");
+        i = firstBad(view.count,
+                     [d](std::size_t k) { return !std::isfinite(d[k]) || !(d[k] > 0.0f); });
+        if (i < view.count)
+            fail(i, "density is not a finite positive number");
     }
 }
 
@@ -165,8 +164,7 @@ struct Bins {
     std::vector<float> invRho;        ///< 1 / rho_j per sorted particle (velocity only)
 };
 
-Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVelocity)
-{
+Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVelocity) {
     const std::size_t n = view.count;
     const double invVoxel = 1.0 / double(s.voxelSize);
     std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n);
@@ -174,7 +172,8 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVe
         std::int64_t b[3];
         for (int a = 0; a < 3; ++a) {
             const double t = double(view.positions[3 * i + a]) * invVoxel;
-            if (!(std::abs(t) < kMaxVoxelCoord)) return true;
+            if (!(std::abs(t) < kMaxVoxelCoord))
+                return true;
             // Arithmetic shift floors negative voxel indices to their block.
             b[a] = std::int64_t(std::floor(t + 0.5)) >> kLeafLog2;
         }
@@ -204,13 +203,15 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVe
         bins.invRho.resize(n);
     }
     const float invRho0 = 1.0f / s.restDensity;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
-        [&](const tbb::blocked_range<std::size_t>& r) {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t k = r.begin(); k < r.end(); ++k) {
                 const std::size_t i = order[k].second;
-                for (int a = 0; a < 3; ++a) bins.pos[3 * k + a] = view.positions[3 * i + a];
+                for (int a = 0; a < 3; ++a)
+                    bins.pos[3 * k + a] = view.positions[3 * i + a];
                 if (withVelocity) {
-                    for (int a = 0; a < 3; ++a) bins.vel[3 * k + a] = view.velocities[3 * i + a];
+                    for (int a = 0; a < 3; ++a)
+                        bins.vel[3 * k + a] = view.velocities[3 * i + a];
                     bins.invRho[k] = view.densities ? 1.0f / view.densities[i] : invRho0;
                 }
             }
@@ -219,8 +220,7 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVe
 }
 
 /// Every block within `reach` blocks (per axis) of an occupied block: sorted, unique.
-std::vector<std::uint64_t> candidateLeaves(const std::vector<std::uint64_t>& occupied, int reach)
-{
+std::vector<std::uint64_t> candidateLeaves(const std::vector<std::uint64_t>& occupied, int reach) {
     std::vector<std::uint64_t> keys = occupied;
     for (int axis = 0; axis < 3; ++axis) {
         const std::uint64_t step = std::uint64_t(1) << (axis * kKeyBits);
@@ -246,19 +246,18 @@ public:
         : mBins(bins), mReach(reach), mVelocity(withVelocity), mVoxel(s.voxelSize),
           mInvH(1.0f / s.supportRadius),
           // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
-          mScale(float(315.0 / (64.0 * openvdb::math::pi<double>() *
-                                std::pow(double(s.supportRadius), 3.0)) *
-                       double(s.particleMass) / double(s.restDensity)))
-    {
-    }
+          mScale(
+              float(315.0 /
+                    (64.0 * openvdb::math::pi<double>() * std::pow(double(s.supportRadius), 3.0)) *
+                    double(s.particleMass) / double(s.restDensity))) {}
 
     /// Fills the buffers for the leaf at `origin`; returns false if no voxel was touched.
-    bool run(const Coord& origin)
-    {
+    bool run(const Coord& origin) {
         std::fill(mDensity.begin(), mDensity.end(), 0.0f);
         if (mVelocity) {
             std::fill(mWeight.begin(), mWeight.end(), 0.0f);
-            for (auto& c : mMomentum) std::fill(c.begin(), c.end(), 0.0f);
+            for (auto& c : mMomentum)
+                std::fill(c.begin(), c.end(), 0.0f);
         }
         // Voxel centres of this leaf along each axis, in units of h.
         std::array<std::array<float, kLeafDim>, 3> centre;
@@ -276,9 +275,10 @@ public:
                 // particles consecutive in the sorted arrays.
                 const auto first = std::lower_bound(mBins.keys.begin(), mBins.keys.end(),
                                                     packKey(x, y, bz - mReach));
-                const auto last = std::upper_bound(first, mBins.keys.end(),
-                                                   packKey(x, y, bz + mReach));
-                if (first == last) continue;
+                const auto last =
+                    std::upper_bound(first, mBins.keys.end(), packKey(x, y, bz + mReach));
+                if (first == last)
+                    continue;
                 const std::uint32_t begin = mBins.start[std::size_t(first - mBins.keys.begin())];
                 const std::uint32_t end = mBins.start[std::size_t(last - mBins.keys.begin())];
                 for (std::uint32_t p = begin; p < end; ++p) {
@@ -289,24 +289,23 @@ public:
         return touched;
     }
 
-    FloatLeaf* makeDensityLeaf(const Coord& origin) const
-    {
+    FloatLeaf* makeDensityLeaf(const Coord& origin) const {
         auto* leaf = new FloatLeaf(origin, 0.0f, false);
         for (int i = 0; i < kLeafSize; ++i) {
-            if (mDensity[i] > 0.0f) leaf->setValueOn(openvdb::Index(i), mDensity[i]);
+            if (mDensity[i] > 0.0f)
+                leaf->setValueOn(openvdb::Index(i), mDensity[i]);
         }
         return leaf;
     }
 
-    Vec3fLeaf* makeVelocityLeaf(const Coord& origin) const
-    {
+    Vec3fLeaf* makeVelocityLeaf(const Coord& origin) const {
         auto* leaf = new Vec3fLeaf(origin, openvdb::Vec3f(0.0f), false);
         for (int i = 0; i < kLeafSize; ++i) {
-            if (!(mDensity[i] > 0.0f)) continue;
+            if (!(mDensity[i] > 0.0f))
+                continue;
             openvdb::Vec3f v(0.0f);
             if (mWeight[i] > 0.0f) {
-                v = openvdb::Vec3f(mMomentum[0][i], mMomentum[1][i], mMomentum[2][i]) /
-                    mWeight[i];
+                v = openvdb::Vec3f(mMomentum[0][i], mMomentum[1][i], mMomentum[2][i]) / mWeight[i];
             }
             leaf->setValueOn(openvdb::Index(i), v);
         }
@@ -315,8 +314,7 @@ public:
 
 private:
     /// Adds particle p (sorted index) to the buffers; true if it reaches any voxel.
-    bool splat(std::uint32_t p, const std::array<std::array<float, kLeafDim>, 3>& centre)
-    {
+    bool splat(std::uint32_t p, const std::array<std::array<float, kLeafDim>, 3>& centre) {
         const float* xp = &mBins.pos[3 * std::size_t(p)];
         float x[3];
         for (int a = 0; a < 3; ++a) {
@@ -340,14 +338,17 @@ private:
         const float nearHigh = *std::min_element(d2[2] + 4, d2[2] + 8);
         bool touched = false;
         for (int i = 0; i < kLeafDim; ++i) {
-            if (d2[0][i] >= 1.0f) continue;
+            if (d2[0][i] >= 1.0f)
+                continue;
             for (int j = 0; j < kLeafDim; ++j) {
                 const float dxy = d2[0][i] + d2[1][j];
-                if (dxy >= 1.0f) continue;
+                if (dxy >= 1.0f)
+                    continue;
                 touched = true;
                 const int row = (i << (2 * kLeafLog2)) | (j << kLeafLog2);
                 for (int half = 0; half < 2; ++half) {
-                    if (dxy + (half ? nearHigh : nearLow) >= 1.0f) continue;
+                    if (dxy + (half ? nearHigh : nearLow) >= 1.0f)
+                        continue;
                     const int k = 4 * half;
                     if (!mVelocity) {
                         addDensityQuad(mDensity.data() + row + k, d2[2] + k, dxy, mScale);
@@ -364,21 +365,18 @@ private:
     /// W / (315 / (64 pi h^3)) = (1 - r^2/h^2)^3 for four voxels of a z row. Voxels outside
     /// the support get q = 0 and add exactly +0, which keeps the row branch-free without
     /// changing any sum.
-    static Quad kernelQuad(const float* dz2, float dxy)
-    {
+    static Quad kernelQuad(const float* dz2, float dxy) {
         Quad q = 1.0f - (dxy + loadQuad(dz2));
         // Lanes with q <= 0 become +0 (a comparison gives all-ones or zero bits per lane).
         q = Quad(QuadMask(q > 0.0f) & QuadMask(q));
         return q * q * q;
     }
 
-    static void addDensityQuad(float* dens, const float* dz2, float dxy, float scale)
-    {
+    static void addDensityQuad(float* dens, const float* dz2, float dxy, float scale) {
         storeQuad(dens, loadQuad(dens) + scale * kernelQuad(dz2, dxy));
     }
 
-    void addVelocityQuad(int offset, const float* dz2, float dxy, const float* v, float invRho)
-    {
+    void addVelocityQuad(int offset, const float* dz2, float dxy, const float* v, float invRho) {
         const Quad w = kernelQuad(dz2, dxy);
         float* dens = mDensity.data() + offset;
         storeQuad(dens, loadQuad(dens) + mScale * w);
@@ -400,8 +398,7 @@ private:
     alignas(64) std::array<std::array<float, kLeafSize>, 3> mMomentum{};
 };
 
-RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, bool withVelocity)
-{
+RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, bool withVelocity) {
     initializeOpenVdb();
     validate(s);
     withVelocity = withVelocity && view.velocities != nullptr;
@@ -420,7 +417,8 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
         grids.vel->setVectorType(openvdb::VEC_CONTRAVARIANT_RELATIVE);
         grids.vel->setTransform(transform);
     }
-    if (view.count == 0) return grids;
+    if (view.count == 0)
+        return grids;
 
     const Bins bins = binParticles(view, s, withVelocity);
     // A particle's nearest voxel v is within 1/2 voxel of it, so it reaches voxels with
@@ -432,28 +430,34 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
     std::vector<std::unique_ptr<FloatLeaf>> densityLeaves(leaves.size());
     std::vector<std::unique_ptr<Vec3fLeaf>> velLeaves(withVelocity ? leaves.size() : 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 16),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-            // Heap-allocated: the buffers are 10 KB.
-            auto raster = std::make_unique<LeafRasterizer>(bins, s, reach, withVelocity);
-            for (std::size_t l = r.begin(); l < r.end(); ++l) {
-                const Coord origin = leafOrigin(leaves[l]);
-                if (!raster->run(origin)) continue;
-                std::unique_ptr<FloatLeaf> leaf(raster->makeDensityLeaf(origin));
-                if (leaf->isEmpty()) continue; // touched only through underflow to zero
-                densityLeaves[l] = std::move(leaf);
-                if (withVelocity) velLeaves[l].reset(raster->makeVelocityLeaf(origin));
-            }
-        });
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          // Heap-allocated: the buffers are 10 KB.
+                          auto raster =
+                              std::make_unique<LeafRasterizer>(bins, s, reach, withVelocity);
+                          for (std::size_t l = r.begin(); l < r.end(); ++l) {
+                              const Coord origin = leafOrigin(leaves[l]);
+                              if (!raster->run(origin))
+                                  continue;
+                              std::unique_ptr<FloatLeaf> leaf(raster->makeDensityLeaf(origin));
+                              if (leaf->isEmpty())
+                                  continue; // touched only through underflow to zero
+                              densityLeaves[l] = std::move(leaf);
+                              if (withVelocity)
+                                  velLeaves[l].reset(raster->makeVelocityLeaf(origin));
+                          }
+                      });
 
     // Serial, in sorted order: the tree takes ownership of the leaves.
     auto& densityTree = grids.density->tree();
     for (auto& leaf : densityLeaves) {
-        if (leaf) densityTree.addLeaf(leaf.release());
+        if (leaf)
+            densityTree.addLeaf(leaf.release());
     }
     if (withVelocity) {
         auto& velTree = grids.vel->tree();
         for (auto& leaf : velLeaves) {
-            if (leaf) velTree.addLeaf(leaf.release());
+            if (leaf)
+                velTree.addLeaf(leaf.release());
         }
     }
     return grids;
@@ -461,14 +465,11 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
 
 } // namespace
 
-RasterGrids rasterize(const ParticleView& view, const RasterSettings& settings)
-{
+RasterGrids rasterize(const ParticleView& view, const RasterSettings& settings) {
     return rasterizeImpl(view, settings, true);
 }
 
-openvdb::FloatGrid::Ptr rasterizeDensity(const ParticleView& view,
-                                         const RasterSettings& settings)
-{
+openvdb::FloatGrid::Ptr rasterizeDensity(const ParticleView& view, const RasterSettings& settings) {
     return rasterizeImpl(view, settings, false).density;
 }
 

@@ -42,7 +42,6 @@ void validate(const RasterSettings& settings);
 RasterGrids rasterize(const ParticleView& view, const RasterSettings& settings);
 
 /// Only the `density` grid (ignores velocities).
-openvdb::FloatGrid::Ptr rasterizeDensity(const ParticleView& view,
-                                         const RasterSettings& settings);
+openvdb::FloatGrid::Ptr rasterizeDensity(const ParticleView& view, const RasterSettings& settings);
 
 } // namespace sph::volume

@@ -14,8 +14,7 @@
 
 namespace sph::volume {
 
-void validateSurface(float isoValue, float halfWidth)
-{
+void validateSurface(float isoValue, float halfWidth) {
     if (!std::isfinite(isoValue) || !(isoValue > 0.0f) || !std::isfinite(halfWidth) ||
         !(halfWidth >= 1.0f)) {
         std::ostringstream msg;
@@ -26,15 +25,15 @@ void validateSurface(float isoValue, float halfWidth)
 }
 
 openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, float isoValue,
-                                           float halfWidth)
-{
+                                           float halfWidth) {
     initializeOpenVdb();
     validateSurface(isoValue, halfWidth);
     openvdb::FloatGrid::Ptr phi = density.deepCopy();
     // Every inactive value (leaf voxels and tiles) equals the old background 0: now iso.
     phi->tree().root().setBackground(isoValue, /*updateChildNodes=*/true);
     for (auto leaf = phi->tree().beginLeaf(); leaf; ++leaf) {
-        for (auto it = leaf->beginValueOn(); it; ++it) it.setValue(isoValue - *it);
+        for (auto it = leaf->beginValueOn(); it; ++it)
+            it.setValue(isoValue - *it);
     }
     openvdb::FloatGrid::Ptr surface = openvdb::tools::levelSetRebuild(*phi, 0.0f, halfWidth);
     surface->setName("surface");

@@ -23,38 +23,34 @@ namespace {
 /// stream; the archive's protected stream writer does both through a stream we own.
 class CheckedArchive : public openvdb::io::Archive {
 public:
-    CheckedArchive()
-    {
+    CheckedArchive() {
         setCompression(openvdb::io::Archive::hasBloscCompression()
                            ? (openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK)
                            : (openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK));
     }
     /// Writes a seekable file (with grid offsets, as io::File does) to `os`.
     void writeTo(std::ostream& os, const openvdb::GridCPtrVec& grids,
-                 const openvdb::MetaMap& meta) const
-    {
+                 const openvdb::MetaMap& meta) const {
         openvdb::io::Archive::write(os, grids, /*seekable=*/true, meta);
     }
 };
 
-std::string reason(const char* what, int err)
-{
+std::string reason(const char* what, int err) {
     std::ostringstream msg;
     msg << what;
-    if (err != 0) msg << ": " << std::strerror(err);
+    if (err != 0)
+        msg << ": " << std::strerror(err);
     return msg.str();
 }
 
 } // namespace
 
-std::string temporaryPath(const std::string& path)
-{
+std::string temporaryPath(const std::string& path) {
     return path + ".tmp." + std::to_string(long(::getpid()));
 }
 
 std::uint64_t writeVdbAtomically(const std::string& path, const openvdb::GridCPtrVec& grids,
-                                 const openvdb::MetaMap& meta)
-{
+                                 const openvdb::MetaMap& meta) {
     initializeOpenVdb();
     const std::string tmp = temporaryPath(path);
     auto fail = [&](const std::string& why) -> void {
@@ -63,17 +59,19 @@ std::uint64_t writeVdbAtomically(const std::string& path, const openvdb::GridCPt
     };
     try {
         errno = 0;
-        std::ofstream os(tmp, std::ios_base::out | std::ios_base::binary |
-                                  std::ios_base::trunc);
-        if (!os) fail(reason("cannot create the temporary file", errno));
+        std::ofstream os(tmp, std::ios_base::out | std::ios_base::binary | std::ios_base::trunc);
+        if (!os)
+            fail(reason("cannot create the temporary file", errno));
         CheckedArchive archive;
         errno = 0;
         archive.writeTo(os, grids, meta);
         os.flush();
-        if (!os) fail(reason("write failed", errno));
+        if (!os)
+            fail(reason("write failed", errno));
         errno = 0;
         os.close();
-        if (!os) fail(reason("closing the file failed", errno));
+        if (!os)
+            fail(reason("closing the file failed", errno));
     } catch (const IoError&) {
         throw;
     } catch (const std::exception& e) {
@@ -81,7 +79,8 @@ std::uint64_t writeVdbAtomically(const std::string& path, const openvdb::GridCPt
     }
     std::error_code ec;
     const std::uint64_t bytes = std::filesystem::file_size(tmp, ec);
-    if (ec) fail("cannot stat the temporary file: " + ec.message());
+    if (ec)
+        fail("cannot stat the temporary file: " + ec.message());
     if (std::rename(tmp.c_str(), path.c_str()) != 0) {
         fail(reason("cannot rename the temporary file into place", errno));
     }

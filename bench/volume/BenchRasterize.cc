@@ -19,11 +19,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
@@ -42,8 +42,7 @@ struct Block {
     std::size_t count() const { return pos.size() / 3; }
 };
 
-Block makeBlock(std::size_t target, float d)
-{
+Block makeBlock(std::size_t target, float d) {
     const int n = std::max(1, int(std::lround(std::cbrt(double(target) / 2.0))));
     Block b;
     unsigned state = 12345u;
@@ -67,12 +66,10 @@ public:
     using PosType = openvdb::Vec3R;
     PtlsParticles(const Block& b, float radius) : mBlock(b), mRadius(radius) {}
     size_t size() const { return mBlock.count(); }
-    void getPos(size_t i, openvdb::Vec3R& p) const
-    {
+    void getPos(size_t i, openvdb::Vec3R& p) const {
         p = openvdb::Vec3R(mBlock.pos[3 * i], mBlock.pos[3 * i + 1], mBlock.pos[3 * i + 2]);
     }
-    void getPosRad(size_t i, openvdb::Vec3R& p, openvdb::Real& r) const
-    {
+    void getPosRad(size_t i, openvdb::Vec3R& p, openvdb::Real& r) const {
         getPos(i, p);
         r = mRadius;
     }
@@ -88,15 +85,13 @@ struct Timing {
     double wall = 1e300, cpu = 1e300;
 };
 
-double cpuNow()
-{
+double cpuNow() {
     timespec t;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-Timing measure(const std::function<void()>& f, int reps)
-{
+Timing measure(const std::function<void()>& f, int reps) {
     Timing best;
     for (int r = 0; r < reps; ++r) {
         const double c0 = cpuNow();
@@ -110,10 +105,10 @@ Timing measure(const std::function<void()>& f, int reps)
     return best;
 }
 
-void run(const Case& c, int reps, bool ptls)
-{
+void run(const Case& c, int reps, bool ptls) {
     const Block block = makeBlock(c.count, c.spacing);
-    if (block.count() >= 500000) reps = 1;
+    if (block.count() >= 500000)
+        reps = 1;
     sph::volume::ParticleView view;
     view.count = block.count();
     view.positions = block.pos.data();
@@ -126,9 +121,8 @@ void run(const Case& c, int reps, bool ptls)
     s.particleMass = 1000.0f * c.spacing * c.spacing * c.spacing;
 
     openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0;
-    const Timing tDensity = measure([&] {
-        densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount();
-    }, reps);
+    const Timing tDensity = measure(
+        [&] { densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount(); }, reps);
     const Timing tBoth = measure([&] { sph::volume::rasterize(view, s); }, reps);
     std::printf("%8zu particles d %.3f voxel %.4f h %.3f (%llu voxels):\n"
                 "    density      wall %7.3f s  cpu %7.3f s\n"
@@ -136,26 +130,27 @@ void run(const Case& c, int reps, bool ptls)
                 view.count, c.spacing, c.voxel, c.support, (unsigned long long)densityVoxels,
                 tDensity.wall, tDensity.cpu, tBoth.wall, tBoth.cpu);
     if (ptls) {
-        const Timing tPtls = measure([&] {
-            auto ls = openvdb::createLevelSet<openvdb::FloatGrid>(c.voxel, 3.0);
-            openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*ls);
-            raster.rasterizeSpheres(PtlsParticles(block, c.radius));
-            raster.finalize();
-            ptlsVoxels = ls->activeVoxelCount();
-        }, reps);
+        const Timing tPtls = measure(
+            [&] {
+                auto ls = openvdb::createLevelSet<openvdb::FloatGrid>(c.voxel, 3.0);
+                openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*ls);
+                raster.rasterizeSpheres(PtlsParticles(block, c.radius));
+                raster.finalize();
+                ptlsVoxels = ls->activeVoxelCount();
+            },
+            reps);
         std::printf("    PTLS r %.3f  wall %7.3f s  cpu %7.3f s (%llu voxels)\n"
                     "    PTLS / density: wall %.1fx cpu %.1fx;"
                     " PTLS / density+vel: wall %.1fx cpu %.1fx\n",
                     c.radius, tPtls.wall, tPtls.cpu, (unsigned long long)ptlsVoxels,
-                    tPtls.wall / tDensity.wall, tPtls.cpu / tDensity.cpu,
-                    tPtls.wall / tBoth.wall, tPtls.cpu / tBoth.cpu);
+                    tPtls.wall / tDensity.wall, tPtls.cpu / tDensity.cpu, tPtls.wall / tBoth.wall,
+                    tPtls.cpu / tBoth.cpu);
     }
     std::fflush(stdout);
 }
 
 /// Times writeFrame (rasterise + surface + points + Blosc + atomic write) on 100k particles.
-void runFrames(const std::string& dir, int reps)
-{
+void runFrames(const std::string& dir, int reps) {
     const Block block = makeBlock(100000, 0.02f);
     sph::volume::ParticleView view;
     view.count = block.count();
@@ -182,9 +177,12 @@ void runFrames(const std::string& dir, int reps)
     std::printf("writeFrame, %zu particles, voxel 0.005, h 0.04:\n", view.count);
     for (const Variant& v : variants) {
         sph::volume::FrameSummary summary;
-        const Timing t = measure([&] {
-            summary = sph::volume::writeFrame(dir + "/bench_frame.vdb", view, s, meta, v.options);
-        }, reps);
+        const Timing t = measure(
+            [&] {
+                summary =
+                    sph::volume::writeFrame(dir + "/bench_frame.vdb", view, s, meta, v.options);
+            },
+            reps);
         std::printf("    %-42s wall %7.3f s  cpu %7.3f s  %7.1f MB\n", v.name, t.wall, t.cpu,
                     double(summary.fileBytes) / 1e6);
     }
@@ -193,19 +191,22 @@ void runFrames(const std::string& dir, int reps)
 
 } // namespace
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     int reps = 3;
     bool ptls = true, smallOnly = false;
     std::string frameDir;
     std::vector<double> numbers;
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--no-ptls")) ptls = false;
-        else if (!std::strcmp(argv[i], "--frame") && i + 1 < argc) frameDir = argv[++i];
+        if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
+            reps = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--no-ptls"))
+            ptls = false;
+        else if (!std::strcmp(argv[i], "--frame") && i + 1 < argc)
+            frameDir = argv[++i];
         else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) {
             smallOnly = !std::strcmp(argv[++i], "small");
-        } else numbers.push_back(std::atof(argv[i]));
+        } else
+            numbers.push_back(std::atof(argv[i]));
     }
     sph::volume::initializeOpenVdb();
     std::printf("threads: %d, OpenVDB %s\n", tbb::info::default_concurrency(),
@@ -216,7 +217,8 @@ int main(int argc, char** argv)
     }
     if (numbers.size() == 5) {
         run({std::size_t(numbers[0]), float(numbers[1]), float(numbers[2]), float(numbers[3]),
-             float(numbers[4])}, reps, ptls);
+             float(numbers[4])},
+            reps, ptls);
         return 0;
     }
     if (!numbers.empty()) {
@@ -227,7 +229,8 @@ int main(int argc, char** argv)
     // spacing d, PTLS radius r = d / 2, SPH support h = 2 d (the solver's defaults).
     run({10000, 0.02f, 0.01f, 0.005f, 0.04f}, reps, ptls);
     run({100000, 0.02f, 0.01f, 0.005f, 0.04f}, reps, ptls);
-    if (smallOnly) return 0;
+    if (smallOnly)
+        return 0;
     // The reference: 1M particles of radius 0.02 at voxel 0.005.
     run({1000000, 0.02f, 0.02f, 0.005f, 0.04f}, reps, ptls);
     return 0;

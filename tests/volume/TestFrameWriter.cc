@@ -14,8 +14,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 #include <string>
@@ -29,8 +29,7 @@ namespace {
 /// A fresh directory per test, removed afterwards.
 class FrameWriterTest : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
+    void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
         mDir = fs::temp_directory_path() /
                ("sphvdb-volume-" + std::to_string(::getpid()) + "-" + info->name());
@@ -40,7 +39,8 @@ protected:
         std::mt19937 rng(21);
         std::uniform_real_distribution<float> u(-0.1f, 0.1f);
         for (int i = 0; i < 2000; ++i) {
-            for (int a = 0; a < 3; ++a) mPos.push_back(u(rng));
+            for (int a = 0; a < 3; ++a)
+                mPos.push_back(u(rng));
             mVel.insert(mVel.end(), {0.5f, u(rng), -1.0f});
         }
         mView.count = 2000;
@@ -61,17 +61,16 @@ protected:
 
     std::string file(const std::string& name) const { return (mDir / name).string(); }
 
-    static std::string contents(const std::string& path)
-    {
+    static std::string contents(const std::string& path) {
         std::ifstream is(path, std::ios::binary);
         return std::string(std::istreambuf_iterator<char>(is), {});
     }
 
     /// Only `keep` entries in the directory (no temporaries).
-    std::vector<std::string> entries() const
-    {
+    std::vector<std::string> entries() const {
         std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(mDir)) names.push_back(e.path().filename());
+        for (const auto& e : fs::directory_iterator(mDir))
+            names.push_back(e.path().filename());
         std::sort(names.begin(), names.end());
         return names;
     }
@@ -83,8 +82,7 @@ protected:
     FrameMetadata mMeta;
 };
 
-std::string ioErrorMessage(const std::function<void()>& f)
-{
+std::string ioErrorMessage(const std::function<void()>& f) {
     try {
         f();
     } catch (const IoError& e) {
@@ -95,8 +93,7 @@ std::string ioErrorMessage(const std::function<void()>& f)
 
 } // namespace
 
-TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
-{
+TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata) {
     const std::string path = file("frame_0007.vdb");
     const FrameSummary summary = writeFrame(path, mView, mSettings, mMeta);
     EXPECT_TRUE(summary.hasVelocity);
@@ -111,8 +108,8 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     openvdb::GridPtrVecPtr grids = in.getGrids();
     in.close();
     ASSERT_EQ(4u, grids->size());
-    auto density = openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids,
-                                                                                    "density"));
+    auto density =
+        openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids, "density"));
     auto vel = openvdb::gridPtrCast<openvdb::Vec3fGrid>(openvdb::findGridByName(*grids, "vel"));
     auto surface =
         openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids, "surface"));
@@ -140,11 +137,10 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
         ASSERT_EQ(*it, vel->tree().getValue(it.getCoord()));
     }
 
-    for (const openvdb::MetaMap* m : {fileMeta.get(), static_cast<openvdb::MetaMap*>(
-                                                          density.get()),
-                                      static_cast<openvdb::MetaMap*>(vel.get()),
-                                      static_cast<openvdb::MetaMap*>(surface.get()),
-                                      static_cast<openvdb::MetaMap*>(points.get())}) {
+    for (const openvdb::MetaMap* m :
+         {fileMeta.get(), static_cast<openvdb::MetaMap*>(density.get()),
+          static_cast<openvdb::MetaMap*>(vel.get()), static_cast<openvdb::MetaMap*>(surface.get()),
+          static_cast<openvdb::MetaMap*>(points.get())}) {
         EXPECT_EQ(7, m->metaValue<openvdb::Int32>("frame"));
         EXPECT_EQ(0.1, m->metaValue<double>("time"));
         EXPECT_EQ(60.0, m->metaValue<double>("fps"));
@@ -168,8 +164,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata)
     EXPECT_FALSE(density->saveFloatAsHalf());
 }
 
-TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose)
-{
+TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose) {
     const std::string full = file("full.vdb"), half = file("half.vdb");
     WriteOptions options;
     options.surface = false; // density and vel: half the float payload
@@ -196,8 +191,7 @@ TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose)
     }
 }
 
-TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted)
-{
+TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted) {
     ParticleView still = mView;
     still.velocities = nullptr;
     EXPECT_FALSE(writeFrame(file("a.vdb"), still, mSettings, mMeta).hasVelocity);
@@ -217,8 +211,7 @@ TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted)
     in.close();
 }
 
-TEST_F(FrameWriterTest, MissingDirectoryThrowsIoErrorNamingThePath)
-{
+TEST_F(FrameWriterTest, MissingDirectoryThrowsIoErrorNamingThePath) {
     const std::string path = file("no/such/dir/frame_0001.vdb");
     const std::string msg = ioErrorMessage([&] { writeFrame(path, mView, mSettings, mMeta); });
     EXPECT_EQ(0u, msg.find(path + ": ")) << msg;
@@ -226,8 +219,7 @@ TEST_F(FrameWriterTest, MissingDirectoryThrowsIoErrorNamingThePath)
     EXPECT_TRUE(entries().empty());
 }
 
-TEST_F(FrameWriterTest, ParentThatIsAFileThrowsIoErrorAndLeavesNothing)
-{
+TEST_F(FrameWriterTest, ParentThatIsAFileThrowsIoErrorAndLeavesNothing) {
     std::ofstream(file("plain")) << "not a directory";
     const std::string path = file("plain/frame_0001.vdb");
     const std::string msg = ioErrorMessage([&] { writeFrame(path, mView, mSettings, mMeta); });
@@ -237,9 +229,9 @@ TEST_F(FrameWriterTest, ParentThatIsAFileThrowsIoErrorAndLeavesNothing)
     EXPECT_EQ("not a directory", contents(file("plain")));
 }
 
-TEST_F(FrameWriterTest, FullDiskThrowsIoErrorAndKeepsTheEarlierFile)
-{
-    if (!fs::exists("/dev/full")) GTEST_FAIL() << "/dev/full is needed for this test";
+TEST_F(FrameWriterTest, FullDiskThrowsIoErrorAndKeepsTheEarlierFile) {
+    if (!fs::exists("/dev/full"))
+        GTEST_FAIL() << "/dev/full is needed for this test";
     const std::string path = file("frame_0001.vdb");
     writeFrame(path, mView, mSettings, mMeta);
     const std::string before = contents(path);
@@ -252,8 +244,7 @@ TEST_F(FrameWriterTest, FullDiskThrowsIoErrorAndKeepsTheEarlierFile)
     EXPECT_EQ(before, contents(path));
 }
 
-TEST_F(FrameWriterTest, RewritingReplacesTheFileAtomically)
-{
+TEST_F(FrameWriterTest, RewritingReplacesTheFileAtomically) {
     const std::string path = file("frame_0001.vdb");
     writeFrame(path, mView, mSettings, mMeta);
     mMeta.frame = 2;
@@ -265,15 +256,13 @@ TEST_F(FrameWriterTest, RewritingReplacesTheFileAtomically)
     in.close();
 }
 
-TEST_F(FrameWriterTest, BadParticlesThrowRasterErrorAndWriteNothing)
-{
+TEST_F(FrameWriterTest, BadParticlesThrowRasterErrorAndWriteNothing) {
     mPos[4] = NAN;
     EXPECT_THROW(writeFrame(file("x.vdb"), mView, mSettings, mMeta), RasterError);
     EXPECT_TRUE(entries().empty());
 }
 
-TEST_F(FrameWriterTest, BadIsoValueThrowsRasterErrorOnlyWhenTheSurfaceIsWanted)
-{
+TEST_F(FrameWriterTest, BadIsoValueThrowsRasterErrorOnlyWhenTheSurfaceIsWanted) {
     mMeta.isoValue = -1.0f;
     EXPECT_THROW(writeFrame(file("x.vdb"), mView, mSettings, mMeta), RasterError);
     EXPECT_TRUE(entries().empty());
@@ -282,8 +271,7 @@ TEST_F(FrameWriterTest, BadIsoValueThrowsRasterErrorOnlyWhenTheSurfaceIsWanted)
     EXPECT_NO_THROW(writeFrame(file("x.vdb"), mView, mSettings, mMeta, noSurface));
 }
 
-TEST_F(FrameWriterTest, NoParticlesGiveEmptyGridsAndAnEmptySurface)
-{
+TEST_F(FrameWriterTest, NoParticlesGiveEmptyGridsAndAnEmptySurface) {
     const FrameSummary summary = writeFrame(file("empty.vdb"), ParticleView{}, mSettings, mMeta);
     EXPECT_EQ(0u, summary.activeVoxels);
     openvdb::io::File in(file("empty.vdb"));

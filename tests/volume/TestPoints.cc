@@ -16,8 +16,7 @@
 
 using namespace sph::volume;
 
-TEST(Points, EveryParticleIsStoredOnceWithItsAttributes)
-{
+TEST(Points, EveryParticleIsStoredOnceWithItsAttributes) {
     const std::size_t n = 500;
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(-0.2f, 0.2f), r(900.0f, 1100.0f);
@@ -54,8 +53,7 @@ TEST(Points, EveryParticleIsStoredOnceWithItsAttributes)
             const std::size_t i = std::size_t((key - 1000) / 7);
             ASSERT_LT(i, n);
             ASSERT_TRUE(seen.emplace(key, i).second) << "id " << key << " twice";
-            const openvdb::Vec3d world =
-                grid->indexToWorld(p.get(*idx) + idx.getCoord().asVec3d());
+            const openvdb::Vec3d world = grid->indexToWorld(p.get(*idx) + idx.getCoord().asVec3d());
             for (int a = 0; a < 3; ++a) {
                 EXPECT_NEAR(pos[3 * i + a], world[a], 1e-6);
                 EXPECT_EQ(vel[3 * i + a], v.get(*idx)[a]);
@@ -66,8 +64,7 @@ TEST(Points, EveryParticleIsStoredOnceWithItsAttributes)
     EXPECT_EQ(n, seen.size());
 }
 
-TEST(Points, WithoutOptionalArraysOnlyPositionAndIndexIds)
-{
+TEST(Points, WithoutOptionalArraysOnlyPositionAndIndexIds) {
     const std::vector<float> pos = {0.0f, 0.0f, 0.0f, 0.1f, 0.2f, 0.3f};
     ParticleView view;
     view.count = 2;
@@ -82,7 +79,8 @@ TEST(Points, WithoutOptionalArraysOnlyPositionAndIndexIds)
     std::vector<std::int32_t> found;
     for (; leaf; ++leaf) {
         openvdb::points::AttributeHandle<std::int32_t> id(leaf->constAttributeArray("id"));
-        for (auto idx = leaf->beginIndexOn(); idx; ++idx) found.push_back(id.get(*idx));
+        for (auto idx = leaf->beginIndexOn(); idx; ++idx)
+            found.push_back(id.get(*idx));
     }
     std::sort(found.begin(), found.end());
     EXPECT_EQ((std::vector<std::int32_t>{0, 1}), found);

@@ -24,16 +24,15 @@ using sph::volume::RasterSettings;
 constexpr double kPi = 3.14159265358979323846;
 
 /// m W_poly6(r, h) / rho0, by hand, in double.
-double expectedValue(double r2, const RasterSettings& s)
-{
+double expectedValue(double r2, const RasterSettings& s) {
     const double h = s.supportRadius, h2 = h * h;
-    if (r2 >= h2) return 0.0;
+    if (r2 >= h2)
+        return 0.0;
     return s.particleMass / s.restDensity * 315.0 / (64.0 * kPi * std::pow(h, 9.0)) *
            std::pow(h2 - r2, 3.0);
 }
 
-double dist2(const openvdb::Coord& ijk, double voxel, const float* p)
-{
+double dist2(const openvdb::Coord& ijk, double voxel, const float* p) {
     double r2 = 0.0;
     for (int a = 0; a < 3; ++a) {
         const double d = ijk[a] * voxel - double(p[a]);
@@ -43,8 +42,7 @@ double dist2(const openvdb::Coord& ijk, double voxel, const float* p)
 }
 
 ParticleView viewOf(const std::vector<float>& pos, const std::vector<float>* vel = nullptr,
-                    const std::vector<float>* rho = nullptr)
-{
+                    const std::vector<float>* rho = nullptr) {
     ParticleView v;
     v.count = pos.size() / 3;
     v.positions = pos.data();
@@ -53,18 +51,17 @@ ParticleView viewOf(const std::vector<float>& pos, const std::vector<float>* vel
     return v;
 }
 
-std::vector<float> randomBox(std::size_t n, float lo, float hi, unsigned seed)
-{
+std::vector<float> randomBox(std::size_t n, float lo, float hi, unsigned seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(lo, hi);
     std::vector<float> p(3 * n);
-    for (float& x : p) x = u(rng);
+    for (float& x : p)
+        x = u(rng);
     return p;
 }
 
 /// A cubic lattice of n^3 particles of spacing d starting at `origin`.
-std::vector<float> lattice(int n, float d, float origin)
-{
+std::vector<float> lattice(int n, float d, float origin) {
     std::vector<float> p;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
@@ -76,8 +73,7 @@ std::vector<float> lattice(int n, float d, float origin)
     return p;
 }
 
-RasterSettings settings(float voxel, float h, float mass = 0.008f)
-{
+RasterSettings settings(float voxel, float h, float mass = 0.008f) {
     RasterSettings s;
     s.voxelSize = voxel;
     s.supportRadius = h;
@@ -88,8 +84,7 @@ RasterSettings settings(float voxel, float h, float mass = 0.008f)
 
 } // namespace
 
-TEST(Rasterize, GridIsANamedFogVolumeWithVoxelCentresAtIndexTimesVoxel)
-{
+TEST(Rasterize, GridIsANamedFogVolumeWithVoxelCentresAtIndexTimesVoxel) {
     const std::vector<float> pos = {0.0f, 0.0f, 0.0f};
     const auto grids = sph::volume::rasterize(viewOf(pos), settings(0.01f, 0.04f));
     ASSERT_TRUE(grids.density);
@@ -104,8 +99,7 @@ TEST(Rasterize, GridIsANamedFogVolumeWithVoxelCentresAtIndexTimesVoxel)
     EXPECT_DOUBLE_EQ(3 * voxel, c.z());
 }
 
-TEST(Rasterize, OneParticleGivesTheKernelAtEveryVoxelCentre)
-{
+TEST(Rasterize, OneParticleGivesTheKernelAtEveryVoxelCentre) {
     const RasterSettings s = settings(0.01f, 0.04f);
     const std::vector<float> pos = {0.013f, -0.021f, 0.004f};
     const auto grid = sph::volume::rasterizeDensity(viewOf(pos), s);
@@ -130,13 +124,13 @@ TEST(Rasterize, OneParticleGivesTheKernelAtEveryVoxelCentre)
     for (int i = -10; i <= 10; ++i)
         for (int j = -10; j <= 10; ++j)
             for (int k = -10; k <= 10; ++k)
-                if (dist2(openvdb::Coord(i, j, k), 0.01, pos.data()) < 0.04 * 0.04) ++expected;
+                if (dist2(openvdb::Coord(i, j, k), 0.01, pos.data()) < 0.04 * 0.04)
+                    ++expected;
     EXPECT_EQ(expected, checked);
     EXPECT_EQ(expected, grid->activeVoxelCount());
 }
 
-TEST(Rasterize, TwoParticlesAdd)
-{
+TEST(Rasterize, TwoParticlesAdd) {
     const RasterSettings s = settings(0.01f, 0.04f);
     const std::vector<float> a = {0.013f, -0.021f, 0.004f}, b = {0.041f, -0.002f, -0.017f};
     const std::vector<float> both = {a[0], a[1], a[2], b[0], b[1], b[2]};
@@ -148,7 +142,8 @@ TEST(Rasterize, TwoParticlesAdd)
         const float va = ga->tree().getValue(it.getCoord());
         const float vb = gb->tree().getValue(it.getCoord());
         ASSERT_NEAR(va + vb, *it, 1e-6f * (va + vb)) << it.getCoord();
-        if (va > 0.0f && vb > 0.0f) ++shared;
+        if (va > 0.0f && vb > 0.0f)
+            ++shared;
     }
     EXPECT_GT(shared, 50u); // the supports overlap
     auto unionTopology = ga->deepCopy();
@@ -156,8 +151,7 @@ TEST(Rasterize, TwoParticlesAdd)
     EXPECT_EQ(unionTopology->activeVoxelCount(), gab->activeVoxelCount());
 }
 
-TEST(Rasterize, ActiveVoxelsAreExactlyThoseWithinSupportOfAParticle)
-{
+TEST(Rasterize, ActiveVoxelsAreExactlyThoseWithinSupportOfAParticle) {
     // Around the origin, so negative block coordinates are exercised too.
     const RasterSettings s = settings(0.01f, 0.027f);
     const std::vector<float> pos = randomBox(150, -0.12f, 0.09f, 7);
@@ -185,8 +179,7 @@ TEST(Rasterize, ActiveVoxelsAreExactlyThoseWithinSupportOfAParticle)
     EXPECT_EQ(0.0f, grid->tree().getValue(openvdb::Coord(1000, 0, 0)));
 }
 
-TEST(Rasterize, TotalMassIsConservedAndConvergesAsVoxelsShrink)
-{
+TEST(Rasterize, TotalMassIsConservedAndConvergesAsVoxelsShrink) {
     // sum rho/rho0 * voxel^3 * rho0 = sum_j m * (midpoint rule for the integral of W = 1).
     const float h = 0.04f, m = 0.008f;
     const std::vector<float> pos = randomBox(400, -0.1f, 0.1f, 11);
@@ -195,7 +188,8 @@ TEST(Rasterize, TotalMassIsConservedAndConvergesAsVoxelsShrink)
     for (float voxel : {0.02f, 0.01f, 0.005f}) {
         const auto grid = sph::volume::rasterizeDensity(viewOf(pos), settings(voxel, h, m));
         double sum = 0.0;
-        for (auto it = grid->cbeginValueOn(); it; ++it) sum += *it;
+        for (auto it = grid->cbeginValueOn(); it; ++it)
+            sum += *it;
         const double mass = sum * std::pow(double(voxel), 3.0) * 1000.0;
         const double error = std::abs(mass / totalMass - 1.0);
         EXPECT_LT(error, voxel <= 0.01f ? 1e-3 : 3e-2) << "voxel " << voxel;
@@ -204,8 +198,7 @@ TEST(Rasterize, TotalMassIsConservedAndConvergesAsVoxelsShrink)
     }
 }
 
-TEST(Rasterize, NormalisedLatticeGivesOneInside)
-{
+TEST(Rasterize, NormalisedLatticeGivesOneInside) {
     // Mass chosen as the solver does: rho at a lattice particle equals rho0.
     const float d = 0.02f, h = 0.04f;
     double kernelSum = 0.0;
@@ -222,7 +215,8 @@ TEST(Rasterize, NormalisedLatticeGivesOneInside)
     std::size_t inside = 0;
     for (auto it = grid->cbeginValueOn(); it; ++it) {
         const openvdb::Vec3d x = grid->indexToWorld(it.getCoord());
-        if (std::abs(x.x()) > 0.07 || std::abs(x.y()) > 0.07 || std::abs(x.z()) > 0.07) continue;
+        if (std::abs(x.x()) > 0.07 || std::abs(x.y()) > 0.07 || std::abs(x.z()) > 0.07)
+            continue;
         lo = std::min(lo, double(*it));
         hi = std::max(hi, double(*it));
         ++inside;
@@ -234,8 +228,7 @@ TEST(Rasterize, NormalisedLatticeGivesOneInside)
     EXPECT_NEAR(1.0, grid->tree().getValue(openvdb::Coord(-2, -2, -2)), 1e-5); // (-0.01)^3
 }
 
-TEST(Rasterize, UniformVelocityIsReproducedOnTheDensityTopology)
-{
+TEST(Rasterize, UniformVelocityIsReproducedOnTheDensityTopology) {
     const std::vector<float> pos = randomBox(300, -0.08f, 0.08f, 3);
     std::vector<float> vel, rho;
     std::mt19937 rng(5);
@@ -262,8 +255,7 @@ TEST(Rasterize, UniformVelocityIsReproducedOnTheDensityTopology)
     }
 }
 
-TEST(Rasterize, VelocityIsTheShepardAverageOfTwoParticles)
-{
+TEST(Rasterize, VelocityIsTheShepardAverageOfTwoParticles) {
     // Equal-mass particles with densities 1000 and 500: weights W / rho_j.
     const RasterSettings s = settings(0.01f, 0.04f);
     const std::vector<float> pos = {0.0f, 0.0f, 0.0f, 0.03f, 0.0f, 0.0f};
@@ -280,8 +272,7 @@ TEST(Rasterize, VelocityIsTheShepardAverageOfTwoParticles)
     EXPECT_EQ(openvdb::Vec3f(1.0f, 0.0f, 0.0f), grids.vel->tree().getValue({-3, 0, 0}));
 }
 
-TEST(Rasterize, ResultsAreBitIdenticalForOneAndTwoThreads)
-{
+TEST(Rasterize, ResultsAreBitIdenticalForOneAndTwoThreads) {
     const std::vector<float> pos = randomBox(20000, -0.3f, 0.2f, 13);
     const std::vector<float> vel = randomBox(20000, -1.0f, 1.0f, 17);
     const RasterSettings s = settings(0.01f, 0.03f);
@@ -302,20 +293,18 @@ TEST(Rasterize, ResultsAreBitIdenticalForOneAndTwoThreads)
     auto va = one.vel->tree().cbeginLeaf();
     auto vb = two.vel->tree().cbeginLeaf();
     for (; va && vb; ++va, ++vb) {
-        ASSERT_EQ(0, std::memcmp(va->buffer().data(), vb->buffer().data(),
-                                 512 * sizeof(openvdb::Vec3f)));
+        ASSERT_EQ(
+            0, std::memcmp(va->buffer().data(), vb->buffer().data(), 512 * sizeof(openvdb::Vec3f)));
     }
 }
 
-TEST(Rasterize, NoParticlesGiveEmptyGrids)
-{
+TEST(Rasterize, NoParticlesGiveEmptyGrids) {
     const auto grids = sph::volume::rasterize(ParticleView{}, settings(0.01f, 0.04f));
     ASSERT_TRUE(grids.density);
     EXPECT_TRUE(grids.density->empty());
 }
 
-TEST(Rasterize, BadInputIsRejectedWithTheFieldNamed)
-{
+TEST(Rasterize, BadInputIsRejectedWithTheFieldNamed) {
     const std::vector<float> pos = {0.0f, 0.0f, 0.0f, 0.1f, NAN, 0.0f};
     auto message = [](const ParticleView& v, const RasterSettings& s) -> std::string {
         try {

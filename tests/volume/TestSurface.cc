@@ -21,13 +21,13 @@ struct Ball {
     RasterSettings settings;
     openvdb::FloatGrid::Ptr density;
 
-    Ball()
-    {
+    Ball() {
         const float d = 0.02f;
         for (int i = -5; i <= 5; ++i)
             for (int j = -5; j <= 5; ++j)
                 for (int k = -5; k <= 5; ++k)
-                    if (i * i + j * j + k * k <= 25) pos.insert(pos.end(), {i * d, j * d, k * d});
+                    if (i * i + j * j + k * k <= 25)
+                        pos.insert(pos.end(), {i * d, j * d, k * d});
         settings.voxelSize = 0.01f;
         settings.supportRadius = 0.04f;
         settings.restDensity = 1000.0f;
@@ -36,7 +36,8 @@ struct Ball {
             for (int j = -2; j <= 2; ++j)
                 for (int k = -2; k <= 2; ++k) {
                     const double r2 = d * d * double(i * i + j * j + k * k), h2 = 0.0016;
-                    if (r2 < h2) sum += std::pow(h2 - r2, 3.0);
+                    if (r2 < h2)
+                        sum += std::pow(h2 - r2, 3.0);
                 }
         const double w = 315.0 / (64.0 * 3.14159265358979 * std::pow(0.04, 9.0)) * sum;
         settings.particleMass = float(1000.0 / w);
@@ -49,8 +50,7 @@ struct Ball {
 
 } // namespace
 
-TEST(Surface, BallGivesANarrowBandLevelSetNegativeInside)
-{
+TEST(Surface, BallGivesANarrowBandLevelSetNegativeInside) {
     const Ball ball;
     const auto surface = surfaceFromDensity(*ball.density, 0.5f, 3.0f);
     EXPECT_EQ("surface", surface->getName());
@@ -61,7 +61,7 @@ TEST(Surface, BallGivesANarrowBandLevelSetNegativeInside)
 
     const auto& tree = surface->tree();
     EXPECT_NEAR(-0.03f, tree.getValue(openvdb::Coord(0, 0, 0)), 1e-6f); // deep inside
-    EXPECT_NEAR(0.03f, tree.getValue(openvdb::Coord(30, 0, 0)), 1e-6f);  // far outside
+    EXPECT_NEAR(0.03f, tree.getValue(openvdb::Coord(30, 0, 0)), 1e-6f); // far outside
 
     // The level set agrees with the density about which side of the iso surface a voxel
     // is on, wherever it is more than one voxel from the surface.
@@ -83,17 +83,18 @@ TEST(Surface, BallGivesANarrowBandLevelSetNegativeInside)
     float densityCrossing = 0.0f, surfaceCrossing = 0.0f;
     for (int i = 0; i < 20; ++i) {
         const float d0 = dens.getValue({i, 0, 0}), d1 = dens.getValue({i + 1, 0, 0});
-        if (d0 > 0.5f && d1 <= 0.5f) densityCrossing = 0.01f * (i + (d0 - 0.5f) / (d0 - d1));
+        if (d0 > 0.5f && d1 <= 0.5f)
+            densityCrossing = 0.01f * (i + (d0 - 0.5f) / (d0 - d1));
         const float s0 = tree.getValue({i, 0, 0}), s1 = tree.getValue({i + 1, 0, 0});
-        if (s0 < 0.0f && s1 >= 0.0f) surfaceCrossing = 0.01f * (i + s0 / (s0 - s1));
+        if (s0 < 0.0f && s1 >= 0.0f)
+            surfaceCrossing = 0.01f * (i + s0 / (s0 - s1));
     }
     EXPECT_GT(densityCrossing, 0.08f);
     EXPECT_LT(densityCrossing, 0.14f);
     EXPECT_NEAR(densityCrossing, surfaceCrossing, 0.01f);
 }
 
-TEST(Surface, BadIsoValueOrBandIsRejected)
-{
+TEST(Surface, BadIsoValueOrBandIsRejected) {
     const Ball ball;
     EXPECT_THROW(surfaceFromDensity(*ball.density, 0.0f, 3.0f), RasterError);
     EXPECT_THROW(surfaceFromDensity(*ball.density, 0.5f, 0.5f), RasterError);
