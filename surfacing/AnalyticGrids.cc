@@ -10,8 +10,7 @@
 namespace sph::surfacing::analytic {
 
 openvdb::FloatGrid::Ptr makeFogGrid(const SignedDistance& distance, const openvdb::BBoxd& worldBox,
-                                    const FogSettings& settings)
-{
+                                    const FogSettings& settings) {
     const double h = settings.voxelSize;
     const double ramp = settings.rampHalfWidth * h;
     const double band = settings.bandHalfWidth * h;
@@ -35,8 +34,10 @@ openvdb::FloatGrid::Ptr makeFogGrid(const SignedDistance& distance, const openvd
                 for (int k = lo.z(); k <= hi.z(); ++k) {
                     const double d = distance(openvdb::Vec3d(i * h, j * h, k * h));
                     const double value = std::clamp(0.5 - d / (2.0 * ramp), 0.0, 1.0);
-                    if (value <= 0.0) continue;
-                    if (band > 0.0 && std::abs(d) >= band) continue;
+                    if (value <= 0.0)
+                        continue;
+                    if (band > 0.0 && std::abs(d) >= band)
+                        continue;
                     acc.setValue(openvdb::Coord(i, j, k), float(value));
                 }
             }
@@ -44,7 +45,8 @@ openvdb::FloatGrid::Ptr makeFogGrid(const SignedDistance& distance, const openvd
         slabs[std::size_t(s)] = grid;
     });
     auto grid = openvdb::FloatGrid::create(0.0f);
-    for (auto& slab : slabs) grid->tree().merge(slab->tree());
+    for (auto& slab : slabs)
+        grid->tree().merge(slab->tree());
     grid->setTransform(openvdb::math::Transform::createLinearTransform(h));
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);
     grid->setName("density");
@@ -52,18 +54,16 @@ openvdb::FloatGrid::Ptr makeFogGrid(const SignedDistance& distance, const openvd
 }
 
 openvdb::FloatGrid::Ptr makeFogSphere(const openvdb::Vec3d& centre, double radius,
-                                      const FogSettings& settings)
-{
+                                      const FogSettings& settings) {
     const double pad = (settings.rampHalfWidth + 2.0) * settings.voxelSize;
     const openvdb::BBoxd box(centre - openvdb::Vec3d(radius + pad),
                              centre + openvdb::Vec3d(radius + pad));
-    return makeFogGrid([=](const openvdb::Vec3d& p) { return (p - centre).length() - radius; },
-                       box, settings);
+    return makeFogGrid([=](const openvdb::Vec3d& p) { return (p - centre).length() - radius; }, box,
+                       settings);
 }
 
 openvdb::FloatGrid::Ptr makeFogTorus(const openvdb::Vec3d& centre, double majorRadius,
-                                     double minorRadius, const FogSettings& settings)
-{
+                                     double minorRadius, const FogSettings& settings) {
     const double pad = (settings.rampHalfWidth + 2.0) * settings.voxelSize;
     const double r = majorRadius + minorRadius + pad;
     const openvdb::BBoxd box(centre - openvdb::Vec3d(r, r, minorRadius + pad),
@@ -78,8 +78,7 @@ openvdb::FloatGrid::Ptr makeFogTorus(const openvdb::Vec3d& centre, double majorR
 }
 
 openvdb::FloatGrid::Ptr makeFogTwoSpheres(const openvdb::Vec3d& centre, double radius,
-                                          const FogSettings& settings)
-{
+                                          const FogSettings& settings) {
     const double pad = (settings.rampHalfWidth + 2.0) * settings.voxelSize;
     const openvdb::Vec3d c1 = centre - openvdb::Vec3d(radius, 0, 0);
     const openvdb::Vec3d c2 = centre + openvdb::Vec3d(radius, 0, 0);

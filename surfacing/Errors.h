@@ -12,10 +12,8 @@ namespace sph::surfacing {
 class Error : public std::runtime_error {
 public:
     Error(std::string file, const std::string& problem)
-        : std::runtime_error(file.empty() ? problem : file + ": " + problem)
-        , mFile(std::move(file))
-    {
-    }
+        : std::runtime_error(file.empty() ? problem : file + ": " + problem),
+          mFile(std::move(file)) {}
     /// The file the problem is about (may be empty).
     const std::string& file() const { return mFile; }
 

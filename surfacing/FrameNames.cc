@@ -8,27 +8,28 @@
 namespace sph::surfacing {
 
 std::string meshPathFor(const std::string& framePath, const std::string& outDir,
-                        MeshFormat format)
-{
+                        MeshFormat format) {
     const std::filesystem::path stem = std::filesystem::path(framePath).stem();
     return (std::filesystem::path(outDir) / stem).string() + extension(format);
 }
 
-std::optional<long> frameNumber(const std::string& framePath)
-{
+std::optional<long> frameNumber(const std::string& framePath) {
     const std::string stem = std::filesystem::path(framePath).stem().string();
     std::size_t end = stem.size();
-    while (end > 0 && !std::isdigit(static_cast<unsigned char>(stem[end - 1]))) --end;
-    if (end == 0) return std::nullopt;
+    while (end > 0 && !std::isdigit(static_cast<unsigned char>(stem[end - 1])))
+        --end;
+    if (end == 0)
+        return std::nullopt;
     std::size_t begin = end;
-    while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+    while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1])))
+        --begin;
     const std::string digits = stem.substr(begin, end - begin);
-    if (digits.size() > 15) return std::nullopt;
+    if (digits.size() > 15)
+        return std::nullopt;
     return std::stol(digits);
 }
 
-FrameRange parseFrameRange(const std::string& text)
-{
+FrameRange parseFrameRange(const std::string& text) {
     auto number = [&](const std::string& s) {
         if (s.empty() || s.size() > 15) {
             throw SettingsError("", "--frames '" + text + "': expected A-B or A");
@@ -55,12 +56,12 @@ FrameRange parseFrameRange(const std::string& text)
 }
 
 std::vector<std::size_t> selectFrames(const std::vector<std::string>& framePaths,
-                                      const std::optional<FrameRange>& range)
-{
+                                      const std::optional<FrameRange>& range) {
     std::vector<std::size_t> selected;
     for (std::size_t i = 0; i < framePaths.size(); ++i) {
         const long n = frameNumber(framePaths[i]).value_or(long(i));
-        if (!range || (n >= range->first && n <= range->last)) selected.push_back(i);
+        if (!range || (n >= range->first && n <= range->last))
+            selected.push_back(i);
     }
     return selected;
 }

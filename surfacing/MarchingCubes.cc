@@ -25,7 +25,9 @@ constexpr int kDim = 8; // LeafT::DIM
 // A leaf's values from -1 to 9 in each axis (cell corners 0..8 and their central-difference
 // neighbours), read through an accessor from the leaf and its 26 neighbours.
 constexpr int kBlock = kDim + 3;
-inline int blockIndex(int i, int j, int k) { return ((i + 1) * kBlock + (j + 1)) * kBlock + k + 1; }
+inline int blockIndex(int i, int j, int k) {
+    return ((i + 1) * kBlock + (j + 1)) * kBlock + k + 1;
+}
 
 // Keeps vertices off the cell corners, so no triangle is degenerate: three points strictly
 // inside three different edges of a cube are never collinear.
@@ -34,15 +36,14 @@ constexpr float kEdgeMargin = 1e-4f;
 /// Where the work of one "owner" leaf (cells and edges whose minimum corner lies in it) goes.
 struct OwnerLeaf {
     Coord origin;
-    std::uint64_t edgeBits[3][kDim] = {}; // crossed owned edges: [axis][x] bit (y*8 + z)
+    std::uint64_t edgeBits[3][kDim] = {};  // crossed owned edges: [axis][x] bit (y*8 + z)
     std::uint32_t wordStart[3][kDim] = {}; // vertices before word [axis][x] in this leaf
     std::uint32_t vertexCount = 0;
     std::uint32_t triangleCount = 0;
     std::size_t firstVertex = 0;
     std::size_t firstTriangle = 0;
 
-    std::uint32_t localVertex(int axis, int x, int y, int z) const
-    {
+    std::uint32_t localVertex(int axis, int x, int y, int z) const {
         const int bit = y * kDim + z;
         const std::uint64_t below = edgeBits[axis][x] & ((std::uint64_t(1) << bit) - 1);
         return wordStart[axis][x] + static_cast<std::uint32_t>(std::bitset<64>(below).count());
@@ -52,13 +53,10 @@ struct OwnerLeaf {
 class BlockReader {
 public:
     BlockReader(const openvdb::FloatGrid& grid, const MarchingCubesSettings& s)
-        : mAcc(grid.tree()), mSign(s.levelSet ? -1.0f : 1.0f), mLevelSet(s.levelSet)
-    {
-    }
+        : mAcc(grid.tree()), mSign(s.levelSet ? -1.0f : 1.0f), mLevelSet(s.levelSet) {}
 
     /// Fill @a block with the signed values (inside is > iso after the sign) around @a origin.
-    void read(const Coord& origin, float* block)
-    {
+    void read(const Coord& origin, float* block) {
         for (int dx = -1; dx <= 1; ++dx) {
             for (int dy = -1; dy <= 1; ++dy) {
                 for (int dz = -1; dz <= 1; ++dz) {
@@ -69,16 +67,21 @@ public:
     }
 
 private:
-    static void range(int d, int& lo, int& hi)
-    {
+    static void range(int d, int& lo, int& hi) {
         // Block coordinates (relative to the owner's origin) covered by neighbour d.
-        if (d < 0) { lo = -1; hi = -1; }
-        else if (d == 0) { lo = 0; hi = kDim - 1; }
-        else { lo = kDim; hi = kDim + 1; }
+        if (d < 0) {
+            lo = -1;
+            hi = -1;
+        } else if (d == 0) {
+            lo = 0;
+            hi = kDim - 1;
+        } else {
+            lo = kDim;
+            hi = kDim + 1;
+        }
     }
 
-    void readPart(const Coord& origin, int dx, int dy, int dz, float* block)
-    {
+    void readPart(const Coord& origin, int dx, int dy, int dz, float* block) {
         int x0, x1, y0, y1, z0, z1;
         range(dx, x0, x1);
         range(dy, y0, y1);
@@ -93,7 +96,8 @@ private:
                     for (int j = y0; j <= y1; ++j) {
                         const float* src = data + (((i - dx * kDim) << 6) | ((j - dy * kDim) << 3));
                         float* dst = block + blockIndex(i, j, 0);
-                        for (int k = z0; k <= z1; ++k) dst[k] = mSign * src[k - dz * kDim];
+                        for (int k = z0; k <= z1; ++k)
+                            dst[k] = mSign * src[k - dz * kDim];
                     }
                 }
                 return;
@@ -104,7 +108,8 @@ private:
                         const openvdb::Index n = LeafT::coordToOffset(
                             Coord(i - dx * kDim, j - dy * kDim, k - dz * kDim));
                         float v = data[n];
-                        if (!mLevelSet && !mask.isOn(n)) v = 0.0f;
+                        if (!mLevelSet && !mask.isOn(n))
+                            v = 0.0f;
                         block[blockIndex(i, j, k)] = mSign * v;
                     }
                 }
@@ -116,7 +121,8 @@ private:
         const float v = mLevelSet ? mSign * mAcc.getValue(nbOrigin) : 0.0f;
         for (int i = x0; i <= x1; ++i)
             for (int j = y0; j <= y1; ++j)
-                for (int k = z0; k <= z1; ++k) block[blockIndex(i, j, k)] = v;
+                for (int k = z0; k <= z1; ++k)
+                    block[blockIndex(i, j, k)] = v;
     }
 
     openvdb::FloatGrid::ConstAccessor mAcc;
@@ -124,35 +130,33 @@ private:
     bool mLevelSet;
 };
 
-inline int axisStep(int axis)
-{
+inline int axisStep(int axis) {
     return axis == 0 ? kBlock * kBlock : (axis == 1 ? kBlock : 1);
 }
 
-inline int cubeIndexAt(const float* block, int i, int j, int k, float iso)
-{
+inline int cubeIndexAt(const float* block, int i, int j, int k, float iso) {
     int index = 0;
     for (int c = 0; c < 8; ++c) {
         const int* o = mc::kCornerOffset[c];
-        if (block[blockIndex(i + o[0], j + o[1], k + o[2])] > iso) index |= 1 << c;
+        if (block[blockIndex(i + o[0], j + o[1], k + o[2])] > iso)
+            index |= 1 << c;
     }
     return index;
 }
 
 /// Triangles per case, as a flat table for the counting pass.
-const std::array<std::uint8_t, 256>& triangleCounts()
-{
+const std::array<std::uint8_t, 256>& triangleCounts() {
     static const std::array<std::uint8_t, 256> counts = [] {
         std::array<std::uint8_t, 256> c{};
-        for (int i = 0; i < 256; ++i) c[std::size_t(i)] = std::uint8_t(mc::triangleCount(i));
+        for (int i = 0; i < 256; ++i)
+            c[std::size_t(i)] = std::uint8_t(mc::triangleCount(i));
         return c;
     }();
     return counts;
 }
 
 /// Pass 1: which owned edges are crossed, and how many triangles the owned cells make.
-void countLeaf(OwnerLeaf& leaf, const float* block, float iso)
-{
+void countLeaf(OwnerLeaf& leaf, const float* block, float iso) {
     std::uint32_t vertices = 0;
     for (int axis = 0; axis < 3; ++axis) {
         const int step = axisStep(axis);
@@ -181,20 +185,19 @@ void countLeaf(OwnerLeaf& leaf, const float* block, float iso)
     leaf.triangleCount = triangles;
 }
 
-inline openvdb::Vec3d gradientAt(const float* block, int n)
-{
+inline openvdb::Vec3d gradientAt(const float* block, int n) {
     // Central differences in index space (seed eqs. 22-24); the map turns them into world.
     const int sx = kBlock * kBlock, sy = kBlock;
     return openvdb::Vec3d(0.5 * (block[n + sx] - block[n - sx]),
-                          0.5 * (block[n + sy] - block[n - sy]), 0.5 * (block[n + 1] - block[n - 1]));
+                          0.5 * (block[n + sy] - block[n - sy]),
+                          0.5 * (block[n + 1] - block[n - 1]));
 }
 
 constexpr std::size_t kNoLeaf = std::numeric_limits<std::size_t>::max();
 
 /// Index space -> world: the map itself, or for linear maps (the usual case) its matrix.
 struct IndexToWorld {
-    explicit IndexToWorld(const openvdb::math::MapBase& map) : mMap(&map), mLinear(map.isLinear())
-    {
+    explicit IndexToWorld(const openvdb::math::MapBase& map) : mMap(&map), mLinear(map.isLinear()) {
         mOrigin = map.applyMap(openvdb::Vec3d(0.0));
         for (int a = 0; a < 3; ++a) {
             openvdb::Vec3d e(0.0);
@@ -203,15 +206,15 @@ struct IndexToWorld {
             mIjt[a] = map.applyIJT(e, openvdb::Vec3d(0.0));
         }
     }
-    openvdb::Vec3d point(const openvdb::Vec3d& ijk) const
-    {
-        if (!mLinear) return mMap->applyMap(ijk);
+    openvdb::Vec3d point(const openvdb::Vec3d& ijk) const {
+        if (!mLinear)
+            return mMap->applyMap(ijk);
         return mOrigin + mAxis[0] * ijk[0] + mAxis[1] * ijk[1] + mAxis[2] * ijk[2];
     }
     /// An index-space gradient as a world-space one (inverse transpose of the Jacobian).
-    openvdb::Vec3d gradient(const openvdb::Vec3d& g, const openvdb::Vec3d& ijk) const
-    {
-        if (!mLinear) return mMap->applyIJT(g, ijk);
+    openvdb::Vec3d gradient(const openvdb::Vec3d& g, const openvdb::Vec3d& ijk) const {
+        if (!mLinear)
+            return mMap->applyIJT(g, ijk);
         return mIjt[0] * g[0] + mIjt[1] * g[1] + mIjt[2] * g[2];
     }
     /// The Jacobian's determinant is negative (the map mirrors).
@@ -232,8 +235,7 @@ struct MeshContext {
 
 /// Pass 2: vertices of the owned crossed edges, then the triangles of the owned cells.
 void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const float* block,
-              const MeshContext& ctx)
-{
+              const MeshContext& ctx) {
     const std::vector<OwnerLeaf>& leaves = *ctx.leaves;
     const OwnerLeaf& leaf = leaves[leafIndex];
     TriangleMesh& mesh = *ctx.mesh;
@@ -253,7 +255,8 @@ void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const floa
                 openvdb::Vec3d ijk(leaf.origin.x() + x, leaf.origin.y() + y, leaf.origin.z() + z);
                 ijk[axis] += t;
                 const openvdb::Vec3d pos = ctx.map->point(ijk);
-                openvdb::Vec3d g = gradientAt(block, n) * (1.0 - t) + gradientAt(block, n + step) * t;
+                openvdb::Vec3d g =
+                    gradientAt(block, n) * (1.0 - t) + gradientAt(block, n + step) * t;
                 if (g.lengthSqr() < 1e-24) {
                     // Flat field at both ends: point along the edge, from inside to outside.
                     g = openvdb::Vec3d(0.0);
@@ -287,7 +290,8 @@ void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const floa
                         idx[c] = static_cast<std::uint32_t>(
                             owner.firstVertex + owner.localVertex(e[3], px & 7, py & 7, pz & 7));
                     }
-                    if (ctx.flipWinding) std::swap(idx[1], idx[2]);
+                    if (ctx.flipWinding)
+                        std::swap(idx[1], idx[2]);
                     mesh.triangles[tri++] = {idx[0], idx[1], idx[2]};
                 }
             }
@@ -295,23 +299,20 @@ void meshLeaf(std::size_t leafIndex, const std::size_t neighbours[8], const floa
     }
 }
 
-bool isLevelSet(const openvdb::FloatGrid& grid)
-{
+bool isLevelSet(const openvdb::FloatGrid& grid) {
     return grid.getGridClass() == openvdb::GRID_LEVEL_SET;
 }
 
 } // namespace
 
-MarchingCubesSettings settingsFor(const openvdb::FloatGrid& grid, float isoValue)
-{
+MarchingCubesSettings settingsFor(const openvdb::FloatGrid& grid, float isoValue) {
     MarchingCubesSettings s;
     s.isoValue = isoValue;
     s.levelSet = isLevelSet(grid);
     return s;
 }
 
-TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesSettings& settings)
-{
+TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesSettings& settings) {
     if (!std::isfinite(settings.isoValue) || (!settings.levelSet && settings.isoValue <= 0.0f)) {
         throw SettingsError("", "iso value " + std::to_string(settings.isoValue) +
                                     (settings.levelSet ? " is not finite"
@@ -332,34 +333,34 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
     // Classify the grid's leaves: any inside voxel, and all 512 voxels inside.
     std::vector<const LeafT*> gridLeaves;
     gridLeaves.reserve(grid->tree().leafCount());
-    for (auto it = grid->tree().cbeginLeaf(); it; ++it) gridLeaves.push_back(it.getLeaf());
+    for (auto it = grid->tree().cbeginLeaf(); it; ++it)
+        gridLeaves.push_back(it.getLeaf());
     std::sort(gridLeaves.begin(), gridLeaves.end(),
               [](const LeafT* a, const LeafT* b) { return a->origin() < b->origin(); });
     std::vector<std::uint8_t> leafState(gridLeaves.size()); // bit 0: any inside, bit 1: all
     const float sign = settings.levelSet ? -1.0f : 1.0f;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gridLeaves.size(), 16),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                              const LeafT& leaf = *gridLeaves[i];
-                              const float* data = leaf.buffer().data();
-                              const bool allActive = leaf.getValueMask().isOn();
-                              int inside = 0;
-                              for (openvdb::Index n = 0; n < LeafT::SIZE; ++n) {
-                                  const bool used = settings.levelSet || leaf.isValueOn(n);
-                                  inside += (used && sign * data[n] > iso) ? 1 : 0;
-                              }
-                              leafState[i] = std::uint8_t((inside > 0 ? 1 : 0) |
-                                                          (inside == int(LeafT::SIZE) &&
-                                                                   (allActive || settings.levelSet)
-                                                               ? 2
-                                                               : 0));
-                          }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, gridLeaves.size(), 16),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                const LeafT& leaf = *gridLeaves[i];
+                const float* data = leaf.buffer().data();
+                const bool allActive = leaf.getValueMask().isOn();
+                int inside = 0;
+                for (openvdb::Index n = 0; n < LeafT::SIZE; ++n) {
+                    const bool used = settings.levelSet || leaf.isValueOn(n);
+                    inside += (used && sign * data[n] > iso) ? 1 : 0;
+                }
+                leafState[i] = std::uint8_t(
+                    (inside > 0 ? 1 : 0) |
+                    (inside == int(LeafT::SIZE) && (allActive || settings.levelSet) ? 2 : 0));
+            }
+        });
     const openvdb::FloatTree& tree = grid->tree();
     auto stateAt = [&](const Coord& origin) -> int {
-        const auto it = std::lower_bound(
-            gridLeaves.begin(), gridLeaves.end(), origin,
-            [](const LeafT* leaf, const Coord& o) { return leaf->origin() < o; });
+        const auto it =
+            std::lower_bound(gridLeaves.begin(), gridLeaves.end(), origin,
+                             [](const LeafT* leaf, const Coord& o) { return leaf->origin() < o; });
         if (it != gridLeaves.end() && (*it)->origin() == origin) {
             return leafState[std::size_t(it - gridLeaves.begin())];
         }
@@ -375,31 +376,32 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
     for (const LeafT* leaf : gridLeaves) {
         const Coord o = leaf->origin();
         for (int d = 0; d < 8; ++d) {
-            candidates.push_back(o.offsetBy(-kDim * ((d >> 2) & 1), -kDim * ((d >> 1) & 1),
-                                            -kDim * (d & 1)));
+            candidates.push_back(
+                o.offsetBy(-kDim * ((d >> 2) & 1), -kDim * ((d >> 1) & 1), -kDim * (d & 1)));
         }
     }
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     std::vector<std::uint8_t> keep(candidates.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 64),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t c = r.begin(); c != r.end(); ++c) {
-                              int any = 0, all = 2;
-                              for (int d = 0; d < 8; ++d) {
-                                  const int st = stateAt(candidates[c].offsetBy(
-                                      kDim * ((d >> 2) & 1), kDim * ((d >> 1) & 1),
-                                      kDim * (d & 1)));
-                                  any |= st & 1;
-                                  all &= st & 2;
-                              }
-                              keep[c] = (any && !all) ? 1 : 0;
-                          }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, candidates.size(), 64),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                int any = 0, all = 2;
+                for (int d = 0; d < 8; ++d) {
+                    const int st = stateAt(candidates[c].offsetBy(
+                        kDim * ((d >> 2) & 1), kDim * ((d >> 1) & 1), kDim * (d & 1)));
+                    any |= st & 1;
+                    all &= st & 2;
+                }
+                keep[c] = (any && !all) ? 1 : 0;
+            }
+        });
     std::vector<Coord> origins;
     origins.reserve(candidates.size());
     for (std::size_t c = 0; c < candidates.size(); ++c) {
-        if (keep[c]) origins.push_back(candidates[c]);
+        if (keep[c])
+            origins.push_back(candidates[c]);
     }
 
     std::vector<OwnerLeaf> leaves(origins.size());
@@ -442,7 +444,8 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
             std::vector<float> block(kBlock * kBlock * kBlock);
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 const OwnerLeaf& leaf = leaves[i];
-                if (leaf.vertexCount == 0 && leaf.triangleCount == 0) continue;
+                if (leaf.vertexCount == 0 && leaf.triangleCount == 0)
+                    continue;
                 std::size_t neighbours[8];
                 for (int d = 0; d < 8; ++d) {
                     const Coord o = leaf.origin.offsetBy(kDim * ((d >> 2) & 1),

@@ -2,6 +2,8 @@
 // See that script for the corner/edge numbering and the ambiguous-face rule.
 #include "McTables.h"
 
+// clang-format off
+
 namespace sph::surfacing::mc {
 
 const std::uint16_t kEdgeTable[256] = {
@@ -306,3 +308,4 @@ int triangleCount(int cubeIndex)
 }
 
 } // namespace sph::surfacing::mc
+// clang-format on

@@ -20,13 +20,12 @@ namespace {
 
 /// An assimp scene holding one mesh with one default material (assimp's exporters require a
 /// material and a root node referencing the mesh). The scene's destructor frees it all.
-std::unique_ptr<aiScene> makeScene(const TriangleMesh& mesh)
-{
+std::unique_ptr<aiScene> makeScene(const TriangleMesh& mesh) {
     auto scene = std::make_unique<aiScene>();
     scene->mNumMaterials = 1;
-    scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene->mMaterials = new aiMaterial* [1] { new aiMaterial() };
     scene->mNumMeshes = 1;
-    scene->mMeshes = new aiMesh*[1]{new aiMesh()};
+    scene->mMeshes = new aiMesh* [1] { new aiMesh() };
     scene->mRootNode = new aiNode();
     scene->mRootNode->mNumMeshes = 1;
     scene->mRootNode->mMeshes = new unsigned int[1]{0};
@@ -46,34 +45,35 @@ std::unique_ptr<aiScene> makeScene(const TriangleMesh& mesh)
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
         aiFace& face = out->mFaces[i];
         face.mNumIndices = 3;
-        face.mIndices = new unsigned int[3]{mesh.triangles[i][0], mesh.triangles[i][1],
-                                            mesh.triangles[i][2]};
+        face.mIndices =
+            new unsigned int[3]{mesh.triangles[i][0], mesh.triangles[i][1], mesh.triangles[i][2]};
     }
     return scene;
 }
 
-std::string temporaryName(const std::filesystem::path& path)
-{
+std::string temporaryName(const std::filesystem::path& path) {
     static std::atomic<unsigned> counter{0};
-    return (path.parent_path() / ("." + path.filename().string() + ".tmp" +
-                                  std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-                                  path.extension().string()))
+    return (path.parent_path() /
+            ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" +
+             std::to_string(counter++) + path.extension().string()))
         .string();
 }
 
 } // namespace
 
-MeshFormat parseMeshFormat(const std::string& name)
-{
-    if (name == "ply") return MeshFormat::Ply;
-    if (name == "obj") return MeshFormat::Obj;
+MeshFormat parseMeshFormat(const std::string& name) {
+    if (name == "ply")
+        return MeshFormat::Ply;
+    if (name == "obj")
+        return MeshFormat::Obj;
     throw SettingsError("", "unknown mesh format '" + name + "' (expected ply or obj)");
 }
 
-std::string extension(MeshFormat format) { return format == MeshFormat::Ply ? ".ply" : ".obj"; }
+std::string extension(MeshFormat format) {
+    return format == MeshFormat::Ply ? ".ply" : ".obj";
+}
 
-void writeMesh(const TriangleMesh& mesh, const std::string& path, MeshFormat format)
-{
+void writeMesh(const TriangleMesh& mesh, const std::string& path, MeshFormat format) {
     if (mesh.normals.size() != mesh.points.size()) {
         throw MeshWriteError(path, "mesh has " + std::to_string(mesh.points.size()) +
                                        " points but " + std::to_string(mesh.normals.size()) +
@@ -107,8 +107,8 @@ void writeMesh(const TriangleMesh& mesh, const std::string& path, MeshFormat for
         const char* formatId = format == MeshFormat::Ply ? "plyb" : "objnomtl";
         if (exporter.Export(scene.get(), formatId, tmp) != aiReturn_SUCCESS) {
             std::filesystem::remove(tmp, ec);
-            throw MeshWriteError(path, std::string("assimp export failed: ") +
-                                           exporter.GetErrorString());
+            throw MeshWriteError(path,
+                                 std::string("assimp export failed: ") + exporter.GetErrorString());
         }
     }
     std::filesystem::rename(tmp, target, ec);

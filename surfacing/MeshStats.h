@@ -12,15 +12,14 @@ namespace sph::surfacing {
 
 /// Edge topology of a mesh.
 struct EdgeReport {
-    std::size_t edges = 0;          ///< undirected edges
-    std::size_t boundaryEdges = 0;  ///< used by one triangle only
-    std::size_t nonManifoldEdges = 0; ///< used by more than two triangles
-    std::size_t misorientedEdges = 0; ///< two triangles running the same way along the edge
+    std::size_t edges = 0;               ///< undirected edges
+    std::size_t boundaryEdges = 0;       ///< used by one triangle only
+    std::size_t nonManifoldEdges = 0;    ///< used by more than two triangles
+    std::size_t misorientedEdges = 0;    ///< two triangles running the same way along the edge
     std::size_t degenerateTriangles = 0; ///< repeated vertex or zero area
 
     /// Every edge shared by exactly two triangles with opposite orientation, none degenerate.
-    bool watertight() const
-    {
+    bool watertight() const {
         return boundaryEdges == 0 && nonManifoldEdges == 0 && misorientedEdges == 0 &&
                degenerateTriangles == 0;
     }

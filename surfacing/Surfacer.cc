@@ -11,13 +11,11 @@ namespace sph::surfacing {
 
 namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point start)
-{
+double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-nlohmann::json toJson(const MeshSummary& s)
-{
+nlohmann::json toJson(const MeshSummary& s) {
     return {{"vertices", s.vertices},
             {"triangles", s.triangles},
             {"seconds", s.seconds},
@@ -32,35 +30,34 @@ nlohmann::json toJson(const MeshSummary& s)
 
 } // namespace
 
-Mesher parseMesher(const std::string& name)
-{
-    if (name == "mc") return Mesher::MarchingCubes;
-    if (name == "vdb") return Mesher::Vdb;
+Mesher parseMesher(const std::string& name) {
+    if (name == "mc")
+        return Mesher::MarchingCubes;
+    if (name == "vdb")
+        return Mesher::Vdb;
     throw SettingsError("", "unknown mesher '" + name + "' (expected mc or vdb)");
 }
 
-std::string mesherName(Mesher mesher) { return mesher == Mesher::MarchingCubes ? "mc" : "vdb"; }
+std::string mesherName(Mesher mesher) {
+    return mesher == Mesher::MarchingCubes ? "mc" : "vdb";
+}
 
-float defaultIsoValue(const openvdb::FloatGrid& grid)
-{
+float defaultIsoValue(const openvdb::FloatGrid& grid) {
     return grid.getGridClass() == openvdb::GRID_LEVEL_SET ? 0.0f : 0.5f;
 }
 
 TriangleMesh meshGrid(const openvdb::FloatGrid& grid, Mesher mesher, float isoValue,
-                      double adaptivity)
-{
+                      double adaptivity) {
     if (mesher == Mesher::MarchingCubes) {
         return marchingCubes(grid, settingsFor(grid, isoValue));
     }
     if (!(adaptivity >= 0.0 && adaptivity <= 1.0)) {
-        throw SettingsError("", "adaptivity " + std::to_string(adaptivity) +
-                                    " is outside [0, 1]");
+        throw SettingsError("", "adaptivity " + std::to_string(adaptivity) + " is outside [0, 1]");
     }
     return vdbVolumeToMesh(grid, isoValue, adaptivity);
 }
 
-MeshSummary summarize(const TriangleMesh& mesh, double seconds)
-{
+MeshSummary summarize(const TriangleMesh& mesh, double seconds) {
     MeshSummary s;
     s.vertices = mesh.points.size();
     s.triangles = mesh.triangles.size();
@@ -72,8 +69,7 @@ MeshSummary summarize(const TriangleMesh& mesh, double seconds)
 }
 
 MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPath,
-                         const SurfaceSettings& settings)
-{
+                         const SurfaceSettings& settings) {
     const openvdb::FloatGrid::Ptr grid = readFloatGrid(framePath, settings.gridName);
     const float iso = settings.isoValue.value_or(defaultIsoValue(*grid));
     const auto start = std::chrono::steady_clock::now();
@@ -93,8 +89,7 @@ MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPa
 }
 
 Comparison compareMeshers(const openvdb::FloatGrid& grid, float isoValue, double adaptivity,
-                          TriangleMesh* mcMesh, TriangleMesh* vdbMesh)
-{
+                          TriangleMesh* mcMesh, TriangleMesh* vdbMesh) {
     Comparison c;
     c.isoValue = isoValue;
     c.adaptivity = adaptivity;
@@ -110,13 +105,14 @@ Comparison compareMeshers(const openvdb::FloatGrid& grid, float isoValue, double
     c.vdb = summarize(theirs, secondsSince(start));
 
     c.distance = surfaceDistance(ours, theirs, c.voxelSize);
-    if (mcMesh) *mcMesh = std::move(ours);
-    if (vdbMesh) *vdbMesh = std::move(theirs);
+    if (mcMesh)
+        *mcMesh = std::move(ours);
+    if (vdbMesh)
+        *vdbMesh = std::move(theirs);
     return c;
 }
 
-nlohmann::json toJson(const Comparison& c)
-{
+nlohmann::json toJson(const Comparison& c) {
     return {{"isoValue", c.isoValue},
             {"adaptivity", c.adaptivity},
             {"activeVoxels", c.activeVoxels},

@@ -10,14 +10,12 @@ namespace sph::surfacing {
 
 namespace {
 
-void initializeOnce()
-{
+void initializeOnce() {
     static std::once_flag flag;
     std::call_once(flag, [] { openvdb::initialize(); });
 }
 
-std::string gridNames(openvdb::io::File& file)
-{
+std::string gridNames(openvdb::io::File& file) {
     std::string names;
     for (auto it = file.beginName(); it != file.endName(); ++it) {
         names += (names.empty() ? "" : ", ") + it.gridName();
@@ -27,12 +25,13 @@ std::string gridNames(openvdb::io::File& file)
 
 } // namespace
 
-openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string& gridName)
-{
+openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string& gridName) {
     initializeOnce();
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw FrameReadError(path, "no such file");
-    if (!std::filesystem::is_regular_file(path, ec)) throw FrameReadError(path, "not a file");
+    if (!std::filesystem::exists(path, ec))
+        throw FrameReadError(path, "no such file");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw FrameReadError(path, "not a file");
 
     openvdb::io::File file(path);
     try {
@@ -47,8 +46,8 @@ openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string
         if (!file.hasGrid(gridName)) {
             const std::string names = gridNames(file);
             file.close();
-            throw FrameReadError(path, "grid '" + gridName + "': not in the file (grids: " +
-                                           names + ")");
+            throw FrameReadError(path,
+                                 "grid '" + gridName + "': not in the file (grids: " + names + ")");
         }
         base = file.readGrid(gridName);
         file.close();

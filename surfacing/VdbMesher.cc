@@ -6,8 +6,7 @@
 
 namespace sph::surfacing {
 
-TriangleMesh vdbVolumeToMesh(const openvdb::FloatGrid& grid, float isoValue, double adaptivity)
-{
+TriangleMesh vdbVolumeToMesh(const openvdb::FloatGrid& grid, float isoValue, double adaptivity) {
     std::vector<openvdb::Vec3s> points;
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
@@ -23,7 +22,8 @@ TriangleMesh vdbVolumeToMesh(const openvdb::FloatGrid& grid, float isoValue, dou
         mesh.points[i] = {points[i][0], points[i][1], points[i][2]};
     }
     mesh.triangles.reserve(triangles.size() + 2 * quads.size());
-    for (const openvdb::Vec3I& t : triangles) mesh.triangles.push_back({t[0], t[2], t[1]});
+    for (const openvdb::Vec3I& t : triangles)
+        mesh.triangles.push_back({t[0], t[2], t[1]});
     for (const openvdb::Vec4I& q : quads) {
         mesh.triangles.push_back({q[0], q[2], q[1]});
         mesh.triangles.push_back({q[0], q[3], q[2]});

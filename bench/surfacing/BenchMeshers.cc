@@ -33,13 +33,13 @@ constexpr double kVoxel = 0.01;
 constexpr double kRamp = 2.0; // voxels
 constexpr double kBand = 3.0; // voxels
 
-openvdb::FloatGrid::Ptr grid(const std::string& shape, double targetVoxels)
-{
+openvdb::FloatGrid::Ptr grid(const std::string& shape, double targetVoxels) {
     static std::map<std::pair<std::string, double>, openvdb::FloatGrid::Ptr> cache;
     static std::mutex mutex;
     std::lock_guard<std::mutex> lock(mutex);
     auto& g = cache[{shape, targetVoxels}];
-    if (g) return g;
+    if (g)
+        return g;
     surf::analytic::FogSettings fs;
     fs.voxelSize = kVoxel;
     fs.rampHalfWidth = kRamp;
@@ -59,16 +59,16 @@ openvdb::FloatGrid::Ptr grid(const std::string& shape, double targetVoxels)
 
 /// With --benchmark_repetitions: the fastest repetition, the best estimate of the work on a
 /// machine shared with other jobs (they only ever add time).
-double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double minimum(const std::vector<double>& v) {
+    return *std::min_element(v.begin(), v.end());
+}
 
-std::vector<openvdb::FloatGrid::Ptr>& frames()
-{
+std::vector<openvdb::FloatGrid::Ptr>& frames() {
     static std::vector<openvdb::FloatGrid::Ptr> list;
     return list;
 }
 
-void run(benchmark::State& state, surf::Mesher mesher, const std::string& shape)
-{
+void run(benchmark::State& state, surf::Mesher mesher, const std::string& shape) {
     const auto g = shape == "frame" ? frames()[std::size_t(state.range(0))]
                                     : grid(shape, double(state.range(0)));
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
@@ -81,9 +81,9 @@ void run(benchmark::State& state, surf::Mesher mesher, const std::string& shape)
     }
     state.counters["activeVoxels"] = double(g->tree().activeVoxelCount());
     state.counters["triangles"] = double(triangles);
-    state.counters["voxelsPerSecond"] = benchmark::Counter(
-        double(g->tree().activeVoxelCount()) * double(state.iterations()),
-        benchmark::Counter::kIsRate);
+    state.counters["voxelsPerSecond"] =
+        benchmark::Counter(double(g->tree().activeVoxelCount()) * double(state.iterations()),
+                           benchmark::Counter::kIsRate);
 }
 
 /// Collects times (the minimum when --benchmark_repetitions is given) to print the vdb/mc
@@ -91,26 +91,28 @@ void run(benchmark::State& state, surf::Mesher mesher, const std::string& shape)
 /// (equal to the work with threads:1, and steadier than wall-clock on a shared machine).
 class RatioReporter : public benchmark::ConsoleReporter {
 public:
-    void ReportRuns(const std::vector<Run>& runs) override
-    {
+    void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs) {
-            if (r.error_occurred) continue;
+            if (r.error_occurred)
+                continue;
             const bool best = r.run_type == Run::RT_Aggregate && r.aggregate_name == "min";
             if (r.run_type == Run::RT_Iteration || best) {
                 Times& t = mTimes[r.run_name.str()];
-                if (best || !t.best) t = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(), best};
+                if (best || !t.best)
+                    t = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(), best};
             }
         }
         ConsoleReporter::ReportRuns(runs);
     }
-    void printRatios() const
-    {
-        std::printf("\n%-34s %9s %9s %7s | %9s %9s %7s\n", "grid", "mc wall", "vdb wall",
-                    "vdb/mc", "mc cpu", "vdb cpu", "vdb/mc");
+    void printRatios() const {
+        std::printf("\n%-34s %9s %9s %7s | %9s %9s %7s\n", "grid", "mc wall", "vdb wall", "vdb/mc",
+                    "mc cpu", "vdb cpu", "vdb/mc");
         for (const auto& [name, mc] : mTimes) {
-            if (name.rfind("mc/", 0) != 0) continue;
+            if (name.rfind("mc/", 0) != 0)
+                continue;
             const auto vdb = mTimes.find("vdb/" + name.substr(3));
-            if (vdb == mTimes.end()) continue;
+            if (vdb == mTimes.end())
+                continue;
             std::string label = name.substr(3);
             label = label.substr(0, label.find("/min_time"));
             std::printf("%-34s %9.1f %9.1f %7.2f | %9.1f %9.1f %7.2f\n", label.c_str(), mc.real,
@@ -130,8 +132,7 @@ private:
 
 } // namespace
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     openvdb::initialize();
     for (const char* shape : {"solid", "band"}) {
         for (const auto& [name, mesher] :
@@ -154,10 +155,9 @@ int main(int argc, char** argv)
         const std::string stem = std::filesystem::path(argv[i]).stem().string();
         for (const auto& [name, mesher] :
              {std::pair{"mc", surf::Mesher::MarchingCubes}, std::pair{"vdb", surf::Mesher::Vdb}}) {
-            benchmark::RegisterBenchmark((std::string(name) + "/frame:" + stem).c_str(),
-                                         [mesher = mesher](benchmark::State& s) {
-                                             run(s, mesher, "frame");
-                                         })
+            benchmark::RegisterBenchmark(
+                (std::string(name) + "/frame:" + stem).c_str(),
+                [mesher = mesher](benchmark::State& s) { run(s, mesher, "frame"); })
                 ->ArgsProduct({{long(frames().size() - 1)}, {1, 2}})
                 ->ArgNames({"index", "threads"})
                 ->Unit(benchmark::kMillisecond)

@@ -13,8 +13,7 @@
 
 namespace analytic = sph::surfacing::analytic;
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     if (argc < 2 || argc > 3) {
         std::fprintf(stderr, "usage: %s DIR [VOXEL_SIZE (default 0.05)]\n", argv[0]);
         return 1;

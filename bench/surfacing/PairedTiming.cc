@@ -24,25 +24,23 @@ namespace surf = sph::surfacing;
 
 namespace {
 
-double seconds(const openvdb::FloatGrid& grid, surf::Mesher mesher, std::size_t& triangles)
-{
+double seconds(const openvdb::FloatGrid& grid, surf::Mesher mesher, std::size_t& triangles) {
     const auto start = std::chrono::steady_clock::now();
     const surf::TriangleMesh mesh = surf::meshGrid(grid, mesher, 0.5f, 0.0);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     triangles = mesh.triangles.size();
     return s;
 }
 
-double median(std::vector<double> v)
-{
+double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
 }
 
 } // namespace
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     try {
         openvdb::initialize();
         int runs = 15, threads = 0;
@@ -50,9 +48,12 @@ int main(int argc, char** argv)
         std::vector<std::string> files;
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
-            if (a == "--runs" && i + 1 < argc) runs = std::stoi(argv[++i]);
-            else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
-            else files.push_back(a);
+            if (a == "--runs" && i + 1 < argc)
+                runs = std::stoi(argv[++i]);
+            else if (a == "--threads" && i + 1 < argc)
+                threads = std::stoi(argv[++i]);
+            else
+                files.push_back(a);
         }
         std::unique_ptr<tbb::global_control> control;
         if (threads > 0) {
@@ -91,11 +92,10 @@ int main(int argc, char** argv)
             }
             const double mcMin = *std::min_element(mc.begin(), mc.end());
             const double vdbMin = *std::min_element(vdb.begin(), vdb.end());
-            std::printf("%-20s %9llu %9zu | %7.1f ms %6.1f ms | %6.1f ms %6.1f ms | %7.2f\n",
-                        name.c_str(),
-                        static_cast<unsigned long long>(grid->tree().activeVoxelCount()), tris,
-                        1e3 * mcMin, 1e3 * median(mc), 1e3 * vdbMin, 1e3 * median(vdb),
-                        vdbMin / mcMin);
+            std::printf(
+                "%-20s %9llu %9zu | %7.1f ms %6.1f ms | %6.1f ms %6.1f ms | %7.2f\n", name.c_str(),
+                static_cast<unsigned long long>(grid->tree().activeVoxelCount()), tris, 1e3 * mcMin,
+                1e3 * median(mc), 1e3 * vdbMin, 1e3 * median(vdb), vdbMin / mcMin);
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "paired_timing: %s\n", e.what());

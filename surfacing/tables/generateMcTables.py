@@ -177,6 +177,8 @@ def main():
     out.append("// See that script for the corner/edge numbering and the ambiguous-face rule.")
     out.append('#include "McTables.h"')
     out.append("")
+    out.append("// clang-format off")
+    out.append("")
     out.append("namespace sph::surfacing::mc {")
     out.append("")
     out.append("const std::uint16_t kEdgeTable[256] = {")
@@ -199,6 +201,7 @@ def main():
     out.append("}")
     out.append("")
     out.append("} // namespace sph::surfacing::mc")
+    out.append("// clang-format on")
     print("\n".join(out))
 
 

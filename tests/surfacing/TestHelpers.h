@@ -15,8 +15,7 @@
 
 namespace sph::surfacing::test {
 
-inline openvdb::FloatGrid::Ptr emptyFog(double voxelSize = 1.0)
-{
+inline openvdb::FloatGrid::Ptr emptyFog(double voxelSize = 1.0) {
     openvdb::initialize();
     auto grid = openvdb::FloatGrid::create(0.0f);
     grid->setTransform(openvdb::math::Transform::createLinearTransform(voxelSize));
@@ -26,8 +25,7 @@ inline openvdb::FloatGrid::Ptr emptyFog(double voxelSize = 1.0)
 }
 
 /// Closed, consistently oriented, no degenerate triangle, no two vertices at one place.
-inline ::testing::AssertionResult isCleanClosedMesh(const TriangleMesh& mesh)
-{
+inline ::testing::AssertionResult isCleanClosedMesh(const TriangleMesh& mesh) {
     const EdgeReport r = edgeReport(mesh);
     if (!r.watertight()) {
         return ::testing::AssertionFailure()
@@ -42,7 +40,8 @@ inline ::testing::AssertionResult isCleanClosedMesh(const TriangleMesh& mesh)
     }
     for (const Triangle& t : mesh.triangles) {
         for (std::uint32_t v : t) {
-            if (v >= mesh.points.size()) return ::testing::AssertionFailure() << "bad index";
+            if (v >= mesh.points.size())
+                return ::testing::AssertionFailure() << "bad index";
         }
     }
     if (mesh.normals.size() != mesh.points.size()) {
@@ -52,11 +51,9 @@ inline ::testing::AssertionResult isCleanClosedMesh(const TriangleMesh& mesh)
 }
 
 /// A fresh empty directory under the system temp directory.
-inline std::filesystem::path scratchDir(const std::string& name)
-{
-    const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() /
-        ("sph_surfacing_" + name + "_" + std::to_string(::getpid()));
+inline std::filesystem::path scratchDir(const std::string& name) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("sph_surfacing_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

@@ -19,8 +19,7 @@ using sph::surfacing::test::isCleanClosedMesh;
 
 namespace {
 
-TriangleMesh mesh(const openvdb::FloatGrid& grid, float iso = 0.5f)
-{
+TriangleMesh mesh(const openvdb::FloatGrid& grid, float iso = 0.5f) {
     MarchingCubesSettings s;
     s.isoValue = iso;
     return marchingCubes(grid, s);
@@ -28,8 +27,7 @@ TriangleMesh mesh(const openvdb::FloatGrid& grid, float iso = 0.5f)
 
 } // namespace
 
-TEST(MarchingCubes, SingleVoxelGivesAnOctahedron)
-{
+TEST(MarchingCubes, SingleVoxelGivesAnOctahedron) {
     auto grid = emptyFog(1.0);
     grid->tree().setValue(openvdb::Coord(3, 4, 5), 1.0f);
     const TriangleMesh m = mesh(*grid);
@@ -47,8 +45,7 @@ TEST(MarchingCubes, SingleVoxelGivesAnOctahedron)
     }
 }
 
-TEST(MarchingCubes, VertexSitsAtTheLinearCrossing)
-{
+TEST(MarchingCubes, VertexSitsAtTheLinearCrossing) {
     auto grid = emptyFog(0.5);
     grid->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
     grid->tree().setValue(openvdb::Coord(1, 0, 0), 0.2f);
@@ -65,16 +62,14 @@ TEST(MarchingCubes, VertexSitsAtTheLinearCrossing)
     EXPECT_TRUE(found);
 }
 
-TEST(MarchingCubes, NoInsideVoxelGivesAnEmptyMesh)
-{
+TEST(MarchingCubes, NoInsideVoxelGivesAnEmptyMesh) {
     auto grid = emptyFog(1.0);
     grid->tree().setValue(openvdb::Coord(0, 0, 0), 0.4f);
     EXPECT_TRUE(mesh(*grid).empty());
     EXPECT_TRUE(mesh(*emptyFog()).empty());
 }
 
-TEST(MarchingCubes, RejectsIsoValuesThatCannotCloseAFogSurface)
-{
+TEST(MarchingCubes, RejectsIsoValuesThatCannotCloseAFogSurface) {
     auto grid = emptyFog(1.0);
     grid->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
     EXPECT_THROW(mesh(*grid, 0.0f), SettingsError);
@@ -84,8 +79,7 @@ TEST(MarchingCubes, RejectsIsoValuesThatCannotCloseAFogSurface)
 
 // Every cube configuration as one 2x2x2 block of voxels in a background of inactive zeros,
 // once inside a leaf and once straddling a leaf corner.
-TEST(MarchingCubes, AllCubeCasesGiveClosedOutwardMeshes)
-{
+TEST(MarchingCubes, AllCubeCasesGiveClosedOutwardMeshes) {
     namespace mcT = sph::surfacing::mc;
     for (const openvdb::Coord base : {openvdb::Coord(2, 2, 2), openvdb::Coord(7, 7, 7)}) {
         for (int cube = 0; cube < 256; ++cube) {
@@ -105,8 +99,7 @@ TEST(MarchingCubes, AllCubeCasesGiveClosedOutwardMeshes)
     }
 }
 
-TEST(MarchingCubes, RandomGridsGiveClosedOutwardMeshes)
-{
+TEST(MarchingCubes, RandomGridsGiveClosedOutwardMeshes) {
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> value(0.0f, 1.0f);
     std::uniform_int_distribution<int> offset(-10, 10);
@@ -118,7 +111,8 @@ TEST(MarchingCubes, RandomGridsGiveClosedOutwardMeshes)
             for (int j = 0; j < n; ++j)
                 for (int k = 0; k < n; ++k) {
                     const float v = value(rng);
-                    if (value(rng) < 0.8f) grid->tree().setValue(base.offsetBy(i, j, k), v);
+                    if (value(rng) < 0.8f)
+                        grid->tree().setValue(base.offsetBy(i, j, k), v);
                 }
         const TriangleMesh m = mesh(*grid, 0.3f + 0.4f * value(rng));
         EXPECT_TRUE(isCleanClosedMesh(m)) << "trial " << trial;
@@ -128,8 +122,7 @@ TEST(MarchingCubes, RandomGridsGiveClosedOutwardMeshes)
     }
 }
 
-TEST(MarchingCubes, SurfaceClosesWhereTheActiveRegionEnds)
-{
+TEST(MarchingCubes, SurfaceClosesWhereTheActiveRegionEnds) {
     // A block of full density cut off sharply: the surface runs halfway to the background.
     auto grid = emptyFog(1.0);
     grid->tree().fill(openvdb::CoordBBox(openvdb::Coord(-5), openvdb::Coord(4)), 1.0f, true);
@@ -140,12 +133,12 @@ TEST(MarchingCubes, SurfaceClosesWhereTheActiveRegionEnds)
     EXPECT_LT(v, 1000.0);
     EXPECT_GT(v, 1000.0 - 12 * 10 * 0.125 - 8 * 0.1);
     for (const Vec3f& p : m.points) {
-        for (float c : p) EXPECT_LE(std::abs(c + 0.5f), 5.0f + 1e-5f);
+        for (float c : p)
+            EXPECT_LE(std::abs(c + 0.5f), 5.0f + 1e-5f);
     }
 }
 
-TEST(MarchingCubes, ActiveTilesAreMeshedLikeVoxels)
-{
+TEST(MarchingCubes, ActiveTilesAreMeshedLikeVoxels) {
     auto tiled = emptyFog(1.0);
     // Exactly one leaf-sized active tile (8^3 at the origin).
     tiled->tree().addTile(1, openvdb::Coord(0), 1.0f, true);
@@ -159,8 +152,7 @@ TEST(MarchingCubes, ActiveTilesAreMeshedLikeVoxels)
     EXPECT_EQ(b.triangles, a.triangles);
 }
 
-TEST(MarchingCubes, SphereAcrossManyLeavesHasNoCracks)
-{
+TEST(MarchingCubes, SphereAcrossManyLeavesHasNoCracks) {
     analytic::FogSettings fs;
     fs.voxelSize = 0.05;
     // Radius 0.9 = 18 voxels: the surface crosses several hundred leaves.
@@ -168,8 +160,7 @@ TEST(MarchingCubes, SphereAcrossManyLeavesHasNoCracks)
     const TriangleMesh m = mesh(*grid);
     std::set<openvdb::Coord> leaves;
     for (const Vec3f& p : m.points) {
-        leaves.insert(grid->transform().worldToIndexCellCentered(
-                          openvdb::Vec3d(p[0], p[1], p[2])) &
+        leaves.insert(grid->transform().worldToIndexCellCentered(openvdb::Vec3d(p[0], p[1], p[2])) &
                       ~7);
     }
     EXPECT_GE(leaves.size(), 100u);
@@ -179,8 +170,7 @@ TEST(MarchingCubes, SphereAcrossManyLeavesHasNoCracks)
     EXPECT_EQ(2, chi);
 }
 
-TEST(MarchingCubes, OutputDoesNotDependOnTheThreadCount)
-{
+TEST(MarchingCubes, OutputDoesNotDependOnTheThreadCount) {
     analytic::FogSettings fs;
     fs.voxelSize = 0.05;
     auto grid = analytic::makeFogTorus(openvdb::Vec3d(0.1, 0, 0), 0.8, 0.3, fs);
@@ -196,8 +186,7 @@ TEST(MarchingCubes, OutputDoesNotDependOnTheThreadCount)
     EXPECT_EQ(serial.triangles, parallel.triangles);
 }
 
-TEST(MarchingCubes, LevelSetsMeshTheNegativeSide)
-{
+TEST(MarchingCubes, LevelSetsMeshTheNegativeSide) {
     openvdb::initialize();
     const double h = 0.1, r = 1.0;
     auto grid = openvdb::FloatGrid::create(float(3 * h));
@@ -215,8 +204,7 @@ TEST(MarchingCubes, LevelSetsMeshTheNegativeSide)
     EXPECT_NEAR(4.0 / 3.0 * M_PI, enclosedVolume(m), 0.02 * 4.0 / 3.0 * M_PI);
 }
 
-TEST(MarchingCubes, FollowsTheGridTransform)
-{
+TEST(MarchingCubes, FollowsTheGridTransform) {
     analytic::FogSettings fs;
     fs.voxelSize = 0.05;
     auto grid = analytic::makeFogSphere(openvdb::Vec3d(0.0), 0.5, fs);

@@ -8,21 +8,20 @@
 
 namespace mc = sph::surfacing::mc;
 
-TEST(McTables, EdgeTableMarksExactlyTheEdgesWithOneInsideCorner)
-{
+TEST(McTables, EdgeTableMarksExactlyTheEdgesWithOneInsideCorner) {
     for (int cube = 0; cube < 256; ++cube) {
         int expected = 0;
         for (int e = 0; e < 12; ++e) {
             const bool a = (cube >> mc::kEdgeCorners[e][0]) & 1;
             const bool b = (cube >> mc::kEdgeCorners[e][1]) & 1;
-            if (a != b) expected |= 1 << e;
+            if (a != b)
+                expected |= 1 << e;
         }
         EXPECT_EQ(expected, mc::kEdgeTable[cube]) << "case " << cube;
     }
 }
 
-TEST(McTables, TrianglesUseEveryCrossedEdgeAndNoOther)
-{
+TEST(McTables, TrianglesUseEveryCrossedEdgeAndNoOther) {
     for (int cube = 0; cube < 256; ++cube) {
         int used = 0;
         for (int t = 0; t < 16 && mc::kTriTable[cube][t] >= 0; ++t) {
@@ -39,14 +38,16 @@ TEST(McTables, TrianglesUseEveryCrossedEdgeAndNoOther)
     EXPECT_EQ(4, mc::triangleCount(0xa5));
 }
 
-TEST(McTables, EdgeStartsAgreeWithCorners)
-{
+TEST(McTables, EdgeStartsAgreeWithCorners) {
     for (int e = 0; e < 12; ++e) {
         const int* a = mc::kCornerOffset[mc::kEdgeCorners[e][0]];
         const int* b = mc::kCornerOffset[mc::kEdgeCorners[e][1]];
         int axis = -1, diff = 0;
         for (int d = 0; d < 3; ++d) {
-            if (a[d] != b[d]) { axis = d; ++diff; }
+            if (a[d] != b[d]) {
+                axis = d;
+                ++diff;
+            }
             EXPECT_EQ(std::min(a[d], b[d]), mc::kEdgeStart[e][d]) << "edge " << e;
         }
         EXPECT_EQ(1, diff);
@@ -57,13 +58,13 @@ TEST(McTables, EdgeStartsAgreeWithCorners)
 // Within one cell every triangle edge is used once per direction; an edge without its reverse
 // (the patch's boundary) joins two crossing points on one face of the cube, and an interior
 // edge never does.
-TEST(McTables, EachCaseIsADiscWithItsBoundaryOnTheCubeFaces)
-{
+TEST(McTables, EachCaseIsADiscWithItsBoundaryOnTheCubeFaces) {
     auto faceOf = [](int e) {
         int faces = 0; // bit per face plane the edge lies in: x0 x1 y0 y1 z0 z1
         const int* s = mc::kEdgeStart[e];
         for (int d = 0; d < 3; ++d) {
-            if (d == s[3]) continue;
+            if (d == s[3])
+                continue;
             faces |= 1 << (2 * d + s[d]);
         }
         return faces;
@@ -79,11 +80,11 @@ TEST(McTables, EachCaseIsADiscWithItsBoundaryOnTheCubeFaces)
             EXPECT_EQ(1, count) << "case " << cube;
             const bool onFace = (faceOf(edge.first) & faceOf(edge.second)) != 0;
             const bool hasReverse = directed.count({edge.second, edge.first}) > 0;
-            EXPECT_TRUE(onFace || hasReverse) << "case " << cube << " edge " << edge.first
-                                              << "-" << edge.second;
+            EXPECT_TRUE(onFace || hasReverse)
+                << "case " << cube << " edge " << edge.first << "-" << edge.second;
             // An interior edge lying in a face could be used by the neighbour cell too.
-            EXPECT_FALSE(onFace && hasReverse) << "case " << cube << " edge " << edge.first
-                                               << "-" << edge.second;
+            EXPECT_FALSE(onFace && hasReverse)
+                << "case " << cube << " edge " << edge.first << "-" << edge.second;
         }
     }
 }

@@ -16,24 +16,22 @@ using sph::surfacing::test::scratchDir;
 
 namespace {
 
-TriangleMesh twoOctahedra()
-{
+TriangleMesh twoOctahedra() {
     auto grid = emptyFog(0.5);
     grid->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
     grid->tree().setValue(openvdb::Coord(4, 0, 0), 1.0f);
     return marchingCubes(*grid, MarchingCubesSettings{});
 }
 
-std::size_t filesIn(const std::filesystem::path& dir)
-{
+std::size_t filesIn(const std::filesystem::path& dir) {
     std::size_t n = 0;
-    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir))
+        ++n;
     return n;
 }
 
 /// Re-import with assimp (no post-processing) and compare with @a mesh.
-void expectReadsBack(const std::string& path, const TriangleMesh& mesh, bool indexed)
-{
+void expectReadsBack(const std::string& path, const TriangleMesh& mesh, bool indexed) {
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path, 0);
     ASSERT_TRUE(scene) << importer.GetErrorString();
@@ -59,8 +57,7 @@ void expectReadsBack(const std::string& path, const TriangleMesh& mesh, bool ind
 
 } // namespace
 
-TEST(MeshIO, PlyReadsBackWithIndicesAndNormals)
-{
+TEST(MeshIO, PlyReadsBackWithIndicesAndNormals) {
     const auto dir = scratchDir("meshio_ply");
     const TriangleMesh mesh = twoOctahedra();
     ASSERT_EQ(16u, mesh.triangles.size());
@@ -75,8 +72,7 @@ TEST(MeshIO, PlyReadsBackWithIndicesAndNormals)
     EXPECT_EQ(1u, filesIn(dir));
 }
 
-TEST(MeshIO, ObjReadsBackWithNormalsAndNoMaterialFile)
-{
+TEST(MeshIO, ObjReadsBackWithNormalsAndNoMaterialFile) {
     const auto dir = scratchDir("meshio_obj");
     const TriangleMesh mesh = twoOctahedra();
     const std::string path = (dir / "m.obj").string();
@@ -85,8 +81,7 @@ TEST(MeshIO, ObjReadsBackWithNormalsAndNoMaterialFile)
     EXPECT_EQ(1u, filesIn(dir));
 }
 
-TEST(MeshIO, OverwritesAnExistingMeshWhole)
-{
+TEST(MeshIO, OverwritesAnExistingMeshWhole) {
     const auto dir = scratchDir("meshio_overwrite");
     const std::string path = (dir / "m.ply").string();
     std::ofstream(path) << "old";
@@ -96,8 +91,7 @@ TEST(MeshIO, OverwritesAnExistingMeshWhole)
     EXPECT_EQ(1u, filesIn(dir));
 }
 
-TEST(MeshIO, FailureLeavesNothingBehind)
-{
+TEST(MeshIO, FailureLeavesNothingBehind) {
     const auto dir = scratchDir("meshio_fail");
     const std::string path = (dir / "missing" / "m.ply").string();
     try {
@@ -114,16 +108,14 @@ TEST(MeshIO, FailureLeavesNothingBehind)
     EXPECT_EQ(0u, filesIn(dir));
 }
 
-TEST(MeshIO, ParsesFormats)
-{
+TEST(MeshIO, ParsesFormats) {
     EXPECT_EQ(MeshFormat::Ply, parseMeshFormat("ply"));
     EXPECT_EQ(MeshFormat::Obj, parseMeshFormat("obj"));
     EXPECT_THROW(parseMeshFormat("stl"), SettingsError);
     EXPECT_EQ(".ply", extension(MeshFormat::Ply));
 }
 
-TEST(MeshIO, EmptyMeshGivesAValidEmptyFile)
-{
+TEST(MeshIO, EmptyMeshGivesAValidEmptyFile) {
     const auto dir = scratchDir("meshio_empty");
     for (MeshFormat format : {MeshFormat::Ply, MeshFormat::Obj}) {
         const std::string path = (dir / ("e" + extension(format))).string();

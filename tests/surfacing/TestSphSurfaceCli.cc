@@ -26,16 +26,14 @@ struct ToolRun {
     std::string out, err;
 };
 
-std::string slurp(const fs::path& p)
-{
+std::string slurp(const fs::path& p) {
     std::ifstream f(p);
     std::stringstream s;
     s << f.rdbuf();
     return s.str();
 }
 
-ToolRun runTool(const fs::path& dir, const std::string& args)
-{
+ToolRun runTool(const fs::path& dir, const std::string& args) {
     const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
     const std::string cmd = std::string("'") + SPH_SURFACE_EXE + "' " + args + " >'" +
                             out.string() + "' 2>'" + err.string() + "'";
@@ -50,32 +48,31 @@ ToolRun runTool(const fs::path& dir, const std::string& args)
 }
 
 /// A small frame: a fog sphere named "density" (radius in voxels ~ 6).
-void writeFrame(const fs::path& path, double radius = 0.6)
-{
+void writeFrame(const fs::path& path, double radius = 0.6) {
     analytic::FogSettings fs;
     fs.voxelSize = 0.1;
     auto grid = analytic::makeFogSphere(openvdb::Vec3d(0.0), radius, fs);
     openvdb::io::File(path.string()).write({grid});
 }
 
-std::size_t faces(const fs::path& mesh, bool* hasNormals = nullptr)
-{
+std::size_t faces(const fs::path& mesh, bool* hasNormals = nullptr) {
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(mesh.string(), 0);
-    if (!scene || scene->mNumMeshes != 1) return 0;
-    if (hasNormals) *hasNormals = scene->mMeshes[0]->HasNormals();
+    if (!scene || scene->mNumMeshes != 1)
+        return 0;
+    if (hasNormals)
+        *hasNormals = scene->mMeshes[0]->HasNormals();
     return scene->mMeshes[0]->mNumFaces;
 }
 
 } // namespace
 
-TEST(SphSurfaceCli, HelpAndVersion)
-{
+TEST(SphSurfaceCli, HelpAndVersion) {
     const auto dir = scratchDir("cli_help");
     const ToolRun help = runTool(dir, "--help");
     EXPECT_EQ(0, help.exitCode);
-    for (const char* opt : {"--grid", "--iso", "--mesher", "--format", "--threads",
-                            "--adaptivity", "--frames", "--compare", "-o"}) {
+    for (const char* opt : {"--grid", "--iso", "--mesher", "--format", "--threads", "--adaptivity",
+                            "--frames", "--compare", "-o"}) {
         EXPECT_NE(std::string::npos, help.out.find(opt)) << opt;
     }
     const ToolRun version = runTool(dir, "--version");
@@ -85,15 +82,14 @@ TEST(SphSurfaceCli, HelpAndVersion)
     EXPECT_NE(0, runTool(dir, "x.vdb -o out --mesher magic").exitCode);
 }
 
-TEST(SphSurfaceCli, OneMeshPerFrameNamedAfterIt)
-{
+TEST(SphSurfaceCli, OneMeshPerFrameNamedAfterIt) {
     const auto dir = scratchDir("cli_names");
     fs::create_directories(dir / "frames");
     writeFrame(dir / "frames" / "dam_0007.vdb");
     writeFrame(dir / "frames" / "dam_0008.vdb", 0.4);
     const ToolRun r = runTool(dir, "'" + (dir / "frames" / "dam_0007.vdb").string() + "' '" +
-                                   (dir / "frames" / "dam_0008.vdb").string() + "' -o '" +
-                                   (dir / "meshes").string() + "'");
+                                       (dir / "frames" / "dam_0008.vdb").string() + "' -o '" +
+                                       (dir / "meshes").string() + "'");
     ASSERT_EQ(0, r.exitCode) << r.err;
     bool normals = false;
     const std::size_t big = faces(dir / "meshes" / "dam_0007.ply", &normals);
@@ -102,18 +98,18 @@ TEST(SphSurfaceCli, OneMeshPerFrameNamedAfterIt)
     const std::size_t small = faces(dir / "meshes" / "dam_0008.ply");
     EXPECT_GT(small, 0u);
     EXPECT_LT(small, big);
-    EXPECT_NE(std::string::npos, r.out.find("2 frames (0 failed), " + std::to_string(big + small) +
-                                            " triangles"))
+    EXPECT_NE(std::string::npos,
+              r.out.find("2 frames (0 failed), " + std::to_string(big + small) + " triangles"))
         << r.out;
     // Not a terminal: no progress bar.
     EXPECT_EQ("", r.err);
     std::size_t files = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "meshes")) ++files;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "meshes"))
+        ++files;
     EXPECT_EQ(2u, files);
 }
 
-TEST(SphSurfaceCli, ObjFormatBothMeshersAndFrameRange)
-{
+TEST(SphSurfaceCli, ObjFormatBothMeshersAndFrameRange) {
     const auto dir = scratchDir("cli_obj");
     std::string args;
     for (int i = 1; i <= 4; ++i) {
@@ -122,7 +118,7 @@ TEST(SphSurfaceCli, ObjFormatBothMeshersAndFrameRange)
         args += "'" + p.string() + "' ";
     }
     const ToolRun r = runTool(dir, args + "-o '" + (dir / "obj").string() +
-                                   "' --format obj --mesher vdb --frames 2-3 --threads 1");
+                                       "' --format obj --mesher vdb --frames 2-3 --threads 1");
     ASSERT_EQ(0, r.exitCode) << r.err;
     EXPECT_FALSE(fs::exists(dir / "obj" / "f_0001.obj"));
     EXPECT_FALSE(fs::exists(dir / "obj" / "f_0004.obj"));
@@ -133,12 +129,11 @@ TEST(SphSurfaceCli, ObjFormatBothMeshersAndFrameRange)
     EXPECT_NE(std::string::npos, r.out.find("2 frames (0 failed)")) << r.out;
 }
 
-TEST(SphSurfaceCli, CompareWritesJson)
-{
+TEST(SphSurfaceCli, CompareWritesJson) {
     const auto dir = scratchDir("cli_compare");
     writeFrame(dir / "s_0001.vdb");
     const ToolRun r = runTool(dir, "'" + (dir / "s_0001.vdb").string() + "' -o '" +
-                                   (dir / "out").string() + "' --compare");
+                                       (dir / "out").string() + "' --compare");
     ASSERT_EQ(0, r.exitCode) << r.err;
     EXPECT_NE(std::string::npos, r.out.find("s_0001.vdb")) << r.out;
     const nlohmann::json doc = nlohmann::json::parse(slurp(dir / "out" / "compare.json"));
@@ -154,8 +149,7 @@ TEST(SphSurfaceCli, CompareWritesJson)
     EXPECT_TRUE(fs::exists(dir / "out" / "s_0001.ply"));
 }
 
-TEST(SphSurfaceCli, BadFramesAreReportedAndTheOthersStillMeshed)
-{
+TEST(SphSurfaceCli, BadFramesAreReportedAndTheOthersStillMeshed) {
     const auto dir = scratchDir("cli_bad");
     writeFrame(dir / "good_0001.vdb");
     std::ofstream(dir / "text_0002.vdb") << "not a vdb\n";
@@ -183,7 +177,8 @@ TEST(SphSurfaceCli, BadFramesAreReportedAndTheOthersStillMeshed)
     EXPECT_NE(0, r.exitCode);
     EXPECT_GT(faces(dir / "out" / "good_0001.ply"), 100u);
     std::size_t files = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "out")) ++files;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "out"))
+        ++files;
     EXPECT_EQ(1u, files);
     const std::vector<std::pair<std::string, std::string>> expected = {
         {"text_0002.vdb", "not a readable VDB file"},
@@ -194,17 +189,17 @@ TEST(SphSurfaceCli, BadFramesAreReportedAndTheOthersStillMeshed)
         {"missing_0007.vdb", "no such file"}};
     for (const auto& [file, problem] : expected) {
         EXPECT_NE(std::string::npos, r.err.find((dir / file).string() + ": " + problem))
-            << file << "\n" << r.err;
+            << file << "\n"
+            << r.err;
     }
     EXPECT_NE(std::string::npos, r.out.find("7 frames (6 failed)")) << r.out;
 }
 
-TEST(SphSurfaceCli, MissingGridOptionAndIsoOption)
-{
+TEST(SphSurfaceCli, MissingGridOptionAndIsoOption) {
     const auto dir = scratchDir("cli_grid");
     writeFrame(dir / "a_0001.vdb");
-    const std::string frame = "'" + (dir / "a_0001.vdb").string() + "' -o '" +
-                              (dir / "out").string() + "'";
+    const std::string frame =
+        "'" + (dir / "a_0001.vdb").string() + "' -o '" + (dir / "out").string() + "'";
     const ToolRun noGrid = runTool(dir, frame + " --grid surface");
     EXPECT_NE(0, noGrid.exitCode);
     EXPECT_NE(std::string::npos, noGrid.err.find("grid 'surface': not in the file"));

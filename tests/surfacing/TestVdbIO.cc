@@ -12,14 +12,12 @@ using sph::surfacing::test::scratchDir;
 
 namespace {
 
-std::string writeVdb(const std::filesystem::path& path, openvdb::GridPtrVec grids)
-{
+std::string writeVdb(const std::filesystem::path& path, openvdb::GridPtrVec grids) {
     openvdb::io::File(path.string()).write(grids);
     return path.string();
 }
 
-openvdb::FloatGrid::Ptr smallDensity()
-{
+openvdb::FloatGrid::Ptr smallDensity() {
     auto grid = emptyFog(0.1);
     grid->tree().fill(openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(20)), 1.0f, true);
     grid->tree().voxelizeActiveTiles();
@@ -27,8 +25,7 @@ openvdb::FloatGrid::Ptr smallDensity()
 }
 
 /// The message of the FrameReadError that reading throws ("" if none).
-std::string readError(const std::string& path, const std::string& gridName = "density")
-{
+std::string readError(const std::string& path, const std::string& gridName = "density") {
     try {
         readFloatGrid(path, gridName);
     } catch (const FrameReadError& e) {
@@ -40,8 +37,7 @@ std::string readError(const std::string& path, const std::string& gridName = "de
 
 } // namespace
 
-TEST(VdbIO, ReadsTheNamedFloatGrid)
-{
+TEST(VdbIO, ReadsTheNamedFloatGrid) {
     const auto dir = scratchDir("vdbio_ok");
     auto vel = openvdb::Vec3fGrid::create();
     vel->setName("vel");
@@ -52,15 +48,13 @@ TEST(VdbIO, ReadsTheNamedFloatGrid)
     EXPECT_NEAR(0.1, grid->voxelSize()[0], 1e-12);
 }
 
-TEST(VdbIO, MissingFile)
-{
+TEST(VdbIO, MissingFile) {
     const auto dir = scratchDir("vdbio_missing");
     const std::string path = (dir / "nope.vdb").string();
     EXPECT_EQ(path + ": no such file", readError(path));
 }
 
-TEST(VdbIO, NotAVdbFile)
-{
+TEST(VdbIO, NotAVdbFile) {
     const auto dir = scratchDir("vdbio_text");
     const std::string path = (dir / "text.vdb").string();
     std::ofstream(path) << "this is not a VDB file\n";
@@ -70,13 +64,13 @@ TEST(VdbIO, NotAVdbFile)
     EXPECT_NE(std::string::npos, readError(empty).find(empty + ": not a readable VDB file"));
 }
 
-TEST(VdbIO, TruncatedFile)
-{
+TEST(VdbIO, TruncatedFile) {
     const auto dir = scratchDir("vdbio_truncated");
     const std::string path = writeVdb(dir / "whole.vdb", {smallDensity()});
     const auto size = std::filesystem::file_size(path);
     for (double fraction : {0.9, 0.5, 0.2, 0.05}) {
-        const std::string cut = (dir / ("cut" + std::to_string(int(fraction * 100)) + ".vdb")).string();
+        const std::string cut =
+            (dir / ("cut" + std::to_string(int(fraction * 100)) + ".vdb")).string();
         std::filesystem::copy_file(path, cut);
         std::filesystem::resize_file(cut, std::uintmax_t(double(size) * fraction));
         const std::string message = readError(cut);
@@ -84,8 +78,7 @@ TEST(VdbIO, TruncatedFile)
     }
 }
 
-TEST(VdbIO, MissingGrid)
-{
+TEST(VdbIO, MissingGrid) {
     const auto dir = scratchDir("vdbio_nogrid");
     auto other = smallDensity();
     other->setName("surface");
@@ -93,8 +86,7 @@ TEST(VdbIO, MissingGrid)
     EXPECT_EQ(path + ": grid 'density': not in the file (grids: surface)", readError(path));
 }
 
-TEST(VdbIO, WrongGridType)
-{
+TEST(VdbIO, WrongGridType) {
     const auto dir = scratchDir("vdbio_type");
     auto vec = openvdb::Vec3fGrid::create();
     vec->setName("density");
@@ -103,8 +95,7 @@ TEST(VdbIO, WrongGridType)
     EXPECT_EQ(path + ": grid 'density': has type vec3s, expected float", readError(path));
 }
 
-TEST(VdbIO, EmptyGrid)
-{
+TEST(VdbIO, EmptyGrid) {
     const auto dir = scratchDir("vdbio_empty");
     const std::string path = writeVdb(dir / "f.vdb", {emptyFog()});
     EXPECT_EQ(path + ": grid 'density': empty (no active voxels)", readError(path));

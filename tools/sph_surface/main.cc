@@ -54,34 +54,32 @@ struct FrameOutcome {
 /// Redraws a one-line bar on stderr when it is a terminal; silent otherwise.
 class Progress {
 public:
-    explicit Progress(std::size_t total) : mTotal(total), mEnabled(::isatty(STDERR_FILENO) != 0)
-    {
+    explicit Progress(std::size_t total) : mTotal(total), mEnabled(::isatty(STDERR_FILENO) != 0) {
         draw();
     }
-    void advance()
-    {
+    void advance() {
         std::lock_guard<std::mutex> lock(mMutex);
         ++mDone;
         draw();
     }
-    void finish()
-    {
+    void finish() {
         std::lock_guard<std::mutex> lock(mMutex);
-        if (mEnabled) std::fputs("\r\033[K", stderr);
+        if (mEnabled)
+            std::fputs("\r\033[K", stderr);
     }
     /// Print a line above the bar.
-    void message(const std::string& line)
-    {
+    void message(const std::string& line) {
         std::lock_guard<std::mutex> lock(mMutex);
-        if (mEnabled) std::fputs("\r\033[K", stderr);
+        if (mEnabled)
+            std::fputs("\r\033[K", stderr);
         std::fprintf(stderr, "%s\n", line.c_str());
         draw();
     }
 
 private:
-    void draw()
-    {
-        if (!mEnabled) return;
+    void draw() {
+        if (!mEnabled)
+            return;
         const int width = 40;
         const int filled = mTotal ? int(width * mDone / mTotal) : width;
         std::string bar(std::size_t(filled), '#');
@@ -96,8 +94,7 @@ private:
 };
 
 FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
-                          const surf::SurfaceSettings& settings, bool compare)
-{
+                          const surf::SurfaceSettings& settings, bool compare) {
     FrameOutcome out;
     try {
         if (!compare) {
@@ -125,27 +122,26 @@ FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
 }
 
 void printComparison(const std::vector<std::string>& frames, const std::vector<std::size_t>& sel,
-                     const std::vector<FrameOutcome>& outcomes)
-{
-    std::printf("%-24s %9s %9s %8s %10s %10s %3s | %9s %8s %10s %10s %3s | %9s %9s\n",
-                "frame", "voxels", "mc tris", "mc s", "mc volume", "mc area", "wt",
-                "vdb tris", "vdb s", "vdb volume", "vdb area", "wt", "mean dist", "max dist");
+                     const std::vector<FrameOutcome>& outcomes) {
+    std::printf("%-24s %9s %9s %8s %10s %10s %3s | %9s %8s %10s %10s %3s | %9s %9s\n", "frame",
+                "voxels", "mc tris", "mc s", "mc volume", "mc area", "wt", "vdb tris", "vdb s",
+                "vdb volume", "vdb area", "wt", "mean dist", "max dist");
     for (std::size_t n = 0; n < sel.size(); ++n) {
         const FrameOutcome& o = outcomes[n];
-        if (!o.comparison) continue;
+        if (!o.comparison)
+            continue;
         const surf::Comparison& c = *o.comparison;
         const std::string name = std::filesystem::path(frames[sel[n]]).filename().string();
         std::printf("%-24s %9zu %9zu %8.4f %10.5g %10.5g %3s | %9zu %8.4f %10.5g %10.5g %3s | "
                     "%9.3g %9.3g\n",
                     name.c_str(), c.activeVoxels, c.mc.triangles, c.mc.seconds, c.mc.volume,
                     c.mc.area, c.mc.edges.watertight() ? "yes" : "no", c.vdb.triangles,
-                    c.vdb.seconds, c.vdb.volume, c.vdb.area, c.vdb.edges.watertight() ? "yes" : "no",
-                    c.distance.mean, c.distance.max);
+                    c.vdb.seconds, c.vdb.volume, c.vdb.area,
+                    c.vdb.edges.watertight() ? "yes" : "no", c.distance.mean, c.distance.max);
     }
 }
 
-int run(const Options& opt)
-{
+int run(const Options& opt) {
     surf::SurfaceSettings settings;
     settings.gridName = opt.gridName;
     settings.isoValue = opt.iso;
@@ -156,7 +152,8 @@ int run(const Options& opt)
         throw surf::SettingsError("", "--adaptivity must lie in [0, 1]");
     }
     std::optional<surf::FrameRange> range;
-    if (!opt.frameRange.empty()) range = surf::parseFrameRange(opt.frameRange);
+    if (!opt.frameRange.empty())
+        range = surf::parseFrameRange(opt.frameRange);
 
     std::unique_ptr<tbb::global_control> threads;
     if (opt.threads > 0) {
@@ -196,7 +193,8 @@ int run(const Options& opt)
     // Frames are independent: one task each (each mesher is itself parallel).
     tbb::parallel_for(std::size_t(0), selected.size(), [&](std::size_t n) {
         outcomes[n] = processFrame(opt.frames[selected[n]], meshPaths[n], settings, opt.compare);
-        if (!outcomes[n].ok) progress.message(outcomes[n].error);
+        if (!outcomes[n].ok)
+            progress.message(outcomes[n].error);
         progress.advance();
     });
     progress.finish();
@@ -205,7 +203,8 @@ int run(const Options& opt)
 
     std::size_t failed = 0, triangles = 0;
     for (const FrameOutcome& o : outcomes) {
-        if (!o.ok) ++failed;
+        if (!o.ok)
+            ++failed;
         triangles += o.mesh.triangles;
     }
 
@@ -213,7 +212,8 @@ int run(const Options& opt)
         printComparison(opt.frames, selected, outcomes);
         nlohmann::json doc = nlohmann::json::array();
         for (std::size_t n = 0; n < selected.size(); ++n) {
-            if (!outcomes[n].comparison) continue;
+            if (!outcomes[n].comparison)
+                continue;
             nlohmann::json entry = surf::toJson(*outcomes[n].comparison);
             entry["frame"] = opt.frames[selected[n]];
             doc.push_back(entry);
@@ -246,17 +246,14 @@ int run(const Options& opt)
 
 } // namespace
 
-int main(int argc, char** argv)
-{
+int main(int argc, char** argv) {
     Options opt;
     CLI::App app{"sph_surface: mesh the density grid of each frame file (.vdb), one mesh file "
                  "per frame, named after it (frames/dam_0007.vdb -> DIR/dam_0007.ply)."};
     app.set_version_flag("--version", std::string("sph_surface ") + sph::kVersion);
     app.add_option("FRAMES", opt.frames, "frame files (.vdb)")->required();
-    app.add_option("-o,--output", opt.outDir, "output directory (created if missing)")
-        ->required();
-    app.add_option("--grid", opt.gridName, "name of the float grid to mesh")
-        ->capture_default_str();
+    app.add_option("-o,--output", opt.outDir, "output directory (created if missing)")->required();
+    app.add_option("--grid", opt.gridName, "name of the float grid to mesh")->capture_default_str();
     app.add_option("--iso", opt.iso,
                    "iso value (default: 0.5 for a fog density rho/rho0, 0 for a level set)");
     app.add_option("--mesher", opt.mesher,
