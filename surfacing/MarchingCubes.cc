@@ -405,10 +405,9 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
     }
 
     std::vector<OwnerLeaf> leaves(origins.size());
-    MarchingCubesSettings readSettings = settings;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 8),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                          BlockReader reader(*grid, readSettings);
+                          BlockReader reader(*grid, settings);
                           std::vector<float> block(kBlock * kBlock * kBlock);
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
                               leaves[i].origin = origins[i];
@@ -440,7 +439,7 @@ TriangleMesh marchingCubes(const openvdb::FloatGrid& input, const MarchingCubesS
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, leaves.size(), 8),
         [&](const tbb::blocked_range<std::size_t>& r) {
-            BlockReader reader(*grid, readSettings);
+            BlockReader reader(*grid, settings);
             std::vector<float> block(kBlock * kBlock * kBlock);
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 const OwnerLeaf& leaf = leaves[i];
