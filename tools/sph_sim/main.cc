@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
                  "DIR/<stem>.stats.jsonl"};
     std::string scenePath, outDir = "frames";
     int frames = 0, threads = 0;
-    bool quiet = false, printFormat = false;
+    bool quiet = false, printFormat = false, noSurface = false, noPoints = false, noVel = false;
+    sph::volume::WriteOptions writeOptions;
     std::vector<std::string> sets;
     app.add_option("scene", scenePath, "Scene file (JSON, see docs/scene-format.md)");
     app.add_option("-o,--output", outDir, "Output folder for the frames")->capture_default_str();
@@ -58,11 +59,19 @@ int main(int argc, char** argv) {
     app.add_option("--set", sets, "Override a scene value, e.g. --set fluid.viscosity=0.005")
         ->take_all();
     app.add_flag("-q,--quiet", quiet, "No progress bar");
+    app.add_flag("--half", writeOptions.half, "Store float grids as 16-bit halves (smaller files)");
+    app.add_flag("--no-surface", noSurface,
+                 "Do not write the `surface` level set (the slowest grid to make)");
+    app.add_flag("--no-points", noPoints, "Do not write the `points` PointDataGrid");
+    app.add_flag("--no-vel", noVel, "Do not write the `vel` grid");
     app.add_flag("--print-scene-format", printFormat,
                  "Print the scene format reference (docs/scene-format.md) and exit");
     app.set_version_flag("--version", std::string("sph_sim ") + sph::kVersion);
     CLI11_PARSE(app, argc, argv);
 
+    writeOptions.surface = !noSurface;
+    writeOptions.points = !noPoints;
+    writeOptions.velocity = !noVel;
     if (printFormat) {
         std::fputs(sph::sceneFormatMarkdown().c_str(), stdout);
         return 0;
@@ -120,7 +129,7 @@ int main(int argc, char** argv) {
             meta.fps = scene.time.fps;
             meta.sceneName = scene.name;
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
-                framePath(outDir, stem, s.frame), viewOf(sim.fluid()), raster, meta);
+                framePath(outDir, stem, s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
             stats.append(s, sim.fluid().size(), written.activeVoxels);
             bar.update(f, s.substeps, s.substeps * double(sim.fluid().size()) / s.wallSeconds);
         }
