@@ -70,6 +70,34 @@ SWEEPS = [
      "base": DAM_BASE},
 ]
 
+# Beyond the sweeps: single runs at extreme values, simulation only (statistics, no meshes).
+PROBES = [
+    {"scene": DAM, "frames": DAM_FRAMES, "sets": DAM_BASE + ["fluid.viscosity=1000"]},
+    {"scene": DAM, "frames": DAM_FRAMES, "sets": DAM_BASE + ["fluid.viscosity=10000"]},
+    {"scene": DAM, "frames": DAM_FRAMES, "sets": DAM_BASE + ["fluid.speedOfSound=3"]},
+    {"scene": CUBE, "frames": CUBE_FRAMES,
+     "sets": CUBE_BASE + ["fluid.surfaceTension.coefficient=32"]},
+    {"scene": CUBE, "frames": CUBE_FRAMES,
+     "sets": CUBE_BASE + ["fluid.surfaceTension.coefficient=128"]},
+]
+PROBE_NOTES = (
+    "**What they show.** Two of the five are unstable without any message (`sph_sim` "
+    "exits 0): at 1000 Pa s single particles are flung out at up to 12.6 m/s (8.8 m/s "
+    "already in the second frame, when free fall has reached 0.33 m/s), and at 10000 Pa s at "
+    "up to 153 m/s with the density error at 37%. The force criterion of the time step does "
+    "react (271 and 2748 sub-steps per frame instead of 43) but it is not a viscous "
+    "criterion: explicit viscosity with this kernel needs about dt <= h^2 / (15 nu), "
+    "nu = mu / rho0 (15 / h^2 is the integral of Mueller's viscosity Laplacian over the "
+    "support), that is 5.7e-5 s at 1000 Pa s and 5.7e-6 s at 10000 Pa s, while the longest "
+    "sub-step of the last frame was 1.4e-4 s and 3.3e-5 s (2.5 and 5.8 times longer; "
+    "`maxTimeStep` in stats.jsonl). At 100 Pa s (the sweep above) the bound is "
+    "5.7e-4 s against the 3.9e-4 s taken, and that run is smooth. A speed of sound of 3 m/s, "
+    "about the free-fall speed, stays bounded, with density errors up to 57%. Strong "
+    "surface tension on the cube (32 and 128, with the scene's 10 m/s speed of sound) "
+    "drives the mean density error to 10% and 27% and keeps the drop in violent motion: "
+    "particles at 8 and 13 m/s in a 0.1 m drop, 2.5 J of kinetic energy at the end for 128 against 0.19 J for "
+    "32.")
+
 # What each sweep shows, written after reading the measured tables below (the solver is
 # deterministic, so the same numbers come back on every run; only the wall times vary).
 NOTES = {
@@ -346,6 +374,59 @@ def runOne(tools, work, sweep, value, threads):
     return result
 
 
+def runProbe(tools, work, probe, index, threads):
+    out = os.path.join(work, f"probe_{index}")
+    scene = os.path.join(REPO, probe["scene"])
+    stem = os.path.splitext(os.path.basename(scene))[0]
+    cmd = [tools["sim"], scene, "-o", out, "--frames", str(probe["frames"]),
+           "--threads", str(threads), "-q"]
+    for s in probe["sets"]:
+        cmd += ["--set", s]
+    shown = (f"sph_sim {probe['scene']} --frames {probe['frames']} "
+             + " ".join(f"--set {s}" for s in probe["sets"]))
+    log(shown)
+    os.makedirs(out, exist_ok=True)
+    rc, elapsed = run(cmd, os.path.join(work, f"probe_{index}.log"))
+    result = {"command": shown, "elapsed": elapsed, "rc": rc, "label": probe["sets"][-1],
+              "scene": probe["scene"]}
+    statsPath = os.path.join(out, f"{stem}.stats.jsonl")
+    stats = readStats(statsPath) if os.path.exists(statsPath) else []
+    if rc != 0:
+        result["error"] = f"exit {rc}: {tail(os.path.join(work, f'probe_{index}.log'))}"
+        log(f"  failed: {result['error']}")
+    if stats:
+        result.update({
+            "frames": len(stats), "time": stats[-1]["time"],
+            "maxDensityError": max(s["maxDensityError"] for s in stats),
+            "meanDensityError": sum(s["meanDensityError"] for s in stats) / len(stats),
+            "substeps": sum(s["substeps"] for s in stats) / len(stats),
+            "maxSubsteps": max(s["substeps"] for s in stats),
+            "minTimeStep": min(s["minTimeStep"] for s in stats),
+            "maxSpeed": max(s["maxSpeed"] for s in stats),
+            "finalKinetic": stats[-1]["kineticEnergy"],
+            "maxSpeedSeries": [s["maxSpeed"] for s in stats]})
+    shutil.rmtree(out, ignore_errors=True)   # the frames are not needed, only the statistics
+    log(f"  done in {elapsed:.1f} s")
+    return result
+
+
+def probeTable(probes):
+    rows = ["| run | frames | max density error | mean density error | sub-steps per frame | "
+            "smallest sub-step (s) | max speed (m/s) | kinetic energy at the end (J) | "
+            "process wall (s) |", "|" + "---|" * 9]
+    for p in probes:
+        name = f"`{p['label']}` on `{p['scene']}`"
+        if "frames" not in p:
+            rows.append(f"| {name} | failed: `{p.get('error', '?')}` |" + " |" * 7)
+            continue
+        status = "" if p["rc"] == 0 else f" (failed: `{p['error']}`)"
+        rows.append(f"| {name}{status} | {p['frames']} | {100 * p['maxDensityError']:.1f}% | "
+                    f"{100 * p['meanDensityError']:.2f}% | {p['substeps']:.0f} "
+                    f"(max {p['maxSubsteps']}) | {p['minTimeStep']:.2g} | {p['maxSpeed']:.2f} | "
+                    f"{p['finalKinetic']:.3g} | {p['elapsed']:.0f} |")
+    return "\n".join(rows)
+
+
 def convert(cmd):
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
@@ -441,7 +522,7 @@ def writeDoc(res):
              "from the same fixed camera (left to right: the values in the table's order).",
              "Every number below was measured by the script in this run:", "",
              "```sh",
-             "bash scripts/parameter_sweeps.sh   # runs scripts/parameter_sweeps.py; needs ImageMagick",
+             "bash scripts/parameter_sweeps.sh   # runs parameter_sweeps.py; needs ImageMagick",
              "```", "",
              f"Machine: {res['machine']}; load average {res['loadStart']} at the start and "
              f"{res['loadEnd']} at the end (shared with other jobs), `--threads "
@@ -454,8 +535,8 @@ def writeDoc(res):
              f"width a = {DAM_WIDTH} m (x/a = 1 at the start; the far wall is at 4a). **surge "
              "speed**: the front's advance between the two times over their difference.",
              "- **round after**: cube to sphere, the first frame at which the farthest vertex of "
-             f"the surface from its centroid lies within {ROUND_RATIO} R, R the radius of the sphere "
-             "of the mesh's own enclosed volume (a cube's corner is at 1.40 R; the meshed "
+             f"the surface from its centroid lies within {ROUND_RATIO} R, R the radius of the "
+             "sphere of the mesh's own enclosed volume (a cube's corner is at 1.40 R; the meshed "
              "cube at t = 1/240 s is at about 1.2 to 1.25 R). r_max/R is that ratio at the given "
              "times; after rounding it keeps oscillating by a few per cent (surface waves).",
              "- **density error**: from `stats.jsonl`, the largest `maxDensityError` over all "
@@ -481,6 +562,14 @@ def writeDoc(res):
         lines += ["Commands:", "", "```sh"] + [r["command"] for r in results] + ["```", ""]
         if NOTES.get(sweep["key"]):
             lines += [NOTES[sweep["key"]], ""]
+    if res.get("probes"):
+        lines += ["## Beyond the sweeps: extreme values", "",
+                  "Single runs far outside the useful range, with the same base settings as the "
+                  "sweeps above (statistics only, no pictures):", "",
+                  probeTable(res["probes"]), "", "Commands:", "", "```sh"]
+        lines += [p["command"] for p in res["probes"]] + ["```", ""]
+        if PROBE_NOTES:
+            lines += [PROBE_NOTES, ""]
     tmp = DOC + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(lines).rstrip() + "\n")
@@ -526,6 +615,9 @@ def main():
             results = [runOne(tools, work, sweep, v, args.threads) for v in sweep["values"]]
             res["sweeps"][sweep["key"]] = results
             res["images"][sweep["key"]] = makeStrip(sweep, results)
+        if not args.only:
+            res["probes"] = [runProbe(tools, work, p, i, args.threads)
+                             for i, p in enumerate(PROBES)]
         res["total"] = time.monotonic() - start
         res["loadEnd"] = ", ".join(f"{x:.1f}" for x in os.getloadavg())
         with open(os.path.join(work, "results.json"), "w") as f:
