@@ -95,8 +95,8 @@ PROBE_NOTES = (
     "about the free-fall speed, stays bounded, with density errors up to 57%. Strong "
     "surface tension on the cube (32 and 128, with the scene's 10 m/s speed of sound) "
     "drives the mean density error to 10% and 27% and keeps the drop in violent motion: "
-    "particles at 8 and 13 m/s in a 0.1 m drop, 2.5 J of kinetic energy at the end for 128 against 0.19 J for "
-    "32.")
+    "particles at 8 and 13 m/s in a 0.1 m drop, 2.5 J of kinetic energy at the end for 128 "
+    "against 0.19 J for 32.")
 
 # What each sweep shows, written after reading the measured tables below (the solver is
 # deterministic, so the same numbers come back on every run; only the wall times vary).
@@ -544,8 +544,9 @@ def writeDoc(res):
              "- **sub-steps per frame**: mean (and largest) `substeps` of the frames.",
              "- **sim wall**: sum of the frames' `wallSeconds`, the solver's sub-steps only; "
              "**process wall**: the whole `sph_sim` run, including the set-up and writing the VDB "
-             "frames (rasterising the density), which at these coarse resolutions takes most of "
-             "the time. Wall times depend on the load of the machine; the other columns do not.",
+             "frames (rasterising the density), which in the runs of 2,000 particles or fewer "
+             "takes most of the time. Wall times depend on the load of the machine; the other "
+             "columns do not.",
              ""]
     for sweep in SWEEPS:
         results = res["sweeps"][sweep["key"]]
