@@ -90,7 +90,7 @@ PROBE_NOTES = (
     "nu = mu / rho0 (15 / h^2 is the integral of Mueller's viscosity Laplacian over the "
     "support), that is 5.7e-5 s at 1000 Pa s and 5.7e-6 s at 10000 Pa s, while the longest "
     "sub-step of the last frame was 1.4e-4 s and 3.3e-5 s (2.5 and 5.8 times longer; "
-    "`maxTimeStep` in stats.jsonl). At 100 Pa s (the sweep above) the bound is "
+    "`maxTimeStep` of frame 24 in stats.jsonl of the same commands). At 100 Pa s (the sweep above) the bound is "
     "5.7e-4 s against the 3.9e-4 s taken, and that run is smooth. A speed of sound of 3 m/s, "
     "about the free-fall speed, stays bounded, with density errors up to 57%. Strong "
     "surface tension on the cube (32 and 128, with the scene's 10 m/s speed of sound) "
@@ -126,7 +126,7 @@ NOTES = {
         "(impact peaks) about with 1/c_s (24%, 7.2%, 3.6%), while the sub-steps grow with c_s "
         "(15, 43, 86 per frame) and the solver's time with them. The flow itself barely "
         "changes: the front at 0.2 s is 0.410, 0.406 and 0.401 m. At 10 m/s, only about twice "
-        "the fastest particle, the fluid visibly breathes (24% compression at the impact) "
+        "the fastest particle, the fluid visibly breathes (24% density error at the impact) "
         "but nothing blows up."),
     "spacing": (
         "**What it shows.** Finer particles run a little faster and further: the front at "
