@@ -238,8 +238,9 @@ void Simulation::resolveCollisions() {
 double Simulation::step(double remaining) {
     computeAccelerations();
     const FluidSettings& fl = mScene.fluid;
+    const double nu = std::max(fl.viscosity, fl.boundaryViscosity) / fl.restDensity;
     double dt = stableTimeStep(mKernels.h(), fl.speedOfSound, mMaxAcceleration,
-                               mScene.time.timeStepScale, mScene.time.maxTimeStep);
+                               mScene.time.timeStepScale, mScene.time.maxTimeStep, nu);
     dt = clipToFrame(dt, remaining);
     integrate(dt);
     resolveCollisions();
@@ -258,6 +259,16 @@ void Simulation::checkStability(const char* where) const {
         msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: " << bad
             << " particles have non-finite position, velocity or density (" << where
             << "); try a smaller time.timeStepScale or a higher fluid.speedOfSound";
+        throw SimulationError(msg.str());
+    }
+    float vmax2 = 0.0f;
+    for (const Vec3& v : mFluid.v) vmax2 = std::max(vmax2, v.squaredNorm());
+    const float cs = mScene.fluid.speedOfSound;
+    if (vmax2 > cs * cs) {
+        msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: a particle moves at "
+            << std::sqrt(vmax2) << " m/s, faster than the speed of sound " << cs << " m/s ("
+            << where << "); the weakly compressible model no longer holds: try a smaller "
+            << "time.timeStepScale or a higher fluid.speedOfSound";
         throw SimulationError(msg.str());
     }
     if (mStepMaxDensityError > 1.0f) {

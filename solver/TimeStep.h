@@ -8,11 +8,16 @@
 namespace sph {
 
 /// dt = scale * min(0.4 h / c_s, 0.25 sqrt(h m / max_i |F_i|)), and never above maxDt.
-/// With F = m a the force term is 0.25 sqrt(h / max_i |a_i|).
+/// With F = m a the force term is 0.25 sqrt(h / max_i |a_i|). The thesis's rule has no
+/// viscous limit; explicit viscosity is unstable beyond dt ~ h^2 / nu, so for a kinematic
+/// viscosity nu > 0 the step is also kept below 0.125 (h/2)^2 / nu (Morris et al. 1997, with
+/// the smoothing length h/2 of a kernel of support h). It only binds for very viscous fluids
+/// (water-like 0.01 Pa s at h = 1.5 cm allows 0.7 s).
 inline double stableTimeStep(double h, double speedOfSound, double maxAcceleration,
-                             double scale, double maxDt) {
+                             double scale, double maxDt, double kinematicViscosity = 0.0) {
     double dt = 0.4 * h / speedOfSound;
     if (maxAcceleration > 0.0) dt = std::min(dt, 0.25 * std::sqrt(h / maxAcceleration));
+    if (kinematicViscosity > 0.0) dt = std::min(dt, 0.125 * 0.25 * h * h / kinematicViscosity);
     return std::min(scale * dt, maxDt);
 }
 

@@ -166,3 +166,12 @@ TEST(Simulation, FluidStaysInsideContainerAndOutOfObstacles) {
     for (const Vec3& x : sim.fluid().x) maxX = std::max(maxX, x.x());
     EXPECT_GT(maxX, 0.5f);
 }
+
+TEST(TimeStep, ViscousLimitBindsOnlyForVeryViscousFluids) {
+    const double h = 0.0292, cs = 30.0;
+    const double courant = 0.4 * h / cs;
+    // Water-like (1e-5 m^2/s): the viscous limit 0.125 (h/2)^2 / nu is far above the Courant step.
+    EXPECT_DOUBLE_EQ(sph::stableTimeStep(h, cs, 0.0, 1.0, 1.0, 1.0e-5), courant);
+    // 1000 Pa s at rho0 = 1000 (nu = 1 m^2/s): the viscous limit decides.
+    EXPECT_DOUBLE_EQ(sph::stableTimeStep(h, cs, 0.0, 1.0, 1.0, 1.0), 0.125 * 0.25 * h * h);
+}
