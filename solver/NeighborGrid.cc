@@ -1,5 +1,8 @@
 #include "NeighborGrid.h"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -76,6 +79,45 @@ struct Candidates {
     }
 };
 
+/// Writes, in order, the indices of the candidates closer than sqrt(r2) to q; returns how
+/// many. `out` must have room for candidates.size + 16 entries. With AVX-512 this is a
+/// compress-store of 16 candidates at a time; the result is the same either way.
+std::size_t selectWithin(const Vec3& q, const Candidates& cand, float r2, std::uint32_t* out) {
+    const std::size_t m = cand.size;
+    const float* px = cand.x.data();
+    const float* py = cand.y.data();
+    const float* pz = cand.z.data();
+    const std::uint32_t* idx = cand.index.data();
+    std::size_t k = 0, c = 0;
+#if defined(__AVX512F__)
+    const __m512 qx = _mm512_set1_ps(q[0]), qy = _mm512_set1_ps(q[1]), qz = _mm512_set1_ps(q[2]);
+    const __m512 rr = _mm512_set1_ps(r2);
+    for (; c < m; c += 16) {
+        const __mmask16 valid =
+            m - c >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (m - c)) - 1u);
+        const __m512 dx = _mm512_sub_ps(_mm512_maskz_loadu_ps(valid, px + c), qx);
+        const __m512 dy = _mm512_sub_ps(_mm512_maskz_loadu_ps(valid, py + c), qy);
+        const __m512 dz = _mm512_sub_ps(_mm512_maskz_loadu_ps(valid, pz + c), qz);
+        // The same rounding as the scalar path: (dx*dx + dy*dy) + dz*dz, no fused multiply-add.
+        const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)),
+                                        _mm512_mul_ps(dz, dz));
+        const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, rr, _CMP_LT_OQ);
+        const __m512i ids = _mm512_maskz_loadu_epi32(valid, idx + c);
+        _mm512_mask_compressstoreu_epi32(out + k, hit, ids);
+        k += static_cast<std::size_t>(__builtin_popcount(hit));
+    }
+#else
+    for (; c < m; ++c) {
+        const float dx = px[c] - q[0], dy = py[c] - q[1], dz = pz[c] - q[2];
+        const float xy = dx * dx + dy * dy;
+        const float dz2 = dz * dz;
+        out[k] = idx[c];
+        k += (xy + dz2) < r2;
+    }
+#endif
+    return k;
+}
+
 } // namespace
 
 void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
@@ -91,7 +133,6 @@ void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
                       [&](const tbb::blocked_range<std::size_t>& br) {
         Candidates cand;
-        std::vector<std::uint8_t> hit;
         for (std::size_t b = br.begin(); b != br.end(); ++b) {
             // The block's storage only grows, so steady-state sub-steps allocate nothing.
             std::vector<std::uint32_t>& store = lists.mBlocks[b];
@@ -121,27 +162,11 @@ void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
                                 cand.index[cand.size] = j;
                             }
                         }
-                    hit.resize(cand.size);
                 }
-                const float qx = q[0], qy = q[1], qz = q[2];
                 const std::size_t m = cand.size;
-                const float* __restrict px = cand.x.data();
-                const float* __restrict py = cand.y.data();
-                const float* __restrict pz = cand.z.data();
-                std::uint8_t* __restrict h = hit.data();
-                for (std::size_t c = 0; c < m; ++c) {
-                    const float dx = px[c] - qx, dy = py[c] - qy, dz = pz[c] - qz;
-                    h[c] = dx * dx + dy * dy + dz * dz < r2;
-                }
                 const std::size_t begin = used;
-                if (store.size() < begin + m) store.resize(2 * (begin + m));
-                std::uint32_t* __restrict out = store.data() + begin;
-                const std::uint32_t* __restrict idx = cand.index.data();
-                std::size_t k = 0;
-                for (std::size_t c = 0; c < m; ++c) {
-                    out[k] = idx[c];
-                    k += h[c];
-                }
+                if (store.size() < begin + m + 16) store.resize(2 * (begin + m + 16));
+                const std::size_t k = selectWithin(q, cand, r2, store.data() + begin);
                 used = begin + k;
                 lists.mBegin[i] = static_cast<std::uint32_t>(begin);
                 lists.mCount[i] = static_cast<std::uint32_t>(k);
