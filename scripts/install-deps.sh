@@ -13,6 +13,8 @@ packages=(
     libglfw3-dev libegl-dev libgl-dev libgl1-mesa-dri libepoxy-dev libpng-dev ffmpeg xvfb xauth
     # checks of the VDB files from Python
     python3 python3-openvdb python3-numpy
+    # DCC checks (tests/dcc): Blender imports and renders the frames headless
+    blender
 )
 if [ -n "${SPH_EXTRA_PACKAGES:-}" ]; then
     read -r -a extra <<<"$SPH_EXTRA_PACKAGES"

@@ -1,5 +1,5 @@
 # tests/ mirrors the source tree: one Test<Thing>.cc per unit, registered with ctest.
-foreach(dir solver volume surfacing render tools)
+foreach(dir solver volume surfacing render tools dcc)
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
         add_subdirectory(${dir})
     endif()

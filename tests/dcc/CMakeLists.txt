@@ -1,0 +1,21 @@
+# DCC checks (label `dcc`): the frame files as Blender 3.4 and python3-openvdb read them.
+# Scripts, no GoogleTest: dcc.setup makes the frames and meshes, dcc.cleanup removes them.
+set(dcc_work "${CMAKE_CURRENT_BINARY_DIR}/work")
+set(dcc_driver "${CMAKE_CURRENT_SOURCE_DIR}/dcc_test.py")
+# Debian's python3-openvdb only works with the system interpreter.
+set(dcc_python /usr/bin/python3)
+
+add_test(NAME dcc.setup
+         COMMAND ${dcc_python} ${dcc_driver} setup --work ${dcc_work}
+                 --sim $<TARGET_FILE:sph_sim> --surface $<TARGET_FILE:sph_surface>
+                 --scenes ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(dcc.setup PROPERTIES FIXTURES_SETUP dcc_frames LABELS dcc TIMEOUT 120)
+
+foreach(check pyopenvdb blender_volume blender_mesh)
+    add_test(NAME dcc.${check} COMMAND ${dcc_python} ${dcc_driver} ${check} --work ${dcc_work})
+    set_tests_properties(dcc.${check} PROPERTIES FIXTURES_REQUIRED dcc_frames LABELS dcc
+                         TIMEOUT 180)
+endforeach()
+
+add_test(NAME dcc.cleanup COMMAND ${dcc_python} ${dcc_driver} cleanup --work ${dcc_work})
+set_tests_properties(dcc.cleanup PROPERTIES FIXTURES_CLEANUP dcc_frames LABELS dcc)

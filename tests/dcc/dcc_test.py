@@ -1,0 +1,269 @@
+#!/usr/bin/python3
+"""Driver of the DCC checks (ctest label `dcc`): frame files as Blender and python3-openvdb
+see them. Run with /usr/bin/python3 (Debian's python3-openvdb only works there).
+
+    dcc_test.py setup          --work DIR --sim SPH_SIM --surface SPH_SURFACE --scenes DIR
+    dcc_test.py pyopenvdb      --work DIR
+    dcc_test.py blender_volume --work DIR     (SPH_DCC_IMAGE_OUT=x.png also saves the render)
+    dcc_test.py blender_mesh   --work DIR
+    dcc_test.py cleanup        --work DIR
+
+`setup` makes a 4-frame dam break (coarse, 10 fps so the frames differ) with every grid and a
+1-frame cube_to_sphere meshed by sph_surface as OBJ and PLY. Missing Blender or pyopenvdb is a
+failure, not a skip: scripts/install-deps.sh installs both."""
+
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import vdbheader  # noqa: E402
+
+FRAMES = 4
+DAM_SPACING = 0.0146
+DAM_FPS = 10
+LEAF_DIM = 8  # OpenVDB leaf nodes are 8^3 voxels (Tree_*_5_4_3)
+METADATA_KEYS = ["frame", "time", "fps", "sceneName", "voxelSize", "supportRadius",
+                 "particleMass", "restDensity", "particleSpacing", "particleCount", "isoValue",
+                 "lengthUnit", "timeUnit", "creator"]
+
+
+def fail(message):
+    print(f"dcc_test: FAIL: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+
+
+def run(cmd, timeout=120):
+    print("+ " + " ".join(cmd), flush=True)
+    result = subprocess.run(cmd, timeout=timeout)
+    check(result.returncode == 0, f"exit status {result.returncode}: {' '.join(cmd)}")
+
+
+def framePaths(work):
+    return [os.path.join(work, "frames", f"dam_break_{i:04d}.vdb") for i in range(1, FRAMES + 1)]
+
+
+def setup(args):
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    frames = os.path.join(args.work, "frames")
+    run([args.sim, os.path.join(args.scenes, "dam_break.json"), "-o", frames, "-q",
+         "--frames", str(FRAMES), "--set", f"particles.spacing={DAM_SPACING}",
+         "--set", f"time.fps={DAM_FPS}"])
+    blob = os.path.join(args.work, "blob")
+    run([args.sim, os.path.join(args.scenes, "cube_to_sphere.json"), "-o", blob, "-q",
+         "--frames", "1", "--set", "particles.spacing=0.01"])
+    for fmt in ("obj", "ply"):
+        run([args.surface, os.path.join(blob, "cube_to_sphere_0001.vdb"),
+             "-o", os.path.join(args.work, "meshes"), "--format", fmt])
+    for path in framePaths(args.work):
+        check(os.path.isfile(path), f"{path}: sph_sim did not write it")
+
+
+def importPyopenvdb():
+    try:
+        import pyopenvdb
+    except ImportError as e:
+        fail(f"cannot import pyopenvdb with {sys.executable} ({e}); install python3-openvdb "
+             "(bash scripts/install-deps.sh)")
+    return pyopenvdb
+
+
+def checkMetadata(where, meta, frame):
+    missing = [k for k in METADATA_KEYS if k not in meta]
+    check(not missing, f"{where}: metadata keys missing: {missing}")
+    check(meta["frame"] == frame, f"{where}: frame {meta['frame']}, expected {frame}")
+    check(math.isclose(meta["fps"], DAM_FPS), f"{where}: fps {meta['fps']}")
+    check(math.isclose(meta["time"], frame / DAM_FPS, rel_tol=1e-9),
+          f"{where}: time {meta['time']}, expected {frame / DAM_FPS}")
+    check(meta["sceneName"] == "dam_break", f"{where}: sceneName {meta['sceneName']!r}")
+    check(math.isclose(meta["particleSpacing"], DAM_SPACING, rel_tol=1e-6),
+          f"{where}: particleSpacing {meta['particleSpacing']}")
+    check(meta["restDensity"] == 1000.0, f"{where}: restDensity {meta['restDensity']}")
+    check(meta["isoValue"] == 0.5, f"{where}: isoValue {meta['isoValue']}")
+    check(meta["lengthUnit"] == "m" and meta["timeUnit"] == "s",
+          f"{where}: units {meta['lengthUnit']!r} {meta['timeUnit']!r}")
+    check(meta["creator"].startswith("sphvdb "), f"{where}: creator {meta['creator']!r}")
+    check(meta["particleCount"] == 2000, f"{where}: particleCount {meta['particleCount']}")
+
+
+def pyopenvdbCheck(args):
+    vdb = importPyopenvdb()
+    path = framePaths(args.work)[0]
+    fileMeta = vdb.readMetadata(path)
+    checkMetadata(f"{path}: file", fileMeta, 1)
+    voxel = fileMeta["voxelSize"]
+
+    density = vdb.read(path, "density")
+    check(isinstance(density, vdb.FloatGrid), f"{path}: density is {type(density).__name__}")
+    check(density.gridClass == vdb.GridClass.FOG_VOLUME, f"{path}: density class "
+          f"{density.gridClass}")
+    check(math.isclose(density.transform.voxelSize()[0], voxel, rel_tol=1e-6),
+          f"{path}: density voxel {density.transform.voxelSize()} != metadata {voxel}")
+    lo, hi = density.evalMinMax()
+    check(density.background == 0.0 and lo >= 0.0 and 0.9 < hi < 1.6,
+          f"{path}: density background {density.background}, range [{lo}, {hi}]")
+    # The column (0..0.146 x 0..0.292 x 0..0.146 m at t=0) is still there at frame 1: its
+    # centre is full of fluid.
+    centre = tuple(int(round(c / voxel)) for c in (0.05, 0.08, 0.073))
+    check(density.getConstAccessor().getValue(centre) > 0.5,
+          f"{path}: density at the column centre {centre} is "
+          f"{density.getConstAccessor().getValue(centre)}")
+
+    vel = vdb.read(path, "vel")
+    check(isinstance(vel, vdb.Vec3SGrid), f"{path}: vel is {type(vel).__name__}")
+    check(vel.vectorType == vdb.VectorType.CONTRAVARIANT_RELATIVE,
+          f"{path}: vel vector type {vel.vectorType}")
+    check(vel.activeVoxelCount() == density.activeVoxelCount(),
+          f"{path}: vel has {vel.activeVoxelCount()} active voxels, density "
+          f"{density.activeVoxelCount()}")
+    v = vel.getConstAccessor().getValue(centre)
+    check(v[1] < 0.0, f"{path}: the collapsing column moves down, vel at the centre is {v}")
+
+    surface = vdb.read(path, "surface")
+    check(isinstance(surface, vdb.FloatGrid), f"{path}: surface is {type(surface).__name__}")
+    check(surface.gridClass == vdb.GridClass.LEVEL_SET, f"{path}: surface class "
+          f"{surface.gridClass}")
+    check(surface.background > 0.0 and surface.getConstAccessor().getValue(centre) < 0.0,
+          f"{path}: surface background {surface.background}, value at the centre "
+          f"{surface.getConstAccessor().getValue(centre)} (negative inside expected)")
+
+    for grid in (density, vel, surface):
+        checkMetadata(f"{path}: grid {grid.name}", grid.metadata, 1)
+
+    # pyopenvdb 10 cannot load PointDataGrids: read the grid list from the file itself.
+    _, grids = vdbheader.readGrids(path)
+    types = {g["name"]: g["type"] for g in grids}
+    check(sorted(types) == ["density", "points", "surface", "vel"], f"{path}: grids {types}")
+    check(types["density"] == "Tree_float_5_4_3" and types["surface"] == "Tree_float_5_4_3"
+          and types["vel"] == "Tree_vec3s_5_4_3" and types["points"] == "Tree_ptdataidx32_5_4_3",
+          f"{path}: grid types {types}")
+    points = next(g for g in grids if g["name"] == "points")
+    checkMetadata(f"{path}: grid points", points["metadata"], 1)
+    print(f"dcc_test: pyopenvdb: {path}: grids {types}, metadata {fileMeta}")
+
+
+def leafBounds(grid):
+    """Blender 3.4's volume bounds of one grid: indexToWorld of evalLeafBoundingBox."""
+    meta = grid["metadata"]
+    lo = [math.floor(c / LEAF_DIM) * LEAF_DIM for c in meta["file_bbox_min"]]
+    hi = [math.floor(c / LEAF_DIM) * LEAF_DIM + LEAF_DIM - 1 for c in meta["file_bbox_max"]]
+    s, t = grid["scale"], grid["translation"]
+    return ([lo[i] * s[i] + t[i] for i in range(3)], [hi[i] * s[i] + t[i] for i in range(3)])
+
+
+def blenderVolume(args):
+    expected = {"frames": [], "voxel": None, "support": None}
+    for frame, path in enumerate(framePaths(args.work), start=1):
+        fileMeta, grids = vdbheader.readGrids(path)
+        expected["voxel"], expected["support"] = fileMeta["voxelSize"], fileMeta["supportRadius"]
+        lo, hi = [math.inf] * 3, [-math.inf] * 3
+        for grid in grids:
+            glo, ghi = leafBounds(grid)
+            lo, hi = [min(a, b) for a, b in zip(lo, glo)], [max(a, b) for a, b in zip(hi, ghi)]
+        density = next(g for g in grids if g["name"] == "density")["metadata"]
+        v = fileMeta["voxelSize"]
+        expected["frames"].append({
+            "frame": frame, "path": path, "min": lo, "max": hi,
+            "fluidMin": [(c - 0.5) * v for c in density["file_bbox_min"]],
+            "fluidMax": [(c + 0.5) * v for c in density["file_bbox_max"]]})
+    expectedPath = os.path.join(args.work, "volume_expected.json")
+    with open(expectedPath, "w") as f:
+        json.dump(expected, f, indent=1)
+    runBlender("blender_volume.py", [expectedPath, os.path.join(args.work, "render.png"),
+                                     os.environ.get("SPH_DCC_IMAGE_OUT", "")])
+
+
+def meshFileFacts(path):
+    """Vertex and face counts and vertex bounds read from the file itself."""
+    verts = []
+    faces = 0
+    if path.endswith(".obj"):
+        with open(path) as f:
+            for line in f:
+                if line.startswith("v "):
+                    verts.append([float(x) for x in line.split()[1:4]])
+                elif line.startswith("f "):
+                    faces += 1
+    else:
+        import struct
+        with open(path, "rb") as f:
+            data = f.read()
+        end = data.index(b"end_header\n") + len(b"end_header\n")
+        header = data[:end].decode("ascii").splitlines()
+        check(header[1] == "format binary_little_endian 1.0", f"{path}: {header[1]}")
+        nverts = int(next(l for l in header if l.startswith("element vertex")).split()[2])
+        faces = int(next(l for l in header if l.startswith("element face")).split()[2])
+        props = [l for l in header if l.startswith("property float")]
+        stride = 4 * len(props)
+        for i in range(nverts):
+            verts.append(list(struct.unpack_from("<3f", data, end + i * stride)))
+    lo = [min(v[i] for v in verts) for i in range(3)]
+    hi = [max(v[i] for v in verts) for i in range(3)]
+    return {"path": path, "vertices": len(verts), "faces": faces, "min": lo, "max": hi}
+
+
+def blenderMesh(args):
+    facts = [meshFileFacts(os.path.join(args.work, "meshes", "cube_to_sphere_0001." + ext))
+             for ext in ("obj", "ply")]
+    expectedPath = os.path.join(args.work, "mesh_expected.json")
+    with open(expectedPath, "w") as f:
+        json.dump(facts, f, indent=1)
+    runBlender("blender_mesh.py", [expectedPath])
+
+
+def runBlender(script, scriptArgs):
+    blender = shutil.which("blender")
+    check(blender is not None, "`blender` is not on PATH; install Debian's blender "
+          "(bash scripts/install-deps.sh)")
+    cmd = [blender, "-b", "--factory-startup", "--python-exit-code", "1",
+           "-P", os.path.join(HERE, script), "--", *scriptArgs]
+    print("+ " + " ".join(cmd), flush=True)
+    result = subprocess.run(cmd, timeout=150, capture_output=True, text=True)
+    sys.stdout.write(result.stdout)
+    sys.stderr.write(result.stderr)
+    check(result.returncode == 0, f"{script} failed in Blender (exit status "
+          f"{result.returncode})")
+    check("dcc_blender: OK" in result.stdout, f"{script} did not report OK")
+
+
+def cleanup(args):
+    shutil.rmtree(args.work, ignore_errors=True)
+    check(not os.path.exists(args.work), f"{args.work}: could not remove it")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("step", choices=["setup", "pyopenvdb", "blender_volume",
+                                         "blender_mesh", "cleanup"])
+    parser.add_argument("--work", required=True)
+    parser.add_argument("--sim")
+    parser.add_argument("--surface")
+    parser.add_argument("--scenes")
+    args = parser.parse_args()
+    if args.step == "setup":
+        check(args.sim and args.surface and args.scenes, "setup needs --sim --surface --scenes")
+        setup(args)
+    elif args.step == "pyopenvdb":
+        pyopenvdbCheck(args)
+    elif args.step == "blender_volume":
+        blenderVolume(args)
+    elif args.step == "blender_mesh":
+        blenderMesh(args)
+    else:
+        cleanup(args)
+    print(f"dcc_test: {args.step}: OK")
+
+
+if __name__ == "__main__":
+    main()
