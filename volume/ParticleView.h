@@ -26,6 +26,9 @@ struct RasterSettings {
     float particleMass = 1.0f;     ///< m, kg
     float restDensity = 1000.0f;   ///< rho0, kg/m^3
     float particleSpacing = 0.02f; ///< d, m (metadata, level-set width)
+    /// Voxels whose density rho/rho0 is at or below this stay inactive (and so do their `vel`
+    /// voxels), so files stay small; 0 keeps every voxel within h of a particle. In [0, 1).
+    float pruneBelow = 0.0f;
 };
 
 /// Written as file and grid metadata.

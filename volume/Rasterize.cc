@@ -44,6 +44,11 @@ void validate(const RasterSettings& s) {
     check("supportRadius", s.supportRadius);
     check("particleMass", s.particleMass);
     check("restDensity", s.restDensity);
+    if (!(s.pruneBelow >= 0.0f && s.pruneBelow < 1.0f)) {
+        std::ostringstream msg;
+        msg << "raster settings: pruneBelow = " << s.pruneBelow << " is not in [0, 1)";
+        throw RasterError(msg.str());
+    }
     if (double(s.supportRadius) / double(s.voxelSize) > 4096.0) {
         std::ostringstream msg;
         msg << "raster settings: supportRadius " << s.supportRadius << " spans more than 4096"
@@ -243,7 +248,8 @@ std::vector<std::uint64_t> candidateLeaves(const std::vector<std::uint64_t>& occ
 class LeafRasterizer {
 public:
     LeafRasterizer(const Bins& bins, const RasterSettings& s, int reach, bool withVelocity)
-        : mBins(bins), mReach(reach), mVelocity(withVelocity), mVoxel(s.voxelSize),
+        : mBins(bins), mReach(reach), mVelocity(withVelocity), mPrune(s.pruneBelow),
+          mVoxel(s.voxelSize),
           mInvH(1.0f / s.supportRadius),
           // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
           mScale(
@@ -292,7 +298,7 @@ public:
     FloatLeaf* makeDensityLeaf(const Coord& origin) const {
         auto* leaf = new FloatLeaf(origin, 0.0f, false);
         for (int i = 0; i < kLeafSize; ++i) {
-            if (mDensity[i] > 0.0f)
+            if (mDensity[i] > mPrune)
                 leaf->setValueOn(openvdb::Index(i), mDensity[i]);
         }
         return leaf;
@@ -301,7 +307,7 @@ public:
     Vec3fLeaf* makeVelocityLeaf(const Coord& origin) const {
         auto* leaf = new Vec3fLeaf(origin, openvdb::Vec3f(0.0f), false);
         for (int i = 0; i < kLeafSize; ++i) {
-            if (!(mDensity[i] > 0.0f))
+            if (!(mDensity[i] > mPrune))
                 continue;
             openvdb::Vec3f v(0.0f);
             if (mWeight[i] > 0.0f) {
@@ -392,6 +398,7 @@ private:
     const Bins& mBins;
     const int mReach;
     const bool mVelocity;
+    const float mPrune;
     const float mVoxel, mInvH, mScale;
     alignas(64) std::array<float, kLeafSize> mDensity{};
     alignas(64) std::array<float, kLeafSize> mWeight{};

@@ -329,3 +329,26 @@ TEST(Rasterize, BadInputIsRejectedWithTheFieldNamed) {
     EXPECT_EQ("particle 0: density is not a finite positive number",
               message(viewOf(one, &v, &rho), settings(0.01f, 0.04f)));
 }
+
+TEST(Rasterize, PruningKeepsExactlyTheVoxelsAboveTheThreshold) {
+    RasterSettings s = settings(0.01f, 0.027f);
+    const std::vector<float> pos = randomBox(150, -0.12f, 0.09f, 7);
+    const auto full = sph::volume::rasterizeDensity(viewOf(pos), s);
+    s.pruneBelow = 0.05f;
+    const auto pruned = sph::volume::rasterizeDensity(viewOf(pos), s);
+    openvdb::Index64 above = 0;
+    auto acc = pruned->getConstAccessor();
+    for (auto it = full->cbeginValueOn(); it; ++it) {
+        const bool keep = *it > 0.05f;
+        above += keep;
+        ASSERT_EQ(keep, acc.isValueOn(it.getCoord())) << it.getCoord() << " " << *it;
+        if (keep) {
+            ASSERT_EQ(*it, acc.getValue(it.getCoord()));
+        }
+    }
+    EXPECT_EQ(above, pruned->activeVoxelCount());
+    EXPECT_LT(pruned->activeVoxelCount(), full->activeVoxelCount());
+    EXPECT_GT(pruned->activeVoxelCount(), 0u);
+    s.pruneBelow = 1.0f;
+    EXPECT_THROW(sph::volume::rasterizeDensity(viewOf(pos), s), sph::volume::RasterError);
+}

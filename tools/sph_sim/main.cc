@@ -64,6 +64,12 @@ int main(int argc, char** argv) {
                  "Do not write the `surface` level set (the slowest grid to make)");
     app.add_flag("--no-points", noPoints, "Do not write the `points` PointDataGrid");
     app.add_flag("--no-vel", noVel, "Do not write the `vel` grid");
+    float prune = 1e-3f;
+    app.add_option("--prune", prune,
+                   "Leave density voxels at or below this rho/rho0 inactive (smaller files; 0 "
+                   "keeps every voxel within the kernel radius of a particle)")
+        ->check(CLI::Range(0.0f, 0.5f))
+        ->capture_default_str();
     app.add_flag("--print-scene-format", printFormat,
                  "Print the scene format reference (docs/scene-format.md) and exit");
     app.set_version_flag("--version", std::string("sph_sim ") + sph::kVersion);
@@ -111,6 +117,7 @@ int main(int argc, char** argv) {
         raster.particleMass = sim.particleMass();
         raster.restDensity = scene.fluid.restDensity;
         raster.particleSpacing = scene.particleSpacing;
+        raster.pruneBelow = prune;
 
         if (!quiet)
             std::fprintf(stderr, "sph_sim: %s: %zu fluid and %zu boundary particles, %d frames at %g fps -> %s\n",
