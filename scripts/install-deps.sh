@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages sphvdb needs, only those that are missing.
 # Works as root (minimal Debian: no sudo) and as a user with sudo.
+#   install-deps.sh           what building and the main job need
+#   install-deps.sh --tests   that plus what the test suite needs (Blender, python3-openvdb)
 set -euo pipefail
 
 packages=(
@@ -11,11 +13,15 @@ packages=(
     nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
     # rendering (headless EGL through Mesa, GLFW window under Xvfb, PNG, video)
     libglfw3-dev libegl-dev libgl-dev libgl1-mesa-dri libepoxy-dev libpng-dev ffmpeg xvfb xauth
-    # checks of the VDB files from Python
-    python3 python3-openvdb python3-numpy
-    # DCC checks (tests/dcc): Blender imports and renders the frames headless
-    blender
 )
+if [ "${1:-}" = "--tests" ]; then
+    packages+=(
+        # checks of the VDB files from Python (tests/dcc)
+        python3 python3-openvdb python3-numpy
+        # DCC checks (tests/dcc): Blender imports and renders the frames headless
+        blender
+    )
+fi
 if [ -n "${SPH_EXTRA_PACKAGES:-}" ]; then
     read -r -a extra <<<"$SPH_EXTRA_PACKAGES"
     packages+=("${extra[@]}")
