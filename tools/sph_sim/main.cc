@@ -119,10 +119,15 @@ int main(int argc, char** argv) {
         raster.particleSpacing = scene.particleSpacing;
         raster.pruneBelow = prune;
 
-        if (!quiet)
-            std::fprintf(stderr, "sph_sim: %s: %zu fluid and %zu boundary particles, %d frames at %g fps -> %s\n",
+        if (!quiet) {
+            std::string models;
+            for (const std::string& name : sim.forceNames()) models += " " + name;
+            std::fprintf(stderr, "sph_sim: %s: %zu fluid and %zu boundary particles, %d frames at %g fps -> %s\n"
+                         "sph_sim: forces:%s, pressure/tait (artificial viscosity %g)\n",
                          scenePath.c_str(), sim.fluid().size(), sim.boundary().size(),
-                         scene.time.frames, scene.time.fps, outDir.c_str());
+                         scene.time.frames, scene.time.fps, outDir.c_str(), models.c_str(),
+                         scene.fluid.artificialViscosity);
+        }
         sph::tools::ProgressBar bar(scene.time.frames, !quiet);
         long totalSteps = 0;
         double simSeconds = 0.0;
