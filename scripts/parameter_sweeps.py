@@ -314,7 +314,7 @@ def runOne(tools, work, sweep, value, threads):
     frames = DAM_FRAMES if sweep["kind"] == "dam" else CUBE_FRAMES
     sets = list(sweep["base"]) + [f"{sweep['path']}={value}"]
     cmd = [tools["sim"], scene, "-o", os.path.join(out, "frames"), "--frames", str(frames),
-           "--threads", str(threads), "-q"]
+           "--threads", str(threads), "-q", "--overwrite"]
     for s in sets:
         cmd += ["--set", s]
     shown = f"sph_sim {sweep['scene']} --frames {frames} " + " ".join(f"--set {s}" for s in sets)
@@ -380,7 +380,7 @@ def runProbe(tools, work, probe, index, threads):
     scene = os.path.join(REPO, probe["scene"])
     stem = os.path.splitext(os.path.basename(scene))[0]
     cmd = [tools["sim"], scene, "-o", out, "--frames", str(probe["frames"]),
-           "--threads", str(threads), "-q"]
+           "--threads", str(threads), "-q", "--overwrite"]
     for s in probe["sets"]:
         cmd += ["--set", s]
     shown = (f"sph_sim {probe['scene']} --frames {probe['frames']} "

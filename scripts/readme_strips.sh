@@ -66,7 +66,7 @@ for spec in "${specs[@]}"; do
     for s in $sets; do setArgs+=(--set "$s"); done
     say "$stem: sph_sim scenes/$stem.json --frames $frames ${setArgs[*]}"
     start=$SECONDS
-    "$sim" "$scene" -o "$dir/frames" --frames "$frames" "${setArgs[@]}" -q >"$dir/sim.log" 2>&1 \
+    "$sim" "$scene" -o "$dir/frames" --overwrite --frames "$frames" "${setArgs[@]}" -q >"$dir/sim.log" 2>&1 \
         || die "$stem: sph_sim failed: $(tail -n 3 "$dir/sim.log")"
     simSeconds=$((SECONDS - start))
     vdbs=()

@@ -1,6 +1,7 @@
 # sph::solver: particles, kernels, neighbour search, forces, time stepping, scenes.
 # No OpenVDB here (its headers cost about a minute per translation unit).
 add_library(sph_solver
+    Checkpoint.cc
     NeighborGrid.cc
     Sampling.cc
     Simulation.cc

@@ -6,6 +6,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -72,6 +73,35 @@ Simulation::Simulation(const Scene& scene)
     for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = mBoundary.x[order[i]];
     mBoundary.x.swap(sorted);
     mBoundary.psi.assign(mBoundary.x.size(), mMass);
+    updateDensities();
+}
+
+SimulationState Simulation::state() const {
+    return SimulationState{mFrame, mTime, mFluid.x, mFluid.v, mFluid.id};
+}
+
+void Simulation::restore(const SimulationState& s) {
+    const std::size_t n = mFluid.size();
+    if (s.x.size() != n || s.v.size() != n || s.id.size() != n)
+        throw std::invalid_argument("the state holds " + std::to_string(s.x.size()) +
+                                    " fluid particles, the scene makes " + std::to_string(n));
+    std::vector<char> seen(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (s.id[i] >= n || seen[s.id[i]])
+            throw std::invalid_argument("the state's particle ids are not a permutation");
+        seen[s.id[i]] = 1;
+        if (!s.x[i].allFinite() || !s.v[i].allFinite())
+            throw std::invalid_argument("the state holds non-finite positions or velocities");
+    }
+    if (s.frame < 0 || !(s.time >= 0.0))
+        throw std::invalid_argument("the state's frame or time is negative");
+    mFluid.x = s.x;
+    mFluid.v = s.v;
+    mFluid.id = s.id;
+    mFrame = s.frame;
+    mTime = s.time;
+    // The arrays are already in cell order: the stable counting sort keeps it, and the
+    // neighbours, densities and pressures come out as they were at the end of the frame.
     updateDensities();
 }
 
@@ -200,9 +230,14 @@ void Simulation::resolveCollisions() {
     FluidParticles& f = mFluid;
     const Box& c = mScene.container;
     const std::vector<Shape>& obstacles = mScene.obstacles;
+    // Beyond the outermost layer of wall particles: the fluid went through the wall.
+    const float wall = boundaryLayers(mScene) * mScene.particleSpacing;
+    std::atomic<std::size_t> escaped{0};
     forEachParticle(f.size(), [&](std::size_t i) {
         Vec3& x = f.x[i];
         Vec3& v = f.v[i];
+        if ((x.array() < c.min.array() - wall).any() || (x.array() > c.max.array() + wall).any())
+            escaped.fetch_add(1, std::memory_order_relaxed);
         for (int a = 0; a < 3; ++a) {
             if (x[a] < c.min[a]) { x[a] = c.min[a]; v[a] = std::max(v[a], 0.0f); }
             if (x[a] > c.max[a]) { x[a] = c.max[a]; v[a] = std::min(v[a], 0.0f); }
@@ -233,6 +268,7 @@ void Simulation::resolveCollisions() {
             }
         }
     });
+    mEscaped += escaped.load();
 }
 
 double Simulation::step(double remaining) {
@@ -249,32 +285,48 @@ double Simulation::step(double remaining) {
     return dt;
 }
 
-void Simulation::checkStability(const char* where) const {
+void Simulation::checkStability(const char* where) {
+    // Each check names the frame, the time, how many particles fail it and a remedy.
+    const std::string at = "frame " + std::to_string(mFrame + 1) + ", t = " +
+                           std::to_string(mTime) + " s: ";
+    const std::string hint = "; try a smaller time.timeStepScale or a higher fluid.speedOfSound";
     std::size_t bad = 0;
     for (std::size_t i = 0; i < mFluid.size(); ++i)
         if (!mFluid.x[i].allFinite() || !mFluid.v[i].allFinite() || !std::isfinite(mFluid.rho[i]))
             ++bad;
     std::ostringstream msg;
     if (bad > 0) {
-        msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: " << bad
-            << " particles have non-finite position, velocity or density (" << where
-            << "); try a smaller time.timeStepScale or a higher fluid.speedOfSound";
+        msg << at << bad << " of " << mFluid.size()
+            << " particles have non-finite position, velocity or density (" << where << ")"
+            << hint;
+        throw SimulationError(msg.str());
+    }
+    if (mEscaped > 0) {
+        msg << at << mEscaped << " times a particle passed through every layer of the "
+            << "container's wall particles within one sub-step (" << where
+            << "; put back inside, but the pressure no longer holds the fluid)" << hint;
         throw SimulationError(msg.str());
     }
     float vmax2 = 0.0f;
-    for (const Vec3& v : mFluid.v) vmax2 = std::max(vmax2, v.squaredNorm());
+    std::size_t fast = 0;
     const float cs = mScene.fluid.speedOfSound;
-    if (vmax2 > cs * cs) {
-        msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: a particle moves at "
-            << std::sqrt(vmax2) << " m/s, faster than the speed of sound " << cs << " m/s ("
-            << where << "); the weakly compressible model no longer holds: try a smaller "
-            << "time.timeStepScale or a higher fluid.speedOfSound";
+    for (const Vec3& v : mFluid.v) {
+        vmax2 = std::max(vmax2, v.squaredNorm());
+        fast += v.squaredNorm() > cs * cs;
+    }
+    if (fast > 0) {
+        msg << at << fast << " of " << mFluid.size()
+            << " particles move faster than the speed of sound " << cs << " m/s (the fastest "
+            << std::sqrt(vmax2) << " m/s, " << where
+            << "); the weakly compressible model no longer holds" << hint;
         throw SimulationError(msg.str());
     }
     if (mStepMaxDensityError > 1.0f) {
-        msg << "frame " << mFrame + 1 << ", t = " << mTime << " s: density error "
-            << mStepMaxDensityError * 100.0f << "% exceeds 100% (" << where
-            << "); try a smaller time.timeStepScale or a higher fluid.speedOfSound";
+        const float limit = 2.0f * mScene.fluid.restDensity;
+        std::size_t dense = 0;
+        for (float rho : mFluid.rho) dense += rho > limit;
+        msg << at << "density error " << mStepMaxDensityError * 100.0f << "% exceeds 100% at "
+            << dense << " of " << mFluid.size() << " particles (" << where << ")" << hint;
         throw SimulationError(msg.str());
     }
 }
@@ -293,8 +345,8 @@ FrameStats Simulation::advanceFrame() {
         if (s.substeps % 16 == 0) checkStability("during the frame");
     }
     mTime = target;
-    ++mFrame;
     checkStability("at the end of the frame");
+    ++mFrame;
 
     const float rho0 = mScene.fluid.restDensity;
     double ke = 0.0, err = 0.0;

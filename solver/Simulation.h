@@ -8,6 +8,7 @@
 #include "NeighborGrid.h"
 #include "ParticleSet.h"
 #include "Scene.h"
+#include "SimulationState.h"
 #include "forces/Force.h"
 
 #include <stdexcept>
@@ -54,6 +55,15 @@ public:
     float supportRadius() const { return mKernels.h(); }
     double time() const { return mTime; }
     int frame() const { return mFrame; }
+    /// The state to continue from (see SimulationState.h): restoring it into a Simulation of
+    /// the same scene continues bit-identically.
+    SimulationState state() const;
+
+    /// Continues from @a state, taken from a Simulation of the same scene.
+    /// @throw std::invalid_argument when it cannot belong to this scene (another particle
+    ///        count, ids that are not a permutation, non-finite values).
+    void restore(const SimulationState& state);
+
     /// Names of the active force models, in the order they are applied.
     std::vector<std::string> forceNames() const;
 
@@ -71,7 +81,7 @@ private:
     void computeAccelerations();
     void integrate(double dt);
     void resolveCollisions();
-    void checkStability(const char* where) const;
+    void checkStability(const char* where);
 
     Scene mScene;
     Kernels mKernels;
@@ -89,6 +99,7 @@ private:
     int mFrame = 0;
     float mStepMaxDensityError = 0.0f;
     float mMaxAcceleration = 0.0f;
+    std::size_t mEscaped = 0; ///< particles put back from beyond the wall layers (checked)
 };
 
 } // namespace sph

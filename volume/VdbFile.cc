@@ -6,6 +6,7 @@
 
 #include <openvdb/io/Archive.h>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -76,6 +77,15 @@ std::uint64_t writeVdbAtomically(const std::string& path, const openvdb::GridCPt
         throw;
     } catch (const std::exception& e) {
         fail(std::string("write failed: ") + e.what());
+    }
+    // Flush the data to disk before the rename, so that a crash or power loss right after
+    // cannot leave an empty file under the final name.
+    if (const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+        const bool synced = ::fsync(fd) == 0;
+        const int err = errno;
+        ::close(fd);
+        if (!synced)
+            fail(reason("fsync failed", err));
     }
     std::error_code ec;
     const std::uint64_t bytes = std::filesystem::file_size(tmp, ec);

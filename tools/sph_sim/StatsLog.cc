@@ -1,12 +1,30 @@
 #include "StatsLog.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
 namespace sph::tools {
+
+StatsLog::StatsLog(std::string path, int lastFrame) : mPath(std::move(path)) {
+    std::ifstream in(mPath);
+    if (!in) return; // nothing to continue
+    std::string line;
+    int expected = 1;
+    while (expected <= lastFrame && std::getline(in, line)) {
+        // Lines are written by append() below: {"frame":N,...}
+        const std::string key = "{\"frame\":";
+        if (line.compare(0, key.size(), key) != 0 ||
+            std::strtol(line.c_str() + key.size(), nullptr, 10) != expected)
+            break; // not ours or out of order: keep what came before
+        mLines.push_back(line);
+        ++expected;
+    }
+    if (in.bad()) throw std::runtime_error(mPath + ": cannot read the statistics file");
+}
 
 void StatsLog::append(const FrameStats& s, std::size_t particles, std::uint64_t activeVoxels) {
     std::ostringstream line;

@@ -1,8 +1,11 @@
 /// sph_sim: runs a JSON scene and writes one sparse VDB frame per display frame.
 ///   sph_sim SCENE.json [-o DIR] [--frames N] [--threads N] [--set key.path=value ...]
+///           [--resume [--force] | --overwrite] [--checkpoint-every N]
 #include "Progress.h"
+#include "RunFolder.h"
 #include "StatsLog.h"
 
+#include "solver/Checkpoint.h"
 #include "solver/SceneReader.h"
 #include "solver/Simulation.h"
 #include "volume/FrameWriter.h"
@@ -22,12 +25,6 @@
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string framePath(const fs::path& dir, const std::string& stem, int frame) {
-    char num[16];
-    std::snprintf(num, sizeof num, "_%04d.vdb", frame);
-    return (dir / (stem + num)).string();
-}
 
 sph::volume::ParticleView viewOf(const sph::FluidParticles& f) {
     sph::volume::ParticleView v;
@@ -58,6 +55,24 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     app.add_option("--set", sets, "Override a scene value, e.g. --set fluid.viscosity=0.005")
         ->take_all();
+    bool resume = false, overwrite = false, force = false;
+    int checkpointEvery = 1;
+    auto* resumeFlag = app.add_flag(
+        "--resume", resume,
+        "Continue the run in DIR from its newest valid restart state (frames after it are "
+        "written again); starts from frame 1 when DIR holds nothing of this scene");
+    app.add_flag("--overwrite", overwrite,
+                 "Delete this scene's frames, restart states and statistics in DIR, then run")
+        ->excludes(resumeFlag);
+    app.add_flag("--force", force,
+                 "With --resume: continue even though the scene changed since the state was "
+                 "written")
+        ->needs(resumeFlag);
+    app.add_option("--checkpoint-every", checkpointEvery,
+                   "Write a restart state DIR/<stem>_NNNN.state every N frames (0: never); the "
+                   "newest two are kept")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
     app.add_flag("-q,--quiet", quiet, "No progress bar");
     app.add_flag("--half", writeOptions.half, "Store float grids as 16-bit halves (smaller files)");
     app.add_flag("--no-surface", noSurface,
@@ -107,9 +122,86 @@ int main(int argc, char** argv) {
     const std::string stem = fs::path(scenePath).stem().string();
     try {
         const auto start = std::chrono::steady_clock::now();
-        sph::Simulation sim(scene);
+        sph::Simulation sim(scene); // allocates; nothing is written before this succeeds
         fs::create_directories(outDir);
-        sph::tools::StatsLog stats((fs::path(outDir) / (stem + ".stats.jsonl")).string());
+        const sph::tools::RunLock lock(outDir, stem);
+        sph::tools::RunFolder folder(outDir, stem);
+        folder.removeTemporaries(); // left by a killed run; we hold the lock
+        const std::string sceneJson = sph::checkpointSceneJson(scene);
+
+        int firstFrame = 1;
+        if (overwrite) {
+            if (!folder.empty() && !quiet)
+                std::fprintf(stderr, "sph_sim: --overwrite: deleting %s of %s in %s\n",
+                             folder.describe().c_str(), stem.c_str(), outDir.c_str());
+            folder.removeOutputs();
+        } else if (resume) {
+            bool found = false;
+            const std::vector<int> states = folder.states();
+            for (auto it = states.rbegin(); it != states.rend() && !found; ++it) {
+                sph::Checkpoint c;
+                try {
+                    c = sph::readCheckpoint(folder.statePath(*it));
+                } catch (const sph::CheckpointError& e) {
+                    std::fprintf(stderr, "sph_sim: warning: %s; trying an older state\n", e.what());
+                    continue;
+                }
+                const std::string changes = sph::describeSceneChanges(c.sceneJson, sceneJson);
+                if (!changes.empty() && !force) {
+                    std::fprintf(stderr,
+                                 "sph_sim: %s: the scene changed since %s was written:\n%s"
+                                 "sph_sim: resuming would mix two simulations; --force resumes "
+                                 "anyway, --overwrite starts again\n",
+                                 scenePath.c_str(), folder.statePath(*it).c_str(), changes.c_str());
+                    return 2;
+                }
+                if (c.version != sph::kVersion && !quiet)
+                    std::fprintf(stderr, "sph_sim: warning: %s was written by sphvdb %s, this is "
+                                 "%s: the continuation may differ from an uninterrupted run\n",
+                                 folder.statePath(*it).c_str(), c.version.c_str(), sph::kVersion);
+                if (c.state.frame >= scene.time.frames) {
+                    std::printf("sph_sim: %s: nothing to do, the run in %s is complete (restart "
+                                "state at frame %d of %d)\n", scenePath.c_str(), outDir.c_str(),
+                                c.state.frame, scene.time.frames);
+                    return 0;
+                }
+                try {
+                    sim.restore(c.state);
+                } catch (const std::invalid_argument& e) {
+                    std::fprintf(stderr, "sph_sim: %s: cannot resume from %s: %s\n",
+                                 scenePath.c_str(), folder.statePath(*it).c_str(), e.what());
+                    return 2;
+                }
+                found = true;
+            }
+            if (found) {
+                firstFrame = sim.frame() + 1;
+                const std::vector<int> missing = folder.missingFrames(sim.frame());
+                if (!missing.empty())
+                    std::fprintf(stderr, "sph_sim: warning: %zu frames before the restart state "
+                                 "are missing from %s (the first: %d); they are not written again\n",
+                                 missing.size(), outDir.c_str(), missing.front());
+                folder.removeAfter(sim.frame());
+                if (!quiet)
+                    std::fprintf(stderr, "sph_sim: resuming %s at frame %d (t = %g s)\n",
+                                 stem.c_str(), firstFrame, sim.time());
+            } else if (!folder.empty()) {
+                std::fprintf(stderr, "sph_sim: %s: cannot resume: %s holds %s of %s but no valid "
+                             "restart state; --overwrite starts again\n",
+                             scenePath.c_str(), outDir.c_str(), folder.describe().c_str(),
+                             stem.c_str());
+                return 2;
+            } else if (!quiet) {
+                std::fprintf(stderr, "sph_sim: nothing to resume in %s; starting at frame 1\n",
+                             outDir.c_str());
+            }
+        } else if (!folder.empty()) {
+            std::fprintf(stderr, "sph_sim: %s: %s already holds %s of %s; --resume continues that "
+                         "run, --overwrite deletes it and starts again, -o chooses another folder\n",
+                         scenePath.c_str(), outDir.c_str(), folder.describe().c_str(), stem.c_str());
+            return 2;
+        }
+        sph::tools::StatsLog stats(folder.statsPath(), firstFrame - 1);
 
         sph::volume::RasterSettings raster;
         raster.voxelSize = scene.voxelSize();
@@ -131,7 +223,7 @@ int main(int argc, char** argv) {
         sph::tools::ProgressBar bar(scene.time.frames, !quiet);
         long totalSteps = 0;
         double simSeconds = 0.0;
-        for (int f = 1; f <= scene.time.frames; ++f) {
+        for (int f = firstFrame; f <= scene.time.frames; ++f) {
             const sph::FrameStats s = sim.advanceFrame();
             totalSteps += s.substeps;
             simSeconds += s.wallSeconds;
@@ -140,19 +232,29 @@ int main(int argc, char** argv) {
             meta.time = s.time;
             meta.fps = scene.time.fps;
             meta.sceneName = scene.name;
+            // Frame, statistics, then restart state: a kill between them leaves a state that
+            // is older than the newest frame, and resuming rewrites that frame identically.
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
-                framePath(outDir, stem, s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
+                folder.framePath(s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
             stats.append(s, sim.fluid().size(), written.activeVoxels);
+            if (checkpointEvery > 0 &&
+                (s.frame % checkpointEvery == 0 || s.frame == scene.time.frames)) {
+                sph::writeCheckpoint(folder.statePath(s.frame),
+                                     sph::Checkpoint{sim.state(), sceneJson, sph::kVersion});
+                folder.pruneStates(s.frame, 2);
+            }
             bar.update(f, s.substeps, s.substeps * double(sim.fluid().size()) / s.wallSeconds);
         }
         bar.finish();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double simulated = sim.time() - (firstFrame - 1) / scene.time.fps;
         std::printf("sph_sim: %d frames (%.3f s simulated) in %s: %ld sub-steps, %.2fM fluid "
                     "particle-steps/s, %.1f wall s per simulated s; frames in %s\n",
-                    scene.time.frames, sim.time(), sph::tools::ProgressBar::formatSeconds(wall).c_str(),
-                    totalSteps, totalSteps * double(sim.fluid().size()) / simSeconds * 1e-6,
-                    wall / sim.time(), outDir.c_str());
+                    scene.time.frames - firstFrame + 1, simulated,
+                    sph::tools::ProgressBar::formatSeconds(wall).c_str(), totalSteps,
+                    totalSteps * double(sim.fluid().size()) / simSeconds * 1e-6,
+                    wall / simulated, outDir.c_str());
     } catch (const sph::SimulationError& e) {
         std::fprintf(stderr, "\nsph_sim: %s: simulation unstable: %s\n", scenePath.c_str(), e.what());
         return 3;

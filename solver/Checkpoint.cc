@@ -1,0 +1,266 @@
+/// @file Checkpoint.cc
+/// Layout (little-endian, as written on x86-64 and aarch64):
+///   0  char[8]  "SPHSTATE"
+///   8  u32      format version (kCheckpointFormatVersion)
+///  12  u32      0 (reserved)
+///  16  u64      total file size in bytes, checksum included
+///  24  i32      frames completed
+///  28  u32      length V of the version string
+///  32  f64      simulated time, s
+///  40  u64      particle count N
+///  48  u32      length S of the scene JSON
+///  52  u32      0 (reserved)
+///  56  V bytes version, S bytes scene JSON, N x 3 f32 positions, N x 3 f32 velocities,
+///      N u32 ids
+/// end  u64      FNV-1a 64 of every byte before it
+
+#include "Checkpoint.h"
+
+#include "SceneReader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+namespace sph {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'P', 'H', 'S', 'T', 'A', 'T', 'E'};
+constexpr std::size_t kHeaderBytes = 56;
+
+std::uint64_t fnv1a(const unsigned char* data, std::size_t n) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (std::size_t i = 0; i < n; ++i) {
+        h ^= data[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+template <typename T> void put(std::vector<unsigned char>& out, const T& value) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&value);
+    out.insert(out.end(), p, p + sizeof(T));
+}
+
+void putBytes(std::vector<unsigned char>& out, const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    out.insert(out.end(), p, p + n);
+}
+
+template <typename T> T get(const std::vector<unsigned char>& in, std::size_t offset) {
+    T value;
+    std::memcpy(&value, in.data() + offset, sizeof(T));
+    return value;
+}
+
+std::string errnoText(const char* what) {
+    return std::string(what) + ": " + std::strerror(errno);
+}
+
+/// Writes all of @a bytes to @a fd, retrying short writes.
+bool writeAll(int fd, const unsigned char* bytes, std::size_t n) {
+    while (n > 0) {
+        const ssize_t w = ::write(fd, bytes, n);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            return false;
+        }
+        bytes += w;
+        n -= static_cast<std::size_t>(w);
+    }
+    return true;
+}
+
+} // namespace
+
+std::string checkpointSceneJson(const Scene& scene) {
+    nlohmann::json j = nlohmann::json::parse(sceneToJsonText(scene));
+    j.erase("description");
+    if (j.contains("time")) j["time"].erase("frames");
+    return j.dump(1);
+}
+
+std::string describeSceneChanges(const std::string& before, const std::string& after) {
+    nlohmann::json a, b;
+    try {
+        a = nlohmann::json::parse(before);
+        b = nlohmann::json::parse(after);
+    } catch (const nlohmann::json::exception&) {
+        return before == after ? "" : "(the stored scene cannot be parsed)\n";
+    }
+    // Scene values are floats: show them with float precision, not as the doubles they became.
+    auto shown = [](const nlohmann::json& v) {
+        auto one = [](const nlohmann::json& x) {
+            if (!x.is_number_float()) return x.dump();
+            std::ostringstream s;
+            s.precision(7);
+            s << x.get<double>();
+            return s.str();
+        };
+        if (!v.is_array()) return one(v);
+        std::string text = "[";
+        for (std::size_t i = 0; i < v.size(); ++i) text += (i ? ", " : "") + one(v[i]);
+        return text + "]";
+    };
+    std::ostringstream out;
+    for (const nlohmann::json& op : nlohmann::json::diff(a, b)) {
+        const nlohmann::json::json_pointer ptr(op.at("path").get<std::string>());
+        const std::string was = a.contains(ptr) ? shown(a.at(ptr)) : "(absent)";
+        const std::string now = b.contains(ptr) ? shown(b.at(ptr)) : "(absent)";
+        out << "  " << ptr.to_string() << ": " << was << " -> " << now << "\n";
+    }
+    return out.str();
+}
+
+void writeCheckpoint(const std::string& path, const Checkpoint& c) {
+    const SimulationState& s = c.state;
+    const std::size_t n = s.x.size();
+    if (s.v.size() != n || s.id.size() != n)
+        throw CheckpointError(path + ": cannot write restart state: inconsistent particle arrays");
+    std::vector<unsigned char> out;
+    const std::uint64_t total =
+        kHeaderBytes + c.version.size() + c.sceneJson.size() + n * (3 * 4 + 3 * 4 + 4) + 8;
+    out.reserve(total);
+    putBytes(out, kMagic, sizeof kMagic);
+    put<std::uint32_t>(out, kCheckpointFormatVersion);
+    put<std::uint32_t>(out, 0);
+    put<std::uint64_t>(out, total);
+    put<std::int32_t>(out, s.frame);
+    put<std::uint32_t>(out, static_cast<std::uint32_t>(c.version.size()));
+    put<double>(out, s.time);
+    put<std::uint64_t>(out, n);
+    put<std::uint32_t>(out, static_cast<std::uint32_t>(c.sceneJson.size()));
+    put<std::uint32_t>(out, 0);
+    putBytes(out, c.version.data(), c.version.size());
+    putBytes(out, c.sceneJson.data(), c.sceneJson.size());
+    for (const Vec3& x : s.x) putBytes(out, x.data(), 12);
+    for (const Vec3& v : s.v) putBytes(out, v.data(), 12);
+    putBytes(out, s.id.data(), n * 4);
+    put<std::uint64_t>(out, fnv1a(out.data(), out.size()));
+
+    const std::string tmp = path + ".tmp." + std::to_string(long(::getpid()));
+    auto fail = [&](const std::string& why) {
+        std::remove(tmp.c_str());
+        throw CheckpointError(path + ": cannot write restart state: " + why);
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) fail(errnoText("cannot create the temporary file"));
+    if (!writeAll(fd, out.data(), out.size())) {
+        const std::string why = errnoText("write failed");
+        ::close(fd);
+        fail(why);
+    }
+    if (::fsync(fd) != 0) {
+        const std::string why = errnoText("fsync failed");
+        ::close(fd);
+        fail(why);
+    }
+    if (::close(fd) != 0) fail(errnoText("closing the file failed"));
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        fail(errnoText("cannot rename the temporary file into place"));
+    // Make the rename itself durable (a reboot right after must not lose it).
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        ::fsync(dfd);
+        ::close(dfd);
+    }
+}
+
+Checkpoint readCheckpoint(const std::string& path) {
+    auto bad = [&](const std::string& why) -> CheckpointError {
+        return CheckpointError(path + ": " + why);
+    };
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw bad(errnoText("cannot open the restart state"));
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(fd);
+        throw bad("not a regular file");
+    }
+    const std::uint64_t size = static_cast<std::uint64_t>(st.st_size);
+    if (size < kHeaderBytes + 8) {
+        ::close(fd);
+        throw bad("not a sphvdb restart state (" + std::to_string(size) + " bytes, too short)");
+    }
+    // Check the header before reading the rest, so a corrupt size cannot make us allocate.
+    std::vector<unsigned char> in(kHeaderBytes);
+    auto readAt = [&](std::size_t offset, std::size_t n) {
+        std::size_t done = 0;
+        while (done < n) {
+            const ssize_t r = ::pread(fd, in.data() + offset + done, n - done,
+                                      static_cast<off_t>(offset + done));
+            if (r < 0 && errno == EINTR) continue;
+            if (r <= 0) return false;
+            done += static_cast<std::size_t>(r);
+        }
+        return true;
+    };
+    if (!readAt(0, kHeaderBytes)) {
+        ::close(fd);
+        throw bad(errnoText("cannot read the restart state"));
+    }
+    if (std::memcmp(in.data(), kMagic, sizeof kMagic) != 0) {
+        ::close(fd);
+        throw bad("not a sphvdb restart state (wrong magic bytes)");
+    }
+    const auto format = get<std::uint32_t>(in, 8);
+    if (format != kCheckpointFormatVersion) {
+        ::close(fd);
+        throw bad("restart state format version " + std::to_string(format) +
+                  ", this build reads version " + std::to_string(kCheckpointFormatVersion));
+    }
+    const auto total = get<std::uint64_t>(in, 16);
+    if (total != size) {
+        ::close(fd);
+        throw bad("truncated or extended restart state: the header says " +
+                  std::to_string(total) + " bytes, the file has " + std::to_string(size));
+    }
+    const auto frame = get<std::int32_t>(in, 24);
+    const auto versionLength = get<std::uint32_t>(in, 28);
+    const auto time = get<double>(in, 32);
+    const auto n = get<std::uint64_t>(in, 40);
+    const auto sceneLength = get<std::uint32_t>(in, 48);
+    const std::uint64_t expected =
+        kHeaderBytes + std::uint64_t(versionLength) + sceneLength + n * 28 + 8;
+    if (n > (size / 28) || expected != size) {
+        ::close(fd);
+        throw bad("corrupt restart state: its lengths do not add up to the file size");
+    }
+    in.resize(size);
+    const bool ok = readAt(kHeaderBytes, size - kHeaderBytes);
+    ::close(fd);
+    if (!ok) throw bad(errnoText("cannot read the restart state"));
+    if (fnv1a(in.data(), size - 8) != get<std::uint64_t>(in, size - 8))
+        throw bad("corrupt restart state: checksum mismatch");
+
+    Checkpoint c;
+    std::size_t at = kHeaderBytes;
+    c.version.assign(reinterpret_cast<const char*>(in.data() + at), versionLength);
+    at += versionLength;
+    c.sceneJson.assign(reinterpret_cast<const char*>(in.data() + at), sceneLength);
+    at += sceneLength;
+    SimulationState& s = c.state;
+    s.frame = frame;
+    s.time = time;
+    s.x.resize(n);
+    s.v.resize(n);
+    s.id.resize(n);
+    for (std::size_t i = 0; i < n; ++i, at += 12) std::memcpy(s.x[i].data(), in.data() + at, 12);
+    for (std::size_t i = 0; i < n; ++i, at += 12) std::memcpy(s.v[i].data(), in.data() + at, 12);
+    std::memcpy(s.id.data(), in.data() + at, n * 4);
+    if (frame < 0 || !std::isfinite(time) || time < 0.0)
+        throw bad("corrupt restart state: frame " + std::to_string(frame) + ", time " +
+                  std::to_string(time));
+    return c;
+}
+
+} // namespace sph

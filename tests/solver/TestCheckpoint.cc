@@ -1,0 +1,205 @@
+// Restart states (solver/Checkpoint.h, Simulation::state/restore): a restored simulation
+// continues bit-identically, the file round-trips exactly, and every kind of damage is
+// reported naming the file.
+
+#include "solver/Checkpoint.h"
+#include "solver/Simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace sph;
+namespace fs = std::filesystem;
+
+namespace {
+
+Scene smallScene() {
+    Scene s;
+    s.name = "small";
+    s.particleSpacing = 0.02f;
+    s.container = Box{Vec3(0, 0, 0), Vec3(0.4f, 0.3f, 0.2f)};
+    FluidBlock b;
+    b.shape.box = Box{Vec3(0, 0, 0), Vec3(0.16f, 0.24f, 0.16f)};
+    s.fluidBlocks.push_back(b);
+    s.fluid.surfaceTensionModel = SurfaceTensionModel::Akinci2013;
+    s.fluid.surfaceTension = 0.5f;
+    return s;
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path p = fs::temp_directory_path() /
+                       ("sph_checkpoint_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+std::string bytesOf(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void writeBytes(const fs::path& p, const std::string& b) {
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << b;
+}
+
+bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+std::string errorOf(const fs::path& p) {
+    try {
+        readCheckpoint(p.string());
+    } catch (const CheckpointError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+TEST(Checkpoint, RestoredSimulationContinuesBitIdentically) {
+    Simulation straight(smallScene());
+    for (int f = 0; f < 6; ++f) straight.advanceFrame();
+
+    Simulation first(smallScene());
+    for (int f = 0; f < 3; ++f) first.advanceFrame();
+    const fs::path dir = scratch("continue");
+    const std::string path = (dir / "s.state").string();
+    writeCheckpoint(path, Checkpoint{first.state(), checkpointSceneJson(first.scene()), "test"});
+
+    Simulation resumed(smallScene());
+    resumed.restore(readCheckpoint(path).state);
+    EXPECT_EQ(resumed.frame(), 3);
+    EXPECT_EQ(resumed.time(), first.time());
+    // The recomputed densities are those the first run ended its frame with.
+    ASSERT_EQ(resumed.fluid().rho, first.fluid().rho);
+    for (int f = 0; f < 3; ++f) resumed.advanceFrame();
+    EXPECT_EQ(resumed.time(), straight.time());
+    EXPECT_EQ(resumed.fluid().id, straight.fluid().id);
+    EXPECT_TRUE(sameBits(resumed.fluid().x, straight.fluid().x));
+    EXPECT_TRUE(sameBits(resumed.fluid().v, straight.fluid().v));
+    EXPECT_EQ(resumed.fluid().rho, straight.fluid().rho);
+    fs::remove_all(dir);
+}
+
+TEST(Checkpoint, FileRoundTripsExactly) {
+    Simulation sim(smallScene());
+    sim.advanceFrame();
+    const fs::path dir = scratch("roundtrip");
+    const std::string path = (dir / "s.state").string();
+    const Checkpoint c{sim.state(), checkpointSceneJson(sim.scene()), "1.2.3"};
+    writeCheckpoint(path, c);
+    const Checkpoint back = readCheckpoint(path);
+    EXPECT_EQ(back.version, "1.2.3");
+    EXPECT_EQ(back.sceneJson, c.sceneJson);
+    EXPECT_EQ(back.state.frame, 1);
+    EXPECT_EQ(back.state.time, sim.time());
+    EXPECT_TRUE(sameBits(back.state.x, c.state.x));
+    EXPECT_TRUE(sameBits(back.state.v, c.state.v));
+    EXPECT_EQ(back.state.id, c.state.id);
+    // Size: 56-byte header, strings, 28 bytes a particle, 8-byte checksum.
+    EXPECT_EQ(fs::file_size(path), 56 + 5 + c.sceneJson.size() + 28 * c.state.x.size() + 8);
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename(), "s.state"); // no temporary left
+    fs::remove_all(dir);
+}
+
+TEST(Checkpoint, DamageIsReportedNamingTheFile) {
+    Simulation sim(smallScene());
+    const fs::path dir = scratch("damage");
+    const fs::path good = dir / "good.state";
+    writeCheckpoint(good.string(), Checkpoint{sim.state(), checkpointSceneJson(sim.scene()), "v"});
+    const std::string bytes = bytesOf(good);
+    const fs::path bad = dir / "bad.state";
+    auto expectError = [&](const std::string& content, const std::string& message) {
+        writeBytes(bad, content);
+        const std::string what = errorOf(bad);
+        EXPECT_EQ(what.rfind(bad.string() + ": ", 0), 0u) << what;
+        EXPECT_NE(what.find(message), std::string::npos) << what;
+    };
+    expectError("", "too short");
+    expectError(bytes.substr(0, 40), "too short");
+    expectError(bytes.substr(0, bytes.size() - 1), "truncated");
+    expectError(bytes.substr(0, bytes.size() / 2), "truncated");
+    expectError(bytes + "x", "extended");
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 0x01;
+    expectError(flipped, "checksum mismatch");
+    std::string magic = bytes;
+    magic[0] = 'X';
+    expectError(magic, "not a sphvdb restart state");
+    std::string version = bytes;
+    version[8] = 9;
+    expectError(version, "format version 9, this build reads version 1");
+    std::string count = bytes;
+    count[47] = 0x40; // an absurd particle count must not be allocated
+    expectError(count, "do not add up");
+    std::string zeroed = bytes;
+    std::fill(zeroed.begin() + 60, zeroed.begin() + 200, '\0');
+    expectError(zeroed, "checksum mismatch");
+    EXPECT_NE(errorOf(dir / "missing.state").find("No such file"), std::string::npos);
+    EXPECT_NE(errorOf(dir).find("not a regular file"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST(Checkpoint, WriteFailureLeavesTheOldFileAndNoTemporary) {
+    Simulation sim(smallScene());
+    const fs::path dir = scratch("fail");
+    const std::string path = (dir / "s.state").string();
+    const Checkpoint c{sim.state(), checkpointSceneJson(sim.scene()), "v"};
+    writeCheckpoint(path, c);
+    const std::string before = bytesOf(path);
+    // The temporary name resolves to /dev/full: every write fails with ENOSPC.
+    ASSERT_TRUE(fs::exists("/dev/full"));
+    fs::create_symlink("/dev/full", path + ".tmp." + std::to_string(::getpid()));
+    try {
+        writeCheckpoint(path, c);
+        ADD_FAILURE() << "writing to a full disk did not fail";
+    } catch (const CheckpointError& e) {
+        EXPECT_NE(std::string(e.what()).find(path + ": cannot write restart state"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(bytesOf(path), before);
+    EXPECT_FALSE(fs::exists(path + ".tmp." + std::to_string(::getpid())));
+    fs::remove_all(dir);
+}
+
+TEST(Checkpoint, AStateOfAnotherSceneIsRejected) {
+    Simulation sim(smallScene());
+    SimulationState s = sim.state();
+    Scene other = smallScene();
+    other.fluidBlocks[0].shape.box.max = Vec3(0.2f, 0.24f, 0.16f);
+    Simulation bigger(other);
+    EXPECT_THROW(bigger.restore(s), std::invalid_argument);
+    s.id[0] = s.id[1];
+    EXPECT_THROW(sim.restore(s), std::invalid_argument);
+    s = sim.state();
+    s.v[3].x() = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_THROW(sim.restore(s), std::invalid_argument);
+}
+
+TEST(Checkpoint, SceneChangesAreListedByKey) {
+    Scene a = smallScene(), b = smallScene();
+    b.fluid.viscosity = 0.02f;
+    b.gravity = Vec3(0, -1.62f, 0);
+    b.time.frames = 500;          // more frames: the same simulation
+    b.description = "other words"; // likewise
+    const std::string changes =
+        describeSceneChanges(checkpointSceneJson(a), checkpointSceneJson(b));
+    EXPECT_NE(changes.find("/fluid/viscosity: 0.01 -> 0.02"), std::string::npos) << changes;
+    EXPECT_NE(changes.find("-1.62"), std::string::npos) << changes;
+    EXPECT_EQ(changes.find("frames"), std::string::npos) << changes;
+    EXPECT_EQ(changes.find("description"), std::string::npos) << changes;
+    b = smallScene();
+    b.time.frames = 7;
+    EXPECT_EQ(describeSceneChanges(checkpointSceneJson(a), checkpointSceneJson(b)), "");
+}

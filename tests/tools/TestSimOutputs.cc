@@ -1,0 +1,170 @@
+// sph_sim's output folder: never two runs mixed (refuse, --overwrite, a lock), a full disk or
+// a read-only folder stops the run with a clear error and loses nothing, and an unstable
+// scene stops with the check that failed while the last good frame and state stay usable.
+
+#include "SimTestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+using namespace sph::test;
+
+namespace {
+
+std::string shellQuote(const std::string& s) { return "'" + s + "'"; }
+
+/// Runs `in_small_tmpfs.sh SIZE MOUNT RESULT SETUP -- sph_sim ARGS` and returns its exit
+/// status; sph_sim's stderr goes to RESULT/../stderr.txt.
+int runInTmpfs(const std::string& size, const fs::path& mount, const fs::path& result,
+               const fs::path& setup, const std::string& simArgs, std::string* err) {
+    const fs::path errFile = result.parent_path() / "stderr.txt";
+    const std::string cmd = std::string("sh ") + SPH_TOOLS_TEST_DIR + "/in_small_tmpfs.sh " + size +
+                            " " + shellQuote(mount.string()) + " " + shellQuote(result.string()) +
+                            " " + shellQuote(setup.string()) + " -- " + shellQuote(SPH_SIM_EXE) +
+                            " " + simArgs + " 2>" + shellQuote(errFile.string());
+    const int status = std::system(cmd.c_str());
+    *err = slurp(errFile);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+} // namespace
+
+TEST(SimOutputs, ARunOverAnExistingRunIsRefusedUntouched) {
+    const fs::path dir = scratchDir("refuse");
+    const fs::path scene = writeSmallScene(dir, "small", 3);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q"}).exitCode, 0);
+    const auto before = listFiles(out);
+    const std::string frame2 = slurp(out / "small_0002.vdb");
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("already holds frames 1-3, restart states 2-3, small.stats.jsonl of small"),
+              std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--resume"), std::string::npos);
+    EXPECT_NE(r.err.find("--overwrite"), std::string::npos);
+    EXPECT_EQ(listFiles(out), before);
+    EXPECT_EQ(slurp(out / "small_0002.vdb"), frame2);
+    // Another scene's outputs in the same folder are not this run's business.
+    const fs::path other = writeSmallScene(dir, "small_other", 2);
+    EXPECT_EQ(runSim({other.string(), "-o", out.string(), "-q"}).exitCode, 0);
+}
+
+TEST(SimOutputs, OverwriteStartsAgainWithoutLeftovers) {
+    const fs::path dir = scratchDir("overwrite");
+    const fs::path scene = writeSmallScene(dir, "small", 4);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q"}).exitCode, 0);
+    // A shorter run with --overwrite leaves no frame of the longer one behind.
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--overwrite", "--frames", "2"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(listFiles(out), (std::vector<std::string>{".small.lock", "small.stats.jsonl",
+                                                        "small_0001.state", "small_0001.vdb",
+                                                        "small_0002.state", "small_0002.vdb"}));
+    EXPECT_NE(runSim({scene.string(), "-o", out.string(), "--resume", "--overwrite"}).exitCode, 0);
+}
+
+TEST(SimOutputs, TwoRunsCannotWriteOneFolderAtOnce) {
+    const fs::path dir = scratchDir("lock");
+    const fs::path scene = writeSmallScene(dir, "small", 400);
+    const fs::path out = dir / "out";
+    const pid_t first = startSim({scene.string(), "-o", out.string(), "-q"});
+    // Wait until the first run holds the lock (its first frame exists).
+    for (int i = 0; i < 200 && !fs::exists(out / "small_0001.vdb"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    const SimRun second = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
+    ::kill(first, SIGKILL);
+    ::waitpid(first, nullptr, 0);
+    EXPECT_EQ(second.exitCode, 1);
+    EXPECT_NE(second.err.find("another sph_sim is writing small there"), std::string::npos)
+        << second.err;
+}
+
+TEST(SimOutputs, AFullDiskStopsTheRunAndLosesNothing) {
+    const fs::path dir = scratchDir("full");
+    const fs::path scene = writeSmallScene(dir, "small", 40);
+    const fs::path setup = dir / "setup", result = dir / "result";
+    fs::create_directories(setup);
+    fs::copy(scene, setup / "small.json");
+    std::string err;
+    // 1.5 MB holds a few frames of this scene (with their states), not forty.
+    const int status = runInTmpfs("1500k", dir / "mnt", result, setup,
+                                  shellQuote((dir / "mnt/small.json").string()) + " -q --no-surface -o " +
+                                      shellQuote((dir / "mnt/out").string()),
+                                  &err);
+    EXPECT_EQ(status, 1) << err;
+    EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
+    EXPECT_NE(err.find("/out/small_00"), std::string::npos) << err; // names the file
+    const fs::path out = result / "out";
+    const auto files = listFiles(out);
+    for (const std::string& name : files) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+    ASSERT_TRUE(fs::exists(out / "small_0001.vdb"));
+    ASSERT_FALSE(fs::exists(out / "small_0040.vdb"));
+    // What was written is whole: resuming elsewhere from it finishes the run, and its frames
+    // equal an uninterrupted run's.
+    const fs::path resumed = dir / "resumed";
+    fs::copy(out, resumed);
+    const SimRun r = runSim({scene.string(), "-o", resumed.string(), "-q", "--no-surface", "--resume", "--frames", "12"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const fs::path ref = dir / "ref";
+    ASSERT_EQ(runSim({scene.string(), "-o", ref.string(), "-q", "--no-surface", "--frames", "12"}).exitCode, 0);
+    for (int f = 1; f <= 12; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "small_%04d.vdb", f);
+        EXPECT_EQ(compareVdbFiles(ref / name, resumed / name), "") << name;
+    }
+}
+
+TEST(SimOutputs, AReadOnlyFolderIsAClearErrorAndLosesNothing) {
+    const fs::path dir = scratchDir("readonly");
+    const fs::path scene = writeSmallScene(dir, "small", 6);
+    const fs::path setup = dir / "setup", result = dir / "result";
+    fs::create_directories(setup);
+    fs::copy(scene, setup / "small.json");
+    ASSERT_EQ(runSim({scene.string(), "-o", (setup / "out").string(), "-q", "--frames", "3"}).exitCode, 0);
+    const auto before = listFiles(setup / "out");
+    std::string err;
+    const int status = runInTmpfs("ro", dir / "mnt", result, setup,
+                                  shellQuote((dir / "mnt/small.json").string()) + " -q --resume -o " +
+                                      shellQuote((dir / "mnt/out").string()),
+                                  &err);
+    EXPECT_EQ(status, 1) << err;
+    EXPECT_NE(err.find("Read-only file system"), std::string::npos) << err;
+    EXPECT_NE(err.find("/mnt/out"), std::string::npos) << err;
+    EXPECT_EQ(listFiles(result / "out"), before);
+    for (const std::string& name : before)
+        EXPECT_EQ(slurp(result / "out" / name), slurp(setup / "out" / name)) << name;
+}
+
+TEST(SimOutputs, AnUnstableSceneStopsWithTheCheckAndKeepsTheLastGoodFrame) {
+    const fs::path dir = scratchDir("unstable");
+    const fs::path scene = writeSmallScene(dir, "small", 30);
+    const fs::path out = dir / "out";
+    // A speed of sound below the free-fall speed the column reaches (2 m/s): the weakly
+    // compressible model breaks down after a few frames (measured: in frame 5).
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--set",
+                          "fluid.speedOfSound=1"});
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    EXPECT_NE(r.err.find("simulation unstable: frame "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(" s: "), std::string::npos) << r.err;              // the time
+    EXPECT_NE(r.err.find("particles"), std::string::npos) << r.err;         // how many
+    EXPECT_NE(r.err.find("try a smaller time.timeStepScale"), std::string::npos) << r.err;
+    const auto files = listFiles(out);
+    ASSERT_FALSE(files.empty());
+    // The last frame written has its restart state, from which a resume picks up.
+    {
+        int lastFrame = 0, lastState = 0;
+        for (const std::string& f : files) {
+            if (f.size() == 14 && f.rfind(".vdb") == 10) lastFrame = std::max(lastFrame, std::atoi(f.c_str() + 6));
+            if (f.size() == 16 && f.rfind(".state") == 10) lastState = std::max(lastState, std::atoi(f.c_str() + 6));
+        }
+        EXPECT_GT(lastFrame, 0);
+        EXPECT_EQ(lastState, lastFrame);
+        EXPECT_LT(lastFrame, 30);
+    }
+}

@@ -1,0 +1,191 @@
+// sph_sim --resume: a run killed with kill -9 at arbitrary moments and resumed each time
+// produces frames bit-identical to an uninterrupted run (tools/sph_sim/main.cc, RunFolder,
+// solver/Checkpoint).
+
+#include "SimTestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <random>
+#include <thread>
+
+using namespace sph::test;
+
+namespace {
+
+constexpr int kFrames = 12;
+
+/// The uninterrupted reference run with every grid (the kill test) or without the `surface`
+/// level set (the slowest grid; the other tests, to keep them quick), made once.
+const fs::path& referenceRun(bool surface = false) {
+    static fs::path made[2];
+    fs::path& dir = made[surface];
+    if (dir.empty()) {
+        const fs::path d = scratchDir(surface ? "reference_surface" : "reference");
+        const fs::path scene = writeSmallScene(d, "small", kFrames);
+        std::vector<std::string> args = {scene.string(), "-o", (d / "out").string(), "-q",
+                                         "--threads", "2"};
+        if (!surface) args.push_back("--no-surface");
+        const SimRun r = runSim(args);
+        if (r.exitCode != 0) ADD_FAILURE() << "reference run failed: " << r.err;
+        dir = d / "out";
+    }
+    return dir;
+}
+
+std::string frameName(int f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "small_%04d.vdb", f);
+    return name;
+}
+
+void expectSameFrames(const fs::path& run, int from, int to, bool surface = false) {
+    for (int f = from; f <= to; ++f)
+        EXPECT_EQ(compareVdbFiles(referenceRun(surface) / frameName(f), run / frameName(f)), "")
+            << "frame " << f;
+}
+
+std::vector<int> statsFrames(const fs::path& file) {
+    std::vector<int> frames;
+    std::istringstream in(slurp(file));
+    std::string line;
+    while (std::getline(in, line)) frames.push_back(std::atoi(line.c_str() + 9)); // {"frame":N
+    return frames;
+}
+
+} // namespace
+
+TEST(SimResume, KilledAtRandomMomentsAndResumedMatchesAnUninterruptedRun) {
+    const fs::path& ref = referenceRun(true);
+    ASSERT_TRUE(fs::exists(ref / frameName(kFrames)));
+    // How long an uninterrupted run takes, to spread the kills over it.
+    const fs::path timing = scratchDir("timing");
+    const fs::path timingScene = writeSmallScene(timing, "small", kFrames);
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(runSim({timingScene.string(), "-o", (timing / "out").string(), "-q"}).exitCode, 0);
+    const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    const fs::path dir = scratchDir("killed");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    std::mt19937 rng(20261215);
+    std::uniform_real_distribution<double> when(0.05 * full, 0.6 * full);
+    int kills = 0, attempts = 0;
+    bool finished = false;
+    while (!finished && attempts < 60) {
+        ++attempts;
+        // Alternate the thread count: the frames must not depend on it either.
+        const std::string threads = attempts % 2 ? "1" : "2";
+        const pid_t pid = startSim({scene.string(), "-o", out.string(), "-q", "--resume",
+                                    "--threads", threads});
+        std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+        int status = 0;
+        if (::waitpid(pid, &status, WNOHANG) == pid) {
+            ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+            finished = true;
+            break;
+        }
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        if (WIFSIGNALED(status)) {
+            ++kills;
+        } else {
+            ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+            finished = true;
+        }
+    }
+    if (!finished) {
+        const SimRun last = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
+        ASSERT_EQ(last.exitCode, 0) << last.err;
+    }
+    EXPECT_GE(kills, 3) << "the run was hardly interrupted; the test proves little";
+    std::printf("killed %d times in %d starts\n", kills, attempts);
+    expectSameFrames(out, 1, kFrames, true);
+    EXPECT_EQ(statsFrames(out / "small.stats.jsonl"),
+              statsFrames(ref / "small.stats.jsonl")); // frames 1..N once each, in order
+    // No temporaries of the killed runs are left, and only the newest two states are kept.
+    for (const std::string& name : listFiles(out)) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+    EXPECT_TRUE(fs::exists(out / "small_0012.state"));
+    EXPECT_TRUE(fs::exists(out / "small_0011.state"));
+    EXPECT_FALSE(fs::exists(out / "small_0010.state"));
+
+    // Resuming a complete run does nothing and says so.
+    const SimRun again = runSim({scene.string(), "-o", out.string(), "--resume"});
+    EXPECT_EQ(again.exitCode, 0);
+    EXPECT_NE(again.out.find("nothing to do"), std::string::npos) << again.out;
+}
+
+TEST(SimResume, ExtendingARunWithMoreFramesContinuesIt) {
+    const fs::path dir = scratchDir("extend");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--frames", "6"}).exitCode, 0);
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    expectSameFrames(out, 1, kFrames);
+}
+
+TEST(SimResume, ACorruptNewestStateFallsBackToTheOlderOne) {
+    const fs::path dir = scratchDir("corrupt");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--frames", "6"}).exitCode, 0);
+    {   // flip one bit in the middle of the newest state
+        const fs::path state = out / "small_0006.state";
+        std::string bytes = slurp(state);
+        ASSERT_GT(bytes.size(), 1000u);
+        bytes[bytes.size() / 2] ^= 0x10;
+        std::ofstream(state, std::ios::binary | std::ios::trunc) << bytes;
+    }
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("small_0006.state: corrupt restart state: checksum mismatch"),
+              std::string::npos) << r.err;
+    expectSameFrames(out, 1, kFrames);
+}
+
+TEST(SimResume, NoValidStateIsRefusedAndNothingIsDeleted) {
+    const fs::path dir = scratchDir("nostate");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--frames", "3",
+                      "--checkpoint-every", "0"}).exitCode, 0);
+    const auto before = listFiles(out);
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("no valid restart state"), std::string::npos) << r.err;
+    EXPECT_EQ(listFiles(out), before);
+}
+
+TEST(SimResume, AChangedSceneIsRefusedUnlessForced) {
+    const fs::path dir = scratchDir("changed");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--frames", "3"}).exitCode, 0);
+    const auto before = listFiles(out);
+    const std::string frame3 = slurp(out / "small_0003.vdb");
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--set",
+                          "fluid.viscosity=0.02"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("the scene changed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("/fluid/viscosity: 0.01"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("-> 0.02"), std::string::npos) << r.err;
+    EXPECT_EQ(listFiles(out), before);
+    EXPECT_EQ(slurp(out / "small_0003.vdb"), frame3);
+    // A description change or more frames is not a change of the simulation.
+    const SimRun more = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--frames",
+                             "4", "--set", "description=\"another text\""});
+    EXPECT_EQ(more.exitCode, 0) << more.err;
+    // Forced: continues from frame 5 with the new viscosity.
+    const SimRun forced = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--force",
+                               "--frames", "5", "--set", "fluid.viscosity=0.02"});
+    EXPECT_EQ(forced.exitCode, 0) << forced.err;
+    EXPECT_TRUE(fs::exists(out / "small_0005.vdb"));
+}

@@ -1,0 +1,161 @@
+#include "RunFolder.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace sph::tools {
+namespace {
+
+/// The number N of "<stem>_N<suffix>" (N at least four digits), or -1.
+int numberOf(const std::string& name, const std::string& stem, const std::string& suffix) {
+    const std::string prefix = stem + "_";
+    if (name.size() < prefix.size() + 4 + suffix.size()) return -1;
+    if (name.compare(0, prefix.size(), prefix) != 0) return -1;
+    if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return -1;
+    const std::string digits =
+        name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(),
+                                          [](unsigned char c) { return std::isdigit(c); }))
+        return -1;
+    return std::stoi(digits);
+}
+
+std::string numbered(const fs::path& dir, const std::string& stem, int n, const char* suffix) {
+    char num[32];
+    std::snprintf(num, sizeof num, "_%04d%s", n, suffix);
+    return (dir / (stem + num)).string();
+}
+
+std::string ranges(const std::vector<int>& v) {
+    std::string out;
+    for (std::size_t i = 0; i < v.size();) {
+        std::size_t j = i;
+        while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
+        if (!out.empty()) out += ",";
+        out += std::to_string(v[i]);
+        if (j > i) out += "-" + std::to_string(v[j]);
+        i = j + 1;
+    }
+    return out;
+}
+
+void removeFile(const std::string& path) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    if (ec) throw std::runtime_error(path + ": cannot delete: " + ec.message());
+}
+
+} // namespace
+
+RunFolder::RunFolder(fs::path dir, std::string stem) : mDir(std::move(dir)), mStem(std::move(stem)) {
+    scan();
+}
+
+void RunFolder::scan() {
+    mFrames.clear();
+    mStates.clear();
+    mTemporaries.clear();
+    mHasStats = false;
+    std::error_code ec;
+    if (!fs::is_directory(mDir, ec)) return;
+    for (const fs::directory_entry& e : fs::directory_iterator(mDir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (const std::size_t t = name.rfind(".tmp."); t != std::string::npos) {
+            const std::string base = name.substr(0, t); // what the temporary was to become
+            if (base == mStem + ".stats.jsonl" || numberOf(base, mStem, ".vdb") >= 0 ||
+                numberOf(base, mStem, ".state") >= 0)
+                mTemporaries.push_back(e.path());
+            continue;
+        }
+        if (name == mStem + ".stats.jsonl") mHasStats = true;
+        if (const int f = numberOf(name, mStem, ".vdb"); f >= 0) mFrames.push_back(f);
+        if (const int s = numberOf(name, mStem, ".state"); s >= 0) mStates.push_back(s);
+    }
+    if (ec) throw std::runtime_error(mDir.string() + ": cannot list the folder: " + ec.message());
+    std::sort(mFrames.begin(), mFrames.end());
+    std::sort(mStates.begin(), mStates.end());
+}
+
+std::string RunFolder::framePath(int frame) const { return numbered(mDir, mStem, frame, ".vdb"); }
+std::string RunFolder::statePath(int frame) const { return numbered(mDir, mStem, frame, ".state"); }
+std::string RunFolder::statsPath() const { return (mDir / (mStem + ".stats.jsonl")).string(); }
+
+std::string RunFolder::describe() const {
+    std::vector<std::string> parts;
+    if (!mFrames.empty()) parts.push_back("frames " + ranges(mFrames));
+    if (!mStates.empty()) parts.push_back("restart states " + ranges(mStates));
+    if (mHasStats) parts.push_back(mStem + ".stats.jsonl");
+    std::string out;
+    for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
+    return out;
+}
+
+std::vector<int> RunFolder::missingFrames(int upTo) const {
+    std::vector<int> missing;
+    for (int f = 1; f <= upTo; ++f)
+        if (!std::binary_search(mFrames.begin(), mFrames.end(), f)) missing.push_back(f);
+    return missing;
+}
+
+void RunFolder::removeOutputs() {
+    for (int f : mFrames) removeFile(framePath(f));
+    for (int s : mStates) removeFile(statePath(s));
+    if (mHasStats) removeFile(statsPath());
+    scan();
+}
+
+void RunFolder::removeAfter(int frame) {
+    for (int f : mFrames)
+        if (f > frame) removeFile(framePath(f));
+    for (int s : mStates)
+        if (s > frame) removeFile(statePath(s));
+    scan();
+}
+
+int RunFolder::removeTemporaries() {
+    int n = 0;
+    for (const fs::path& p : mTemporaries) {
+        removeFile(p.string());
+        ++n;
+    }
+    mTemporaries.clear();
+    return n;
+}
+
+void RunFolder::pruneStates(int newest, int keep) {
+    scan();
+    std::vector<int> older;
+    for (int s : mStates)
+        if (s <= newest) older.push_back(s);
+    for (std::size_t i = 0; i + keep < older.size(); ++i) removeFile(statePath(older[i]));
+    if (older.size() > static_cast<std::size_t>(keep)) scan();
+}
+
+RunLock::RunLock(const fs::path& dir, const std::string& stem) {
+    const std::string path = (dir / ("." + stem + ".lock")).string();
+    mFd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (mFd < 0)
+        throw std::runtime_error(path + ": cannot create the lock file: " + std::strerror(errno));
+    if (::flock(mFd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(mFd);
+        mFd = -1;
+        throw std::runtime_error(dir.string() + ": another sph_sim is writing " + stem +
+                                 " there (" + path + " is locked); wait for it or use -o");
+    }
+}
+
+RunLock::~RunLock() {
+    if (mFd >= 0) ::close(mFd);
+}
+
+} // namespace sph::tools

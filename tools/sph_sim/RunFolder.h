@@ -1,0 +1,67 @@
+#pragma once
+/// @file RunFolder.h
+/// What one scene's run has left in an output folder (frames, restart states, statistics,
+/// temporaries of killed runs), and a lock so two sph_sim processes never write one run.
+///   DIR/<stem>_0001.vdb ...     frames
+///   DIR/<stem>_0001.state ...   restart states (the newest two are kept)
+///   DIR/<stem>.stats.jsonl      per-frame statistics
+///   DIR/.<stem>.lock            held (flock) while a run writes
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sph::tools {
+
+class RunFolder {
+public:
+    /// Scans @a dir (which need not exist) for the outputs of the scene @a stem.
+    RunFolder(std::filesystem::path dir, std::string stem);
+
+    std::string framePath(int frame) const;
+    std::string statePath(int frame) const;
+    std::string statsPath() const;
+
+    const std::vector<int>& frames() const { return mFrames; }  ///< ascending
+    const std::vector<int>& states() const { return mStates; }  ///< ascending
+    bool hasStats() const { return mHasStats; }
+    /// True when the folder holds no frame, state or statistics of this scene.
+    bool empty() const { return mFrames.empty() && mStates.empty() && !mHasStats; }
+    /// "frames 1-40, restart states 39-40, statistics" (what empty() looks at).
+    std::string describe() const;
+    /// Frame numbers in 1 .. @a upTo without a frame file.
+    std::vector<int> missingFrames(int upTo) const;
+
+    /// Deletes this scene's frames, states and statistics (for --overwrite).
+    void removeOutputs();
+    /// Deletes this scene's frames and states after @a frame (a resumed run rewrites them).
+    void removeAfter(int frame);
+    /// Deletes this scene's temporaries left by killed runs (*.tmp.<pid>); returns how many.
+    int removeTemporaries();
+    /// Deletes restart states older than the newest @a keep, up to frame @a newest.
+    void pruneStates(int newest, int keep);
+
+private:
+    void scan();
+    std::filesystem::path mDir;
+    std::string mStem;
+    std::vector<int> mFrames, mStates;
+    bool mHasStats = false;
+    std::vector<std::filesystem::path> mTemporaries;
+};
+
+/// An exclusive advisory lock (flock) on DIR/.<stem>.lock, released on destruction or when
+/// the process dies (also by kill -9).
+class RunLock {
+public:
+    /// @throw std::runtime_error naming the folder when another process holds the lock.
+    RunLock(const std::filesystem::path& dir, const std::string& stem);
+    ~RunLock();
+    RunLock(const RunLock&) = delete;
+    RunLock& operator=(const RunLock&) = delete;
+
+private:
+    int mFd = -1;
+};
+
+} // namespace sph::tools
