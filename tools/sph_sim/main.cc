@@ -160,6 +160,7 @@ int main(int argc, char** argv) {
                                  "%s: the continuation may differ from an uninterrupted run\n",
                                  folder.statePath(*it).c_str(), c.version.c_str(), sph::kVersion);
                 if (c.state.frame >= scene.time.frames) {
+                    folder.pruneStates(c.state.frame, 2); // a kill may have come before it
                     std::printf("sph_sim: %s: nothing to do, the run in %s is complete (restart "
                                 "state at frame %d of %d)\n", scenePath.c_str(), outDir.c_str(),
                                 c.state.frame, scene.time.frames);
