@@ -24,7 +24,12 @@ public:
         // gamma = 7 (the default) by repeated squaring: exact enough and much faster than pow.
         const float powered = mGamma == 7.0f ? ratio * ratio * ratio * ratio * ratio * ratio * ratio
                                              : std::pow(ratio, mGamma);
-        const float p = mB * (powered - 1.0f);
+        return limitNegative(mB * (powered - 1.0f));
+    }
+
+    /// The scene's treatment of negative pressure (fluid.negativePressure) applied to p; also
+    /// used for the pressure extrapolated to walls.
+    float limitNegative(float p) const {
         if (p >= 0.0f) return p;
         switch (mMode) {
         case NegativePressure::Clamp: return 0.0f;

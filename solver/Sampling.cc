@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
 
 namespace sph {
 namespace {
@@ -30,14 +31,85 @@ Box shapeBounds(const Shape& s) {
     return s.box;
 }
 
+constexpr long kOffset = 1L << 20;
+
 std::uint64_t packKey(long i, long j, long k) {
-    constexpr long kOffset = 1L << 20;
     return (static_cast<std::uint64_t>(k + kOffset) << 42) |
            (static_cast<std::uint64_t>(j + kOffset) << 21) |
            static_cast<std::uint64_t>(i + kOffset);
 }
 
+/// The axis gravity points along and its sign (-1: towards container.min), or axis -1 when
+/// gravity is zero or not along a coordinate axis.
+std::array<int, 2> gravityAxis(const Vec3& g) {
+    int axis = -1, nonzero = 0;
+    for (int a = 0; a < 3; ++a)
+        if (g[a] != 0.0f) { axis = a; ++nonzero; }
+    if (nonzero != 1) return {-1, 0};
+    return {axis, g[axis] < 0.0f ? -1 : 1};
+}
+
+/// Moves the lattice points `cells` (cell indices) of every run of fluid that rests on the
+/// container or an obstacle into hydrostatic equilibrium along gravity; see InitialPressure.
+void compressHydrostatically(const Scene& scene, std::vector<std::array<long, 3>>& cells,
+                             std::vector<Vec3>& x) {
+    const auto [axis, down] = gravityAxis(scene.gravity);
+    if (axis < 0) return;
+    const float d = scene.particleSpacing, half = 0.499f * d;
+    const Vec3& cmin = scene.container.min;
+    const double g = std::abs(scene.gravity[axis]);
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    // The lattice cells along `axis` that lie in the container: [0, last].
+    const long last = latticeRange(cmin[axis], d, cmin[axis], scene.container.max[axis] - half)[1] - 1;
+    std::vector<std::size_t> order(cells.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        const auto& ca = cells[a];
+        const auto& cb = cells[b];
+        return std::tie(ca[u], ca[w], ca[axis]) < std::tie(cb[u], cb[w], cb[axis]);
+    });
+    auto solidCell = [&](std::array<long, 3> c) {
+        if (c[axis] < 0 || c[axis] > last) return true;
+        const Vec3 p = cmin + d * Vec3(c[0] + 0.5f, c[1] + 0.5f, c[2] + 0.5f);
+        for (const Shape& o : scene.obstacles)
+            if (insideShape(o, p, half)) return true;
+        return false;
+    };
+    for (std::size_t begin = 0; begin < order.size();) {
+        // A run: consecutive cells along `axis` in one lattice column.
+        std::size_t end = begin + 1;
+        while (end < order.size() && cells[order[end]][u] == cells[order[begin]][u] &&
+               cells[order[end]][w] == cells[order[begin]][w] &&
+               cells[order[end]][axis] == cells[order[end - 1]][axis] + 1)
+            ++end;
+        const long lo = cells[order[begin]][axis], hi = cells[order[end - 1]][axis];
+        std::array<long, 3> below = cells[order[begin]];
+        below[axis] = down < 0 ? lo - 1 : hi + 1;
+        if (solidCell(below)) {
+            // The supported face stays; particles move towards it by the compression of the
+            // fluid between them and the run's free end.
+            const double face = cmin[axis] + d * (down < 0 ? lo : hi + 1);
+            const double height = compressedDepth(d * (hi - lo + 1), g, scene.fluid);
+            for (std::size_t r = begin; r < end; ++r) {
+                const long c = cells[order[r]][axis];
+                const double restDepth = d * (down < 0 ? hi - c + 0.5 : c - lo + 0.5);
+                const double fromFace = height - compressedDepth(restDepth, g, scene.fluid);
+                x[order[r]][axis] = static_cast<float>(face - down * fromFace);
+            }
+        }
+        begin = end;
+    }
+}
+
 } // namespace
+
+double compressedDepth(double restDepth, double gravity, const FluidSettings& fluid) {
+    const double gamma = fluid.taitGamma;
+    const double k = gamma * gravity / (double(fluid.speedOfSound) * fluid.speedOfSound);
+    if (k * restDepth < 1e-12) return restDepth;
+    const double e = (gamma + 1.0) / gamma;
+    return (std::pow(1.0 + k * restDepth * e, 1.0 / e) - 1.0) / k;
+}
 
 std::vector<Vec3> sampleFluid(const Scene& scene) {
     const float d = scene.particleSpacing;
@@ -70,15 +142,19 @@ std::vector<Vec3> sampleFluid(const Scene& scene) {
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     std::vector<Vec3> out;
+    std::vector<std::array<long, 3>> cells;
     out.reserve(keys.size());
-    constexpr long kOffset = 1L << 20;
+    cells.reserve(keys.size());
     constexpr std::uint64_t kMask = (1u << 21) - 1;
     for (std::uint64_t key : keys) {
         const long i = static_cast<long>(key & kMask) - kOffset;
         const long j = static_cast<long>((key >> 21) & kMask) - kOffset;
         const long k = static_cast<long>(key >> 42) - kOffset;
         out.push_back(cmin + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f));
+        cells.push_back({i, j, k});
     }
+    if (scene.fluid.initialPressure == InitialPressure::Hydrostatic)
+        compressHydrostatically(scene, cells, out);
     return out;
 }
 

@@ -12,8 +12,17 @@ namespace sph {
 
 /// Fluid particle positions: the union of the scene's fluid blocks sampled on the lattice
 /// x = container.min + (i + 1/2) d, inside the container and outside the obstacles.
-/// Deterministic order (z, then y, then x index).
+/// With `fluid.initialPressure` = hydrostatic, supported runs of fluid along gravity are then
+/// compressed to hydrostatic equilibrium (see InitialPressure and compressedDepth).
+/// Deterministic order (z, then y, then x index of the lattice cell).
 std::vector<Vec3> sampleFluid(const Scene& scene);
+
+/// Hydrostatic compression of a Tait fluid: the depth z below the free surface at which the
+/// fluid above a unit area has the mass rho0 s (s = the depth on the uncompressed lattice).
+/// With rho(z) = rho0 (1 + k z)^(1/gamma), k = rho0 g / B = gamma g / c_s^2, integrating
+/// rho0 ds = rho dz gives z(s) = ((1 + k s (gamma + 1) / gamma)^(gamma / (gamma + 1)) - 1) / k.
+/// `gravity` is |g| in m/s^2; z = s for |g| = 0.
+double compressedDepth(double restDepth, double gravity, const FluidSettings& fluid);
 
 /// An upper bound on the number of fluid particles (sum over blocks), computed without
 /// allocating, for memory estimates and validation before anything runs.

@@ -43,6 +43,17 @@ enum class NegativePressure {
     Allow,   ///< p used as computed
 };
 
+/// The pressure the fluid starts with.
+enum class InitialPressure {
+    /// Hydrostatic where the fluid rests on something: in every lattice column along gravity,
+    /// a run of fluid whose lower end touches the container or an obstacle is compressed
+    /// along gravity so that each particle has the Tait density of its depth below the run's
+    /// top, rho = rho0 (1 + rho0 g depth / B)^(1/gamma). Needs gravity along a coordinate
+    /// axis; fluid that hangs free, and every particle under other gravity, starts as `Zero`.
+    Hydrostatic,
+    Zero,   ///< the uncompressed lattice: rest density, no pressure
+};
+
 /// Surface tension model names (strings in the scene file).
 enum class SurfaceTensionModel { None, Akinci2013 };
 
@@ -58,6 +69,7 @@ struct FluidSettings {
     float speedOfSound = 30.0f;           ///< c_s in the Tait equation, m/s
     float taitGamma = 7.0f;              ///< exponent gamma of the Tait equation
     NegativePressure negativePressure = NegativePressure::Clamp;
+    InitialPressure initialPressure = InitialPressure::Hydrostatic;
     float negativePressureScale = 0.0f;   ///< factor for NegativePressure::Scale, in [0, 1]
     SurfaceTensionModel surfaceTensionModel = SurfaceTensionModel::None;
     float surfaceTension = 0.0f;          ///< gamma of Akinci 2013, dimensionless

@@ -238,6 +238,15 @@ std::vector<Param> buildTable() {
          {"scale", NegativePressure::Scale},
          {"allow", NegativePressure::Allow}},
         [](S& s, int) -> NegativePressure& { return s.fluid.negativePressure; }));
+    add(choice<InitialPressure>(
+        "fluid.initialPressure",
+        "Pressure at the start: `hydrostatic` compresses each lattice column of fluid that rests "
+        "on the container or an obstacle along gravity so that every particle starts with the "
+        "Tait density of its depth below the column's top (gravity along a coordinate axis "
+        "only; other fluid starts as with `zero`); `zero` starts on the uncompressed lattice at "
+        "rest density, which makes a resting pool oscillate.",
+        {{"hydrostatic", InitialPressure::Hydrostatic}, {"zero", InitialPressure::Zero}},
+        [](S& s, int) -> InitialPressure& { return s.fluid.initialPressure; }));
     add(number<float>("fluid.negativePressureScale", "", closed(0, 1),
                       "Factor on negative pressure when `negativePressure` is `scale`.",
                       [](S& s, int) -> float& { return s.fluid.negativePressureScale; }));

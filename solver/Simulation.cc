@@ -171,8 +171,12 @@ void Simulation::computeAccelerations() {
     // with the artificial viscosity Pi_ij of Becker and Teschner 2007 (their eq. 6, after
     // Monaghan 1992) inside the same sum:
     //   Pi_ij = -nu min(v_ij . r_ij, 0) / (|r_ij|^2 + 0.01 h^2), nu = 2 alpha h c_s / (rho_i + rho_j),
-    // and against boundary particles, Akinci et al. 2012 eq. (10):
-    //   a_i = -sum_b psi_b p_i / rho_i^2 grad W_spiky(r_ib).
+    // and against boundary particles b (walls at rest, docs/physics.md "Boundaries") the same
+    // sum with the wall's pressure extrapolated hydrostatically from particle i, the per-pair
+    // form of Adami, Hu and Adams 2012 (eq. 27 with a resting wall), rho_b = rho_i, and the
+    // artificial viscosity of the wall-normal velocity only (walls stay free-slip):
+    //   a_i -= sum_b psi_b (p_i / rho_i^2 + p_b / rho_i^2 + Pi_ib) grad W_spiky(r_ib),
+    //   p_b = p_i + rho_i g . (x_b - x_i), negative p_b treated as fluid.negativePressure says.
     const float m = mMass;
     const float h = mKernels.h(), eps = 0.01f * h * h;
     const float nuScale = 2.0f * mScene.fluid.artificialViscosity * h * mScene.fluid.speedOfSound;
@@ -190,15 +194,29 @@ void Simulation::computeAccelerations() {
             acc -= r * ((pi + mPressureTerm[j] + visc) * mKernels.spikyGradFactor(std::sqrt(r2)));
         }
         acc *= m;
-        if (pi != 0.0f) {
+        const std::uint32_t* bn = mBoundaryNeighbors.data(i);
+        const std::uint32_t nbCount = mBoundaryNeighbors.count(i);
+        if (nbCount > 0) {
+            // Wall normal at i: the direction in which the boundary's kernel weight falls off.
+            Vec3 normal = Vec3::Zero();
+            for (std::uint32_t c = 0; c < nbCount; ++c) {
+                const Vec3 r = xi - mBoundary.x[bn[c]];
+                normal -= r * (mBoundary.psi[bn[c]] * mKernels.spikyGradFactor(r.norm()));
+            }
+            const float n2 = normal.squaredNorm();
+            const Vec3 vNormal = n2 > 0.0f ? Vec3(normal * (vi.dot(normal) / n2)) : Vec3::Zero();
+            const float invRho = 1.0f / rhoi, nuWall = nuScale / (2.0f * rhoi);
             Vec3 wall = Vec3::Zero();
-            const std::uint32_t* bn = mBoundaryNeighbors.data(i);
-            for (std::uint32_t c = 0, e = mBoundaryNeighbors.count(i); c < e; ++c) {
+            for (std::uint32_t c = 0; c < nbCount; ++c) {
                 const std::uint32_t b = bn[c];
                 const Vec3 r = xi - mBoundary.x[b];
-                wall -= r * (mBoundary.psi[b] * mKernels.spikyGradFactor(r.norm()));
+                const float r2 = r.squaredNorm();
+                const float pb = mEos.limitNegative(pi - mScene.gravity.dot(r) * invRho);
+                const float visc = -nuWall * std::min(vNormal.dot(r), 0.0f) / (r2 + eps);
+                wall -= r * (mBoundary.psi[b] * (pi + pb + visc) *
+                             mKernels.spikyGradFactor(std::sqrt(r2)));
             }
-            acc += wall * pi;
+            acc += wall;
         }
         f.a[i] += acc;
     });

@@ -1,51 +1,48 @@
 /// validate_dam_break: the dam-break surge front against Koshizuka and Oka 1996 at a given
-/// resolution; prints a Markdown table for docs/validation.md.
-///   validate_dam_break [PARTICLES_PER_COLUMN_WIDTH=20] [SPEED_OF_SOUND=30]
-#include "solver/Simulation.h"
+/// resolution; prints a Markdown table for docs/validation.md. The scene and the measurement
+/// are solver/validation/DamBreak.h (the test TestPhysics.DamBreakFrontFollowsKoshizukaOka1996
+/// uses the same).
+///   validate_dam_break [PARTICLES_PER_COLUMN_WIDTH=20] [SPEED_OF_SOUND=30] [zero]
+/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero).
+#include "solver/validation/DamBreak.h"
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <exception>
 
 int main(int argc, char** argv) {
     using namespace sph;
-    const int per = argc > 1 ? std::atoi(argv[1]) : 20;
-    const float cs = argc > 2 ? static_cast<float>(std::atof(argv[2])) : 30.0f;
-    const float a = 0.146f;
-    Scene s;
-    s.particleSpacing = a / per;
-    s.container = {Vec3(0, 0, 0), Vec3(4 * a, 3 * a, a)};
-    FluidBlock b;
-    b.shape.box = {Vec3(0, 0, 0), Vec3(a, 2 * a, a)};
-    s.fluidBlocks.push_back(b);
-    s.fluid.speedOfSound = cs;
-    s.time.fps = 400.0;
-    // Koshizuka and Oka 1996 (tests/data/validation/koshizuka_oka_1996_front.csv).
-    const double T[] = {0.381, 0.769, 1.153, 1.537, 1.935, 2.323, 2.719};
-    const double Z[] = {1.111, 1.252, 1.505, 1.892, 2.241, 2.615, 3.003};
-    const auto start = std::chrono::steady_clock::now();
-    Simulation sim(s);
-    const double scale = std::sqrt(2.0 * 9.81 / a);
-    auto front = [&] {
-        float xmax = 0.0f;
-        for (const Vec3& x : sim.fluid().x) xmax = std::max(xmax, x[0]);
-        return (xmax + 0.5 * s.particleSpacing) / a;
-    };
-    std::printf("%zu fluid particles (d = a/%d), c_s = %g m/s, viscosity %g Pa s, artificial "
-                "viscosity %g\n\n| T | Z experiment | Z sphvdb | difference |\n|---|---|---|---|\n",
-                sim.fluid().size(), per, cs, s.fluid.viscosity, s.fluid.artificialViscosity);
-    double prevT = 0.0, prevZ = front();
-    for (int k = 0; k < 7; ++k) {
-        double t = sim.time() * scale, z = front();
-        while (t < T[k]) {
-            prevT = t, prevZ = z;
-            sim.advanceFrame();
-            t = sim.time() * scale, z = front();
+    try {
+        const int per = argc > 1 ? std::atoi(argv[1]) : 20;
+        const float cs = argc > 2 ? static_cast<float>(std::atof(argv[2])) : 30.0f;
+        if (per < 2 || !(cs > 0.0f)) {
+            std::fprintf(stderr, "usage: validate_dam_break [PARTICLES_PER_WIDTH>=2] [SPEED_OF_SOUND>0] [zero]\n");
+            return 2;
         }
-        const double atT = prevZ + (z - prevZ) * (T[k] - prevT) / (t - prevT);
-        std::printf("| %.3f | %.3f | %.3f | %+.1f%% |\n", T[k], Z[k], atT, 100.0 * (atT / Z[k] - 1.0));
+        Scene s = validation::damBreakScene(per, cs);
+        if (argc > 3 && std::strcmp(argv[3], "zero") == 0)
+            s.fluid.initialPressure = InitialPressure::Zero;
+        const validation::FrontSeries ko =
+            validation::readFrontCsv(SPH_VALIDATION_DATA "/koshizuka_oka_1996_front.csv");
+        // The first point is the start (Z = 1), the last lies past the far wall's reach.
+        const std::vector<double> T(ko.T.begin() + 1, ko.T.end() - 1);
+        const auto start = std::chrono::steady_clock::now();
+        Simulation sim(s);
+        std::printf("%zu fluid particles (d = a/%d), c_s = %g m/s, viscosity %g Pa s, artificial "
+                    "viscosity %g, initial pressure %s\n\n| T | Z experiment | Z sphvdb | "
+                    "difference |\n|---|---|---|---|\n",
+                    sim.fluid().size(), per, cs, s.fluid.viscosity, s.fluid.artificialViscosity,
+                    s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic");
+        const std::vector<double> z = validation::measureDamBreakFront(sim, T);
+        for (std::size_t k = 0; k < T.size(); ++k)
+            std::printf("| %.3f | %.3f | %.3f | %+.1f%% |\n", T[k], ko.Z[k + 1], z[k],
+                        100.0 * (z[k] / ko.Z[k + 1] - 1.0));
+        std::printf("\n%.1f s wall\n",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "validate_dam_break: %s\n", e.what());
+        return 1;
     }
-    std::printf("\n%.1f s wall\n",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }

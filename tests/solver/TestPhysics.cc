@@ -1,91 +1,110 @@
-/// Physics of the whole solver against analytic results and experiments: a resting column
-/// (hydrostatic pressure), a zero-gravity cube rounding under surface tension, and the dam
-/// break surge front against Koshizuka and Oka 1996. Resolutions are coarse so the suite
-/// stays fast; docs/validation.md has the same checks at the scenes' resolution.
+/// Physics of the whole solver against analytic results and experiments: the spiky gradient
+/// of a linear field on the lattice, a hydrostatic start, a resting column (hydrostatic
+/// pressure, density at the floor), a zero-gravity cube rounding under surface tension, and the
+/// dam break surge front against Koshizuka and Oka 1996. Resolutions are coarse so the suite
+/// stays fast; docs/validation.md has the same checks (bench/solver/validate_*, which share the
+/// scenes and measurements of solver/validation/) at finer resolution.
 #include "solver/Simulation.h"
+#include "solver/validation/DamBreak.h"
+#include "solver/validation/RestingColumn.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <string>
 #include <vector>
 
 using namespace sph;
 
-namespace {
-
-Scene restingColumn() {
-    Scene s;
-    s.particleSpacing = 0.02f;
-    s.container = {Vec3(0, 0, 0), Vec3(0.2f, 0.6f, 0.2f)};
-    FluidBlock b;
-    b.shape.box = {Vec3(0, 0, 0), Vec3(0.2f, 0.4f, 0.2f)};
-    s.fluidBlocks.push_back(b);
-    s.fluid.speedOfSound = 20.0f;
-    return s;
+TEST(Physics, SpikyGradientOfALinearFieldOnTheLattice) {
+    // M = sum_j V_j grad W_spiky(x_i - x_j) (x) (x_j - x_i) with V = m / rho0 and the lattice
+    // mass m (Simulation::latticeMass): the SPH gradient of a linear field p = G.x is M G. On
+    // the cubic lattice M = c I, and c is not 1 for the thesis's kernels at h = 2d: a fluid at
+    // rest needs the pressure slope rho0 g / c (docs/physics.md, "Pressure slope").
+    const float d = 0.02f;
+    const Kernels k(2.0f * d);
+    const float m = Simulation::latticeMass(1000.0f, d, k);
+    EXPECT_NEAR(m / (1000.0f * d * d * d), 0.99032, 1e-4);
+    double M[3][3] = {};
+    for (int z = -2; z <= 2; ++z)
+        for (int y = -2; y <= 2; ++y)
+            for (int x = -2; x <= 2; ++x) {
+                const Vec3 xj = d * Vec3(x, y, z); // x_j - x_i
+                const float f = k.spikyGradFactor(xj.norm());
+                for (int a = 0; a < 3; ++a)
+                    for (int b = 0; b < 3; ++b) M[a][b] += m / 1000.0 * (-xj[a] * f) * xj[b];
+            }
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            EXPECT_NEAR(M[a][b], a == b ? 0.94703 : 0.0, 1e-4) << a << b;
 }
 
-} // namespace
+TEST(Physics, HydrostaticStartIsInEquilibrium) {
+    // With fluid.initialPressure = hydrostatic the column starts compressed to the Tait
+    // density of its depth: inside it the pressure force balances gravity to 5% (measured:
+    // -0.015 g, the lattice's kernel sums over-compress by 5% and its gradient factor 0.947
+    // under-resolves by 5%), where the uncompressed lattice starts in free fall (-1 g).
+    for (InitialPressure start : {InitialPressure::Hydrostatic, InitialPressure::Zero}) {
+        Scene s = validation::restingColumnScene();
+        s.fluid.initialPressure = start;
+        Simulation sim(s);
+        const double dt = 1e-6;
+        sim.step(dt);
+        double a = 0.0;
+        int n = 0;
+        for (std::size_t i = 0; i < sim.fluid().size(); ++i) {
+            const Vec3& x = sim.fluid().x[i];
+            if (x.x() < 0.06f || x.x() > 0.14f || x.z() < 0.06f || x.z() > 0.14f ||
+                x.y() < 0.06f || x.y() > 0.32f)
+                continue;
+            a += sim.fluid().v[i].y() / dt / 9.81;
+            ++n;
+        }
+        ASSERT_GT(n, 100);
+        if (start == InitialPressure::Hydrostatic)
+            EXPECT_NEAR(a / n, 0.0, 0.05);
+        else
+            EXPECT_NEAR(a / n, -1.0, 1e-3);
+    }
+}
 
 TEST(Physics, RestingColumnStaysAtRestWithHydrostaticPressure) {
-    const Scene s = restingColumn();
+    // 0.2 x 0.4 x 0.2 m, 2,000 particles, 1 s from the hydrostatic start; averages over the
+    // last 0.5 s. Measured (validate_resting_column 60): rms speed 1.7% of sqrt(2 g H), slope
+    // 1.095 rho0 g, M_yy 0.922, slope * M_yy 1.010, lowest 100 particles at 0.49 d.
+    const Scene s = validation::restingColumnScene();
     Simulation sim(s);
-    const float d = s.particleSpacing, H0 = 0.4f, g = 9.81f, rho0 = s.fluid.restDensity;
     ASSERT_EQ(sim.fluid().size(), 10u * 20u * 10u);
-
-    // 1.5 s: the column settles from its lattice start; average the last 0.5 s.
-    constexpr int kFrames = 90, kAveraged = 30;
-    constexpr int kLayers = 9;
-    std::vector<double> pSum(kLayers, 0.0);
-    std::vector<int> pCount(kLayers, 0);
-    double keSum = 0.0, meanErrSum = 0.0;
-    for (int f = 0; f < kFrames; ++f) {
-        const FrameStats st = sim.advanceFrame();
-        if (f < kFrames - kAveraged) continue;
-        keSum += st.kineticEnergy;
-        meanErrSum += st.meanDensityError;
-        const FluidParticles& fl = sim.fluid();
-        for (std::size_t i = 0; i < fl.size(); ++i) {
-            const int k = static_cast<int>(fl.x[i][1] / 0.04f);
-            if (k >= 0 && k < kLayers) {
-                pSum[k] += fl.p[i];
-                ++pCount[k];
-            }
-        }
-    }
-    const FluidParticles& fl = sim.fluid();
-    // Nothing leaves the container.
-    for (const Vec3& x : fl.x) {
+    const validation::RestingColumnResult r = validation::measureRestingColumn(sim, 60, 30);
+    const float rhoG = s.fluid.restDensity * 9.81f;
+    for (const Vec3& x : sim.fluid().x) {
         EXPECT_TRUE((x.array() >= s.container.min.array()).all());
         EXPECT_TRUE((x.array() <= s.container.max.array()).all());
     }
-    // At rest: the residual speed (rms over particles and the last 0.5 s) is below 5% of the
-    // free-fall speed sqrt(2 g H).
-    const double vrms = std::sqrt(2.0 * keSum / kAveraged / (fl.size() * sim.particleMass()));
-    EXPECT_LT(vrms, 0.05 * std::sqrt(2.0 * g * H0));
-    // Small density error: mean compression below 1.5%.
-    EXPECT_LT(meanErrSum / kAveraged, 0.015);
-    // Neither lifting off the floor nor sinking into it: the lowest layer stays between 0.2 d
-    // and d above the floor; the free surface sinks by less than 1.5 d (clamped pressure lets
-    // the kernel-deficient top layers pack closer, see docs/physics.md).
-    std::vector<float> ys;
-    for (const Vec3& x : fl.x) ys.push_back(x[1]);
-    std::sort(ys.begin(), ys.end());
-    double lowest = 0.0;
-    for (int i = 0; i < 100; ++i) lowest += ys[i] / 100.0;
-    EXPECT_GT(lowest, 0.2 * d);
-    EXPECT_LT(lowest, 1.0 * d);
-    EXPECT_GT(ys.back() + 0.5f * d, H0 - 1.5f * d);
-    EXPECT_LT(ys.back() + 0.5f * d, H0 + 0.5f * d);
-    // Pressure grows with depth as rho0 g h: layer means decrease upwards, and the slope over
-    // the interior layers is rho0 g within 40%. Measured: 1.34 rho0 g. The column is not fully
-    // at rest after 1.5 s: a bulk oscillation that the thesis's small viscosity and the
-    // artificial viscosity damp only slowly biases the pressure up (docs/physics.md, open).
-    for (int k = 1; k < kLayers; ++k) EXPECT_LT(pSum[k] / pCount[k], pSum[k - 1] / pCount[k - 1]);
-    const double slope = (pSum[1] / pCount[1] - pSum[8] / pCount[8]) / (7 * 0.04);
-    EXPECT_NEAR(slope / (rho0 * g), 1.0, 0.40);
+    // At rest: the residual motion (a bulk acoustic mode the artificial viscosity keeps
+    // small, docs/physics.md) below 2.5% of the free-fall speed (3.4% before the hydrostatic
+    // start and the wall pressure of docs/physics.md, "Boundaries").
+    EXPECT_LT(r.rmsSpeed, 0.025 * r.freeFallSpeed);
+    EXPECT_LT(r.meanCompression, 0.01); // hydrostatic: 0.49% on average
+    // The density is right at the floor: the lowest layer stays at d/2 (it sank to 0.24 d
+    // with Akinci's one-sided wall pressure) and its pressure lies on the line through the
+    // interior layers (it was twice that).
+    EXPECT_NEAR(r.lowest, 0.5, 0.05);
+    const double p0 = r.layerPressure[1] + r.slope * rhoG * (r.layerHeight[1] - r.layerHeight[0]);
+    EXPECT_NEAR(r.layerPressure[0] / p0, 1.0, 0.1);
+    // The free surface sinks by less than one spacing (clamped pressure lets the
+    // kernel-deficient top layer settle into the one below).
+    EXPECT_GT(r.top, 20.0 - 1.0);
+    EXPECT_LT(r.top, 20.0 + 0.5);
+    // Pressure grows with depth, layer by layer, with the slope the discrete gradient needs:
+    // rho0 g / M_yy, M_yy measured at the particles' positions (0.947 on the lattice).
+    for (int k = 1; k < 19; ++k) EXPECT_LT(r.layerPressure[k], r.layerPressure[k - 1]) << k;
+    EXPECT_GT(r.gradientFactor, 0.88);
+    EXPECT_LT(r.gradientFactor, 0.96);
+    EXPECT_NEAR(r.slope * r.gradientFactor, 1.0, 0.05);
+    EXPECT_GT(r.slope, 1.0);
+    EXPECT_LT(r.slope, 1.15);
 }
 
 TEST(Physics, ZeroGravityCubeBecomesRound) {
@@ -130,50 +149,18 @@ TEST(Physics, ZeroGravityCubeBecomesRound) {
 }
 
 TEST(Physics, DamBreakFrontFollowsKoshizukaOka1996) {
-    std::ifstream in(std::string(SPH_TEST_DATA) + "/validation/koshizuka_oka_1996_front.csv");
-    ASSERT_TRUE(in) << "missing validation data";
-    std::vector<double> T, Z;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#' || line[0] == 'T') continue;
-        std::istringstream row(line);
-        double t, z;
-        char comma;
-        row >> t >> comma >> z;
-        T.push_back(t);
-        Z.push_back(z);
-    }
-    ASSERT_EQ(T.size(), 9u);
-
-    const float a = 0.146f;
-    Scene s;
-    s.particleSpacing = a / 10.0f;
-    s.container = {Vec3(0, 0, 0), Vec3(4 * a, 3 * a, a)};
-    FluidBlock b;
-    b.shape.box = {Vec3(0, 0, 0), Vec3(a, 2 * a, a)};
-    s.fluidBlocks.push_back(b);
-    s.fluid.speedOfSound = 30.0f;
-    s.time.fps = 400.0;
-    Simulation sim(s);
-    const double scale = std::sqrt(2.0 * 9.81 / a);
-    auto front = [&] {
-        float xmax = 0.0f;
-        for (const Vec3& x : sim.fluid().x) xmax = std::max(xmax, x[0]);
-        return (xmax + 0.5 * s.particleSpacing) / a;
-    };
-    double prevT = 0.0, prevZ = front();
-    EXPECT_NEAR(prevZ, 1.0, 1e-6);
-    for (std::size_t k = 1; k < T.size() - 1; ++k) { // the last point is past the far wall's reach
-        double t = sim.time() * scale, z = front();
-        while (t < T[k]) {
-            prevT = t, prevZ = z;
-            sim.advanceFrame();
-            t = sim.time() * scale, z = front();
-        }
-        const double atT = prevZ + (z - prevZ) * (T[k] - prevT) / (t - prevT);
-        // SPH and MPS fronts run ahead of this experiment (its gate takes time to lift);
-        // measured here: 0 to 17% ahead. Allowed: 5% behind to 20% ahead.
-        EXPECT_GT(atT, Z[k] * 0.95) << "T = " << T[k];
-        EXPECT_LT(atT, Z[k] * 1.20) << "T = " << T[k];
+    const validation::FrontSeries ko = validation::readFrontCsv(
+        std::string(SPH_TEST_DATA) + "/validation/koshizuka_oka_1996_front.csv");
+    ASSERT_EQ(ko.T.size(), 9u);
+    Simulation sim(validation::damBreakScene(10));
+    EXPECT_NEAR(validation::damBreakFront(sim), 1.0, 1e-6);
+    // The last point lies past the far wall's reach.
+    const std::vector<double> T(ko.T.begin() + 1, ko.T.end() - 1);
+    const std::vector<double> z = validation::measureDamBreakFront(sim, T);
+    for (std::size_t k = 0; k < T.size(); ++k) {
+        // Measured at d = a/10: -4.9% to +10.6% (docs/validation.md); with the one-sided wall
+        // pressure of Akinci 2012 it was -3% to +14.3%. Allowed: 8% behind to 13% ahead.
+        EXPECT_GT(z[k], ko.Z[k + 1] * 0.92) << "T = " << T[k];
+        EXPECT_LT(z[k], ko.Z[k + 1] * 1.13) << "T = " << T[k];
     }
 }

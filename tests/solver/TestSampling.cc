@@ -1,7 +1,9 @@
 // Tests of the initial particle placement (solver/Sampling.h): fluid blocks on the lattice
 // x = container.min + (i + 1/2) d (exact positions and counts, union of overlapping blocks,
 // spheres, obstacles cut out, clipping to the container), boundary layers (exact counts,
-// nothing inside the container) and the estimates being upper bounds.
+// nothing inside the container), the estimates being upper bounds, and the hydrostatic
+// compression of supported fluid (fluid.initialPressure). The lattice tests use
+// initialPressure = zero, so that positions are exact lattice points.
 
 #include "solver/Sampling.h"
 #include "solver/Simulation.h"
@@ -38,6 +40,7 @@ Scene makeScene(float d, const Box& container) {
     Scene s;
     s.particleSpacing = d;
     s.container = container;
+    s.fluid.initialPressure = InitialPressure::Zero;
     return s;
 }
 
@@ -379,4 +382,103 @@ TEST(Sampling, ObstacleOnCellFacesRemovesOnlyItsCells) {
     const std::size_t all = sampleFluid(s).size();
     s.obstacles.push_back(boxShape(Vec3::Constant(0.2f), Vec3::Constant(0.4f)));
     EXPECT_EQ(all - sampleFluid(s).size(), 125u);
+}
+
+TEST(Sampling, CompressedDepthHoldsTheMassAbove) {
+    // z(s) is the depth whose Tait-compressed fluid holds the mass rho0 s per unit area:
+    // integral_0^z rho(z') / rho0 dz' = s with rho = rho0 (1 + k z)^(1/gamma), k = gamma g / c^2.
+    FluidSettings f;
+    f.speedOfSound = 20.0f;
+    for (double s : {0.0, 0.01, 0.4, 3.0}) {
+        const double z = compressedDepth(s, 9.81, f);
+        const double k = f.taitGamma * 9.81 / (20.0 * 20.0);
+        double mass = 0.0; // midpoint rule
+        const int n = 10000;
+        for (int i = 0; i < n; ++i)
+            mass += std::pow(1.0 + k * (i + 0.5) * z / n, 1.0 / f.taitGamma) * z / n;
+        EXPECT_NEAR(mass, s, 1e-9 + 1e-9 * s) << s;
+        EXPECT_LE(z, s);
+    }
+    // 0.4 m of water at c = 20 m/s is g H / c^2 = 0.98% denser at the bottom, 0.49% on
+    // average: to first order 1.96 mm shorter (exactly 1.907 mm).
+    EXPECT_NEAR(compressedDepth(0.4, 9.81, f), 0.4 - 1.96e-3, 0.06e-3);
+    EXPECT_EQ(compressedDepth(0.4, 0.0, f), 0.4);
+}
+
+TEST(Sampling, HydrostaticColumnIsCompressedTowardsTheFloor) {
+    // A column on the floor: x and z stay on the lattice; along y the floor-side face stays
+    // and the particle of rest depth s (from the top face) sits at face + z(H) - z(s).
+    const float d = 0.02f;
+    Scene s = makeScene(d, Box{Vec3::Zero(), Vec3(0.2f, 0.6f, 0.2f)});
+    s.fluid.initialPressure = InitialPressure::Hydrostatic;
+    s.fluid.speedOfSound = 20.0f;
+    addBlock(s, boxShape(Vec3::Zero(), Vec3(0.1f, 0.4f, 0.1f)));
+    Scene flat = s;
+    flat.fluid.initialPressure = InitialPressure::Zero;
+    const std::vector<Vec3> x = sampleFluid(s), x0 = sampleFluid(flat);
+    ASSERT_EQ(x.size(), 5u * 20u * 5u);
+    ASSERT_EQ(x.size(), x0.size());
+    const double H = 0.4;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        EXPECT_EQ(x[i].x(), x0[i].x());
+        EXPECT_EQ(x[i].z(), x0[i].z());
+        const double restDepth = H - x0[i].y();
+        const double want = compressedDepth(H, 9.81, s.fluid) - compressedDepth(restDepth, 9.81, s.fluid);
+        EXPECT_NEAR(x[i].y(), want, 1e-6) << i;
+        EXPECT_LT(x[i].y(), x0[i].y());
+    }
+    // Gravity along +x: the same compression, towards the container's max x face.
+    Scene side = makeScene(d, Box{Vec3::Zero(), Vec3(0.4f, 0.2f, 0.2f)});
+    side.fluid.initialPressure = InitialPressure::Hydrostatic;
+    side.fluid.speedOfSound = 20.0f;
+    side.gravity = Vec3(9.81f, 0, 0);
+    addBlock(side, boxShape(Vec3(0.2f, 0, 0), Vec3(0.4f, 0.1f, 0.1f)));
+    Scene sideFlat = side;
+    sideFlat.fluid.initialPressure = InitialPressure::Zero;
+    const std::vector<Vec3> xs = sampleFluid(side), xs0 = sampleFluid(sideFlat);
+    ASSERT_EQ(xs.size(), xs0.size());
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+        const double restDepth = xs0[i].x() - 0.2;
+        const double want = 0.4 - (compressedDepth(0.2, 9.81, side.fluid) -
+                                   compressedDepth(restDepth, 9.81, side.fluid));
+        EXPECT_NEAR(xs[i].x(), want, 1e-6) << i;
+        EXPECT_EQ(xs[i].y(), xs0[i].y());
+    }
+}
+
+TEST(Sampling, OnlySupportedFluidIsCompressed) {
+    const float d = 0.02f;
+    Scene s = makeScene(d, Box{Vec3::Zero(), Vec3(0.4f, 0.6f, 0.2f)});
+    s.fluid.initialPressure = InitialPressure::Hydrostatic;
+    // A block hanging in the air, one resting on a box obstacle, one on the floor beside it.
+    addBlock(s, boxShape(Vec3(0.0f, 0.3f, 0.0f), Vec3(0.1f, 0.5f, 0.1f)));
+    s.obstacles.push_back(boxShape(Vec3(0.2f, 0.0f, 0.0f), Vec3(0.4f, 0.2f, 0.2f)));
+    addBlock(s, boxShape(Vec3(0.2f, 0.2f, 0.0f), Vec3(0.4f, 0.4f, 0.2f)));
+    addBlock(s, boxShape(Vec3(0.1f, 0.0f, 0.0f), Vec3(0.2f, 0.2f, 0.2f)));
+    Scene flat = s;
+    flat.fluid.initialPressure = InitialPressure::Zero;
+    const std::vector<Vec3> x = sampleFluid(s), x0 = sampleFluid(flat);
+    ASSERT_EQ(x.size(), x0.size());
+    int hanging = 0, onObstacle = 0, onFloor = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        if (x0[i].x() < 0.1f) { // hanging: unchanged
+            EXPECT_EQ(x[i], x0[i]);
+            ++hanging;
+        } else if (x0[i].x() > 0.2f) { // on the obstacle: compressed towards its top at 0.2
+            EXPECT_LT(x[i].y(), x0[i].y());
+            EXPECT_GT(x[i].y(), 0.2f);
+            ++onObstacle;
+        } else {
+            EXPECT_LT(x[i].y(), x0[i].y());
+            ++onFloor;
+        }
+    }
+    EXPECT_EQ(hanging, 5 * 10 * 5);
+    EXPECT_EQ(onObstacle, 10 * 10 * 10);
+    EXPECT_EQ(onFloor, 5 * 10 * 10);
+    // Gravity off an axis, or none: nothing moves.
+    for (const Vec3& g : std::vector<Vec3>{Vec3(1.0f, -9.81f, 0.0f), Vec3::Zero()}) {
+        s.gravity = g;
+        EXPECT_EQ(asSet(sampleFluid(s)), asSet(x0));
+    }
 }

@@ -1,0 +1,92 @@
+#pragma once
+/// @file DamBreak.h
+/// The dam-break validation case of docs/validation.md, shared by the test
+/// (tests/solver/TestPhysics.cc) and the benchmark tool (bench/solver/validate_dam_break):
+/// a water column a wide and 2a high collapsing in a tank 4a long, the geometry of
+/// Martin and Moyce 1952 (n^2 = 2) and Koshizuka and Oka 1996, and the surge-front measurement.
+/// Header-only: it only drives a Simulation.
+
+#include "solver/Simulation.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sph {
+namespace validation {
+
+/// Column width a of Koshizuka and Oka 1996 and Martin and Moyce 1952, m.
+inline constexpr float kDamBreakWidth = 0.146f;
+
+/// The dam-break scene: d = a / particlesPerWidth, column [0, a] x [0, 2a] x [0, a] in a tank
+/// [0, 4a] x [0, 3a] x [0, a] (free-slip walls), frames of 1/400 s so the front is sampled
+/// finely; everything else at the defaults (viscosity 0.01 Pa s, artificial viscosity 0.05).
+inline Scene damBreakScene(int particlesPerWidth, float speedOfSound = 30.0f) {
+    const float a = kDamBreakWidth;
+    Scene s;
+    s.name = "dam_break_validation";
+    s.particleSpacing = a / static_cast<float>(particlesPerWidth);
+    s.container = {Vec3(0, 0, 0), Vec3(4 * a, 3 * a, a)};
+    FluidBlock b;
+    b.shape.box = {Vec3(0, 0, 0), Vec3(a, 2 * a, a)};
+    s.fluidBlocks.push_back(b);
+    s.fluid.speedOfSound = speedOfSound;
+    s.time.fps = 400.0;
+    return s;
+}
+
+/// Measured surge-front positions: Z = front / a at dimensionless times T = t sqrt(2 g / a).
+struct FrontSeries {
+    std::vector<double> T, Z;
+};
+
+/// Reads a "T,Z" CSV (lines starting with '#' and the header "T,Z" are skipped); throws
+/// std::runtime_error naming the file and line for anything else.
+inline FrontSeries readFrontCsv(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open");
+    FrontSeries out;
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+        if (line.empty() || line[0] == '#' || line.rfind("T,", 0) == 0) continue;
+        std::istringstream row(line);
+        double t = 0, z = 0;
+        char comma = 0;
+        if (!(row >> t >> comma >> z) || comma != ',')
+            throw std::runtime_error(path + ": line " + std::to_string(n) + ": expected T,Z");
+        out.T.push_back(t);
+        out.Z.push_back(z);
+    }
+    return out;
+}
+
+/// The front Z = (largest particle x + d / 2) / a of the current state.
+inline double damBreakFront(const Simulation& sim) {
+    float xmax = 0.0f;
+    for (const Vec3& x : sim.fluid().x) xmax = std::max(xmax, x[0]);
+    return (xmax + 0.5 * sim.scene().particleSpacing) / kDamBreakWidth;
+}
+
+/// Advances `sim` (a damBreakScene) and returns the front at each of the increasing times
+/// `T` (dimensionless), interpolated linearly between frames.
+inline std::vector<double> measureDamBreakFront(Simulation& sim, const std::vector<double>& T) {
+    const double scale = std::sqrt(-2.0 * sim.scene().gravity.y() / kDamBreakWidth);
+    std::vector<double> out;
+    double prevT = sim.time() * scale, prevZ = damBreakFront(sim);
+    double t = prevT, z = prevZ;
+    for (double target : T) {
+        while (t < target) {
+            prevT = t, prevZ = z;
+            sim.advanceFrame();
+            t = sim.time() * scale, z = damBreakFront(sim);
+        }
+        out.push_back(t == prevT ? z : prevZ + (z - prevZ) * (target - prevT) / (t - prevT));
+    }
+    return out;
+}
+
+} // namespace validation
+} // namespace sph
