@@ -5,8 +5,8 @@
 
 namespace sph::tools {
 
-ProgressBar::ProgressBar(int total, bool enabled)
-    : mTotal(total), mEnabled(enabled && isatty(fileno(stderr))),
+ProgressBar::ProgressBar(int total, bool enabled, int alreadyDone)
+    : mTotal(total), mEnabled(enabled && isatty(fileno(stderr))), mAlreadyDone(alreadyDone),
       mStart(std::chrono::steady_clock::now()) {}
 
 std::string ProgressBar::formatSeconds(double s) {
@@ -22,7 +22,8 @@ void ProgressBar::update(int done, int substeps, double rate) {
     if (!mEnabled) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - mStart).count();
-    const double eta = done > 0 ? elapsed / done * (mTotal - done) : 0.0;
+    const int doneHere = done - mAlreadyDone;
+    const double eta = doneHere > 0 ? elapsed / doneHere * (mTotal - done) : 0.0;
     constexpr int kWidth = 28;
     const int filled = mTotal > 0 ? kWidth * done / mTotal : kWidth;
     std::string bar(filled, '#');

@@ -9,7 +9,9 @@ namespace sph::tools {
 
 class ProgressBar {
 public:
-    ProgressBar(int total, bool enabled);
+    /// @a alreadyDone frames were done before this run (a resumed run); the ETA counts only
+    /// the frames this run has done.
+    ProgressBar(int total, bool enabled, int alreadyDone = 0);
     /// Redraws the line after frame `done` (1-based) of `total`.
     void update(int done, int substeps, double particleStepsPerSecond);
     /// Clears the line.
@@ -19,6 +21,7 @@ public:
 private:
     int mTotal;
     bool mEnabled;
+    int mAlreadyDone;
     std::chrono::steady_clock::time_point mStart;
 };
 

@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
                          scene.time.frames, scene.time.fps, outDir.c_str(), models.c_str(),
                          scene.fluid.artificialViscosity);
         }
-        sph::tools::ProgressBar bar(scene.time.frames, !quiet);
+        sph::tools::ProgressBar bar(scene.time.frames, !quiet, firstFrame - 1);
         long totalSteps = 0;
         double simSeconds = 0.0;
         for (int f = firstFrame; f <= scene.time.frames; ++f) {
