@@ -189,3 +189,29 @@ TEST(SimResume, AChangedSceneIsRefusedUnlessForced) {
     EXPECT_EQ(forced.exitCode, 0) << forced.err;
     EXPECT_TRUE(fs::exists(out / "small_0005.vdb"));
 }
+
+TEST(SimResume, CtrlCStopsAfterTheFrameWithItsStateAndResumes) {
+    const fs::path dir = scratchDir("sigint");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    const pid_t pid = startSim({scene.string(), "-o", out.string(), "-q", "--no-surface"});
+    for (int i = 0; i < 400 && !fs::exists(out / frameName(2)); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping";
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    // It stopped after a whole frame, and that frame has its restart state.
+    int last = 0;
+    while (fs::exists(out / frameName(last + 1))) ++last;
+    ASSERT_GE(last, 2);
+    ASSERT_LT(last, kFrames);
+    char state[32];
+    std::snprintf(state, sizeof state, "small_%04d.state", last);
+    EXPECT_TRUE(fs::exists(out / state));
+    for (const std::string& name : listFiles(out)) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    expectSameFrames(out, 1, kFrames);
+}

@@ -16,6 +16,7 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -25,6 +26,15 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+/// Set by the first SIGINT or SIGTERM: the run stops after the frame it is computing, with
+/// its restart state written. A second signal stops at once (the default action).
+volatile std::sig_atomic_t gStopRequested = 0;
+
+extern "C" void requestStop(int sig) {
+    gStopRequested = 1;
+    std::signal(sig, SIG_DFL);
+}
 
 sph::volume::ParticleView viewOf(const sph::FluidParticles& f) {
     sph::volume::ParticleView v;
@@ -222,6 +232,8 @@ int main(int argc, char** argv) {
                          scene.fluid.artificialViscosity);
         }
         sph::tools::ProgressBar bar(scene.time.frames, !quiet, firstFrame - 1);
+        std::signal(SIGINT, requestStop);
+        std::signal(SIGTERM, requestStop);
         long totalSteps = 0;
         double simSeconds = 0.0;
         for (int f = firstFrame; f <= scene.time.frames; ++f) {
@@ -238,13 +250,26 @@ int main(int argc, char** argv) {
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
                 folder.framePath(s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
             stats.append(s, sim.fluid().size(), written.activeVoxels);
-            if (checkpointEvery > 0 &&
-                (s.frame % checkpointEvery == 0 || s.frame == scene.time.frames)) {
+            const bool stopping = gStopRequested != 0 && s.frame < scene.time.frames;
+            if (checkpointEvery > 0 && (s.frame % checkpointEvery == 0 ||
+                                        s.frame == scene.time.frames || stopping)) {
                 sph::writeCheckpoint(folder.statePath(s.frame),
                                      sph::Checkpoint{sim.state(), sceneJson, sph::kVersion});
                 folder.pruneStates(s.frame, 2);
             }
             bar.update(f, s.substeps, s.substeps * double(sim.fluid().size()) / s.wallSeconds);
+            if (stopping) {
+                bar.finish();
+                if (checkpointEvery > 0)
+                    std::fprintf(stderr, "sph_sim: interrupted after frame %d of %d; its frame and "
+                                 "restart state are complete; continue with: sph_sim %s -o %s "
+                                 "--resume\n", s.frame, scene.time.frames, scenePath.c_str(),
+                                 outDir.c_str());
+                else
+                    std::fprintf(stderr, "sph_sim: interrupted after frame %d of %d (no restart "
+                                 "states with --checkpoint-every 0)\n", s.frame, scene.time.frames);
+                return 130;
+            }
         }
         bar.finish();
         const double wall =
