@@ -266,7 +266,7 @@ TEST(SceneReader, KeysWithSlashesAreEscapedInPointers) {
     EXPECT_EQ(errorOf(R"({"fluid": {"a/b~c": 1}})"),
               "test.json: /fluid/a~1b~0c: unknown key \"a/b~c\" (valid keys: \"restDensity\", "
               "\"viscosity\", \"viscosityModel\", \"speedOfSound\", \"taitGamma\", "
-              "\"negativePressure\", \"negativePressureScale\", \"surfaceTension\", "
+              "\"negativePressure\", \"initialPressure\", \"negativePressureScale\", \"surfaceTension\", "
               "\"adhesion\", \"boundaryViscosity\", \"artificialViscosity\")");
 }
 
@@ -410,7 +410,7 @@ TEST(SceneReader, HostileInputFailsCleanly) {
     EXPECT_EQ(errorOf(kMinimal, {"fluid.\xff=1"}),
               "--set fluid.\xff=1: /fluid/\xff: unknown key \"\xef\xbf\xbd\" (valid keys: "
               "\"restDensity\", \"viscosity\", \"viscosityModel\", \"speedOfSound\", "
-              "\"taitGamma\", \"negativePressure\", \"negativePressureScale\", "
+              "\"taitGamma\", \"negativePressure\", \"initialPressure\", \"negativePressureScale\", "
               "\"surfaceTension\", \"adhesion\", \"boundaryViscosity\", "
               "\"artificialViscosity\")");
     const Scene s = readSceneText(kMinimal, "t.json", {"name=\xff"});
