@@ -7,8 +7,10 @@
 #include <assimp/scene.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <system_error>
 
@@ -86,30 +88,43 @@ void writeMesh(const TriangleMesh& mesh, const std::string& path, MeshFormat for
         throw MeshWriteError(path, "directory " + dir.string() + " does not exist");
     }
 
-    const std::string tmp = temporaryName(target);
+    // The bytes are made in memory and written here: assimp's file writer ignores failed
+    // writes (a full disk gave a truncated mesh under the final name).
+    std::string bytes;
     if (mesh.points.empty() && format == MeshFormat::Ply) {
         // assimp refuses to export a PLY without vertices; a frame without fluid above the
         // iso value still gets its (empty, valid) mesh so that sequences have no gaps.
-        std::ofstream f(tmp, std::ios::binary);
-        f << "ply\nformat binary_little_endian 1.0\ncomment Created by sph_surface (empty)\n"
-             "element vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
-             "property float nx\nproperty float ny\nproperty float nz\n"
-             "element face 0\nproperty list uchar int vertex_indices\nend_header\n";
-        f.close();
-        if (!f) {
-            std::filesystem::remove(tmp, ec);
-            throw MeshWriteError(path, "cannot write " + tmp);
-        }
+        bytes = "ply\nformat binary_little_endian 1.0\ncomment Created by sph_surface (empty)\n"
+                "element vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
+                "property float nx\nproperty float ny\nproperty float nz\n"
+                "element face 0\nproperty list uchar int vertex_indices\nend_header\n";
     } else {
         const std::unique_ptr<aiScene> scene = makeScene(mesh);
         Assimp::Exporter exporter;
         // "objnomtl": OBJ without a material library beside it.
         const char* formatId = format == MeshFormat::Ply ? "plyb" : "objnomtl";
-        if (exporter.Export(scene.get(), formatId, tmp) != aiReturn_SUCCESS) {
-            std::filesystem::remove(tmp, ec);
+        const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), formatId);
+        if (!blob) {
             throw MeshWriteError(path,
                                  std::string("assimp export failed: ") + exporter.GetErrorString());
         }
+        bytes.assign(static_cast<const char*>(blob->data), blob->size);
+    }
+
+    const std::string tmp = temporaryName(target);
+    errno = 0;
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f)
+        throw MeshWriteError(path, "cannot create " + tmp + ": " + std::strerror(errno));
+    const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
+                         std::fflush(f) == 0;
+    const int writeErrno = errno;
+    const bool closed = std::fclose(f) == 0;
+    if (!written || !closed) {
+        const int err = written ? errno : writeErrno;
+        std::filesystem::remove(tmp, ec);
+        throw MeshWriteError(path, "cannot write " + std::to_string(bytes.size()) + " bytes: " +
+                                       (err ? std::strerror(err) : "write failed"));
     }
     std::filesystem::rename(tmp, target, ec);
     if (ec) {

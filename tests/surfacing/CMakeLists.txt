@@ -16,3 +16,17 @@ if(TARGET sph_surface)
     add_dependencies(sph_surfacing_tests sph_surface)
 endif()
 gtest_discover_tests(sph_surfacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS surfacing)
+
+# Hostile input: corrupt copies of real frames (written by sph::volume) in-process and through
+# sph_surface.
+add_executable(sph_surfacing_corrupt_tests TestCorruptFrames.cc)
+target_link_libraries(sph_surfacing_corrupt_tests PRIVATE sph::surfacing sph::volume
+                                                          assimp::assimp GTest::gtest_main
+                                                          sph::warnings)
+if(TARGET sph_surface)
+    target_compile_definitions(sph_surfacing_corrupt_tests PRIVATE
+        SPH_SURFACE_EXE="$<TARGET_FILE:sph_surface>")
+    add_dependencies(sph_surfacing_corrupt_tests sph_surface)
+    gtest_discover_tests(sph_surfacing_corrupt_tests DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS surfacing)
+endif()
