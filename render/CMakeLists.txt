@@ -25,17 +25,19 @@ target_link_libraries(sph_renderer
     PUBLIC PkgConfig::EPOXY Eigen3::Eigen
     PRIVATE assimp::assimp PNG::PNG TBB::tbb Threads::Threads sph::warnings)
 
-# The interactive player: GLFW window, orbit camera, background mesh streaming.
+# The interactive player: GLFW window, orbit camera, background mesh streaming; VDB frames are
+# meshed on load by sph::surfacing (the stage before this one).
 find_package(glfw3 3.3 QUIET)
 if(glfw3_FOUND)
     add_library(sph_viewer
+        viewer/Frames.cc
         viewer/MeshStream.cc
         viewer/Viewer.cc
     )
     add_library(sph::viewer ALIAS sph_viewer)
     target_link_libraries(sph_viewer
         PUBLIC sph::render
-        PRIVATE glfw Threads::Threads sph::warnings)
+        PRIVATE sph::surfacing glfw Threads::Threads sph::warnings)
 else()
     message(WARNING "GLFW 3.3 not found: sph_view is not built (install libglfw3-dev)")
 endif()

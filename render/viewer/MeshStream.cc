@@ -2,14 +2,17 @@
 
 #include "render/Errors.h"
 
+#include <new>
+
 namespace sph {
 namespace render {
 
 MeshStream::MeshStream(std::vector<FrameFile> frames, size_t lookahead,
-                       std::function<void(const std::string&)> log)
+                       std::function<void(const std::string&)> log,
+                       std::function<Mesh(const std::string&)> load)
     : mFrames(std::move(frames)),
       mLookahead(lookahead == 0 ? mFrames.size() : std::min(lookahead, mFrames.size())),
-      mLog(std::move(log)), mBroken(mFrames.size(), false), mEverTried(mFrames.size(), false) {
+      mLog(std::move(log)), mLoad(load ? std::move(load) : loadMesh), mBroken(mFrames.size(), false), mEverTried(mFrames.size(), false) {
     mThread = std::thread([this] { run(); });
 }
 
@@ -102,7 +105,9 @@ void MeshStream::run() {
         std::shared_ptr<const Mesh> mesh;
         std::string error;
         try {
-            mesh = std::make_shared<const Mesh>(loadMesh(path));
+            mesh = std::make_shared<const Mesh>(mLoad(path));
+        } catch (const std::bad_alloc&) { // a frame too big for memory: skip it, keep playing
+            error = path + ": out of memory while loading";
         } catch (const std::exception& e) { // a broken mesh never stops the player
             error = e.what();
         }

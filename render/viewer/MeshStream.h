@@ -25,8 +25,11 @@ public:
     /// Starts the loader thread. @a lookahead frames from the play position on are kept
     /// loaded (wrapping around the end); 0 keeps every frame once loaded (preloading).
     /// @a log receives one message per mesh that cannot be loaded, from the loader thread.
+    /// @a load turns a frame's path into its mesh (default: loadMesh()); whatever it throws
+    /// marks the frame Broken.
     MeshStream(std::vector<FrameFile> frames, size_t lookahead,
-               std::function<void(const std::string&)> log = {});
+               std::function<void(const std::string&)> log = {},
+               std::function<Mesh(const std::string&)> load = {});
     /// Stops and joins the loader thread.
     ~MeshStream();
     MeshStream(const MeshStream&) = delete;
@@ -57,6 +60,7 @@ private:
     std::vector<FrameFile> mFrames;
     size_t mLookahead;
     std::function<void(const std::string&)> mLog;
+    std::function<Mesh(const std::string&)> mLoad;
 
     mutable std::mutex mMutex;
     mutable std::condition_variable mChanged;

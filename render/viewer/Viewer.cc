@@ -139,24 +139,31 @@ void onResize(GLFWwindow* window, int, int) {
 
 } // namespace
 
-long runViewer(const ViewerOptions& options) {
+ViewerResult runViewer(const ViewerOptions& options) {
     if (!(options.fps > 0.0))
         throw RenderError("frame rate must be positive");
-    std::vector<FrameFile> frames = listSequence(options.folder);
+    std::string note;
+    std::vector<FrameFile> frames = listFrames(options.inputs, &note);
     const size_t frameCount = frames.size();
+    // Messages about the whole sequence name the folder, or the first file of a list.
+    const std::string where = options.inputs.size() == 1 ? options.inputs[0] : frames[0].path;
+    const std::string noneLoaded =
+        "none of the " + std::to_string(frameCount) + " frames could be loaded";
 
     std::mutex logMutex;
     const auto log = [&logMutex](const std::string& message) {
         std::lock_guard<std::mutex> lock(logMutex);
         std::cerr << "sph_view: " << message << std::endl;
     };
-    MeshStream stream(std::move(frames), options.preload ? 0 : options.lookahead, log);
+    if (!note.empty())
+        log(note);
+    const VdbMeshing vdb = options.vdb;
+    MeshStream stream(std::move(frames), options.preload ? 0 : options.lookahead, log,
+                      [vdb](const std::string& path) { return loadFrame(path, vdb); });
     if (options.preload) {
         stream.waitAll();
-        if (stream.brokenCount() == frameCount) {
-            throw SequenceError(options.folder, "none of the " + std::to_string(frameCount) +
-                                                    " meshes could be loaded");
-        }
+        if (stream.brokenCount() == frameCount)
+            throw SequenceError(where, noneLoaded);
     }
 
     GlfwSession glfw;
@@ -219,10 +226,8 @@ long runViewer(const ViewerOptions& options) {
         MeshStream::State state;
         std::shared_ptr<const Mesh> mesh = stream.get(current, state);
         if (state == MeshStream::State::Broken) {
-            if (stream.brokenCount() == frameCount) {
-                throw SequenceError(options.folder, "none of the " + std::to_string(frameCount) +
-                                                        " meshes could be loaded");
-            }
+            if (stream.brokenCount() == frameCount)
+                throw SequenceError(where, noneLoaded);
             advance(p.step < 0 ? -1 : 1);
             continue;
         }
@@ -320,7 +325,7 @@ long runViewer(const ViewerOptions& options) {
         }
         writePng(options.screenshot, lastPicture);
     }
-    return shown;
+    return {shown, stream.brokenCount()};
 }
 
 } // namespace render

@@ -1,17 +1,23 @@
 #pragma once
 /// @file Viewer.h  sph_view's player: a GLFW window (OpenGL 3.3 core) that plays a mesh
-/// sequence in a loop with the shared Phong renderer and an orbit camera.
+/// sequence (or VDB frames, meshed on load) in a loop with the shared Phong renderer and an
+/// orbit camera.
+
+#include "Frames.h"
 
 #include "render/Renderer.h"
 
 #include <string>
+#include <vector>
 
 namespace sph {
 namespace render {
 
 /// What sph_view does.
 struct ViewerOptions {
-    std::string folder;   ///< folder of meshes, one a frame
+    /// One folder of meshes or VDB frames, or mesh and VDB files (listFrames()).
+    std::vector<std::string> inputs;
+    VdbMeshing vdb;       ///< how VDB frames are meshed
     bool preload = false; ///< load every mesh before playing (otherwise stream)
     double fps = 30.0;    ///< playback rate, sequence frames per second
     int width = 1280;     ///< window size in screen coordinates
@@ -28,11 +34,17 @@ struct ViewerOptions {
 extern const char* const kViewerControls;
 
 /// Opens the window and plays until it is closed or an exit-after limit is reached.
-/// Broken meshes are reported on stderr and skipped.
-/// @throw SequenceError for a bad folder or when no mesh loads; GlError when no window or
+/// Broken meshes and VDB frames are reported on stderr and skipped.
+/// @throw SequenceError for a bad folder or file list, or when no frame loads; GlError when no window or
 ///        OpenGL 3.3 core context can be made; ImageError if the screenshot cannot be written.
-/// @return the number of frames shown.
-long runViewer(const ViewerOptions& options);
+/// What a run of the viewer did.
+struct ViewerResult {
+    long shown = 0;    ///< frames shown
+    size_t broken = 0; ///< frames that could not be loaded (each reported on stderr)
+};
+
+/// @return the frames shown and the frames that could not be loaded.
+ViewerResult runViewer(const ViewerOptions& options);
 
 } // namespace render
 } // namespace sph

@@ -27,4 +27,13 @@ if(TARGET sph_render AND TARGET sph_view)
                                                   GTest::gtest_main sph::warnings)
     add_dependencies(TestRenderTools sph_render sph_view)
     gtest_discover_tests(TestRenderTools DISCOVERY_TIMEOUT 60)
+
+    # Hostile input: corrupt VDB frames (written by sph::volume) and meshes into both tools.
+    add_executable(TestRenderCorrupt TestCorruptInput.cc)
+    target_compile_definitions(TestRenderCorrupt PRIVATE
+        SPH_RENDER_EXE="$<TARGET_FILE:sph_render>" SPH_VIEW_EXE="$<TARGET_FILE:sph_view>")
+    target_link_libraries(TestRenderCorrupt PRIVATE sph_render_test_meshes sph::render
+                                                    sph::volume GTest::gtest_main sph::warnings)
+    add_dependencies(TestRenderCorrupt sph_render sph_view)
+    gtest_discover_tests(TestRenderCorrupt DISCOVERY_TIMEOUT 60)
 endif()

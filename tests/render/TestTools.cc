@@ -170,11 +170,11 @@ TEST(SphView, PlaysUnderXvfbQuitsOnItsOwnAndTakesAScreenshot) {
     const Xvfb server;
     ASSERT_FALSE(server.display().empty()) << "Xvfb did not start (package xvfb)";
     const std::string input = makeSequence(4);
-    std::ofstream(input + "/drop_0003.ply") << "broken\n"; // reported and skipped
+    std::ofstream(input + "/drop_0003.ply") << "broken\n"; // reported, skipped, exit status 2
     const std::string shot = input + "/shot.png";
     const Outcome r = run("env DISPLAY=" + server.display() + " " + quoted(SPH_VIEW_EXE) + " " +
                           input + " --fps 30 --exit-after 10 --size 320x240 --screenshot " + shot);
-    ASSERT_EQ(0, r.status) << r.output;
+    ASSERT_EQ(2, r.status) << r.output;
     EXPECT_NE(std::string::npos, r.output.find("skipping " + input + "/drop_0003.ply: "))
         << r.output;
     const Image image = readPng(shot);
@@ -214,7 +214,7 @@ TEST(SphView, PlaysInOrderSkipsBrokenMeshesAndLoops) {
         const Outcome r = run("env DISPLAY=" + server.display() + " " + quoted(SPH_VIEW_EXE) + " " +
                               input + " --fps 60 --exit-after " + std::to_string(9 + k) +
                               " --size 200x150 --screenshot " + shot);
-        ASSERT_EQ(0, r.status) << r.output;
+        ASSERT_EQ(2, r.status) << r.output;
         rows[k] = waterRow(readPng(shot));
         ASSERT_GT(rows[k], 0.0) << "no water in " << shot;
     }

@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
                 std::printf("sph_render: %zu meshes skipped (see above)\n", result.skipped.size());
             }
         }
-        return 0;
+        // As sph_surface: 2 when some frames could not be done (each named above).
+        return result.skipped.empty() ? 0 : 2;
     } catch (const std::exception& e) {
         std::cerr << "sph_render: " << e.what() << std::endl;
         return 1;

@@ -1,5 +1,6 @@
-/// @file main.cc  sph_view: plays a folder of meshes, one a frame, as a looping animation in a
-/// window with Phong shading. Only parses arguments and reports errors.
+/// @file main.cc  sph_view: plays a folder of meshes or VDB frames (meshed on load with our
+/// marching cubes), one a frame, as a looping animation in a window with Phong shading. Only
+/// parses arguments and reports errors.
 
 #include <render/Errors.h>
 #include <render/Options.h>
@@ -36,17 +37,24 @@ void parseExitAfter(const std::string& text, sph::render::ViewerOptions& options
 
 int main(int argc, char** argv) {
     using namespace sph::render;
-    CLI::App app{"Plays a folder of meshes (one a frame, e.g. dam_0001.ply, dam_0002.ply ...) as "
-                 "a looping animation with Phong shading.\n" +
+    CLI::App app{"Plays a folder of meshes (one a frame, e.g. dam_0001.ply, dam_0002.ply ...) or "
+                 "of VDB frames from sph_sim (dam_0001.vdb ..., meshed on load with our marching "
+                 "cubes), or the files given, as a looping animation with Phong shading.\n" +
                      std::string(kViewerControls),
                  "sph_view"};
     app.set_version_flag("--version", std::string("sph_view ") + sph::kVersion);
     ViewerOptions options;
     std::string size = "1280x720", exitAfter, color;
-    app.add_option("meshes", options.folder,
-                   "Folder of meshes (.ply, .obj, .stl, .off), ordered "
-                   "by the frame number in their names")
+    app.add_option("frames", options.inputs,
+                   "A folder of meshes (.ply, .obj, .stl, .off) or, if it holds none, of VDB "
+                   "frames (.vdb), ordered by the frame number in their names; or mesh and VDB "
+                   "files, played in the order given")
         ->required();
+    app.add_option("--grid", options.vdb.gridName, "VDB frames: the float grid to mesh")
+        ->capture_default_str();
+    app.add_option("--iso", options.vdb.isoValue,
+                   "VDB frames: iso value (default 0.5 for a fog density rho/rho0, 0 for a "
+                   "level set)");
     app.add_flag("-p,--preload", options.preload,
                  "Load every mesh before playing (otherwise "
                  "they stream in the background)");
@@ -78,8 +86,8 @@ int main(int argc, char** argv) {
         if (!color.empty())
             options.look.color = parseVector3(color, "--color");
         options.look.floor = !noFloor;
-        runViewer(options);
-        return 0;
+        // As sph_surface: 2 when some frames could not be loaded (each named on stderr).
+        return runViewer(options).broken == 0 ? 0 : 2;
     } catch (const std::exception& e) {
         std::cerr << "sph_view: " << e.what() << std::endl;
         return 1;
