@@ -1,11 +1,21 @@
 /// @file Rasterize.cc
 /// Leaf-major rasterisation. Particles are sorted by the 8^3-voxel block (leaf node) holding
 /// their nearest voxel; every candidate leaf then gathers, in a fixed order, the particles of
-/// the blocks around it into local 512-voxel buffers, so each voxel's sum is accumulated in
-/// the same order whatever the thread count (bit-identical results), and only leaves with a
-/// non-zero voxel are allocated and attached to the tree, serially, in sorted order.
+/// the blocks within reach of it (one block around it while h <= 8.5 voxels) into local
+/// 512-voxel buffers, so each voxel's sum is accumulated in the same order whatever the
+/// thread count (bit-identical results), and only leaves with a voxel above the prune
+/// threshold are allocated and attached to the tree, serially, in sorted order.
+///
+/// The kernel works on pairs of z rows (16 floats, one AVX-512 register; the compiler splits
+/// the vector types where there is none): per particle and leaf, the per-axis squared
+/// distances are computed once, and each row pair within reach costs a subtract, a clamp at
+/// zero, a multiply and a fused multiply-add, as (c (1 - r^2/h^2))^3 with c^3 folded in.
 
 #include "volume/Rasterize.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -72,20 +82,6 @@ constexpr std::int64_t kKeyBias = std::int64_t(1) << (kKeyBits - 1);
 constexpr std::uint64_t kKeyMask = (std::uint64_t(1) << kKeyBits) - 1;
 /// Positions must lie within this many voxels of the origin (keeps block keys in range).
 constexpr double kMaxVoxelCoord = double(1 << 22);
-/// Four floats: half a leaf row along z (GCC/Clang vector extension, one SSE register).
-typedef float Quad __attribute__((vector_size(16)));
-typedef std::int32_t QuadMask __attribute__((vector_size(16)));
-
-Quad loadQuad(const float* p) {
-    Quad r;
-    std::memcpy(&r, p, sizeof(Quad));
-    return r;
-}
-
-void storeQuad(float* p, const Quad& r) {
-    std::memcpy(p, &r, sizeof(Quad));
-}
-
 /// Below this many elements sorts run serially.
 constexpr std::size_t kParallelSortMin = 1 << 14;
 
@@ -160,19 +156,60 @@ void validate(const ParticleView& view, bool withVelocity) {
     }
 }
 
-/// Particles sorted by (block key, index), with their data gathered in that order.
-struct Bins {
-    std::vector<std::uint64_t> keys;  ///< sorted unique block keys
-    std::vector<std::uint32_t> start; ///< keys.size() + 1 offsets into the sorted arrays
-    std::vector<float> pos;           ///< 3 per sorted particle
-    std::vector<float> vel;           ///< 3 per sorted particle (velocity only)
-    std::vector<float> invRho;        ///< 1 / rho_j per sorted particle (velocity only)
+/// Eight and sixteen floats (GCC/Clang vector extensions): one AVX2 / AVX-512 register, or
+/// several narrower ones where those are missing (the compiler splits the operations).
+typedef float F8 __attribute__((vector_size(32)));
+typedef float F16 __attribute__((vector_size(64)));
+typedef std::int32_t I16 __attribute__((vector_size(64)));
+
+F16 load16(const float* p) {
+    F16 r;
+    std::memcpy(&r, p, sizeof(F16));
+    return r;
+}
+
+void store16(float* p, const F16& v) {
+    std::memcpy(p, &v, sizeof(F16));
+}
+
+/// Lanes 0..15 hold 0..7, 0..7: the z index of a voxel in a pair of z rows of a leaf.
+const F16 kIotaZ = {0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7};
+const F8 kIota8 = {0, 1, 2, 3, 4, 5, 6, 7};
+
+/// A particle as the kernel sees it: its position in voxels relative to its block's origin,
+/// and per axis the voxel rows of its block within reach (voxels farther away than
+/// KernelConstants::reachVoxels lie outside the support), so a neighbouring block's range is
+/// a shift by its offset.
+struct Local {
+    float pos[3];
+    std::int16_t first[3], last[3];
 };
 
-Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVelocity) {
+/// Particles sorted by (block key, index), with what the kernel needs gathered in that order.
+struct Bins {
+    std::vector<std::uint64_t> keys;    ///< sorted unique block keys
+    std::vector<std::uint32_t> start;   ///< keys.size() + 1 offsets into the sorted arrays
+    std::vector<std::uint64_t> columns; ///< sorted unique (x, y) of the keys (key >> kKeyBits)
+    std::vector<std::uint32_t> columnStart; ///< columns.size() + 1 offsets into keys
+    std::vector<Local> local; ///< per sorted particle
+    /// 4 per sorted particle (velocity only): v_j / rho_j, 1 / rho_j.
+    std::vector<float> vel;
+};
+
+std::uint64_t columnOf(std::uint64_t key) {
+    return key >> kKeyBits;
+}
+
+std::int64_t blockZ(std::uint64_t key) {
+    return std::int64_t(key & kKeyMask);
+}
+
+Bins binParticles(const ParticleView& view, const RasterSettings& s, float reachVoxels,
+                  bool withVelocity) {
     const std::size_t n = view.count;
     const double invVoxel = 1.0 / double(s.voxelSize);
     std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n);
+    std::vector<float> local(3 * n);
     const std::size_t tooFar = firstBad(n, [&](std::size_t i) {
         std::int64_t b[3];
         for (int a = 0; a < 3; ++a) {
@@ -181,6 +218,7 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVe
                 return true;
             // Arithmetic shift floors negative voxel indices to their block.
             b[a] = std::int64_t(std::floor(t + 0.5)) >> kLeafLog2;
+            local[3 * i + a] = float(t - double(b[a] * kLeafDim));
         }
         order[i] = {packKey(b[0], b[1], b[2]), std::uint32_t(i)};
         return false;
@@ -196,28 +234,38 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, bool withVe
     Bins bins;
     for (std::size_t i = 0; i < n; ++i) {
         if (i == 0 || order[i].first != order[i - 1].first) {
-            bins.keys.push_back(order[i].first);
+            const std::uint64_t key = order[i].first;
+            if (bins.keys.empty() || columnOf(key) != columnOf(bins.keys.back())) {
+                bins.columns.push_back(columnOf(key));
+                bins.columnStart.push_back(std::uint32_t(bins.keys.size()));
+            }
+            bins.keys.push_back(key);
             bins.start.push_back(std::uint32_t(i));
         }
     }
     bins.start.push_back(std::uint32_t(n));
+    bins.columnStart.push_back(std::uint32_t(bins.keys.size()));
 
-    bins.pos.resize(3 * n);
-    if (withVelocity) {
-        bins.vel.resize(3 * n);
-        bins.invRho.resize(n);
-    }
+    bins.local.resize(n);
+    if (withVelocity)
+        bins.vel.resize(4 * n);
     const float invRho0 = 1.0f / s.restDensity;
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t k = r.begin(); k < r.end(); ++k) {
                 const std::size_t i = order[k].second;
-                for (int a = 0; a < 3; ++a)
-                    bins.pos[3 * k + a] = view.positions[3 * i + a];
+                Local& l = bins.local[k];
+                for (int a = 0; a < 3; ++a) {
+                    const float u = local[3 * i + a];
+                    l.pos[a] = u;
+                    l.first[a] = std::int16_t(std::ceil(u - reachVoxels));
+                    l.last[a] = std::int16_t(std::floor(u + reachVoxels));
+                }
                 if (withVelocity) {
+                    const float invRho = view.densities ? 1.0f / view.densities[i] : invRho0;
                     for (int a = 0; a < 3; ++a)
-                        bins.vel[3 * k + a] = view.velocities[3 * i + a];
-                    bins.invRho[k] = view.densities ? 1.0f / view.densities[i] : invRho0;
+                        bins.vel[4 * k + a] = view.velocities[3 * i + a] * invRho;
+                    bins.vel[4 * k + 3] = invRho;
                 }
             }
         });
@@ -243,163 +291,228 @@ std::vector<std::uint64_t> candidateLeaves(const std::vector<std::uint64_t>& occ
     return keys;
 }
 
+/// The kernel's constants, in voxel units.
+struct KernelConstants {
+    /// Support radius in voxels, grown by a margin that float rounding cannot cross: rows
+    /// farther than this from a particle are skipped; nearer ones outside the support add +0.
+    float reachVoxels;
+    /// The kernel is evaluated as (c (1 - r^2/h^2))^3 with c^3 = 315 / (64 pi h^3) m / rho0,
+    /// i.e. m W_poly6 / rho0, so that a voxel costs one multiply and one fused multiply-add
+    /// after the clamp; `cube` is c, `cubeOverH2` is c (voxel / h)^2 (r in voxels).
+    float cube, cubeOverH2;
+    float prune;
+
+    explicit KernelConstants(const RasterSettings& s) {
+        const double ratio = double(s.supportRadius) / double(s.voxelSize);
+        reachVoxels = float(ratio * (1.0 + 1e-5) + 1e-3);
+        // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
+        const double scale =
+            315.0 / (64.0 * openvdb::math::pi<double>() * std::pow(double(s.supportRadius), 3.0)) *
+            double(s.particleMass) / double(s.restDensity);
+        cube = float(std::cbrt(scale));
+        cubeOverH2 = float(std::cbrt(scale) / (ratio * ratio));
+        prune = s.pruneBelow;
+    }
+
+    /// Blocks (per axis) around a particle's block that its support can reach: its nearest
+    /// voxel v is within 1/2 voxel of it, so it reaches voxels with |i - v| < reach + 1/2.
+    int reachBlocks() const {
+        const int voxels = int(std::ceil(double(reachVoxels) + 0.5)) - 1;
+        return std::max(1, (voxels + kLeafDim - 1) / kLeafDim);
+    }
+};
+
+F16 maxZero(F16 q) {
+#if defined(__AVX512F__)
+    // The intrinsic _mm512_max_ps, spelt out: GCC 12's passes an undefined vector it warns on.
+    const __m512 zero = _mm512_set1_ps(0.0f);
+    return F16(__builtin_ia32_maxps512_mask(__m512(q), zero, zero, __mmask16(0xffff),
+                                            _MM_FROUND_CUR_DIRECTION));
+#else
+    return q > 0.0f ? q : F16{};
+#endif
+}
+
+/// Bit b of the result is set iff v[b] > t, for 64 values.
+std::uint64_t aboveBits(const float* v, float t) {
+    std::uint64_t bits = 0;
+#if defined(__AVX512F__)
+    const __m512 threshold = _mm512_set1_ps(t);
+    for (int q = 0; q < 4; ++q) {
+        const __mmask16 m =
+            _mm512_cmp_ps_mask(_mm512_loadu_ps(v + 16 * q), threshold, _CMP_GT_OQ);
+        bits |= std::uint64_t(m) << (16 * q);
+    }
+#else
+    for (int b = 0; b < 64; ++b)
+        bits |= std::uint64_t(v[b] > t) << b;
+#endif
+    return bits;
+}
+
 /// Accumulates, into one leaf's buffers, the contributions of all binned particles within
-/// `reach` blocks, in key order then sorted-particle order.
+/// `reach` blocks, in (x, y) neighbour-column order, then sorted-particle order, so every
+/// voxel's sum has the same order whatever the thread count. Leaves must be visited in
+/// increasing key order within a column (the column cursors only move forward); a jump to
+/// another column or back resets them.
 class LeafRasterizer {
 public:
-    LeafRasterizer(const Bins& bins, const RasterSettings& s, int reach, bool withVelocity)
-        : mBins(bins), mReach(reach), mVelocity(withVelocity), mPrune(s.pruneBelow),
-          mVoxel(s.voxelSize),
-          mInvH(1.0f / s.supportRadius),
-          // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
-          mScale(
-              float(315.0 /
-                    (64.0 * openvdb::math::pi<double>() * std::pow(double(s.supportRadius), 3.0)) *
-                    double(s.particleMass) / double(s.restDensity))) {}
+    using Mask = openvdb::util::NodeMask<kLeafLog2>;
 
-    /// Fills the buffers for the leaf at `origin`; returns false if no voxel was touched.
-    bool run(const Coord& origin) {
+    LeafRasterizer(const Bins& bins, const KernelConstants& k, int reach, bool withVelocity)
+        : mBins(bins), mK(k), mReach(reach), mVelocity(withVelocity),
+          mNeighbours(std::size_t((2 * reach + 1) * (2 * reach + 1))) {}
+
+    /// Fills the buffers for the leaf with block key `key`, and `mask` with its voxels whose
+    /// density is above the prune threshold; returns false if there are none.
+    bool run(std::uint64_t key, Mask& mask) {
         std::fill(mDensity.begin(), mDensity.end(), 0.0f);
         if (mVelocity) {
             std::fill(mWeight.begin(), mWeight.end(), 0.0f);
             for (auto& c : mMomentum)
                 std::fill(c.begin(), c.end(), 0.0f);
         }
-        // Voxel centres of this leaf along each axis, in units of h.
-        std::array<std::array<float, kLeafDim>, 3> centre;
-        for (int a = 0; a < 3; ++a) {
-            for (int i = 0; i < kLeafDim; ++i) {
-                centre[a][i] = float(origin[a] + i) * mVoxel * mInvH;
-            }
-        }
-        const std::int64_t bx = origin.x() >> kLeafLog2, by = origin.y() >> kLeafLog2,
-                           bz = origin.z() >> kLeafLog2;
-        bool touched = false;
-        for (std::int64_t x = bx - mReach; x <= bx + mReach; ++x) {
-            for (std::int64_t y = by - mReach; y <= by + mReach; ++y) {
-                // Blocks (x, y, bz - reach .. bz + reach) are consecutive keys, and their
-                // particles consecutive in the sorted arrays.
-                const auto first = std::lower_bound(mBins.keys.begin(), mBins.keys.end(),
-                                                    packKey(x, y, bz - mReach));
-                const auto last =
-                    std::upper_bound(first, mBins.keys.end(), packKey(x, y, bz + mReach));
-                if (first == last)
-                    continue;
-                const std::uint32_t begin = mBins.start[std::size_t(first - mBins.keys.begin())];
-                const std::uint32_t end = mBins.start[std::size_t(last - mBins.keys.begin())];
-                for (std::uint32_t p = begin; p < end; ++p) {
-                    touched |= splat(p, centre);
+        const std::int64_t z = blockZ(key);
+        if (columnOf(key) != mColumn || z < mZ)
+            resetColumn(columnOf(key));
+        mZ = z;
+        for (Neighbour& nb : mNeighbours) {
+            // Blocks of the neighbour column with z in [z - reach, z + reach].
+            while (nb.lo < nb.end && blockZ(mBins.keys[nb.lo]) < z - mReach)
+                ++nb.lo;
+            nb.hi = std::max(nb.hi, nb.lo);
+            while (nb.hi < nb.end && blockZ(mBins.keys[nb.hi]) <= z + mReach)
+                ++nb.hi;
+            for (std::uint32_t b = nb.lo; b < nb.hi; ++b) {
+                const int oz = kLeafDim * int(blockZ(mBins.keys[b]) - z);
+                const std::uint32_t end = mBins.start[b + 1];
+                for (std::uint32_t p = mBins.start[b]; p < end; ++p) {
+                    if (mVelocity)
+                        splat<true>(p, nb.ox, nb.oy, oz);
+                    else
+                        splat<false>(p, nb.ox, nb.oy, oz);
                 }
             }
         }
-        return touched;
+        bool any = false;
+        for (int w = 0; w < kLeafSize / 64; ++w) {
+            const std::uint64_t bits = aboveBits(mDensity.data() + 64 * w, mK.prune);
+            mask.template getWord<std::uint64_t>(openvdb::Index(w)) = bits;
+            any |= bits != 0;
+        }
+        return any;
     }
 
-    FloatLeaf* makeDensityLeaf(const Coord& origin) const {
-        auto* leaf = new FloatLeaf(origin, 0.0f, false);
-        for (int i = 0; i < kLeafSize; ++i) {
-            if (mDensity[i] > mPrune)
-                leaf->setValueOn(openvdb::Index(i), mDensity[i]);
-        }
+    /// The density leaf of the last run (values at or below the threshold are 0).
+    FloatLeaf* makeDensityLeaf(const Coord& origin, const Mask& mask) const {
+        auto* leaf = new FloatLeaf(openvdb::PartialCreate(), origin, 0.0f, false);
+        leaf->buffer().allocate();
+        float* out = leaf->buffer().data();
+        for (int i = 0; i < kLeafSize; ++i)
+            out[i] = mDensity[i] > mK.prune ? mDensity[i] : 0.0f;
+        leaf->setValueMask(mask);
         return leaf;
     }
 
-    Vec3fLeaf* makeVelocityLeaf(const Coord& origin) const {
-        auto* leaf = new Vec3fLeaf(origin, openvdb::Vec3f(0.0f), false);
+    /// The velocity leaf of the last run, on the density leaf's active voxels.
+    Vec3fLeaf* makeVelocityLeaf(const Coord& origin, const Mask& mask) const {
+        auto* leaf = new Vec3fLeaf(openvdb::PartialCreate(), origin, openvdb::Vec3f(0.0f), false);
+        leaf->buffer().allocate();
+        openvdb::Vec3f* out = leaf->buffer().data();
         for (int i = 0; i < kLeafSize; ++i) {
-            if (!(mDensity[i] > mPrune))
-                continue;
             openvdb::Vec3f v(0.0f);
-            if (mWeight[i] > 0.0f) {
-                v = openvdb::Vec3f(mMomentum[0][i], mMomentum[1][i], mMomentum[2][i]) / mWeight[i];
+            if (mDensity[i] > mK.prune && mWeight[i] > 0.0f) {
+                v = openvdb::Vec3f(mMomentum[0][i] / mWeight[i], mMomentum[1][i] / mWeight[i],
+                                   mMomentum[2][i] / mWeight[i]);
             }
-            leaf->setValueOn(openvdb::Index(i), v);
+            out[i] = v;
         }
+        leaf->setValueMask(mask);
         return leaf;
     }
 
 private:
-    /// Adds particle p (sorted index) to the buffers; true if it reaches any voxel.
-    bool splat(std::uint32_t p, const std::array<std::array<float, kLeafDim>, 3>& centre) {
-        const float* xp = &mBins.pos[3 * std::size_t(p)];
-        float x[3];
-        for (int a = 0; a < 3; ++a) {
-            x[a] = xp[a] * mInvH;
-            // Cheap reject: outside the leaf's box of voxel centres grown by h.
-            if (x[a] <= centre[a][0] - 1.0f || x[a] >= centre[a][kLeafDim - 1] + 1.0f) {
-                return false;
+    struct Neighbour {
+        int ox = 0, oy = 0;           ///< the column's offset from the leaf, in voxels
+        std::uint32_t lo = 0, hi = 0; ///< blocks [lo, hi) of the column reach the leaf
+        std::uint32_t end = 0;        ///< the column's blocks end here
+    };
+
+    void resetColumn(std::uint64_t column) {
+        mColumn = column;
+        std::size_t n = 0;
+        for (int dx = -mReach; dx <= mReach; ++dx) {
+            for (int dy = -mReach; dy <= mReach; ++dy) {
+                Neighbour& nb = mNeighbours[n++];
+                nb.ox = kLeafDim * dx;
+                nb.oy = kLeafDim * dy;
+                const std::uint64_t c = column + (std::uint64_t(std::int64_t(dx)) << kKeyBits) +
+                                        std::uint64_t(std::int64_t(dy));
+                const auto it = std::lower_bound(mBins.columns.begin(), mBins.columns.end(), c);
+                nb.lo = nb.hi = nb.end = 0;
+                if (it != mBins.columns.end() && *it == c) {
+                    const std::size_t i = std::size_t(it - mBins.columns.begin());
+                    nb.lo = nb.hi = mBins.columnStart[i];
+                    nb.end = mBins.columnStart[i + 1];
+                }
             }
         }
-        // Squared distances per axis in units of h^2: r^2/h^2 = dx2 + dy2 + dz2 separates.
-        alignas(32) float d2[3][kLeafDim];
-        for (int a = 0; a < 3; ++a) {
-            for (int i = 0; i < kLeafDim; ++i) {
-                const float d = centre[a][i] - x[a];
-                d2[a][i] = d * d;
-            }
-        }
-        // Nearest z voxel of each half row: a half row whose nearest voxel is outside the
-        // support would only add zeros, so it is skipped (the sums are unchanged).
-        const float nearLow = *std::min_element(d2[2], d2[2] + 4);
-        const float nearHigh = *std::min_element(d2[2] + 4, d2[2] + 8);
-        bool touched = false;
-        for (int i = 0; i < kLeafDim; ++i) {
-            if (d2[0][i] >= 1.0f)
-                continue;
-            for (int j = 0; j < kLeafDim; ++j) {
-                const float dxy = d2[0][i] + d2[1][j];
-                if (dxy >= 1.0f)
-                    continue;
-                touched = true;
-                const int row = (i << (2 * kLeafLog2)) | (j << kLeafLog2);
-                for (int half = 0; half < 2; ++half) {
-                    if (dxy + (half ? nearHigh : nearLow) >= 1.0f)
-                        continue;
-                    const int k = 4 * half;
-                    if (!mVelocity) {
-                        addDensityQuad(mDensity.data() + row + k, d2[2] + k, dxy, mScale);
-                    } else {
-                        addVelocityQuad(row + k, d2[2] + k, dxy, &mBins.vel[3 * std::size_t(p)],
-                                        mBins.invRho[p]);
+    }
+
+    /// Adds sorted particle p, whose block lies (ox, oy, oz) voxels from the leaf's origin.
+    template <bool Velocity> void splat(std::uint32_t p, int ox, int oy, int oz) {
+        const Local& l = mBins.local[p];
+        const int i0 = std::max(0, l.first[0] + ox), i1 = std::min(kLeafDim - 1, l.last[0] + ox);
+        const int j0 = std::max(0, l.first[1] + oy), j1 = std::min(kLeafDim - 1, l.last[1] + oy);
+        const int k0 = std::max(0, l.first[2] + oz), k1 = std::min(kLeafDim - 1, l.last[2] + oz);
+        if (i0 > i1 || j0 > j1 || k0 > k1)
+            return;
+        // c (1 - r^2/h^2) = c (1 - dx2 - dy2 - dz2) from per-axis distances (voxel index
+        // minus the integer block offset minus the local position).
+        const F8 dx = (kIota8 - float(ox)) - l.pos[0];
+        alignas(32) float a[kLeafDim];
+        const F8 av = mK.cube - dx * dx * mK.cubeOverH2;
+        std::memcpy(a, &av, sizeof(av));
+        const F16 dy = (kIotaZ - float(oy)) - l.pos[1];
+        const F16 dz = (kIotaZ - float(oz)) - l.pos[2];
+        const F16 dy2 = dy * dy * mK.cubeOverH2;
+        const F16 dz2 = dz * dz * mK.cubeOverH2;
+        // Rows j = 2 jp, 2 jp + 1 side by side: lanes 0..7 and 8..15.
+        F16 dyz[kLeafDim / 2];
+        dyz[0] = __builtin_shuffle(dy2, I16{0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1}) + dz2;
+        dyz[1] = __builtin_shuffle(dy2, I16{2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3}) + dz2;
+        dyz[2] = __builtin_shuffle(dy2, I16{4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5}) + dz2;
+        dyz[3] = __builtin_shuffle(dy2, I16{6, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 7, 7, 7, 7, 7}) + dz2;
+        const int jp0 = j0 >> 1, jp1 = j1 >> 1;
+        const float* v = Velocity ? mBins.vel.data() + 4 * std::size_t(p) : nullptr;
+        for (int i = i0; i <= i1; ++i) {
+            for (int jp = jp0; jp <= jp1; ++jp) {
+                // Voxels outside the support get q = +0 and add exactly +0, which keeps the
+                // rows branch-free without changing any sum.
+                const F16 q = maxZero(a[i] - dyz[jp]);
+                const F16 w = q * q * q;
+                const int offset = (i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1));
+                float* dens = mDensity.data() + offset;
+                store16(dens, load16(dens) + w);
+                if (Velocity) {
+                    float* wsum = mWeight.data() + offset;
+                    store16(wsum, load16(wsum) + v[3] * w);
+                    for (int c = 0; c < 3; ++c) {
+                        float* m = mMomentum[c].data() + offset;
+                        store16(m, load16(m) + v[c] * w);
                     }
                 }
             }
         }
-        return touched;
-    }
-
-    /// W / (315 / (64 pi h^3)) = (1 - r^2/h^2)^3 for four voxels of a z row. Voxels outside
-    /// the support get q = 0 and add exactly +0, which keeps the row branch-free without
-    /// changing any sum.
-    static Quad kernelQuad(const float* dz2, float dxy) {
-        Quad q = 1.0f - (dxy + loadQuad(dz2));
-        // Lanes with q <= 0 become +0 (a comparison gives all-ones or zero bits per lane).
-        q = Quad(QuadMask(q > 0.0f) & QuadMask(q));
-        return q * q * q;
-    }
-
-    static void addDensityQuad(float* dens, const float* dz2, float dxy, float scale) {
-        storeQuad(dens, loadQuad(dens) + scale * kernelQuad(dz2, dxy));
-    }
-
-    void addVelocityQuad(int offset, const float* dz2, float dxy, const float* v, float invRho) {
-        const Quad w = kernelQuad(dz2, dxy);
-        float* dens = mDensity.data() + offset;
-        storeQuad(dens, loadQuad(dens) + mScale * w);
-        const Quad wr = w * invRho;
-        float* wsum = mWeight.data() + offset;
-        storeQuad(wsum, loadQuad(wsum) + wr);
-        for (int a = 0; a < 3; ++a) {
-            float* m = mMomentum[a].data() + offset;
-            storeQuad(m, loadQuad(m) + wr * v[a]);
-        }
     }
 
     const Bins& mBins;
+    const KernelConstants mK;
     const int mReach;
     const bool mVelocity;
-    const float mPrune;
-    const float mVoxel, mInvH, mScale;
+    std::uint64_t mColumn = ~std::uint64_t(0);
+    std::int64_t mZ = 0;
+    std::vector<Neighbour> mNeighbours;
     alignas(64) std::array<float, kLeafSize> mDensity{};
     alignas(64) std::array<float, kLeafSize> mWeight{};
     alignas(64) std::array<std::array<float, kLeafSize>, 3> mMomentum{};
@@ -427,11 +540,9 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
     if (view.count == 0)
         return grids;
 
-    const Bins bins = binParticles(view, s, withVelocity);
-    // A particle's nearest voxel v is within 1/2 voxel of it, so it reaches voxels with
-    // |i - v| < h / voxel + 1/2, hence blocks within ceil(extent / 8) of v's block.
-    const int extent = int(std::ceil(double(s.supportRadius) / double(s.voxelSize) + 0.5));
-    const int reach = (extent + kLeafDim - 1) / kLeafDim;
+    const KernelConstants constants(s);
+    const Bins bins = binParticles(view, s, constants.reachVoxels, withVelocity);
+    const int reach = constants.reachBlocks();
     const std::vector<std::uint64_t> leaves = candidateLeaves(bins.keys, reach);
 
     std::vector<std::unique_ptr<FloatLeaf>> densityLeaves(leaves.size());
@@ -439,18 +550,16 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 16),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                           // Heap-allocated: the buffers are 10 KB.
-                          auto raster =
-                              std::make_unique<LeafRasterizer>(bins, s, reach, withVelocity);
+                          auto raster = std::make_unique<LeafRasterizer>(bins, constants, reach,
+                                                                         withVelocity);
+                          LeafRasterizer::Mask mask;
                           for (std::size_t l = r.begin(); l < r.end(); ++l) {
-                              const Coord origin = leafOrigin(leaves[l]);
-                              if (!raster->run(origin))
+                              if (!raster->run(leaves[l], mask))
                                   continue;
-                              std::unique_ptr<FloatLeaf> leaf(raster->makeDensityLeaf(origin));
-                              if (leaf->isEmpty())
-                                  continue; // touched only through underflow to zero
-                              densityLeaves[l] = std::move(leaf);
+                              const Coord origin = leafOrigin(leaves[l]);
+                              densityLeaves[l].reset(raster->makeDensityLeaf(origin, mask));
                               if (withVelocity)
-                                  velLeaves[l].reset(raster->makeVelocityLeaf(origin));
+                                  velLeaves[l].reset(raster->makeVelocityLeaf(origin, mask));
                           }
                       });
 

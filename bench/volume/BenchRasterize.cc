@@ -8,7 +8,8 @@
 ///   bench_rasterize N d r voxel h   one custom case: N particles of spacing d, PTLS radius r,
 ///                                   voxel size, SPH support radius h (all m)
 ///   bench_rasterize --frame DIR     writeFrame of the 100k case into DIR, per option set
-/// Options: --reps K (best of K runs, default 3; 1M cases use 1), --no-ptls.
+/// Options: --reps K (best of K runs; default 3, and 1 for cases of 500k particles or more),
+/// --no-ptls, --density-only (skip density + vel). Each case prints the load average (the machine may be shared) before it runs.
 
 #include "volume/FrameWriter.h"
 #include "volume/Rasterize.h"
@@ -105,10 +106,26 @@ Timing measure(const std::function<void()>& f, int reps) {
     return best;
 }
 
+/// --density-only: skip the density + vel timing (for profiling).
+bool gDensityOnly = false;
+
+/// The 1-minute load average, or -1 if /proc/loadavg cannot be read.
+double loadAverage() {
+    double load = -1.0;
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+        if (std::fscanf(f, "%lf", &load) != 1)
+            load = -1.0;
+        std::fclose(f);
+    }
+    return load;
+}
+
+/// reps <= 0: the default (3, or 1 for the 1M case).
 void run(const Case& c, int reps, bool ptls) {
     const Block block = makeBlock(c.count, c.spacing);
-    if (block.count() >= 500000)
-        reps = 1;
+    if (reps <= 0)
+        reps = block.count() >= 500000 ? 1 : 3;
+    std::printf("load average %.2f\n", loadAverage());
     sph::volume::ParticleView view;
     view.count = block.count();
     view.positions = block.pos.data();
@@ -123,12 +140,15 @@ void run(const Case& c, int reps, bool ptls) {
     openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0;
     const Timing tDensity = measure(
         [&] { densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount(); }, reps);
-    const Timing tBoth = measure([&] { sph::volume::rasterize(view, s); }, reps);
+    Timing tBoth;
+    if (!gDensityOnly)
+        tBoth = measure([&] { sph::volume::rasterize(view, s); }, reps);
     std::printf("%8zu particles d %.3f voxel %.4f h %.3f (%llu voxels):\n"
-                "    density      wall %7.3f s  cpu %7.3f s\n"
-                "    density+vel  wall %7.3f s  cpu %7.3f s\n",
+                "    density      wall %7.3f s  cpu %7.3f s\n",
                 view.count, c.spacing, c.voxel, c.support, (unsigned long long)densityVoxels,
-                tDensity.wall, tDensity.cpu, tBoth.wall, tBoth.cpu);
+                tDensity.wall, tDensity.cpu);
+    if (!gDensityOnly)
+        std::printf("    density+vel  wall %7.3f s  cpu %7.3f s\n", tBoth.wall, tBoth.cpu);
     if (ptls) {
         const Timing tPtls = measure(
             [&] {
@@ -140,11 +160,12 @@ void run(const Case& c, int reps, bool ptls) {
             },
             reps);
         std::printf("    PTLS r %.3f  wall %7.3f s  cpu %7.3f s (%llu voxels)\n"
-                    "    PTLS / density: wall %.1fx cpu %.1fx;"
-                    " PTLS / density+vel: wall %.1fx cpu %.1fx\n",
+                    "    PTLS / density: wall %.1fx cpu %.1fx\n",
                     c.radius, tPtls.wall, tPtls.cpu, (unsigned long long)ptlsVoxels,
-                    tPtls.wall / tDensity.wall, tPtls.cpu / tDensity.cpu, tPtls.wall / tBoth.wall,
-                    tPtls.cpu / tBoth.cpu);
+                    tPtls.wall / tDensity.wall, tPtls.cpu / tDensity.cpu);
+        if (!gDensityOnly)
+            std::printf("    PTLS / density+vel: wall %.1fx cpu %.1fx\n", tPtls.wall / tBoth.wall,
+                        tPtls.cpu / tBoth.cpu);
     }
     std::fflush(stdout);
 }
@@ -192,13 +213,15 @@ void runFrames(const std::string& dir, int reps) {
 } // namespace
 
 int main(int argc, char** argv) {
-    int reps = 3;
+    int reps = 0;
     bool ptls = true, smallOnly = false;
     std::string frameDir;
     std::vector<double> numbers;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
             reps = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--density-only"))
+            gDensityOnly = true;
         else if (!std::strcmp(argv[i], "--no-ptls"))
             ptls = false;
         else if (!std::strcmp(argv[i], "--frame") && i + 1 < argc)
@@ -212,7 +235,7 @@ int main(int argc, char** argv) {
     std::printf("threads: %d, OpenVDB %s\n", tbb::info::default_concurrency(),
                 openvdb::getLibraryVersionString());
     if (!frameDir.empty()) {
-        runFrames(frameDir, reps);
+        runFrames(frameDir, reps > 0 ? reps : 3);
         return 0;
     }
     if (numbers.size() == 5) {

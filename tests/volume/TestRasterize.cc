@@ -10,10 +10,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -351,4 +353,109 @@ TEST(Rasterize, PruningKeepsExactlyTheVoxelsAboveTheThreshold) {
     EXPECT_GT(pruned->activeVoxelCount(), 0u);
     s.pruneBelow = 1.0f;
     EXPECT_THROW(sph::volume::rasterizeDensity(viewOf(pos), s), sph::volume::RasterError);
+}
+
+namespace {
+
+/// Brute force in double: for every voxel within h of a particle, sum_j m W / rho0 and the
+/// Shepard velocity sum_j (v_j / rho_j) W / sum_j W / rho_j.
+struct Reference {
+    std::map<std::tuple<int, int, int>, double> density;
+    std::map<std::tuple<int, int, int>, openvdb::Vec3d> vel;
+};
+
+Reference bruteForce(const std::vector<float>& pos, const std::vector<float>& vel,
+                     const std::vector<float>& rho, const RasterSettings& s) {
+    Reference ref;
+    std::map<std::tuple<int, int, int>, double> weight;
+    const double voxel = s.voxelSize, h = s.supportRadius;
+    const int reach = int(std::ceil(h / voxel)) + 1;
+    for (std::size_t p = 0; p < pos.size() / 3; ++p) {
+        const int c[3] = {int(std::lround(pos[3 * p] / voxel)),
+                          int(std::lround(pos[3 * p + 1] / voxel)),
+                          int(std::lround(pos[3 * p + 2] / voxel))};
+        for (int i = c[0] - reach; i <= c[0] + reach; ++i)
+            for (int j = c[1] - reach; j <= c[1] + reach; ++j)
+                for (int k = c[2] - reach; k <= c[2] + reach; ++k) {
+                    const double r2 = dist2(openvdb::Coord(i, j, k), voxel, &pos[3 * p]);
+                    if (r2 >= h * h)
+                        continue;
+                    const double w = expectedValue(r2, s);
+                    const auto key = std::make_tuple(i, j, k);
+                    ref.density[key] += w;
+                    weight[key] += w / rho[p];
+                    ref.vel[key] += openvdb::Vec3d(vel[3 * p], vel[3 * p + 1], vel[3 * p + 2]) *
+                                    (w / rho[p]);
+                }
+    }
+    for (auto& [key, v] : ref.vel)
+        v /= weight[key];
+    return ref;
+}
+
+} // namespace
+
+TEST(Rasterize, MatchesBruteForceForSeveralSupportToVoxelRatios) {
+    // Ratios 2.7 and 8 (the solver's default) reach one block around a particle's block;
+    // 11.3 reaches two. Particles straddle the origin, so negative blocks are exercised.
+    const std::pair<float, float> voxelAndSupport[] = {
+        {0.01f, 0.027f}, {0.005f, 0.04f}, {0.0035f, 0.0395f}};
+    for (const auto& [voxel, h] : voxelAndSupport) {
+        const RasterSettings s = settings(voxel, h);
+        const std::size_t n = 60;
+        const std::vector<float> pos = randomBox(n, -0.06f, 0.05f, 23);
+        const std::vector<float> vel = randomBox(n, -2.0f, 2.0f, 29);
+        std::vector<float> rho = randomBox(n, 900.0f, 1100.0f, 31);
+        rho.resize(n);
+        const Reference ref = bruteForce(pos, vel, rho, s);
+        const auto grids = sph::volume::rasterize(viewOf(pos, &vel, &rho), s);
+        SCOPED_TRACE(testing::Message() << "voxel " << voxel << " h " << s.supportRadius);
+        EXPECT_EQ(ref.density.size(), grids.density->activeVoxelCount());
+        EXPECT_TRUE(grids.vel->tree().hasSameTopology(grids.density->tree()));
+        auto density = grids.density->getConstAccessor();
+        auto velocity = grids.vel->getConstAccessor();
+        for (const auto& [key, want] : ref.density) {
+            const openvdb::Coord c(std::get<0>(key), std::get<1>(key), std::get<2>(key));
+            ASSERT_TRUE(density.isValueOn(c)) << c << " " << want;
+            ASSERT_NEAR(want, density.getValue(c), 1e-5 * std::max(want, 1.0)) << c;
+            // Where only the rim of a support reaches (rho/rho0 < 1e-3), the float kernel's
+            // relative error (q = 1 - r^2/h^2 cancels) makes the weights, hence the average,
+            // imprecise; it is still a convex combination of the particle velocities.
+            const openvdb::Vec3d v = ref.vel.at(key);
+            const openvdb::Vec3f got = velocity.getValue(c);
+            for (int a = 0; a < 3; ++a) {
+                if (want > 1e-3)
+                    ASSERT_NEAR(v[a], got[a], 1e-4 * std::max(1.0, std::abs(v[a]))) << c;
+                else
+                    ASSERT_LE(std::abs(got[a]), 2.0f) << c;
+            }
+        }
+    }
+}
+
+TEST(Rasterize, VelocityIsBitIdenticalForOneAndTwoThreadsWithAWideKernel) {
+    // h = 11.3 voxels: the leaves gather from two blocks around them.
+    const std::vector<float> pos = randomBox(6000, -0.2f, 0.15f, 37);
+    const std::vector<float> vel = randomBox(6000, -1.0f, 1.0f, 41);
+    std::vector<float> rho = randomBox(6000, 950.0f, 1050.0f, 43);
+    rho.resize(6000);
+    RasterSettings s = settings(0.0035f, 0.0395f);
+    s.pruneBelow = 1e-3f;
+    auto run = [&](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        return sph::volume::rasterize(viewOf(pos, &vel, &rho), s);
+    };
+    const auto one = run(1), two = run(2);
+    ASSERT_TRUE(one.density->tree().hasSameTopology(two.density->tree()));
+    ASSERT_TRUE(one.vel->tree().hasSameTopology(two.vel->tree()));
+    auto a = one.density->tree().cbeginLeaf();
+    auto b = two.density->tree().cbeginLeaf();
+    for (; a && b; ++a, ++b)
+        ASSERT_EQ(0, std::memcmp(a->buffer().data(), b->buffer().data(), 512 * sizeof(float)));
+    auto va = one.vel->tree().cbeginLeaf();
+    auto vb = two.vel->tree().cbeginLeaf();
+    for (; va && vb; ++va, ++vb) {
+        ASSERT_EQ(
+            0, std::memcmp(va->buffer().data(), vb->buffer().data(), 512 * sizeof(openvdb::Vec3f)));
+    }
 }
