@@ -181,6 +181,7 @@ TEST(Conservation, HydrostaticColumnStaysBounded) {
     FluidBlock b;
     b.shape.box = Box{Vec3::Zero(), Vec3(0.24f, 0.4f, 0.24f)};
     s.fluidBlocks = {b};
+    s.fluid.initialPressure = InitialPressure::Zero; // the harder start, as described above
     Simulation sim(s);
     ASSERT_EQ(sim.fluid().size(), 360u);
     for (int f = 0; f < 12; ++f) {
