@@ -30,3 +30,17 @@ if(TARGET sph_surface)
     gtest_discover_tests(sph_surfacing_corrupt_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS surfacing)
 endif()
+
+# sph_surface into a full disk and a read-only folder (a small tmpfs in a private mount
+# namespace, tests/tools/in_small_tmpfs.sh).
+if(TARGET sph_surface)
+    add_executable(sph_surfacing_output_tests TestOutputFailures.cc)
+    target_link_libraries(sph_surfacing_output_tests PRIVATE sph::surfacing assimp::assimp
+                                                             GTest::gtest_main sph::warnings)
+    target_compile_definitions(sph_surfacing_output_tests PRIVATE
+        SPH_SURFACE_EXE="$<TARGET_FILE:sph_surface>"
+        SPH_TMPFS_SCRIPT="${PROJECT_SOURCE_DIR}/tests/tools/in_small_tmpfs.sh")
+    add_dependencies(sph_surfacing_output_tests sph_surface)
+    gtest_discover_tests(sph_surfacing_output_tests DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS surfacing)
+endif()
