@@ -53,7 +53,10 @@ std::array<int, 2> gravityAxis(const Vec3& g) {
 /// container or an obstacle into hydrostatic equilibrium along gravity; see InitialPressure.
 void compressHydrostatically(const Scene& scene, std::vector<std::array<long, 3>>& cells,
                              std::vector<Vec3>& x) {
-    const auto [axis, down] = gravityAxis(scene.gravity);
+    // Plain copies, not structured bindings: the lambdas below capture them (C++17 does not
+    // allow capturing a structured binding; clang rejects it).
+    const std::array<int, 2> gravityDir = gravityAxis(scene.gravity);
+    const int axis = gravityDir[0], down = gravityDir[1];
     if (axis < 0) return;
     const float d = scene.particleSpacing, half = 0.499f * d;
     const Vec3& cmin = scene.container.min;
