@@ -419,13 +419,13 @@ public:
         auto* leaf = new Vec3fLeaf(openvdb::PartialCreate(), origin, openvdb::Vec3f(0.0f), false);
         leaf->buffer().allocate();
         openvdb::Vec3f* out = leaf->buffer().data();
+        static_assert(sizeof(openvdb::Vec3f) == 3 * sizeof(float), "Vec3f is padded");
+        float* xyz = out[0].asPointer();
         for (int i = 0; i < kLeafSize; ++i) {
-            openvdb::Vec3f v(0.0f);
-            if (mDensity[i] > mK.prune && mWeight[i] > 0.0f) {
-                v = openvdb::Vec3f(mMomentum[0][i] / mWeight[i], mMomentum[1][i] / mWeight[i],
-                                   mMomentum[2][i] / mWeight[i]);
-            }
-            out[i] = v;
+            const bool on = mDensity[i] > mK.prune && mWeight[i] > 0.0f;
+            const float inv = on ? 1.0f / mWeight[i] : 0.0f;
+            for (int c = 0; c < 3; ++c)
+                xyz[3 * i + c] = on ? mMomentum[c][i] * inv : 0.0f;
         }
         leaf->setValueMask(mask);
         return leaf;
