@@ -5,10 +5,12 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -29,20 +31,35 @@ void writePng(const std::string& path, const Image& image) {
     png.width = static_cast<png_uint_32>(image.width);
     png.height = static_cast<png_uint_32>(image.height);
     png.format = PNG_FORMAT_RGBA;
-    const int ok = png_image_write_to_file(&png, temp.c_str(), 0, image.pixels.data(),
-                                           image.width * 4, nullptr);
-    if (!ok) {
+    // Encoded in memory and written here: libpng's file writer reports a failed write as
+    // "Write Error", without the reason (a full disk, say).
+    std::vector<uint8_t> bytes(PNG_IMAGE_PNG_SIZE_MAX(png));
+    png_alloc_size_t size = bytes.size();
+    if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, image.pixels.data(),
+                                   image.width * 4, nullptr)) {
         const std::string why = png.message;
         png_image_free(&png);
-        std::error_code ec;
-        fs::remove(temp, ec);
-        throw ImageError(path, "cannot write PNG: " + why);
+        throw ImageError(path, "cannot encode PNG: " + why);
     }
+    errno = 0;
+    std::FILE* file = std::fopen(temp.c_str(), "wb");
+    if (!file)
+        throw ImageError(path, std::string("cannot write PNG: ") + std::strerror(errno));
+    const bool written = std::fwrite(bytes.data(), 1, size, file) == size && std::fflush(file) == 0;
+    const int writeErrno = errno;
+    const bool closed = std::fclose(file) == 0;
     std::error_code ec;
+    if (!written || !closed) {
+        const int err = written ? errno : writeErrno;
+        fs::remove(temp, ec);
+        throw ImageError(path, std::string("cannot write PNG: ") +
+                                   (err ? std::strerror(err) : "write failed"));
+    }
     fs::rename(temp, target, ec);
     if (ec) {
+        const std::string why = ec.message();
         fs::remove(temp, ec);
-        throw ImageError(path, "cannot move the finished PNG into place: " + ec.message());
+        throw ImageError(path, "cannot move the finished PNG into place: " + why);
     }
 }
 

@@ -37,3 +37,16 @@ if(TARGET sph_render AND TARGET sph_view)
     add_dependencies(TestRenderCorrupt sph_render sph_view)
     gtest_discover_tests(TestRenderCorrupt DISCOVERY_TIMEOUT 60)
 endif()
+
+# sph_render into a full disk and a read-only folder (a small tmpfs in a private mount
+# namespace, tests/tools/in_small_tmpfs.sh): PNGs and the MP4.
+if(TARGET sph_render)
+    add_executable(TestRenderOutputFailures TestRenderOutputFailures.cc)
+    target_compile_definitions(TestRenderOutputFailures PRIVATE
+        SPH_RENDER_EXE="$<TARGET_FILE:sph_render>"
+        SPH_TMPFS_SCRIPT="${PROJECT_SOURCE_DIR}/tests/tools/in_small_tmpfs.sh")
+    target_link_libraries(TestRenderOutputFailures PRIVATE sph_render_test_meshes sph::render
+                                                           GTest::gtest_main sph::warnings)
+    add_dependencies(TestRenderOutputFailures sph_render)
+    gtest_discover_tests(TestRenderOutputFailures DISCOVERY_TIMEOUT 60)
+endif()

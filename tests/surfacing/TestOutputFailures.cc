@@ -63,9 +63,8 @@ std::string surfaceCommand(const fs::path& frames, const fs::path& out, const st
 /// ("ro": read-only) at MOUNT holding a copy of SETUP; RESULT gets what MOUNT held after.
 std::string inTmpfs(const std::string& size, const fs::path& mount, const fs::path& result,
                     const fs::path& setup, const std::string& command) {
-    return std::string("sh ") + quote(SPH_TMPFS_SCRIPT) + " " + size + " " +
-           quote(mount.string()) + " " + quote(result.string()) + " " + quote(setup.string()) +
-           " -- " + command;
+    return std::string("sh ") + quote(SPH_TMPFS_SCRIPT) + " " + size + " " + quote(mount.string()) +
+           " " + quote(result.string()) + " " + quote(setup.string()) + " -- " + command;
 }
 
 /// kFrames fog spheres, growing (so that each mesh is a little larger than the one before).
@@ -128,10 +127,10 @@ TEST_P(OutputFailures, AFullDiskNamesTheMeshAndKeepsEveryEarlierOneWhole) {
     // Room for about half of the meshes.
     fs::create_directories(dir / "setup");
     const fs::path mount = dir / "mnt", result = dir / "result";
-    const int status = runShell(
-        inTmpfs(std::to_string(total / 2 * 4) + "k", mount, result, dir / "setup",
-                surfaceCommand(frames, mount / "out", format) + " >/dev/null"),
-        dir / "full.err", &err);
+    const int status =
+        runShell(inTmpfs(std::to_string(total / 2 * 4) + "k", mount, result, dir / "setup",
+                         surfaceCommand(frames, mount / "out", format) + " >/dev/null"),
+                 dir / "full.err", &err);
     EXPECT_EQ(2, status) << err; // some frames failed
     const auto written = contents(result / "out");
     for (const auto& [name, bytes] : written)
@@ -150,10 +149,11 @@ TEST_P(OutputFailures, AFullDiskNamesTheMeshAndKeepsEveryEarlierOneWhole) {
         } else {
             // Named with the reason; nothing of it left (the names above are all finals).
             EXPECT_NE(std::string::npos,
-                      err.find((mount / "out" / name).string() +
-                               ": cannot write " + std::to_string(reference.at(name).size()) +
+                      err.find((mount / "out" / name).string() + ": cannot write " +
+                               std::to_string(reference.at(name).size()) +
                                " bytes: No space left on device"))
-                << name << "\n" << err;
+                << name << "\n"
+                << err;
         }
     }
 }

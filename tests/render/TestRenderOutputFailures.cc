@@ -1,0 +1,202 @@
+/// sph_render writing into a disk too small for all its pictures and into a
+/// read-only folder, as a user runs it: a non-zero exit, an error naming the file and the
+/// reason, every picture written before whole (the same pixels as on a normal disk), no
+/// temporary left. The small disk is a tmpfs in a private mount namespace
+/// (tests/tools/in_small_tmpfs.sh); sph_render draws headless through EGL.
+
+#include "TestMeshes.h"
+
+#include <render/Image.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
+
+#ifndef SPH_RENDER_EXE
+#error "SPH_RENDER_EXE must name the sph_render executable"
+#endif
+#ifndef SPH_TMPFS_SCRIPT
+#error "SPH_TMPFS_SCRIPT must name tests/tools/in_small_tmpfs.sh"
+#endif
+
+namespace fs = std::filesystem;
+using namespace sph::render;
+
+namespace {
+
+constexpr int kFrames = 8;
+
+std::string slurp(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::string quote(const std::string& s) {
+    return "'" + s + "'";
+}
+
+/// Exit status of @a command (a shell line); its stdout and stderr together in @a output.
+int runShell(const std::string& command, std::string* output) {
+    output->clear();
+    // A hung tool fails the test instead of stalling the suite.
+    FILE* pipe = ::popen(("timeout 60 " + command + " 2>&1").c_str(), "r");
+    if (!pipe)
+        return -1;
+    char buffer[512];
+    while (std::fgets(buffer, sizeof(buffer), pipe))
+        *output += buffer;
+    const int status = ::pclose(pipe);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// `in_small_tmpfs.sh SIZE MOUNT RESULT SETUP -- COMMAND`: COMMAND sees a tmpfs of SIZE
+/// ("ro": read-only) at MOUNT holding a copy of SETUP; RESULT gets what MOUNT held after.
+std::string inTmpfs(const std::string& size, const fs::path& mount, const fs::path& result,
+                    const fs::path& setup, const std::string& command) {
+    return std::string("sh ") + quote(SPH_TMPFS_SCRIPT) + " " + size + " " + quote(mount.string()) +
+           " " + quote(result.string()) + " " + quote(setup.string()) + " -- " + command;
+}
+
+std::string renderCommand(const fs::path& input, const fs::path& output,
+                          const std::string& extra = "") {
+    return quote(SPH_RENDER_EXE) + " " + quote(input.string()) + " -o " + quote(output.string()) +
+           " --size 320x240 --camera 20,25 -q" + extra;
+}
+
+/// A drop rising through kFrames frames, over the checker floor (PNGs of ~20 KB).
+fs::path makeSequence(const fs::path& root) {
+    const fs::path folder = root / "meshes";
+    fs::create_directories(folder);
+    for (int k = 1; k <= kFrames; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "drop_%04d.ply", k);
+        test::writeMesh((folder / name).string(),
+                        test::makeSphere(Eigen::Vector3f(0, 0.5f + 0.1f * k, 0), 0.4f, 32, 16));
+    }
+    return folder;
+}
+
+std::string pngName(int k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "drop_%04d.png", k);
+    return name;
+}
+
+/// Every file in @a dir (hidden ones too) with its bytes.
+std::map<std::string, std::string> contents(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    if (!fs::is_directory(dir))
+        return files;
+    for (const auto& entry : fs::directory_iterator(dir))
+        files[entry.path().filename().string()] = slurp(entry.path());
+    return files;
+}
+
+/// tmpfs allocates whole 4 KiB pages.
+size_t pages(size_t bytes) {
+    return (bytes + 4095) / 4096;
+}
+
+/// The same picture: equal size and pixels.
+::testing::AssertionResult samePicture(const fs::path& a, const fs::path& b) {
+    try {
+        const Image x = readPng(a.string()), y = readPng(b.string());
+        if (x.width != y.width || x.height != y.height)
+            return ::testing::AssertionFailure() << "sizes differ";
+        if (x.pixels != y.pixels)
+            return ::testing::AssertionFailure() << "pixels differ";
+        return ::testing::AssertionSuccess();
+    } catch (const std::exception& e) {
+        return ::testing::AssertionFailure() << e.what();
+    }
+}
+
+struct Fixture {
+    fs::path root, input, reference;
+    std::map<std::string, std::string> pictures; ///< the reference run's PNGs
+};
+
+/// Meshes and a run of sph_render on a normal disk (PNGs in ref/out, with @a video also
+/// ref/v.mp4).
+Fixture prepare(const std::string& name, bool video = false) {
+    Fixture f;
+    f.root = test::makeTempFolder(name);
+    f.input = makeSequence(f.root);
+    f.reference = f.root / "ref";
+    const std::string extra = video ? " --video " + quote((f.reference / "v.mp4").string()) : "";
+    std::string output;
+    fs::create_directories(f.reference);
+    EXPECT_EQ(0, runShell(renderCommand(f.input, f.reference / "out", extra), &output)) << output;
+    f.pictures = contents(f.reference / "out");
+    EXPECT_EQ(size_t(kFrames), f.pictures.size());
+    return f;
+}
+
+} // namespace
+
+TEST(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
+    const Fixture f = prepare("full_png");
+    ASSERT_EQ(size_t(kFrames), f.pictures.size());
+    size_t total = 0;
+    for (const auto& [name, bytes] : f.pictures)
+        total += pages(bytes.size());
+    // Larger than the 4 KiB stdio buffer: the disk fills during a write, not at the flush.
+    ASSERT_GT(f.pictures.begin()->second.size(), 8192u);
+
+    const fs::path mount = f.root / "mnt", result = f.root / "result";
+    fs::create_directories(f.root / "setup");
+    std::string output;
+    const int status = runShell(inTmpfs(std::to_string(total / 2 * 4) + "k", mount, result,
+                                        f.root / "setup", renderCommand(f.input, mount / "out")),
+                                &output);
+    EXPECT_EQ(1, status) << output;
+    const auto written = contents(result / "out");
+    for (const auto& [name, bytes] : written)
+        EXPECT_EQ(1u, f.pictures.count(name)) << "left behind: " << name;
+    ASSERT_GE(written.size(), 1u) << output;
+    ASSERT_LT(written.size(), size_t(kFrames)) << output;
+    for (int k = 1; k <= int(written.size()); ++k) {
+        const std::string name = pngName(k);
+        ASSERT_EQ(1u, written.count(name)) << name; // in order
+        EXPECT_TRUE(written.at(name) == f.pictures.at(name)) << name;
+        EXPECT_TRUE(samePicture(f.reference / "out" / name, result / "out" / name)) << name;
+    }
+    // sph_render stops at the first picture it cannot write, and says which and why.
+    EXPECT_EQ("sph_render: " + (mount / "out" / pngName(int(written.size()) + 1)).string() +
+                  ": cannot write PNG: No space left on device\n",
+              output);
+    fs::remove_all(f.root);
+}
+
+TEST(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
+    const Fixture f = prepare("readonly");
+    // An earlier run's pictures are there; a second run must fail without touching them.
+    const fs::path setup = f.reference, mount = f.root / "mnt", result = f.root / "result";
+    std::string output;
+    const int status = runShell(
+        inTmpfs("ro", mount, result, setup, renderCommand(f.input, mount / "out")), &output);
+    EXPECT_EQ(1, status) << output;
+    EXPECT_EQ("sph_render: " + (mount / "out" / pngName(1)).string() +
+                  ": cannot write PNG: Read-only file system\n",
+              output);
+    EXPECT_TRUE(contents(result / "out") == f.pictures);
+
+    // Nor can a new folder be made there.
+    const int missing = runShell(
+        inTmpfs("ro", mount, f.root / "result2", setup, renderCommand(f.input, mount / "new")),
+        &output);
+    EXPECT_EQ(1, missing) << output;
+    EXPECT_EQ("sph_render: " + (mount / "new").string() +
+                  ": cannot create the output folder: Read-only file system\n",
+              output);
+    EXPECT_FALSE(fs::exists(f.root / "result2/new"));
+    fs::remove_all(f.root);
+}
