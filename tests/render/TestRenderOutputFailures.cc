@@ -100,6 +100,18 @@ std::map<std::string, std::string> contents(const fs::path& dir) {
     return files;
 }
 
+/// sph_render's own lines of @a output (Mesa may add warnings of its own, e.g. about a
+/// shader cache folder it cannot create).
+std::string ownLines(const std::string& output) {
+    std::istringstream in(output);
+    std::string line, own;
+    while (std::getline(in, line)) {
+        if (line.rfind("sph_render: ", 0) == 0)
+            own += line + "\n";
+    }
+    return own;
+}
+
 /// tmpfs allocates whole 4 KiB pages.
 size_t pages(size_t bytes) {
     return (bytes + 4095) / 4096;
@@ -172,7 +184,8 @@ TEST(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
     // sph_render stops at the first picture it cannot write, and says which and why.
     EXPECT_EQ("sph_render: " + (mount / "out" / pngName(int(written.size()) + 1)).string() +
                   ": cannot write PNG: No space left on device\n",
-              output);
+              ownLines(output))
+        << output;
     fs::remove_all(f.root);
 }
 
@@ -186,7 +199,8 @@ TEST(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
     EXPECT_EQ(1, status) << output;
     EXPECT_EQ("sph_render: " + (mount / "out" / pngName(1)).string() +
                   ": cannot write PNG: Read-only file system\n",
-              output);
+              ownLines(output))
+        << output;
     EXPECT_TRUE(contents(result / "out") == f.pictures);
 
     // Nor can a new folder be made there.
@@ -196,7 +210,8 @@ TEST(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
     EXPECT_EQ(1, missing) << output;
     EXPECT_EQ("sph_render: " + (mount / "new").string() +
                   ": cannot create the output folder: Read-only file system\n",
-              output);
+              ownLines(output))
+        << output;
     EXPECT_FALSE(fs::exists(f.root / "result2/new"));
     fs::remove_all(f.root);
 }

@@ -15,7 +15,9 @@ if [ "$size" = ro ]; then readonly=1; size=16m; fi
 mkdir -p "$mnt" "$result"
 mount -t tmpfs -o size="$size" tmpfs "$mnt"
 cp -a "$setup"/. "$mnt"/
-if [ "$readonly" = 1 ]; then mount -o remount,ro "$mnt"; fi
+# A read-only mount rather than a read-only tmpfs: an ordinary user's namespace may not remount
+# the tmpfs itself ("bad option"); writes fail with EROFS either way.
+if [ "$readonly" = 1 ]; then mount -o remount,bind,ro "$mnt"; fi
 status=0
 "$@" || status=$?
 cp -a "$mnt"/. "$result"/
