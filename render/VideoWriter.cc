@@ -65,10 +65,13 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
         throw VideoError(path, std::string("pipe: ") + std::strerror(errno));
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
     const std::string rate = std::to_string(fps);
+    // -xerror: without it ffmpeg 5.1 exits 0 when writing the trailer fails (a full disk), and
+    // the truncated video would be renamed into place.
     std::vector<std::string> args = {"ffmpeg",
                                      "-hide_banner",
                                      "-loglevel",
                                      "error",
+                                     "-xerror",
                                      "-y",
                                      "-f",
                                      "rawvideo",

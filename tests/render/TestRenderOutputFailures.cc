@@ -1,4 +1,4 @@
-/// sph_render writing into a disk too small for all its pictures and into a
+/// sph_render writing into a disk too small for all its pictures (or its video) and into a
 /// read-only folder, as a user runs it: a non-zero exit, an error naming the file and the
 /// reason, every picture written before whole (the same pixels as on a normal disk), no
 /// temporary left. The small disk is a tmpfs in a private mount namespace
@@ -186,6 +186,43 @@ TEST(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
                   ": cannot write PNG: No space left on device\n",
               ownLines(output))
         << output;
+    fs::remove_all(f.root);
+}
+
+TEST(SphRenderOutputs, AFullDiskFailsTheVideoAndKeepsThePictures) {
+    const Fixture f = prepare("full_mp4", true);
+    ASSERT_EQ(size_t(kFrames), f.pictures.size());
+    const size_t video = fs::file_size(f.reference / "v.mp4");
+    size_t total = 0;
+    for (const auto& [name, bytes] : f.pictures)
+        total += pages(bytes.size());
+    ASSERT_GE(pages(video), 2u) << "video too small for the test";
+    std::string output;
+
+    // Room for every picture and half of the video (ffmpeg writes it once the last frame is in).
+    const fs::path mount = f.root / "mnt", result = f.root / "result";
+    fs::create_directories(f.root / "setup");
+    const int status = runShell(
+        inTmpfs(
+            std::to_string((total + pages(video) / 2) * 4) + "k", mount, result, f.root / "setup",
+            renderCommand(f.input, mount / "out", " --video " + quote((mount / "v.mp4").string()))),
+        &output);
+    EXPECT_EQ(1, status) << output;
+    // ffmpeg's own message says why; ours names the video.
+    EXPECT_NE(std::string::npos, output.find("No space left on device")) << output;
+    EXPECT_NE(std::string::npos,
+              output.find("sph_render: " + (mount / "v.mp4").string() + ": ffmpeg failed"))
+        << output;
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(result))
+        names.push_back(entry.path().filename().string());
+    EXPECT_EQ(std::vector<std::string>{"out"}, names) << "no video, no temporary";
+    const auto written = contents(result / "out");
+    EXPECT_EQ(size_t(kFrames), written.size());
+    for (int k = 1; k <= kFrames; ++k) {
+        const std::string name = pngName(k);
+        EXPECT_TRUE(samePicture(f.reference / "out" / name, result / "out" / name)) << name;
+    }
     fs::remove_all(f.root);
 }
 
