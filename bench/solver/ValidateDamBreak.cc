@@ -18,12 +18,16 @@ int main(int argc, char** argv) {
         const int per = argc > 1 ? std::atoi(argv[1]) : 20;
         const float cs = argc > 2 ? static_cast<float>(std::atof(argv[2])) : 30.0f;
         if (per < 2 || !(cs > 0.0f)) {
-            std::fprintf(stderr, "usage: validate_dam_break [PARTICLES_PER_WIDTH>=2] [SPEED_OF_SOUND>0] [zero]\n");
+            std::fprintf(stderr, "usage: validate_dam_break [PARTICLES_PER_WIDTH>=2] "
+                                 "[SPEED_OF_SOUND>0] [zero|hydrostatic] [noslip]\n");
             return 2;
         }
         Scene s = validation::damBreakScene(per, cs);
         if (argc > 3 && std::strcmp(argv[3], "zero") == 0)
             s.fluid.initialPressure = InitialPressure::Zero;
+        // noslip: the walls drag with the fluid's own viscosity (fluid.boundaryViscosity).
+        if (argc > 4 && std::strcmp(argv[4], "noslip") == 0)
+            s.fluid.boundaryViscosity = s.fluid.viscosity;
         const validation::FrontSeries ko =
             validation::readFrontCsv(SPH_VALIDATION_DATA "/koshizuka_oka_1996_front.csv");
         // The first point is the start (Z = 1), the last lies past the far wall's reach.
@@ -31,9 +35,10 @@ int main(int argc, char** argv) {
         const auto start = std::chrono::steady_clock::now();
         Simulation sim(s);
         std::printf("%zu fluid particles (d = a/%d), c_s = %g m/s, viscosity %g Pa s, artificial "
-                    "viscosity %g, initial pressure %s\n\n| T | Z experiment | Z sphvdb | "
+                    "viscosity %g, wall viscosity %g, initial pressure %s\n\n| T | Z experiment | Z sphvdb | "
                     "difference |\n|---|---|---|---|\n",
                     sim.fluid().size(), per, cs, s.fluid.viscosity, s.fluid.artificialViscosity,
+                    s.fluid.boundaryViscosity,
                     s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic");
         const std::vector<double> z = validation::measureDamBreakFront(sim, T);
         for (std::size_t k = 0; k < T.size(); ++k)
