@@ -483,10 +483,11 @@ private:
         dyz[1] = __builtin_shuffle(dy2, I16{2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3}) + dz2;
         dyz[2] = __builtin_shuffle(dy2, I16{4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5}) + dz2;
         dyz[3] = __builtin_shuffle(dy2, I16{6, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 7, 7, 7, 7, 7}) + dz2;
-        const int jp0 = j0 >> 1, jp1 = j1 >> 1;
         const float* v = Velocity ? mBins.vel.data() + 4 * std::size_t(p) : nullptr;
         for (int i = i0; i <= i1; ++i) {
-            for (int jp = jp0; jp <= jp1; ++jp) {
+            // All four row pairs of an x slab: a loop over [j0, j1] only would do less
+            // arithmetic but mispredict its exit, which measured about 12 % slower.
+            for (int jp = 0; jp < kLeafDim / 2; ++jp) {
                 // Voxels outside the support get q = +0 and add exactly +0, which keeps the
                 // rows branch-free without changing any sum.
                 const F16 q = maxZero(a[i] - dyz[jp]);
