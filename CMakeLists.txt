@@ -41,6 +41,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
                               "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")
 include(SphWarnings)
+include(SphSanitizers) # option SPH_SANITIZE; scripts/sanitize.sh
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)

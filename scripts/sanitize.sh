@@ -1,0 +1,211 @@
+#!/usr/bin/env bash
+# Builds sphvdb with sanitizers and runs the tests under them (docs/robustness.md, Sanitizers).
+#   sanitize.sh asan   AddressSanitizer + LeakSanitizer + UBSan in build-asan/: the whole suite
+#                      but the `dcc` label
+#   sanitize.sh tsan   ThreadSanitizer in build-tsan/: the test programs that run parallel code,
+#                      against a oneTBB built from Debian's source with -fsanitize=thread
+#   sanitize.sh [all]  both
+# Exits non-zero on a failed test or on any sanitizer report, also one written by a child
+# process (a CLI tool under test) whose exit status the test did not look at.
+# Environment: SPH_JOBS (default nproc), CCACHE_DIR, SPH_TSAN_TBB (a prefix holding a
+# TSan-instrumented oneTBB; default: built once into ~/.cache/sphvdb/).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+mode=${1:-all}
+case "$mode" in
+    asan | tsan | all) ;;
+    *)
+        echo "usage: sanitize.sh [asan|tsan|all]" >&2
+        exit 2
+        ;;
+esac
+jobs=${SPH_JOBS:-$(nproc)}
+export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
+supp=$root/tests/sanitizers
+
+# The test programs with parallel code (TBB loops, the viewer's loader thread) and the CLI
+# tests of the tools that run it. The others are single-threaded and stay with asan.
+tsan_targets=(
+    test_solver_neighborgrid test_solver_forces test_solver_timestep test_solver_conservation
+    test_solver_determinism test_solver_physics
+    test_volume_Rasterize test_volume_FrameWriter test_volume_Surface test_volume_Points
+    sph_surfacing_tests test_sph_sim_cli TestRender TestRenderTools
+)
+
+log() { echo "sanitize.sh: $*"; }
+
+as_root() {
+    if [ "$(id -u)" -eq 0 ]; then
+        "$@"
+    elif command -v sudo >/dev/null 2>&1; then
+        sudo "$@"
+    else
+        echo "sanitize.sh: need root or sudo for: $*" >&2
+        exit 1
+    fi
+}
+
+# configure BUILD SANITIZERS [cmake args...]
+configure() {
+    local build=$1 sanitizers=$2
+    shift 2
+    cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSPH_SANITIZE="$sanitizers" \
+        -DSPH_BUILD_BENCH=OFF "$@" >"$build.configure.log" 2>&1 ||
+        {
+            cat "$build.configure.log" >&2
+            exit 1
+        }
+}
+
+# run_ctest BUILD REPORTS_DIR [ctest args...]: ctest, then fail on any report file.
+run_ctest() {
+    local build=$1 reports=$2 status=0
+    shift 2
+    (cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 900 "$@") || status=$?
+    if compgen -G "$reports/*" >/dev/null; then
+        for f in "$reports"/*; do
+            echo "=== sanitizer report $f"
+            cat "$f"
+        done
+        echo "sanitize.sh: $(ls "$reports" | wc -l) sanitizer report(s) in $reports" >&2
+        status=1
+    fi
+    return $status
+}
+
+run_asan() {
+    local build=$root/build-asan reports=$root/build-asan/sanitizer-reports
+    log "asan: configure and build $build"
+    mkdir -p "$build"
+    configure "$build" "address,undefined"
+    cmake --build "$build" -j "$jobs"
+    rm -rf "$reports" && mkdir -p "$reports"
+    # log_path: every process (the tools the CLI tests start too) writes its report to its
+    # own file, which run_ctest checks. detect_leaks: LeakSanitizer at exit of every process.
+    export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:print_stacktrace=1:\
+detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:\
+log_path=$reports/asan"
+    export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1:\
+log_path=$reports/ubsan"
+    # dcc: Blender and python3-openvdb reading the frames; our code in it (sph_sim and
+    # sph_surface writing them) is run by the tools and surfacing tests as well.
+    log "asan: ctest (all but label dcc)"
+    run_ctest "$build" "$reports" -LE dcc
+    unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
+}
+
+# policy_repos VERSION: "URI SUITE COMPONENT" of each repository serving libtbb-dev VERSION.
+policy_repos() {
+    apt-cache policy libtbb-dev |
+        awk -v v="$1" '$1 == "***" && $2 == v { on = 1; next }
+                       on && $NF == "Packages" { split($3, s, "/"); print $2, s[1], s[2]; next }
+                       on && $1 ~ /^[0-9]+$/ && NF == 2 { next }
+                       { on = 0 }'
+}
+
+# Prints the prefix of a TSan-instrumented oneTBB of the installed libtbb-dev's version,
+# building it from Debian's source package on first use. Without it every TBB task is a
+# "race": the hand-off between threads happens inside the uninstrumented libtbb.so.
+tsan_tbb() {
+    local pkg version gcc prefix
+    pkg=$(dpkg-query -W -f='${source:Package}' libtbb-dev)
+    version=$(dpkg-query -W -f='${source:Version}' libtbb-dev)
+    gcc=$(c++ -dumpfullversion)
+    prefix=${SPH_TSAN_TBB:-$HOME/.cache/sphvdb/$pkg-$version-tsan-gcc$gcc}
+    if [ -f "$prefix/lib/cmake/TBB/TBBConfig.cmake" ]; then
+        echo "$prefix"
+        return
+    fi
+    log "tsan: building $pkg $version with -fsanitize=thread into $prefix" >&2
+    local work
+    work=$(mktemp -d)
+    trap 'rm -rf "$work"' EXIT # tsan_tbb runs in a command substitution: its own subshell
+    # The deb-src twins of the repositories that serve the installed version, in a private
+    # apt configuration: the system's sources are left alone, no root needed.
+    local repos
+    repos=$(policy_repos "$version")
+    if [ -z "$repos" ]; then
+        as_root apt-get update -q >&2
+        repos=$(policy_repos "$version")
+    fi
+    [ -n "$repos" ] || {
+        echo "sanitize.sh: no repository serves $pkg $version (apt-cache policy libtbb-dev)" >&2
+        exit 1
+    }
+    mkdir -p "$work/lists/partial" "$work/cache/archives/partial" "$work/src"
+    echo "$repos" | awk '{ print "deb-src", $1, $2, $3 }' >"$work/sources.list"
+    local apt=(-q -o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=-"
+        -o "Dir::State::Lists=$work/lists" -o "Dir::Cache=$work/cache"
+        -o "APT::Sandbox::User=$(id -un)")
+    apt-get "${apt[@]}" update >&2
+    (cd "$work/src" && apt-get "${apt[@]}" source --download-only "$pkg=$version" >&2)
+    dpkg-source -x "$work/src/${pkg}_${version#*:}.dsc" "$work/tbb" >&2
+    # Its build log is long (GCC warns that TSan does not model atomic_thread_fence): shown
+    # only if the build fails.
+    if ! (CCACHE_BASEDIR=$work cmake -S "$work/tbb" -B "$work/build" \
+        -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
+        -DCMAKE_INSTALL_PREFIX="$prefix" -DTBB_SANITIZE=thread -DTBB_TEST=OFF \
+        -DTBBMALLOC_BUILD=OFF -DTBB_STRICT=OFF &&
+        CCACHE_BASEDIR=$work cmake --build "$work/build" -j "$jobs" &&
+        mkdir -p "$(dirname "$prefix")" &&
+        cmake --install "$work/build" --prefix "$prefix.tmp$$") >"$work/build.log" 2>&1; then
+        cat "$work/build.log" >&2
+        echo "sanitize.sh: building the TSan oneTBB failed (log above)" >&2
+        exit 1
+    fi
+    # Complete or absent, also when two runs race: moved into place in one rename.
+    if ! mv -T "$prefix.tmp$$" "$prefix" 2>/dev/null; then
+        rm -rf "$prefix.tmp$$"
+        [ -f "$prefix/lib/cmake/TBB/TBBConfig.cmake" ]
+    fi
+    echo "$prefix"
+}
+
+run_tsan() {
+    local build=$root/build-tsan reports=$root/build-tsan/sanitizer-reports tbb
+    tbb=$(tsan_tbb)
+    log "tsan: configure and build $build (oneTBB from $tbb)"
+    mkdir -p "$build"
+    configure "$build" thread -DCMAKE_PREFIX_PATH="$tbb" -DTBB_DIR="$tbb/lib/cmake/TBB"
+    cmake --build "$build" -j "$jobs" --target "${tsan_targets[@]}"
+    # The executables must load the instrumented libtbb, also for libopenvdb.so's calls.
+    if ! ldd "$build/tests/solver/test_solver_determinism" | grep -F "$tbb/lib/libtbb.so" >/dev/null
+    then
+        echo "sanitize.sh: build-tsan does not link $tbb/lib/libtbb.so" >&2
+        exit 1
+    fi
+    rm -rf "$reports" && mkdir -p "$reports"
+    # ignore_noninstrumented_modules: interceptor calls (malloc, memcpy, pthread) made inside
+    # uninstrumented libraries (Mesa's llvmpipe threads, libopenvdb) are not checked; every
+    # access made by our code still is.
+    export TSAN_OPTIONS="halt_on_error=1:abort_on_error=1:second_deadlock_stack=1:\
+ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp:print_suppressions=0:\
+log_path=$reports/tsan"
+    # Programs not in tsan_targets are registered but not built: skip them (_NOT_BUILT).
+    log "tsan: ctest (${tsan_targets[*]})"
+    run_ctest "$build" "$reports" -LE dcc -E '_NOT_BUILT$'
+    unset TSAN_OPTIONS
+}
+
+# dpkg-dev (dpkg-source) and xz-utils unpack the oneTBB source package for tsan.
+[ "$mode" = asan ] || export SPH_EXTRA_PACKAGES="${SPH_EXTRA_PACKAGES:-} dpkg-dev xz-utils"
+"$root/scripts/install-deps.sh"
+# Each part in a subshell with errexit of its own (a function called as `f || ...` would run
+# with errexit off), so that `all` still runs tsan after asan failed.
+status=0
+set +e
+if [ "$mode" != tsan ]; then
+    (set -e; run_asan)
+    asan_status=$?
+    [ $asan_status -eq 0 ] || { log "asan FAILED"; status=1; }
+fi
+if [ "$mode" != asan ]; then
+    (set -e; run_tsan)
+    tsan_status=$?
+    [ $tsan_status -eq 0 ] || { log "tsan FAILED"; status=1; }
+fi
+set -e
+[ $status -ne 0 ] || log "passed ($mode): tests green, no sanitizer reports"
+exit $status
