@@ -44,3 +44,17 @@ if(TARGET sph_surface)
     gtest_discover_tests(sph_surfacing_output_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS surfacing)
 endif()
+
+# The checked OpenVDB chunk readers (surfacing/OpenVdbChunkGuard.cc): interposed, reading what
+# OpenVDB writes, refusing chunks whose size disagrees with the node, in-process and through
+# sph_surface.
+add_executable(sph_openvdb_chunk_guard_tests TestOpenVdbChunkGuard.cc)
+target_link_libraries(sph_openvdb_chunk_guard_tests PRIVATE sph::surfacing GTest::gtest_main
+                                                            sph::warnings)
+if(TARGET sph_surface)
+    target_compile_definitions(sph_openvdb_chunk_guard_tests PRIVATE
+        SPH_SURFACE_EXE="$<TARGET_FILE:sph_surface>")
+    add_dependencies(sph_openvdb_chunk_guard_tests sph_surface)
+endif()
+gtest_discover_tests(sph_openvdb_chunk_guard_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS surfacing)
