@@ -156,6 +156,12 @@ void validate(const ParticleView& view, bool withVelocity) {
     }
 }
 
+// Without AVX-512 GCC notes that returning a 64-byte vector changes the ABI; these functions
+// have internal linkage, so no ABI is involved.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 /// Eight and sixteen floats (GCC/Clang vector extensions): one AVX2 / AVX-512 register, or
 /// several narrower ones where those are missing (the compiler splits the operations).
 typedef float F8 __attribute__((vector_size(32)));
