@@ -5,6 +5,7 @@
 // only its own vertices and have one finite point and normal per vertex.
 #include <surfacing/Errors.h>
 #include <surfacing/MarchingCubes.h>
+#include <surfacing/OpenVdbChunkGuard.h>
 #include <surfacing/Surfacer.h>
 #include <surfacing/VdbIO.h>
 
@@ -67,6 +68,15 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 // The variants not replaced (nothrow, aligned) still come from ASan's operator new; freeing
 // them here is right, but ASan would call it a mismatch.
 extern "C" const char* __asan_default_options() { return "alloc_dealloc_mismatch=0"; }
+
+// The target must run the chunk readers our tools run (surfacing/OpenVdbChunkGuard.cc).
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+#if OPENVDB_LIBRARY_MAJOR_VERSION_NUMBER == 10
+    if (!sph::surfacing::openVdbChunkGuardInstalled())
+        finding("the checked OpenVDB chunk readers are not the ones libopenvdb calls");
+#endif
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     namespace surf = sph::surfacing;
