@@ -356,7 +356,9 @@ private:
                 const float n = f.axis.norm();
                 if (!(n > 1e-12f))
                     fail(ptr + "/axis", "the vortex axis must not be zero");
-                f.axis /= n;
+                // Normalise once: an axis that is already unit length (within float rounding)
+                // stays as it is, so a scene written out and read back is the same scene.
+                if (std::abs(n - 1.0f) > 4e-7f) f.axis /= n;
             }
         }
 

@@ -418,6 +418,20 @@ TEST(SceneReader, HostileInputFailsCleanly) {
     EXPECT_NE(sceneToJsonText(s).find("\"name\": \"\xef\xbf\xbd\""), std::string::npos);
 }
 
+TEST(SceneReader, AVortexAxisIsNormalisedOnceSoTheSceneRoundTrips) {
+    // Found by fuzz/FuzzScene.cc: normalising [1, 2, 0] again moved it by one ulp.
+    const Scene a = readSceneText(R"({
+  "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+  "fluidBlocks": [{"shape": "box", "min": [0, 0, 0], "max": [0.5, 0.5, 0.5]}],
+  "forces": [{"type": "vortex", "center": [0.5, 0, 0.5], "axis": [1, 2, 0], "strength": 1}]
+})", "axis.json");
+    EXPECT_NEAR(a.forces.at(0).axis.norm(), 1.0f, 4e-7f);
+    const std::string text = sceneToJsonText(a);
+    const Scene b = readSceneText(text, "axis.json");
+    EXPECT_EQ(b.forces.at(0).axis, a.forces.at(0).axis);
+    EXPECT_EQ(sceneToJsonText(b), text);
+}
+
 TEST(SceneReader, RoundTripThroughJson) {
     const Scene a = readScene(kScenes + "/good/full.json");
     const std::string text = sceneToJsonText(a);
