@@ -17,7 +17,7 @@ esac
 build=${SPH_FUZZ_BUILD:-$root/build-fuzz}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
-command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ is needed (apt-get install clang)" >&2; exit 2; }
+"$root/scripts/install-deps.sh" --fuzz # clang and libFuzzer, if missing
 
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSPH_BUILD_FUZZ=ON >/dev/null

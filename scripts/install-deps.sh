@@ -3,6 +3,8 @@
 # Works as root (minimal Debian: no sudo) and as a user with sudo.
 #   install-deps.sh           what building and the main job need
 #   install-deps.sh --tests   that plus what the test suite needs (Blender, python3-openvdb)
+#   install-deps.sh --fuzz    that plus clang and its sanitizer runtimes (scripts/fuzz.sh)
+# (options combine)
 set -euo pipefail
 
 packages=(
@@ -14,14 +16,26 @@ packages=(
     # rendering (headless EGL through Mesa, GLFW window under Xvfb, PNG, video)
     libglfw3-dev libegl-dev libgl-dev libgl1-mesa-dri libepoxy-dev libpng-dev ffmpeg xvfb xauth
 )
-if [ "${1:-}" = "--tests" ]; then
-    packages+=(
-        # checks of the VDB files from Python (tests/dcc)
-        python3 python3-openvdb python3-numpy
-        # DCC checks (tests/dcc): Blender imports and renders the frames headless
-        blender
-    )
-fi
+for option in "$@"; do
+    case "$option" in
+        --tests)
+            packages+=(
+                # checks of the VDB files from Python (tests/dcc)
+                python3 python3-openvdb python3-numpy
+                # DCC checks (tests/dcc): Blender imports and renders the frames headless
+                blender
+            )
+            ;;
+        --fuzz)
+            # libFuzzer, ASan and UBSan come with clang's runtime library package
+            packages+=(clang libclang-rt-14-dev)
+            ;;
+        *)
+            echo "install-deps: unknown option $option (--tests, --fuzz)" >&2
+            exit 2
+            ;;
+    esac
+done
 if [ -n "${SPH_EXTRA_PACKAGES:-}" ]; then
     read -r -a extra <<<"$SPH_EXTRA_PACKAGES"
     packages+=("${extra[@]}")
