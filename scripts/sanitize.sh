@@ -33,6 +33,9 @@ tsan_targets=(
     sph_surfacing_tests test_sph_sim_cli TestRender TestRenderTools
 )
 
+# The tests that create an OpenGL context (EGL or GLFW under Xvfb).
+gl_tests='^(OffscreenRender|RenderSequence|SphRender|SphView)\.'
+
 log() { echo "sanitize.sh: $*"; }
 
 as_root() {
@@ -51,9 +54,9 @@ configure() {
     local build=$1 sanitizers=$2
     shift 2
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSPH_SANITIZE="$sanitizers" \
-        -DSPH_BUILD_BENCH=OFF "$@" >"$build.configure.log" 2>&1 ||
+        -DSPH_BUILD_BENCH=OFF "$@" >"$build/sanitize-configure.log" 2>&1 ||
         {
-            cat "$build.configure.log" >&2
+            cat "$build/sanitize-configure.log" >&2
             exit 1
         }
 }
@@ -91,8 +94,16 @@ log_path=$reports/asan"
 log_path=$reports/ubsan"
     # dcc: Blender and python3-openvdb reading the frames; our code in it (sph_sim and
     # sph_surface writing them) is run by the tools and surfacing tests as well.
-    log "asan: ctest (all but label dcc)"
-    run_ctest "$build" "$reports" -LE dcc
+    log "asan: ctest (all but label dcc and the GL tests)"
+    run_ctest "$build" "$reports" -LE dcc -E "$gl_tests"
+    # The tests that make a GL context (Mesa llvmpipe through EGL) again without LeakSanitizer:
+    # every such process has two indirect leaks of 56 bytes allocated by uninstrumented code
+    # (the frame-pointer unwinder stops at once, the caller's address lies in no loaded
+    # module by exit) and none with fast_unwind_on_malloc=0; ASan and UBSan stay on.
+    # docs/robustness.md, Sanitizers, says what is known.
+    log "asan: ctest (the GL tests, detect_leaks=0)"
+    ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+        run_ctest "$build" "$reports" -LE dcc -R "$gl_tests"
     unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
 }
 
