@@ -23,8 +23,14 @@ if(SPH_BUILD_FUZZ)
     set(SPH_BUILD_TOOLS OFF)
     set(SPH_BUILD_BENCH OFF)
     set(SPH_BUILD_RENDER OFF)
+    # ccache does not hash the ignorelist's contents: its checksum on the command line makes a
+    # changed list recompile instead of reusing objects built with the old one.
+    file(MD5 "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt" sph_ignorelist_md5)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                 "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt")
     add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
         "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt"
+        -DSPH_FUZZ_IGNORELIST_MD5=${sph_ignorelist_md5}
         -fno-omit-frame-pointer -g -Wno-unknown-warning-option)
     add_link_options(-fsanitize=address,undefined)
 endif()
