@@ -35,8 +35,10 @@ NeighborGrid::NeighborGrid(const Box& domain, float cellSize)
 }
 
 int NeighborGrid::clampCoord(float v, int axis) const {
-    const int c = static_cast<int>(std::floor((double(v) - mOrigin[axis]) * double(mInvCell)));
-    return std::min(std::max(c, 0), mDims[axis] - 1);
+    // Clamp before the cast: casting a NaN or out-of-range value to int is undefined.
+    const double c = std::floor((double(v) - mOrigin[axis]) * double(mInvCell));
+    if (!(c > 0.0)) return 0; // also NaN
+    return c < double(mDims[axis] - 1) ? static_cast<int>(c) : mDims[axis] - 1;
 }
 
 std::uint32_t NeighborGrid::cellOf(const Vec3& x) const {

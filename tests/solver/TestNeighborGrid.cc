@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -89,6 +90,21 @@ TEST(NeighborGrid, SortIsStableByCell) {
     grid.sort(points, order);
     // cell 0: points 1, 3, 5 (in input order); cell 1: 2; cell 2: 0, 4.
     EXPECT_EQ(order, (std::vector<std::uint32_t>{1, 3, 5, 2, 0, 4}));
+}
+
+TEST(NeighborGrid, NonFiniteAndHugePositionsGoToBorderCells) {
+    // A blown-up simulation sorts NaN and huge positions before its stability check sees
+    // them: they are clamped into the border cells (no undefined int conversion).
+    NeighborGrid grid(Box{Vec3(0, 0, 0), Vec3(3, 1, 1)}, 1.0f);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<Vec3> points = {Vec3(1.5f, 0.5f, 0.5f), Vec3(nan, 0.5f, 0.5f),
+                                      Vec3(3e38f, 0.5f, 0.5f), Vec3(-inf, 0.5f, 0.5f),
+                                      Vec3(inf, nan, -3e38f)};
+    std::vector<std::uint32_t> order;
+    grid.sort(points, order);
+    // cell 0: points 1 (NaN), 3 (-inf); cell 1: 0; cell 2: 2 (huge), 4 (inf).
+    EXPECT_EQ(order, (std::vector<std::uint32_t>{1, 3, 0, 2, 4}));
 }
 
 TEST(NeighborGrid, ListsEqualBruteForce) {
