@@ -34,7 +34,7 @@ tsan_targets=(
 )
 
 # The tests that create an OpenGL context (EGL or GLFW under Xvfb).
-gl_tests='^(OffscreenRender|RenderSequence|SphRender|SphView)\.'
+gl_tests='^(OffscreenRender|RenderSequence|SphRender|SphRenderOutputs|SphView|SphViewVdb|CorruptMeshes)\.'
 
 log() { echo "sanitize.sh: $*"; }
 
