@@ -26,6 +26,16 @@
 #include <sys/wait.h>
 #include <vector>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#define SPH_HAVE_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#include <sanitizer/lsan_interface.h>
+#define SPH_HAVE_LSAN 1
+#endif
+#endif
+
 using namespace sph::surfacing;
 using sph::surfacing::test::scratchDir;
 namespace fs = std::filesystem;
@@ -321,6 +331,11 @@ TEST(OpenVdbChunkGuard, LibopenvdbsOwnTreeReadersCallTheCheckedOnes) {
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
     openvdb::io::File file(path);
     file.open(/*delayLoad=*/false);
+#ifdef SPH_HAVE_LSAN
+    // libopenvdb's tree reader leaks the node it was reading when the read throws (OpenVDB
+    // 10.0.1, inside the library: no frame of ours to suppress by); that is expected here.
+    __lsan::ScopedDisabler openVdbLeaksOnThrow;
+#endif
     try {
         const openvdb::GridBase::Ptr grid = file.readGrid("density");
         ADD_FAILURE() << "read a " << grid->type() << " grid with a corrupt chunk size";
