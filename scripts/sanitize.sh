@@ -101,9 +101,12 @@ log_path=$reports/ubsan"
     # (the frame-pointer unwinder stops at once, the caller's address lies in no loaded
     # module by exit) and none with fast_unwind_on_malloc=0; ASan and UBSan stay on.
     # docs/robustness.md, Sanitizers, says what is known.
-    log "asan: ctest (the GL tests, detect_leaks=0)"
+    # One at a time (-j 1, after run_ctest's -j): two instrumented sph_view runs under
+    # `xvfb-run -a` at once once failed in xvfb-run's own clean-up ("problem while cleaning up
+    # temporary directory", its exit status 5 in place of the program's).
+    log "asan: ctest (the GL tests, detect_leaks=0, one at a time)"
     ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
-        run_ctest "$build" "$reports" -LE dcc -R "$gl_tests"
+        run_ctest "$build" "$reports" -LE dcc -R "$gl_tests" -j 1
     unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
 }
 
