@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sys/wait.h>
 
@@ -35,11 +36,19 @@ Outcome run(const std::string& command) {
         result.output += buffer;
     const int status = ::pclose(pipe);
     result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const std::string key = "sph_view-exit-status=";
+    if (const std::size_t at = result.output.rfind(key); at != std::string::npos) {
+        result.status = std::atoi(result.output.c_str() + at + key.size());
+        result.output.erase(at);
+    }
     return result;
 }
 
+/// sph_view under xvfb-run, printing its own exit status: xvfb-run replaces it with 5 when its
+/// clean-up fails ("problem while cleaning up temporary directory", seen under ASan).
 std::string view(const std::string& args) {
-    return "xvfb-run -a -s '-screen 0 640x480x24' '" + std::string(SPH_VIEW_EXE) + "' " + args;
+    return "xvfb-run -a -s '-screen 0 640x480x24' sh -c '\"$0\" \"$@\"; echo "
+           "sph_view-exit-status=$?' '" + std::string(SPH_VIEW_EXE) + "' " + args;
 }
 
 size_t nonBackground(const Image& image) {
