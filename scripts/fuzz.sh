@@ -22,6 +22,7 @@ export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSPH_BUILD_FUZZ=ON >/dev/null
 cmake --build "$build" -j "${SPH_JOBS:-2}" --target "${targets[@]/#/fuzz_}"
+echo "fuzz.sh: built after ${SECONDS} s"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/sph_fuzz.XXXXXX")
 # Leak checks on; allocations that fail return null (std::bad_alloc for new) instead of aborting,

@@ -34,9 +34,10 @@ tsan_targets=(
 )
 
 # The tests that create an OpenGL context (EGL or GLFW under Xvfb).
-gl_tests='^(OffscreenRender|RenderSequence|SphRender|SphRenderOutputs|SphView|SphViewVdb|CorruptMeshes)\.'
+gl_tests='^([A-Za-z]+/)?(OffscreenRender|RenderSequence|SphRender|SphRenderOutputs|SphView|SphViewVdb|CorruptMeshes)\.'
 
-log() { echo "sanitize.sh: $*"; }
+# Each line with the seconds since the script started, so that CI shows what takes long.
+log() { echo "sanitize.sh: [${SECONDS} s] $*"; }
 
 as_root() {
     if [ "$(id -u)" -eq 0 ]; then
@@ -83,6 +84,7 @@ run_asan() {
     mkdir -p "$build"
     configure "$build" "address,undefined"
     cmake --build "$build" -j "$jobs"
+    log "asan: built"
     rm -rf "$reports" && mkdir -p "$reports"
     # log_path: every process (the tools the CLI tests start too) writes its report to its
     # own file, which run_ctest checks. detect_leaks: LeakSanitizer at exit of every process.
@@ -107,6 +109,7 @@ log_path=$reports/ubsan"
     log "asan: ctest (the GL tests, detect_leaks=0, one at a time)"
     ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
         run_ctest "$build" "$reports" -LE dcc -R "$gl_tests" -j 1
+    log "asan: ctest done"
     unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
 }
 
@@ -119,9 +122,11 @@ policy_repos() {
                        { on = 0 }'
 }
 
-# Prints the prefix of a TSan-instrumented oneTBB of the installed libtbb-dev's version,
-# building it from Debian's source package on first use. Without it every TBB task is a
-# "race": the hand-off between threads happens inside the uninstrumented libtbb.so.
+# Sets tbb_prefix to the prefix of a TSan-instrumented oneTBB of the installed libtbb-dev's
+# version, building it from Debian's source package on first use. Without it every TBB task
+# is a "race": the hand-off between threads happens inside the uninstrumented libtbb.so.
+# It runs in the caller's shell, not in a command substitution: there a slip (an unbound
+# variable in an EXIT trap, say) printed its message and the script carried on.
 tsan_tbb() {
     local pkg version gcc prefix
     pkg=$(dpkg-query -W -f='${source:Package}' libtbb-dev)
@@ -129,13 +134,16 @@ tsan_tbb() {
     gcc=$(c++ -dumpfullversion)
     prefix=${SPH_TSAN_TBB:-$HOME/.cache/sphvdb/$pkg-$version-tsan-gcc$gcc}
     if [ -f "$prefix/lib/cmake/TBB/TBBConfig.cmake" ]; then
-        echo "$prefix"
+        tbb_prefix=$prefix
         return
     fi
     log "tsan: building $pkg $version with -fsanitize=thread into $prefix" >&2
     local work
     work=$(mktemp -d)
-    trap 'rm -rf "$work"' EXIT # tsan_tbb runs in a command substitution: its own subshell
+    # The folder's name goes into the trap now: the local variable is gone when it runs (the
+    # trap belongs to run_tsan's subshell).
+    # shellcheck disable=SC2064
+    trap "rm -rf $(printf '%q' "$work")" EXIT
     # The deb-src twins of the repositories that serve the installed version, in a private
     # apt configuration: the system's sources are left alone, no root needed.
     local repos
@@ -174,16 +182,20 @@ tsan_tbb() {
         rm -rf "$prefix.tmp$$"
         [ -f "$prefix/lib/cmake/TBB/TBBConfig.cmake" ]
     fi
-    echo "$prefix"
+    rm -rf "$work"
+    trap - EXIT
+    tbb_prefix=$prefix
 }
 
 run_tsan() {
-    local build=$root/build-tsan reports=$root/build-tsan/sanitizer-reports tbb
-    tbb=$(tsan_tbb)
+    local build=$root/build-tsan reports=$root/build-tsan/sanitizer-reports tbb tbb_prefix=
+    tsan_tbb
+    tbb=$tbb_prefix
     log "tsan: configure and build $build (oneTBB from $tbb)"
     mkdir -p "$build"
     configure "$build" thread -DCMAKE_PREFIX_PATH="$tbb" -DTBB_DIR="$tbb/lib/cmake/TBB"
     cmake --build "$build" -j "$jobs" --target "${tsan_targets[@]}"
+    log "tsan: built"
     # The executables must load the instrumented libtbb, also for libopenvdb.so's calls.
     if ! ldd "$build/tests/solver/test_solver_determinism" | grep -F "$tbb/lib/libtbb.so" >/dev/null
     then
@@ -200,6 +212,7 @@ log_path=$reports/tsan"
     # Programs not in tsan_targets are registered but not built: skip them (_NOT_BUILT).
     log "tsan: ctest (${tsan_targets[*]})"
     run_ctest "$build" "$reports" -LE dcc -E '_NOT_BUILT$'
+    log "tsan: ctest done"
     unset TSAN_OPTIONS
 }
 
@@ -221,5 +234,6 @@ if [ "$mode" != asan ]; then
     [ $tsan_status -eq 0 ] || { log "tsan FAILED"; status=1; }
 fi
 set -e
+log "asan and tsan done"
 [ $status -ne 0 ] || log "passed ($mode): tests green, no sanitizer reports"
 exit $status

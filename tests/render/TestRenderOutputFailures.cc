@@ -1,8 +1,9 @@
 /// sph_render writing into a disk too small for all its pictures (or its video) and into a
 /// read-only folder, as a user runs it: a non-zero exit, an error naming the file and the
 /// reason, every picture written before whole (the same pixels as on a normal disk), no
-/// temporary left. The small disk is a tmpfs in a private mount namespace
-/// (tests/support/in_small_tmpfs.sh); sph_render draws headless through EGL.
+/// temporary left. The small disk is a tmpfs in a private mount namespace or the faultfs shim,
+/// each test once with each (tests/support/in_small_tmpfs.sh); sph_render draws headless
+/// through EGL.
 
 #include "TestMeshes.h"
 
@@ -33,6 +34,7 @@ constexpr int kFrames = 8;
 using sph::test::fileContents;
 using sph::test::inSmallTmpfs;
 using sph::test::quote;
+using sph::test::SmallDisk;
 using sph::test::tmpfsPages;
 
 /// Exit status of @a command (a shell line); its stdout and stderr together in @a output. A
@@ -115,10 +117,20 @@ Fixture prepare(const std::string& name, bool video = false) {
     return f;
 }
 
+/// Each test once with each way to make the small disk.
+class SphRenderOutputs : public ::testing::TestWithParam<SmallDisk> {
+  protected:
+    void SetUp() override {
+        if (const std::string why = sph::test::smallDiskUnavailable(GetParam()); !why.empty())
+            GTEST_SKIP() << why;
+    }
+    std::string tag() const { return "_" + sph::test::smallDiskName(GetParam()); }
+};
+
 } // namespace
 
-TEST(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
-    const Fixture f = prepare("full_png");
+TEST_P(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
+    const Fixture f = prepare("full_png" + tag());
     ASSERT_EQ(size_t(kFrames), f.pictures.size());
     const size_t total = tmpfsPages(f.pictures);
     // Larger than the 4 KiB stdio buffer: the disk fills during a write, not at the flush.
@@ -127,7 +139,7 @@ TEST(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
     const fs::path mount = f.root / "mnt", result = f.root / "result";
     fs::create_directories(f.root / "setup");
     std::string output;
-    const int status = run(inSmallTmpfs(std::to_string(total / 2 * 4) + "k", mount, result,
+    const int status = run(inSmallTmpfs(GetParam(), std::to_string(total / 2 * 4) + "k", mount, result,
                                         f.root / "setup", renderCommand(f.input, mount / "out")),
                            &output);
     EXPECT_EQ(1, status) << output;
@@ -150,8 +162,8 @@ TEST(SphRenderOutputs, AFullDiskNamesThePictureAndKeepsEveryEarlierOneWhole) {
     fs::remove_all(f.root);
 }
 
-TEST(SphRenderOutputs, AFullDiskFailsTheVideoAndKeepsThePictures) {
-    const Fixture f = prepare("full_mp4", true);
+TEST_P(SphRenderOutputs, AFullDiskFailsTheVideoAndKeepsThePictures) {
+    const Fixture f = prepare("full_mp4" + tag(), true);
     ASSERT_EQ(size_t(kFrames), f.pictures.size());
     const size_t video = fs::file_size(f.reference / "v.mp4");
     const size_t total = tmpfsPages(f.pictures);
@@ -162,7 +174,7 @@ TEST(SphRenderOutputs, AFullDiskFailsTheVideoAndKeepsThePictures) {
     const fs::path mount = f.root / "mnt", result = f.root / "result";
     fs::create_directories(f.root / "setup");
     const int status =
-        run(inSmallTmpfs(std::to_string((total + tmpfsPages(video) / 2) * 4) + "k", mount, result,
+        run(inSmallTmpfs(GetParam(), std::to_string((total + tmpfsPages(video) / 2) * 4) + "k", mount, result,
                          f.root / "setup",
                          renderCommand(f.input, mount / "out",
                                        " --video " + quote((mount / "v.mp4").string()))),
@@ -186,13 +198,13 @@ TEST(SphRenderOutputs, AFullDiskFailsTheVideoAndKeepsThePictures) {
     fs::remove_all(f.root);
 }
 
-TEST(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
-    const Fixture f = prepare("readonly");
+TEST_P(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
+    const Fixture f = prepare("readonly" + tag());
     // An earlier run's pictures are there; a second run must fail without touching them.
     const fs::path setup = f.reference, mount = f.root / "mnt", result = f.root / "result";
     std::string output;
     const int status = run(
-        inSmallTmpfs("ro", mount, result, setup, renderCommand(f.input, mount / "out")), &output);
+        inSmallTmpfs(GetParam(), "ro", mount, result, setup, renderCommand(f.input, mount / "out")), &output);
     EXPECT_EQ(1, status) << output;
     EXPECT_EQ("sph_render: " + (mount / "out" / pngName(1)).string() +
                   ": cannot write PNG: Read-only file system\n",
@@ -202,7 +214,7 @@ TEST(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
 
     // Nor can a new folder be made there.
     const int missing = run(
-        inSmallTmpfs("ro", mount, f.root / "result2", setup, renderCommand(f.input, mount / "new")),
+        inSmallTmpfs(GetParam(), "ro", mount, f.root / "result2", setup, renderCommand(f.input, mount / "new")),
         &output);
     EXPECT_EQ(1, missing) << output;
     EXPECT_EQ("sph_render: " + (mount / "new").string() +
@@ -212,3 +224,6 @@ TEST(SphRenderOutputs, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
     EXPECT_FALSE(fs::exists(f.root / "result2/new"));
     fs::remove_all(f.root);
 }
+
+INSTANTIATE_TEST_SUITE_P(Disks, SphRenderOutputs, ::testing::ValuesIn(sph::test::kSmallDisks),
+                         [](const auto& param) { return sph::test::smallDiskName(param.param); });

@@ -1,7 +1,8 @@
 // sph_surface writing into a disk too small for all its meshes and into a read-only folder,
 // as a user runs it: a non-zero exit, an error naming the mesh and the reason, every mesh
 // written before whole (the same bytes and faces as on a normal disk), no temporary left.
-// The small disk is a tmpfs in a private mount namespace (tests/support/in_small_tmpfs.sh).
+// The small disk is a tmpfs in a private mount namespace or the faultfs shim, each test once
+// with each (tests/support/in_small_tmpfs.sh).
 #include <Commands.h>
 #include <Files.h>
 #include <SmallTmpfs.h>
@@ -23,6 +24,7 @@ using sph::test::fileContents;
 using sph::test::inSmallTmpfs;
 using sph::test::quote;
 using sph::test::scratchDir;
+using sph::test::SmallDisk;
 using sph::test::tmpfsPages;
 namespace fs = std::filesystem;
 
@@ -71,13 +73,23 @@ std::size_t faces(const fs::path& mesh) {
     return scene->mMeshes[0]->mNumFaces;
 }
 
-class OutputFailures : public ::testing::TestWithParam<std::string> {};
+/// A mesh format and a way to make the small disk.
+class OutputFailures : public ::testing::TestWithParam<std::tuple<std::string, SmallDisk>> {
+  protected:
+    void SetUp() override {
+        if (const std::string why = sph::test::smallDiskUnavailable(disk()); !why.empty())
+            GTEST_SKIP() << why;
+    }
+    std::string format() const { return std::get<0>(GetParam()); }
+    SmallDisk disk() const { return std::get<1>(GetParam()); }
+    std::string tag() const { return format() + "_" + sph::test::smallDiskName(disk()); }
+};
 
 } // namespace
 
 TEST_P(OutputFailures, AFullDiskNamesTheMeshAndKeepsEveryEarlierOneWhole) {
-    const std::string format = GetParam();
-    const fs::path dir = scratchDir("full_" + format);
+    const std::string format = this->format();
+    const fs::path dir = scratchDir("full_" + tag());
     const fs::path frames = writeFrames(dir);
     std::string err;
     ASSERT_EQ(0, run(surfaceCommand(frames, dir / "ref", format), &err)) << err;
@@ -90,7 +102,7 @@ TEST_P(OutputFailures, AFullDiskNamesTheMeshAndKeepsEveryEarlierOneWhole) {
     fs::create_directories(dir / "setup");
     const fs::path mount = dir / "mnt", result = dir / "result";
     const int status =
-        run(inSmallTmpfs(std::to_string(total / 2 * 4) + "k", mount, result, dir / "setup",
+        run(inSmallTmpfs(disk(), std::to_string(total / 2 * 4) + "k", mount, result, dir / "setup",
                          surfaceCommand(frames, mount / "out", format)),
             &err);
     EXPECT_EQ(2, status) << err; // some frames failed
@@ -121,8 +133,8 @@ TEST_P(OutputFailures, AFullDiskNamesTheMeshAndKeepsEveryEarlierOneWhole) {
 }
 
 TEST_P(OutputFailures, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
-    const std::string format = GetParam();
-    const fs::path dir = scratchDir("readonly_" + format);
+    const std::string format = this->format();
+    const fs::path dir = scratchDir("readonly_" + tag());
     const fs::path frames = writeFrames(dir);
     std::string err;
     // An earlier run's meshes are there; a second run into the read-only folder must fail
@@ -131,7 +143,7 @@ TEST_P(OutputFailures, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
     const auto before = fileContents(dir / "setup/out");
     ASSERT_EQ(std::size_t(kFrames), before.size());
     const fs::path mount = dir / "mnt", result = dir / "result";
-    const int status = run(inSmallTmpfs("ro", mount, result, dir / "setup",
+    const int status = run(inSmallTmpfs(disk(), "ro", mount, result, dir / "setup",
                                         surfaceCommand(frames, mount / "out", format)),
                            &err);
     EXPECT_EQ(2, status) << err;
@@ -145,7 +157,7 @@ TEST_P(OutputFailures, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
     EXPECT_TRUE(fileContents(result / "out") == before);
 
     // A folder that does not exist yet cannot be made there either: said so, nothing made.
-    const int missing = run(inSmallTmpfs("ro", mount, dir / "result2", dir / "setup",
+    const int missing = run(inSmallTmpfs(disk(), "ro", mount, dir / "result2", dir / "setup",
                                          surfaceCommand(frames, mount / "new", format)),
                             &err);
     EXPECT_EQ(1, missing) << err;
@@ -156,5 +168,10 @@ TEST_P(OutputFailures, AReadOnlyFolderIsAClearErrorAndChangesNothing) {
     EXPECT_FALSE(fs::exists(dir / "result2/new"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, OutputFailures, ::testing::Values("ply", "obj"),
-                         [](const auto& param) { return param.param; });
+INSTANTIATE_TEST_SUITE_P(
+    Formats, OutputFailures,
+    ::testing::Combine(::testing::Values("ply", "obj"),
+                       ::testing::ValuesIn(sph::test::kSmallDisks)),
+    [](const auto& param) {
+        return std::get<0>(param.param) + "_" + sph::test::smallDiskName(std::get<1>(param.param));
+    });

@@ -23,12 +23,14 @@ namespace {
 /// the tmpfs at mnt/ starts with (a copy of the scene as small.json); result/ gets what it held.
 struct TmpfsRun {
     fs::path dir, scene, setup, mount, result;
+    SmallDisk disk = SmallDisk::Tmpfs;
 };
 
 /// A TmpfsRun in the scratch folder @a name.
-TmpfsRun prepareTmpfsRun(const std::string& name, int frames) {
+TmpfsRun prepareTmpfsRun(const std::string& name, int frames, SmallDisk disk) {
     TmpfsRun run;
-    run.dir = scratchDir(name);
+    run.disk = disk;
+    run.dir = scratchDir(name + "_" + smallDiskName(disk));
     run.scene = writeSmallScene(run.dir, "small", frames);
     run.setup = run.dir / "setup";
     run.mount = run.dir / "mnt";
@@ -44,10 +46,19 @@ int runInTmpfs(const TmpfsRun& run, const std::string& size, const std::string& 
                std::string* err) {
     const std::string sim = quote(SPH_SIM_EXE) + " " + quote((run.mount / "small.json").string()) +
                             " -q " + options + " -o " + quote((run.mount / "out").string());
-    const CommandResult r = runShell(inSmallTmpfs(size, run.mount, run.result, run.setup, sim));
+    const CommandResult r = runShell(inSmallTmpfs(run.disk, size, run.mount, run.result, run.setup, sim));
     *err = r.err;
     return r.exitCode;
 }
+
+/// The small-disk cases, once with each way to make the small disk.
+class SimOutputsOnASmallDisk : public ::testing::TestWithParam<SmallDisk> {
+  protected:
+    void SetUp() override {
+        if (const std::string why = smallDiskUnavailable(GetParam()); !why.empty())
+            GTEST_SKIP() << why;
+    }
+};
 
 } // namespace
 
@@ -101,8 +112,8 @@ TEST(SimOutputs, TwoRunsCannotWriteOneFolderAtOnce) {
         << second.err;
 }
 
-TEST(SimOutputs, AFullDiskStopsTheRunAndLosesNothing) {
-    const TmpfsRun run = prepareTmpfsRun("full", 40);
+TEST_P(SimOutputsOnASmallDisk, AFullDiskStopsTheRunAndLosesNothing) {
+    const TmpfsRun run = prepareTmpfsRun("full", 40, GetParam());
     std::string err;
     // 1.5 MB holds a few frames of this scene (with their states), not forty.
     const int status = runInTmpfs(run, "1500k", "--no-surface", &err);
@@ -133,8 +144,8 @@ TEST(SimOutputs, AFullDiskStopsTheRunAndLosesNothing) {
     }
 }
 
-TEST(SimOutputs, AReadOnlyFolderIsAClearErrorAndLosesNothing) {
-    const TmpfsRun run = prepareTmpfsRun("readonly", 6);
+TEST_P(SimOutputsOnASmallDisk, AReadOnlyFolderIsAClearErrorAndLosesNothing) {
+    const TmpfsRun run = prepareTmpfsRun("readonly", 6, GetParam());
     ASSERT_EQ(
         runSim({run.scene.string(), "-o", (run.setup / "out").string(), "-q", "--frames", "3"})
             .exitCode,
@@ -149,6 +160,9 @@ TEST(SimOutputs, AReadOnlyFolderIsAClearErrorAndLosesNothing) {
     for (const std::string& name : before)
         EXPECT_EQ(slurp(run.result / "out" / name), slurp(run.setup / "out" / name)) << name;
 }
+
+INSTANTIATE_TEST_SUITE_P(Disks, SimOutputsOnASmallDisk, ::testing::ValuesIn(kSmallDisks),
+                         [](const auto& param) { return smallDiskName(param.param); });
 
 TEST(SimOutputs, AnUnstableSceneStopsWithTheCheckAndKeepsTheLastGoodFrame) {
     const fs::path dir = scratchDir("unstable");
