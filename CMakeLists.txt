@@ -64,7 +64,8 @@ target_include_directories(sph_version INTERFACE "${CMAKE_CURRENT_BINARY_DIR}/ge
 add_library(sph::version ALIAS sph_version)
 
 # Pipeline stages, each depending only on the ones before it:
-# solver -> volume -> surfacing -> render.
+# geometry -> solver -> volume -> surfacing -> render (geometry: meshes, solids, motion).
+add_subdirectory(geometry)
 add_subdirectory(solver)
 add_subdirectory(volume)
 add_subdirectory(surfacing)

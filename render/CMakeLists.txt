@@ -12,7 +12,6 @@ add_library(sph_renderer
     Mesh.cc
     Offscreen.cc
     Options.cc
-    PlyReader.cc
     Renderer.cc
     RenderSequence.cc
     Sequence.cc
@@ -23,7 +22,7 @@ add_library(sph::render ALIAS sph_renderer)
 target_include_directories(sph_renderer PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(sph_renderer
     PUBLIC PkgConfig::EPOXY Eigen3::Eigen
-    PRIVATE assimp::assimp PNG::PNG TBB::tbb Threads::Threads sph::warnings)
+    PRIVATE sph::geometry PNG::PNG TBB::tbb Threads::Threads sph::warnings)
 
 # The interactive player: GLFW window, orbit camera, background mesh streaming; VDB frames are
 # meshed on load by sph::surfacing (the stage before this one).

@@ -1,54 +1,15 @@
 #include "Mesh.h"
 
 #include "Errors.h"
-#include "PlyReader.h"
+
+#include <geometry/Errors.h>
+#include <geometry/MeshFile.h>
 
 #include <Eigen/Geometry>
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 
 namespace sph {
 namespace render {
-
-namespace {
-
-void appendMesh(const aiMesh& in, Mesh& out, const std::string& path) {
-    const uint32_t base = static_cast<uint32_t>(out.vertexCount());
-    for (unsigned i = 0; i < in.mNumVertices; ++i) {
-        const aiVector3D& p = in.mVertices[i];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            throw MeshError(path, "vertex " + std::to_string(i) + ": non-finite coordinate");
-        }
-        out.positions.insert(out.positions.end(), {p.x, p.y, p.z});
-        Eigen::Vector3f n(0.0f, 1.0f, 0.0f);
-        if (in.mNormals) {
-            const aiVector3D& m = in.mNormals[i];
-            const Eigen::Vector3f v(m.x, m.y, m.z);
-            const float len = v.norm();
-            if (std::isfinite(len) && len > 0.0f)
-                n = v / len;
-        }
-        out.normals.insert(out.normals.end(), {n.x(), n.y(), n.z()});
-    }
-    for (unsigned f = 0; f < in.mNumFaces; ++f) {
-        const aiFace& face = in.mFaces[f];
-        if (face.mNumIndices != 3)
-            continue; // points and lines left by triangulation
-        for (unsigned k = 0; k < 3; ++k) {
-            if (face.mIndices[k] >= in.mNumVertices) {
-                throw MeshError(path, "face " + std::to_string(f) + ": index out of range");
-            }
-            out.indices.push_back(base + face.mIndices[k]);
-        }
-    }
-}
-
-} // namespace
 
 void computeNormals(Mesh& mesh, bool keepGiven) {
     const size_t n = mesh.vertexCount();
@@ -96,28 +57,28 @@ void computeBounds(Mesh& mesh) {
 }
 
 Mesh loadMesh(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-        throw MeshError(path, "no such file");
-    }
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext)
-        c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".ply")
-        return readPly(path); // see PlyReader.h for why not assimp
-    Assimp::Importer importer;
-    // Points and lines are dropped so that only triangles reach the renderer.
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const aiScene* scene = importer.ReadFile(
-        path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_SortByPType);
-    if (!scene) {
-        throw MeshError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
+    geometry::TriangleMesh in;
+    try {
+        in = geometry::readMeshFile(path);
+    } catch (const geometry::MeshFileError& e) {
+        throw MeshError(e.file(), e.problem());
     }
     Mesh mesh;
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        appendMesh(*scene->mMeshes[m], mesh, path);
+    if (in.triangles.empty())
+        return mesh;
+    mesh.positions.reserve(3 * in.vertices.size());
+    for (const Eigen::Vector3f& v : in.vertices)
+        mesh.positions.insert(mesh.positions.end(), {v.x(), v.y(), v.z()});
+    mesh.indices.reserve(3 * in.triangles.size());
+    for (const geometry::Triangle& t : in.triangles)
+        mesh.indices.insert(mesh.indices.end(), {t[0], t[1], t[2]});
+    const bool haveNormals = in.normals.size() == in.vertices.size();
+    if (haveNormals) {
+        mesh.normals.reserve(3 * in.normals.size());
+        for (const Eigen::Vector3f& n : in.normals)
+            mesh.normals.insert(mesh.normals.end(), {n.x(), n.y(), n.z()});
     }
+    computeNormals(mesh, haveNormals);
     computeBounds(mesh);
     return mesh;
 }

@@ -49,8 +49,8 @@ struct Mesh {
     size_t triangleCount() const { return indices.size() / 3; }
 };
 
-/// Loads a mesh file: PLY through readPly() (PlyReader.h), OBJ, STL, OFF and the rest through
-/// assimp, concatenating all its meshes.
+/// Loads a mesh file through sph::geometry::readMeshFile (PLY by our strict reader, OBJ, STL,
+/// OFF and the rest through assimp, all its meshes concatenated).
 /// Faces are triangulated; normals are generated (smooth) where the file has none.
 /// A file with no faces loads as an empty mesh.
 /// @throw MeshError if the file is missing, unreadable, or holds non-finite coordinates.

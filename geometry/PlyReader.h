@@ -7,20 +7,18 @@
 /// 2025), which scrambles the faces of some of the very files its exporter writes. Meshes in
 /// .ply therefore come through this reader; other formats through assimp.
 
-#include "Mesh.h"
+#include "TriangleMesh.h"
 
 #include <string>
 
-namespace sph {
-namespace render {
+namespace sph::geometry {
 
 /// Reads the vertices (x, y, z and, if present, nx, ny, nz) and faces (vertex_indices or
 /// vertex_index lists; polygons are fanned into triangles, shorter lists dropped) of the PLY
-/// file @a path. Missing or zero normals are computed from the faces (area-weighted). A file
-/// with no faces gives an empty mesh.
-/// @throw MeshError naming the file and what is wrong: not a PLY, a malformed header, a body
+/// file @a path; normals only when the file has all three. A file with no faces gives an empty
+/// mesh.
+/// @throw MeshFileError naming the file and what is wrong: not a PLY, a malformed header, a body
 ///        shorter than the header says, a face naming a missing vertex, a non-finite coordinate.
-Mesh readPly(const std::string& path);
+TriangleMesh readPly(const std::string& path);
 
-} // namespace render
-} // namespace sph
+} // namespace sph::geometry

@@ -2,6 +2,7 @@
 
 #include "Errors.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -12,8 +13,7 @@
 #include <sstream>
 #include <vector>
 
-namespace sph {
-namespace render {
+namespace sph::geometry {
 
 namespace {
 
@@ -63,7 +63,7 @@ public:
         if (mFormat == Format::Ascii)
             return readToken(what);
         if (mData.size() - mPos < size_t(size)) {
-            throw MeshError(mPath, "PLY body ends early, in " + what());
+            throw MeshFileError(mPath, "PLY body ends early, in " + what());
         }
         unsigned char bytes[8];
         std::memcpy(bytes, mData.data() + mPos, size_t(size));
@@ -98,7 +98,7 @@ public:
             return;
         }
         if (count > (mData.size() - mPos) / uint64_t(size)) {
-            throw MeshError(mPath, "PLY body ends early, in " + what());
+            throw MeshFileError(mPath, "PLY body ends early, in " + what());
         }
         mPos += size_t(count * uint64_t(size));
     }
@@ -108,12 +108,12 @@ private:
         while (mPos < mData.size() && std::isspace(static_cast<unsigned char>(mData[mPos])))
             ++mPos;
         if (mPos >= mData.size())
-            throw MeshError(mPath, "PLY body ends early, in " + what());
+            throw MeshFileError(mPath, "PLY body ends early, in " + what());
         const char* begin = mData.c_str() + mPos;
         char* end = nullptr;
         const double value = std::strtod(begin, &end);
         if (end == begin || (*end && !std::isspace(static_cast<unsigned char>(*end)))) {
-            throw MeshError(mPath, "PLY body: not a number in " + what());
+            throw MeshFileError(mPath, "PLY body: not a number in " + what());
         }
         mPos += size_t(end - begin);
         return value;
@@ -127,18 +127,18 @@ private:
 
 } // namespace
 
-Mesh readPly(const std::string& path) {
+TriangleMesh readPly(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
-        throw MeshError(path, "cannot open the file");
+        throw MeshFileError(path, "cannot open the file");
     in.seekg(0, std::ios::end);
     const std::streamoff length = in.tellg();
     in.seekg(0, std::ios::beg);
     if (length < 0)
-        throw MeshError(path, "cannot read the file");
+        throw MeshFileError(path, "cannot read the file");
     std::string data(size_t(length), '\0');
     if (!in.read(data.data(), length))
-        throw MeshError(path, "cannot read the file");
+        throw MeshFileError(path, "cannot read the file");
 
     // Header: lines up to "end_header".
     size_t pos = 0;
@@ -156,7 +156,7 @@ Mesh readPly(const std::string& path) {
     };
     std::string line;
     if (!nextLine(line) || (line != "ply" && line != "PLY")) {
-        throw MeshError(path, "not a PLY file (no 'ply' on the first line)");
+        throw MeshFileError(path, "not a PLY file (no 'ply' on the first line)");
     }
     Format format = Format::Ascii;
     bool haveFormat = false, ended = false;
@@ -184,20 +184,20 @@ Mesh readPly(const std::string& path) {
             else if (name == "binary_big_endian")
                 format = Format::BinaryBig;
             else
-                throw MeshError(path, where + ": unknown format '" + name + "'");
+                throw MeshFileError(path, where + ": unknown format '" + name + "'");
             haveFormat = true;
         } else if (keyword == "element") {
             Element element;
             long long count = -1;
             words >> element.name >> count;
             if (!words || count < 0 || count > (1LL << 31)) {
-                throw MeshError(path, where + ": bad element line '" + line + "'");
+                throw MeshFileError(path, where + ": bad element line '" + line + "'");
             }
             element.count = uint64_t(count);
             elements.push_back(element);
         } else if (keyword == "property") {
             if (elements.empty())
-                throw MeshError(path, where + ": property before any element");
+                throw MeshFileError(path, where + ": property before any element");
             Property property;
             std::string type;
             words >> type;
@@ -208,33 +208,33 @@ Mesh readPly(const std::string& path) {
                 property.countSize = typeSize(countType, countFloat, property.countSigned);
                 property.size = typeSize(itemType, property.isFloat, property.isSigned);
                 if (!property.countSize || countFloat || !property.size) {
-                    throw MeshError(path, where + ": bad list property '" + line + "'");
+                    throw MeshFileError(path, where + ": bad list property '" + line + "'");
                 }
             } else {
                 words >> property.name;
                 property.size = typeSize(type, property.isFloat, property.isSigned);
                 if (!property.size)
-                    throw MeshError(path, where + ": unknown type '" + type + "'");
+                    throw MeshFileError(path, where + ": unknown type '" + type + "'");
             }
             if (property.name.empty())
-                throw MeshError(path, where + ": property without a name");
+                throw MeshFileError(path, where + ": property without a name");
             elements.back().properties.push_back(property);
         } else {
-            throw MeshError(path, where + ": unknown keyword '" + keyword + "'");
+            throw MeshFileError(path, where + ": unknown keyword '" + keyword + "'");
         }
     }
     if (!ended)
-        throw MeshError(path, "PLY header has no end_header line");
+        throw MeshFileError(path, "PLY header has no end_header line");
     if (!haveFormat)
-        throw MeshError(path, "PLY header has no format line");
+        throw MeshFileError(path, "PLY header has no format line");
 
     uint64_t vertexCount = 0;
     for (const Element& e : elements) {
         if (e.name == "vertex")
             vertexCount = e.count;
     }
-    Mesh mesh;
-    mesh.positions.reserve(size_t(vertexCount) * 3);
+    TriangleMesh mesh;
+    mesh.vertices.reserve(size_t(std::min<uint64_t>(vertexCount, 1u << 24)));
     bool haveNormals = false;
     BodyReader body(data, pos, format, path);
     for (const Element& e : elements) {
@@ -255,11 +255,11 @@ Mesh readPly(const std::string& path) {
                 }
             }
             if (!found[0] || !found[1] || !found[2]) {
-                throw MeshError(path, "PLY vertex element lacks an x, y or z property");
+                throw MeshFileError(path, "PLY vertex element lacks an x, y or z property");
             }
             haveNormals = found[3] && found[4] && found[5];
             if (haveNormals)
-                mesh.normals.reserve(size_t(vertexCount) * 3);
+                mesh.normals.reserve(mesh.vertices.capacity());
         }
         std::vector<uint32_t> polygon;
         for (uint64_t r = 0; r < e.count; ++r) {
@@ -277,7 +277,7 @@ Mesh readPly(const std::string& path) {
                 }
                 const double count = body.read(p.countSize, p.countSigned, false, what);
                 if (count < 0 || count != std::floor(count) || count > 1e6) {
-                    throw MeshError(path, "PLY body: bad list length in " + what());
+                    throw MeshFileError(path, "PLY body: bad list length in " + what());
                 }
                 const bool indices =
                     isFace && (p.name == "vertex_indices" || p.name == "vertex_index");
@@ -289,39 +289,32 @@ Mesh readPly(const std::string& path) {
                 for (uint64_t j = 0; j < uint64_t(count); ++j) {
                     const double index = body.read(p.size, p.isSigned, p.isFloat, what);
                     if (!(index >= 0 && index < double(vertexCount))) {
-                        throw MeshError(path, "PLY body: " + what() + " names vertex " +
+                        throw MeshFileError(path, "PLY body: " + what() + " names vertex " +
                                                   std::to_string(int64_t(index)) + " of " +
                                                   std::to_string(vertexCount));
                     }
                     polygon.push_back(uint32_t(index));
                 }
                 for (size_t j = 1; j + 1 < polygon.size(); ++j) { // fan; points and lines drop
-                    mesh.indices.insert(mesh.indices.end(),
-                                        {polygon[0], polygon[j], polygon[j + 1]});
+                    mesh.triangles.push_back({polygon[0], polygon[j], polygon[j + 1]});
                 }
             }
             if (isVertex) {
                 for (int n = 0; n < 3; ++n) {
                     if (!std::isfinite(values[n])) {
-                        throw MeshError(path,
+                        throw MeshFileError(path,
                                         "vertex " + std::to_string(r) + ": non-finite coordinate");
                     }
                 }
-                mesh.positions.insert(mesh.positions.end(), {values[0], values[1], values[2]});
-                if (haveNormals) {
-                    mesh.normals.insert(mesh.normals.end(), {values[3], values[4], values[5]});
-                }
+                mesh.vertices.emplace_back(values[0], values[1], values[2]);
+                if (haveNormals)
+                    mesh.normals.emplace_back(values[3], values[4], values[5]);
             }
         }
     }
-    if (mesh.indices.empty())
-        return Mesh();
-    if (!haveNormals)
-        mesh.normals.assign(mesh.positions.size(), 0.0f);
-    computeNormals(mesh, haveNormals);
-    computeBounds(mesh);
+    if (mesh.triangles.empty())
+        return TriangleMesh();
     return mesh;
 }
 
-} // namespace render
-} // namespace sph
+} // namespace sph::geometry

@@ -1,0 +1,64 @@
+#pragma once
+/// @file MeshSolid.h  A triangle mesh as a solid, robust to the meshes users have: open seams,
+/// duplicated vertices, inverted or mixed face orientation, self-intersections.
+///
+/// Inside is decided by the generalised winding number (Jacobson, Kavan and Sorkine-Hornung
+/// 2013): the solid angle the triangles subtend at the point over 4 pi, 1 inside a closed
+/// outward mesh, 0 outside, and a smooth value in between across holes; a point is inside when
+/// it is at least 1/2. Far clusters of triangles are summed by their multipole expansion to second
+/// order (Barill et al. 2018, "Fast winding numbers for soups and clouds"), near ones exactly. Before that,
+/// vertices at the same position are welded and each edge-connected piece is wound
+/// consistently and outward (see oriented()), so that mixed and inverted faces count with the
+/// right sign. The distance is the exact distance to the nearest triangle (a bounding volume
+/// hierarchy), signed by the winding number.
+
+#include "Solid.h"
+#include "TriangleMesh.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace sph::geometry {
+
+class MeshSolid final : public Solid {
+public:
+    /// Builds the hierarchy over @a mesh (which must have a triangle of non-zero area).
+    explicit MeshSolid(const TriangleMesh& mesh);
+
+    Box bounds() const override { return mBounds; }
+    float signedDistance(const Vec3& p) const override;
+    SurfacePoint closest(const Vec3& p) const override;
+    bool inside(const Vec3& p) const override { return windingNumber(p) >= 0.5; }
+
+    /// The generalised winding number of the (welded, oriented) mesh at @a p.
+    double windingNumber(const Vec3& p) const;
+    /// The mesh as the solid uses it: welded and oriented.
+    const TriangleMesh& mesh() const { return mMesh; }
+    /// What oriented() turned, and the topology of the mesh as given.
+    std::size_t flippedTriangles() const { return mFlipped; }
+    const MeshTopology& topology() const { return mTopology; }
+
+private:
+    struct Node {
+        Box box;
+        Eigen::Vector3d dipole = Eigen::Vector3d::Zero(); ///< sum of area vectors (a n)
+        Eigen::Matrix3d moment = Eigen::Matrix3d::Zero(); ///< sum of (centroid - centre) (a n)^T
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero(); ///< area-weighted centroid
+        double radius = 0;                                ///< of the triangles about centre
+        std::uint32_t left = 0, right = 0;                ///< children (inner nodes)
+        std::uint32_t first = 0, count = 0;               ///< triangles (leaves, count > 0)
+    };
+    std::uint32_t build(std::uint32_t first, std::uint32_t count);
+    /// The nearest triangle's point to @a p: sets @a best (squared distance), @a point and @a tri.
+    void nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri) const;
+
+    TriangleMesh mMesh;
+    MeshTopology mTopology;
+    std::size_t mFlipped = 0;
+    Box mBounds;
+    std::vector<std::uint32_t> mOrder; ///< triangle indices in leaf order
+    std::vector<Node> mNodes;
+    std::vector<Eigen::Vector3f> mFaceNormals;
+};
+
+} // namespace sph::geometry

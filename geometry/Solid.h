@@ -1,0 +1,77 @@
+#pragma once
+/// @file Solid.h  A solid: the one question every stage asks of geometry (sampling fluid in
+/// it, boundary particles on it, collisions against it, drawing it). Box, sphere, cylinder and
+/// triangle mesh implement it; docs/physics.md, "Geometry", says how the mesh answers.
+
+#include "Types.h"
+
+#include <memory>
+
+namespace sph::geometry {
+
+/// The point of a solid's surface nearest to a query point.
+struct SurfacePoint {
+    Vec3 point = Vec3::Zero();  ///< on the surface
+    Vec3 normal = Vec3::UnitY(); ///< unit, pointing out of the solid
+    float distance = 0.0f;      ///< signed distance of the query point: < 0 inside
+};
+
+/// A closed region of space. One inside rule everywhere: a point is inside when its signed
+/// distance is negative (points on the surface are outside).
+class Solid {
+public:
+    virtual ~Solid() = default;
+    /// A box that contains the solid.
+    virtual Box bounds() const = 0;
+    /// The signed distance of @a p to the surface: negative inside, positive outside.
+    virtual float signedDistance(const Vec3& p) const = 0;
+    /// The nearest surface point, its outward normal and the signed distance of @a p.
+    virtual SurfacePoint closest(const Vec3& p) const = 0;
+    /// signedDistance(p) < 0, possibly faster.
+    virtual bool inside(const Vec3& p) const { return signedDistance(p) < 0.0f; }
+};
+
+using SolidPtr = std::shared_ptr<const Solid>;
+
+/// An axis-aligned box [min, max].
+class BoxSolid final : public Solid {
+public:
+    explicit BoxSolid(const Box& box) : mBox(box) {}
+    Box bounds() const override { return mBox; }
+    float signedDistance(const Vec3& p) const override;
+    SurfacePoint closest(const Vec3& p) const override;
+    bool inside(const Vec3& p) const override;
+
+private:
+    Box mBox;
+};
+
+/// A ball of @a radius about @a center.
+class SphereSolid final : public Solid {
+public:
+    SphereSolid(const Vec3& center, float radius) : mCenter(center), mRadius(radius) {}
+    Box bounds() const override;
+    float signedDistance(const Vec3& p) const override;
+    SurfacePoint closest(const Vec3& p) const override;
+    bool inside(const Vec3& p) const override;
+
+private:
+    Vec3 mCenter;
+    float mRadius;
+};
+
+/// A capped cylinder: the points within @a radius of the segment of length @a height through
+/// @a center along the unit vector @a axis (both ends flat).
+class CylinderSolid final : public Solid {
+public:
+    CylinderSolid(const Vec3& center, const Vec3& axis, float radius, float height);
+    Box bounds() const override;
+    float signedDistance(const Vec3& p) const override;
+    SurfacePoint closest(const Vec3& p) const override;
+
+private:
+    Vec3 mCenter, mAxis;
+    float mRadius, mHalf;
+};
+
+} // namespace sph::geometry
