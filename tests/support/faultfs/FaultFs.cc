@@ -49,8 +49,11 @@ struct Config {
     size_t rootLen = 0;
 };
 
+extern "C" char** environ;
+
 Config gConfig;
-pthread_once_t gOnce = PTHREAD_ONCE_INIT;
+pthread_mutex_t gConfigLock = PTHREAD_MUTEX_INITIALIZER;
+bool gLoaded = false; // under gConfigLock; read without it only after it became true
 // One write at a time under the folder: the room is measured and used in one step.
 pthread_mutex_t gWriteLock = PTHREAD_MUTEX_INITIALIZER;
 
@@ -58,14 +61,17 @@ template <typename F> F real(const char* name) {
     return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
 }
 
+void normalise(char* p);
+
+// Only getenv and string functions here: this may run inside a call a sanitizer runtime makes
+// while it starts, when its interceptors of realpath and the like may not work yet. The folder
+// is given as a physical path (in_small_tmpfs.sh uses `pwd -P`).
 void loadConfig() {
     const char* root = getenv("SPH_FAULTFS_ROOT");
-    if (!root || root[0] != '/')
+    if (!root || root[0] != '/' || strlen(root) >= sizeof gConfig.root)
         return;
-    char resolved[PATH_MAX];
-    if (!realpath(root, resolved))
-        return;
-    strncpy(gConfig.root, resolved, sizeof gConfig.root - 1);
+    strncpy(gConfig.root, root, sizeof gConfig.root - 1);
+    normalise(gConfig.root);
     gConfig.rootLen = strlen(gConfig.root);
     while (gConfig.rootLen > 1 && gConfig.root[gConfig.rootLen - 1] == '/')
         gConfig.root[--gConfig.rootLen] = '\0';
@@ -76,9 +82,28 @@ void loadConfig() {
     gConfig.active = gConfig.readOnly || gConfig.pages >= 0;
 }
 
+/// The settings, read from the environment at the first call that can see it. A sanitizer
+/// runtime may call in before libc has set up `environ` (seen with ASan's log_path option: the
+/// shim stayed off for the whole run): such a call passes through unchecked and the settings
+/// are read at a later one.
 const Config& config() {
-    pthread_once(&gOnce, loadConfig);
+    if (__atomic_load_n(&gLoaded, __ATOMIC_ACQUIRE))
+        return gConfig;
+    static const Config inactive;
+    if (!environ)
+        return inactive;
+    pthread_mutex_lock(&gConfigLock);
+    if (!gLoaded) {
+        loadConfig();
+        __atomic_store_n(&gLoaded, true, __ATOMIC_RELEASE);
+    }
+    pthread_mutex_unlock(&gConfigLock);
     return gConfig;
+}
+
+/// A constructor too, so that the settings are read before main in the usual case.
+__attribute__((constructor)) void readSettingsEarly() {
+    (void)config();
 }
 
 bool underRoot(const char* resolved) {
