@@ -52,14 +52,28 @@ struct Config {
 extern "C" char** environ;
 
 Config gConfig;
-pthread_mutex_t gConfigLock = PTHREAD_MUTEX_INITIALIZER;
-bool gLoaded = false; // under gConfigLock; read without it only after it became true
+const Config kInactive;
+int gState = 0; // 0: not read, 1: being read, 2: read (gConfig final)
 // One write at a time under the folder: the room is measured and used in one step.
 pthread_mutex_t gWriteLock = PTHREAD_MUTEX_INITIALIZER;
 
-template <typename F> F real(const char* name) {
-    return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+/// The next definition of @a name (libc's, or a sanitizer's interceptor), looked up once into
+/// @a slot. No function-local static with a dynamic initialiser anywhere here: a sanitizer
+/// runtime calls mkdir while it starts (log_path), before it can serve the guard functions
+/// such a static needs (seen: TSan crashed in __cxa_guard_release and hung in its report).
+template <typename F> F real(F& slot, const char* name) {
+    F f = __atomic_load_n(&slot, __ATOMIC_RELAXED);
+    if (!f) {
+        f = reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+        __atomic_store_n(&slot, f, __ATOMIC_RELAXED);
+    }
+    return f;
 }
+
+#define SPH_NEXT(type, name)                                                                      \
+    using Next_ = type;                                                                           \
+    static Next_ slot_ = nullptr; /* constant-initialised: no guard */                          \
+    const Next_ next = real<Next_>(slot_, name)
 
 void normalise(char* p);
 
@@ -82,22 +96,24 @@ void loadConfig() {
     gConfig.active = gConfig.readOnly || gConfig.pages >= 0;
 }
 
-/// The settings, read from the environment at the first call that can see it. A sanitizer
-/// runtime may call in before libc has set up `environ` (seen with ASan's log_path option: the
-/// shim stayed off for the whole run): such a call passes through unchecked and the settings
-/// are read at a later one.
+/// The settings, read from the environment at the first call that can see it, without locks
+/// or realpath: a sanitizer runtime calls mkdir while it starts (for log_path), before its own
+/// interceptors work (with realpath there, ASan's log_path left the shim off for the whole run).
+/// A call before `environ` exists passes through unchecked.
 const Config& config() {
-    if (__atomic_load_n(&gLoaded, __ATOMIC_ACQUIRE))
+    if (__atomic_load_n(&gState, __ATOMIC_ACQUIRE) == 2)
         return gConfig;
-    static const Config inactive;
     if (!environ)
-        return inactive;
-    pthread_mutex_lock(&gConfigLock);
-    if (!gLoaded) {
+        return kInactive;
+    int expected = 0;
+    if (__atomic_compare_exchange_n(&gState, &expected, 1, false, __ATOMIC_ACQ_REL,
+                                    __ATOMIC_ACQUIRE)) {
         loadConfig();
-        __atomic_store_n(&gLoaded, true, __ATOMIC_RELEASE);
+        __atomic_store_n(&gState, 2, __ATOMIC_RELEASE);
     }
-    pthread_mutex_unlock(&gConfigLock);
+    while (__atomic_load_n(&gState, __ATOMIC_ACQUIRE) != 2) {
+        // Another thread is reading the environment: a few string operations.
+    }
     return gConfig;
 }
 
@@ -309,7 +325,7 @@ extern "C" {
         va_end(ap);                                                                               \
         if (refuseOpen(AT_FDCWD, path, flags))                                                    \
             return -1;                                                                            \
-        static const auto next = real<int (*)(const char*, int, ...)>(#name);                     \
+        SPH_NEXT(int (*)(const char*, int, ...), #name);                     \
         return next(path, flags, mode);                                                           \
     }
 SPH_FAULTFS_OPEN(open)
@@ -323,7 +339,7 @@ SPH_FAULTFS_OPEN(open64)
         va_end(ap);                                                                               \
         if (refuseOpen(dirfd, path, flags))                                                       \
             return -1;                                                                            \
-        static const auto next = real<int (*)(int, const char*, int, ...)>(#name);                \
+        SPH_NEXT(int (*)(int, const char*, int, ...), #name);                \
         return next(dirfd, path, flags, mode);                                                    \
     }
 SPH_FAULTFS_OPENAT(openat)
@@ -334,7 +350,7 @@ SPH_FAULTFS_OPENAT(openat64)
     int name(const char* path, int flags) {                                                       \
         if (refuseOpen(AT_FDCWD, path, flags))                                                    \
             return -1;                                                                            \
-        static const auto next = real<int (*)(const char*, int)>(#name);                          \
+        SPH_NEXT(int (*)(const char*, int), #name);                          \
         return next(path, flags);                                                                 \
     }
 SPH_FAULTFS_OPEN2(__open_2)
@@ -351,7 +367,7 @@ int creat64(const char* path, mode_t mode) {
     FILE* name(const char* path, const char* mode) {                                              \
         if (modeWrites(mode) && refuseOpen(AT_FDCWD, path, O_WRONLY | O_CREAT))                   \
             return nullptr;                                                                       \
-        static const auto next = real<FILE* (*)(const char*, const char*)>(#name);                \
+        SPH_NEXT(FILE* (*)(const char*, const char*), #name);                \
         FILE* f = next(path, mode);                                                               \
         /* Unbuffered: every fwrite reaches the file at once, after the room check. */           \
         if (f && modeWrites(mode) && config().pages >= 0 && fdUnderRoot(fileno(f)))               \
@@ -364,7 +380,7 @@ SPH_FAULTFS_FOPEN(fopen64)
 // --- writing ---------------------------------------------------------------------------------
 
 ssize_t write(int fd, const void* buf, size_t n) {
-    static const auto next = real<ssize_t (*)(int, const void*, size_t)>("write");
+    SPH_NEXT(ssize_t (*)(int, const void*, size_t), "write");
     if (!fdUnderRoot(fd) || config().pages < 0)
         return next(fd, buf, n);
     Lock lock;
@@ -375,7 +391,7 @@ ssize_t write(int fd, const void* buf, size_t n) {
 }
 
 ssize_t writev(int fd, const struct iovec* iov, int count) {
-    static const auto next = real<ssize_t (*)(int, const struct iovec*, int)>("writev");
+    SPH_NEXT(ssize_t (*)(int, const struct iovec*, int), "writev");
     if (!fdUnderRoot(fd) || config().pages < 0)
         return next(fd, iov, count);
     Lock lock;
@@ -401,7 +417,7 @@ ssize_t writev(int fd, const struct iovec* iov, int count) {
 
 #define SPH_FAULTFS_PWRITE(name)                                                                  \
     ssize_t name(int fd, const void* buf, size_t n, off_t offset) {                               \
-        static const auto next = real<ssize_t (*)(int, const void*, size_t, off_t)>(#name);       \
+        SPH_NEXT(ssize_t (*)(int, const void*, size_t, off_t), #name);       \
         if (!fdUnderRoot(fd) || config().pages < 0)                                               \
             return next(fd, buf, n, offset);                                                      \
         Lock lock;                                                                                \
@@ -414,7 +430,7 @@ SPH_FAULTFS_PWRITE(pwrite)
 SPH_FAULTFS_PWRITE(pwrite64)
 
 size_t fwrite(const void* buf, size_t size, size_t count, FILE* f) {
-    static const auto next = real<size_t (*)(const void*, size_t, size_t, FILE*)>("fwrite");
+    SPH_NEXT(size_t (*)(const void*, size_t, size_t, FILE*), "fwrite");
     if (size == 0 || count == 0 || config().pages < 0 || !fdUnderRoot(fileno(f)))
         return next(buf, size, count, f);
     Lock lock;
@@ -435,7 +451,7 @@ size_t fwrite(const void* buf, size_t size, size_t count, FILE* f) {
 
 #define SPH_FAULTFS_FTRUNCATE(name, off_type)                                                     \
     int name(int fd, off_type length) {                                                           \
-        static const auto next = real<int (*)(int, off_type)>(#name);                             \
+        SPH_NEXT(int (*)(int, off_type), #name);                             \
         if (fdUnderRoot(fd) && config().pages >= 0) {                                             \
             Lock lock;                                                                            \
             const long long end = roomEnd(fd);                                                    \
@@ -450,7 +466,7 @@ SPH_FAULTFS_FTRUNCATE(ftruncate, off_t)
 SPH_FAULTFS_FTRUNCATE(ftruncate64, off64_t)
 
 int posix_fallocate(int fd, off_t offset, off_t length) {
-    static const auto next = real<int (*)(int, off_t, off_t)>("posix_fallocate");
+    SPH_NEXT(int (*)(int, off_t, off_t), "posix_fallocate");
     if (fdUnderRoot(fd) && config().pages >= 0) {
         Lock lock;
         const long long end = roomEnd(fd);
@@ -461,7 +477,7 @@ int posix_fallocate(int fd, off_t offset, off_t length) {
 }
 
 int fallocate(int fd, int mode, off_t offset, off_t length) {
-    static const auto next = real<int (*)(int, int, off_t, off_t)>("fallocate");
+    SPH_NEXT(int (*)(int, int, off_t, off_t), "fallocate");
     if (fdUnderRoot(fd) && config().pages >= 0) {
         Lock lock;
         const long long end = roomEnd(fd);
@@ -476,7 +492,7 @@ int fallocate(int fd, int mode, off_t offset, off_t length) {
 // --- the folder's entries (read-only) --------------------------------------------------------
 
 int mkdir(const char* path, mode_t mode) {
-    static const auto next = real<int (*)(const char*, mode_t)>("mkdir");
+    SPH_NEXT(int (*)(const char*, mode_t), "mkdir");
     if (config().readOnly && pathUnderRoot(AT_FDCWD, path)) {
         errno = exists(AT_FDCWD, path) ? EEXIST : EROFS;
         return -1;
@@ -485,7 +501,7 @@ int mkdir(const char* path, mode_t mode) {
 }
 
 int mkdirat(int dirfd, const char* path, mode_t mode) {
-    static const auto next = real<int (*)(int, const char*, mode_t)>("mkdirat");
+    SPH_NEXT(int (*)(int, const char*, mode_t), "mkdirat");
     if (config().readOnly && pathUnderRoot(dirfd, path)) {
         errno = exists(dirfd, path) ? EEXIST : EROFS;
         return -1;
@@ -494,71 +510,70 @@ int mkdirat(int dirfd, const char* path, mode_t mode) {
 }
 
 int rename(const char* from, const char* to) {
-    static const auto next = real<int (*)(const char*, const char*)>("rename");
+    SPH_NEXT(int (*)(const char*, const char*), "rename");
     if (refuseChange(AT_FDCWD, from) || refuseChange(AT_FDCWD, to))
         return -1;
     return next(from, to);
 }
 
 int renameat(int fromfd, const char* from, int tofd, const char* to) {
-    static const auto next = real<int (*)(int, const char*, int, const char*)>("renameat");
+    SPH_NEXT(int (*)(int, const char*, int, const char*), "renameat");
     if (refuseChange(fromfd, from) || refuseChange(tofd, to))
         return -1;
     return next(fromfd, from, tofd, to);
 }
 
 int renameat2(int fromfd, const char* from, int tofd, const char* to, unsigned flags) {
-    static const auto next =
-        real<int (*)(int, const char*, int, const char*, unsigned)>("renameat2");
+    SPH_NEXT(int (*)(int, const char*, int, const char*, unsigned), "renameat2");
     if (refuseChange(fromfd, from) || refuseChange(tofd, to))
         return -1;
     return next(fromfd, from, tofd, to, flags);
 }
 
 int link(const char* from, const char* to) {
-    static const auto next = real<int (*)(const char*, const char*)>("link");
+    SPH_NEXT(int (*)(const char*, const char*), "link");
     if (refuseChange(AT_FDCWD, to))
         return -1;
     return next(from, to);
 }
 
 int linkat(int fromfd, const char* from, int tofd, const char* to, int flags) {
-    static const auto next = real<int (*)(int, const char*, int, const char*, int)>("linkat");
+    SPH_NEXT(int (*)(int, const char*, int, const char*, int), "linkat");
     if (refuseChange(tofd, to))
         return -1;
     return next(fromfd, from, tofd, to, flags);
 }
 
 int symlink(const char* target, const char* path) {
-    static const auto next = real<int (*)(const char*, const char*)>("symlink");
+    SPH_NEXT(int (*)(const char*, const char*), "symlink");
     if (refuseChange(AT_FDCWD, path))
         return -1;
     return next(target, path);
 }
 
 int unlink(const char* path) {
-    static const auto next = real<int (*)(const char*)>("unlink");
+    SPH_NEXT(int (*)(const char*), "unlink");
     if (refuseChange(AT_FDCWD, path))
         return -1;
     return next(path);
 }
 
 int unlinkat(int dirfd, const char* path, int flags) {
-    static const auto next = real<int (*)(int, const char*, int)>("unlinkat");
+    SPH_NEXT(int (*)(int, const char*, int), "unlinkat");
     if (refuseChange(dirfd, path))
         return -1;
     return next(dirfd, path, flags);
 }
 
 int rmdir(const char* path) {
-    static const auto next = real<int (*)(const char*)>("rmdir");
+    SPH_NEXT(int (*)(const char*), "rmdir");
     if (refuseChange(AT_FDCWD, path))
         return -1;
     return next(path);
 }
 
 int remove(const char* path) {
-    static const auto next = real<int (*)(const char*)>("remove");
+    SPH_NEXT(int (*)(const char*), "remove");
     if (refuseChange(AT_FDCWD, path))
         return -1;
     return next(path);
@@ -566,7 +581,7 @@ int remove(const char* path) {
 
 #define SPH_FAULTFS_TRUNCATE(name, off_type)                                                      \
     int name(const char* path, off_type length) {                                                 \
-        static const auto next = real<int (*)(const char*, off_type)>(#name);                     \
+        SPH_NEXT(int (*)(const char*, off_type), #name);                     \
         if (refuseChange(AT_FDCWD, path))                                                         \
             return -1;                                                                            \
         return next(path, length);                                                                \
