@@ -64,8 +64,13 @@ TriangleMesh readMeshFile(const std::string& path) {
                                 aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     const aiScene* scene = importer.ReadFile(
         path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_SortByPType);
-    if (!scene)
-        throw MeshFileError(path, std::string("cannot read mesh: ") + importer.GetErrorString());
+    if (!scene) {
+        const std::string why = importer.GetErrorString();
+        // What assimp says of a file of points and lines only (they are dropped above).
+        if (why.find("No meshes remaining") != std::string::npos)
+            throw MeshFileError(path, "holds no triangles");
+        throw MeshFileError(path, "cannot read mesh: " + why);
+    }
     TriangleMesh mesh;
     bool allNormals = true;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -26,9 +26,13 @@ supp=$root/tests/sanitizers
 
 # The test programs with parallel code (TBB loops, the viewer's loader thread) and the CLI
 # tests of the tools that run it. The others are single-threaded and stay with asan.
+# test_solver_physics is not among them: its validation runs (sloshing, dam break, resting
+# column: 132, 75 and more seconds each under TSan) go through the same parallel loops as
+# test_solver_determinism, test_solver_conservation and test_solver_forces, which TSan runs;
+# asan runs it.
 tsan_targets=(
     test_solver_neighborgrid test_solver_forces test_solver_timestep test_solver_conservation
-    test_solver_determinism test_solver_physics
+    test_solver_determinism
     test_volume_Rasterize test_volume_FrameWriter test_volume_Surface test_volume_Points
     sph_surfacing_tests test_sph_sim_cli TestRender TestRenderTools
 )

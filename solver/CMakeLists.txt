@@ -4,6 +4,7 @@ add_library(sph_solver
     Checkpoint.cc
     NeighborGrid.cc
     Sampling.cc
+    Shapes.cc
     Simulation.cc
     forces/ExternalForces.cc
     forces/Registry.cc
@@ -13,7 +14,7 @@ add_library(sph_solver
 add_library(sph::solver ALIAS sph_solver)
 target_include_directories(sph_solver PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(sph_solver
-    PUBLIC Eigen3::Eigen TBB::tbb
+    PUBLIC sph::geometry Eigen3::Eigen TBB::tbb
     PRIVATE sph::warnings)
 # --- scene reader (SceneReader.cc and friends) ---
 target_sources(sph_solver PRIVATE

@@ -16,19 +16,20 @@ std::array<long, 2> latticeRange(float cmin, float d, float a, float b) {
     return {lo, std::max(lo, hi)};
 }
 
-bool insideShape(const Shape& s, const Vec3& x, float inflate) {
-    if (s.kind == Shape::Kind::Sphere) {
-        const float r = s.radius + inflate;
-        return (x - s.center).squaredNorm() < r * r;
-    }
-    return (x.array() > (s.box.min.array() - inflate)).all() &&
-           (x.array() < (s.box.max.array() + inflate)).all();
+/// The scene's obstacles as solids, once per sampling pass.
+std::vector<geometry::SolidPtr> obstacleSolids(const Scene& scene) {
+    std::vector<geometry::SolidPtr> out;
+    for (const Shape& o : scene.obstacles)
+        out.push_back(solidOf(o));
+    return out;
 }
 
-Box shapeBounds(const Shape& s) {
-    if (s.kind == Shape::Kind::Sphere)
-        return {s.center - Vec3::Constant(s.radius), s.center + Vec3::Constant(s.radius)};
-    return s.box;
+/// Whether @a x lies within @a margin of any of @a solids (inside, or outside by less).
+bool nearAny(const std::vector<geometry::SolidPtr>& solids, const Vec3& x, float margin) {
+    for (const geometry::SolidPtr& o : solids)
+        if (o->signedDistance(x) < margin)
+            return true;
+    return false;
 }
 
 constexpr long kOffset = 1L << 20;
@@ -71,12 +72,11 @@ void compressHydrostatically(const Scene& scene, std::vector<std::array<long, 3>
         const auto& cb = cells[b];
         return std::tie(ca[u], ca[w], ca[axis]) < std::tie(cb[u], cb[w], cb[axis]);
     });
+    const std::vector<geometry::SolidPtr> obstacles = obstacleSolids(scene);
     auto solidCell = [&](std::array<long, 3> c) {
         if (c[axis] < 0 || c[axis] > last) return true;
         const Vec3 p = cmin + d * Vec3(c[0] + 0.5f, c[1] + 0.5f, c[2] + 0.5f);
-        for (const Shape& o : scene.obstacles)
-            if (insideShape(o, p, half)) return true;
-        return false;
+        return nearAny(obstacles, p, half);
     };
     for (std::size_t begin = 0; begin < order.size();) {
         // A run: consecutive cells along `axis` in one lattice column.
@@ -122,8 +122,10 @@ std::vector<Vec3> sampleFluid(const Scene& scene) {
     // Sampling.ObstacleOnCellFacesRemovesOnlyItsCells).
     const float half = 0.499f * d;
     std::vector<std::uint64_t> keys;
+    const std::vector<geometry::SolidPtr> obstacles = obstacleSolids(scene);
     for (const FluidBlock& block : scene.fluidBlocks) {
-        const Box b = shapeBounds(block.shape);
+        const geometry::SolidPtr solid = solidOf(block.shape);
+        const Box b = solid->bounds();
         std::array<std::array<long, 2>, 3> r;
         for (int a = 0; a < 3; ++a)
             r[a] = latticeRange(cmin[a], d, std::max(b.min[a], cmin[a]),
@@ -132,14 +134,9 @@ std::vector<Vec3> sampleFluid(const Scene& scene) {
             for (long j = r[1][0]; j < r[1][1]; ++j)
                 for (long i = r[0][0]; i < r[0][1]; ++i) {
                     const Vec3 x = cmin + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
-                    if (block.shape.kind == Shape::Kind::Sphere && !insideShape(block.shape, x, 0))
+                    if (!inBlock(block.shape, *solid, x) || nearAny(obstacles, x, half))
                         continue;
-                    if (block.shape.kind == Shape::Kind::Box &&
-                        ((x.array() >= b.max.array()).any() || (x.array() < b.min.array()).any()))
-                        continue;
-                    bool blocked = false;
-                    for (const Shape& o : scene.obstacles) blocked = blocked || insideShape(o, x, half);
-                    if (!blocked) keys.push_back(packKey(i, j, k));
+                    keys.push_back(packKey(i, j, k));
                 }
     }
     std::sort(keys.begin(), keys.end());
@@ -161,11 +158,19 @@ std::vector<Vec3> sampleFluid(const Scene& scene) {
     return out;
 }
 
+bool inBlock(const Shape& shape, const geometry::Solid& solid, const Vec3& x) {
+    // A box block holds the lattice points of [min, max) (blocks side by side share no point);
+    // every other shape those strictly inside.
+    if (shape.kind == Shape::Kind::Box)
+        return (x.array() >= shape.box.min.array()).all() && (x.array() < shape.box.max.array()).all();
+    return solid.inside(x);
+}
+
 double estimateFluidParticles(const Scene& scene) {
     const double d = scene.particleSpacing;
     double n = 0;
     for (const FluidBlock& block : scene.fluidBlocks) {
-        const Box b = shapeBounds(block.shape);
+        const Box b = solidOf(block.shape)->bounds();
         double cells = 1;
         for (int a = 0; a < 3; ++a) cells *= std::floor(std::max(0.0, double(b.max[a] - b.min[a])) / d) + 1;
         n += cells;
@@ -206,16 +211,17 @@ std::vector<Vec3> sampleBoundary(const Scene& scene) {
 
     // Obstacles: lattice points inside the solid within `layers` spacings of its surface.
     const float depth = layers * d;
-    for (const Shape& o : scene.obstacles) {
-        const Box b = shapeBounds(o);
+    for (const Shape& shape : scene.obstacles) {
+        const geometry::SolidPtr o = solidOf(shape);
+        const Box b = o->bounds();
         std::array<std::array<long, 2>, 3> r;
         for (int a = 0; a < 3; ++a) r[a] = latticeRange(c.min[a], d, b.min[a], b.max[a]);
         for (long k = r[2][0]; k < r[2][1]; ++k)
             for (long j = r[1][0]; j < r[1][1]; ++j)
                 for (long i = r[0][0]; i < r[0][1]; ++i) {
                     const Vec3 x = c.min + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
-                    if (!insideShape(o, x, 0.0f) || insideShape(o, x, -depth)) continue;
-                    out.push_back(x);
+                    const float sd = o->signedDistance(x);
+                    if (sd < 0.0f && sd >= -depth) out.push_back(x);
                 }
     }
     return out;
@@ -233,7 +239,7 @@ double estimateBoundaryParticles(const Scene& scene) {
     }
     double n = outer - inner;
     for (const Shape& o : scene.obstacles) {
-        const Box b = shapeBounds(o);
+        const Box b = solidOf(o)->bounds();
         double cells = 1;
         for (int a = 0; a < 3; ++a) cells *= std::floor(std::max(0.0, double(b.max[a] - b.min[a])) / d) + 1;
         n += cells;

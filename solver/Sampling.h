@@ -24,6 +24,11 @@ std::vector<Vec3> sampleFluid(const Scene& scene);
 /// `gravity` is |g| in m/s^2; z = s for |g| = 0.
 double compressedDepth(double restDepth, double gravity, const FluidSettings& fluid);
 
+/// Whether the lattice point @a x belongs to a fluid block of @a shape (its solid @a solid):
+/// a box's [min, max) on every axis, so that blocks side by side share no point; inside the
+/// solid for every other shape.
+bool inBlock(const Shape& shape, const geometry::Solid& solid, const Vec3& x);
+
 /// An upper bound on the number of fluid particles (sum over blocks), computed without
 /// allocating, for memory estimates and validation before anything runs.
 double estimateFluidParticles(const Scene& scene);

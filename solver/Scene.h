@@ -5,30 +5,45 @@
 /// structs and validates them, and docs/scene-format.md documents every key.
 /// Units are SI throughout: metres, seconds, kilograms.
 
-#include <Eigen/Core>
+#include <geometry/Solid.h>
+#include <geometry/Types.h>
 
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace sph {
 
-using Vec3 = Eigen::Vector3f;
-
-/// An axis-aligned box.
-struct Box {
-    Vec3 min = Vec3::Zero();
-    Vec3 max = Vec3::Zero();
+/// Where a mesh file's coordinates go: scaled (per axis) about the origin, then rotated by
+/// `degrees` about `axis`, then translated.
+struct MeshTransform {
+    Vec3 translate = Vec3::Zero();    ///< m
+    Vec3 rotateAxis = Vec3(0, 1, 0);  ///< any length but zero
+    float rotateDegrees = 0.0f;       ///< right-handed about rotateAxis
+    Vec3 scale = Vec3::Ones();        ///< factors per axis, each > 0
 };
 
-/// A shape used for fluid blocks and obstacles.
+/// A shape used for fluid blocks and obstacles. Everything that asks where a shape is (sampling,
+/// boundary particles, collisions, containment checks) asks its solid (solidOf()).
 struct Shape {
-    enum class Kind { Box, Sphere };
+    enum class Kind { Box, Sphere, Cylinder, Mesh };
     Kind kind = Kind::Box;
     Box box;                          ///< Kind::Box
-    Vec3 center = Vec3::Zero();       ///< Kind::Sphere
-    float radius = 0.0f;              ///< Kind::Sphere
+    Vec3 center = Vec3::Zero();       ///< Kind::Sphere, Kind::Cylinder
+    float radius = 0.0f;              ///< Kind::Sphere, Kind::Cylinder
+    Vec3 axis = Vec3(0, 1, 0);        ///< Kind::Cylinder (normalised by the reader)
+    float height = 0.0f;              ///< Kind::Cylinder, end to end
+    std::string file;                 ///< Kind::Mesh: as the scene gives it
+    MeshTransform transform;          ///< Kind::Mesh
+    /// The solid, built once by the scene reader (a mesh's is read from `file`); empty for a
+    /// shape made in code, for which solidOf() builds a box, sphere or cylinder.
+    geometry::SolidPtr solid;
 };
+
+/// The solid of @a shape: shape.solid when set, else a new box, sphere or cylinder.
+/// @throw geometry::GeometryError for a mesh shape that has no solid (never read).
+geometry::SolidPtr solidOf(const Shape& shape);
 
 /// A block of fluid particles, sampled on a cubic lattice of the scene's particle spacing.
 struct FluidBlock {
@@ -132,6 +147,9 @@ struct Scene {
     FluidSettings fluid;
     TimeSettings time;
     OutputSettings output;
+    /// What the reader noticed but accepted (an open or inside-out mesh), one line each,
+    /// "file: /json/pointer: what"; sph_sim prints them.
+    std::vector<std::string> warnings;
 
     float supportRadius() const { return kernelRadiusFactor * particleSpacing; }
     float voxelSize() const { return output.voxelSize > 0 ? output.voxelSize : 0.5f * particleSpacing; }

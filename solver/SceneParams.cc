@@ -137,8 +137,28 @@ P array(std::string path, std::string meaning, std::function<std::vector<T>&(Sce
     return x;
 }
 
-const std::vector<std::pair<std::string, Shape::Kind>> kShapes = {{"box", Shape::Kind::Box},
-                                                                  {"sphere", Shape::Kind::Sphere}};
+const std::vector<std::pair<std::string, Shape::Kind>> kShapes = {
+    {"box", Shape::Kind::Box},
+    {"sphere", Shape::Kind::Sphere},
+    {"cylinder", Shape::Kind::Cylinder},
+    {"mesh", Shape::Kind::Mesh}};
+
+/// A number for all three components or an array of three ("scale": 2 or [1, 2, 1]).
+P numberOrVec3(std::string path, std::string unit, Range r, std::string meaning, Ref<Vec3> ref) {
+    P x = make(std::move(path), ParamType::NumberOrVec3, std::move(unit), std::move(meaning));
+    x.p.range = r;
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        ref(s, i) = v.is_number() ? Vec3::Constant(v.get<float>())
+                                  : Vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+    };
+    x.p.get = [ref](const Scene& s, int i) {
+        const Vec3& v = ref(const_cast<Scene&>(s), i);
+        if (v[0] == v[1] && v[1] == v[2])
+            return Json(v[0]);
+        return Json::array({v[0], v[1], v[2]});
+    };
+    return x;
+}
 
 /// The keys of a shape (fluid block or obstacle) at `prefix` ("fluidBlocks[]").
 void addShape(std::vector<Param>& t, const std::string& prefix, const std::string& what,
@@ -160,15 +180,62 @@ void addShape(std::vector<Param>& t, const std::string& prefix, const std::strin
                     .only({"box"})
                     .req()
                     .p);
-    t.push_back(vec3(prefix + ".center", "m", "Centre of the sphere.",
+    t.push_back(vec3(prefix + ".center", "m", "Centre of the sphere, or of the cylinder's axis.",
                      [shape](Scene& s, int i) -> Vec3& { return shape(s, i).center; })
-                    .only({"sphere"})
+                    .only({"sphere", "cylinder"})
                     .req()
                     .p);
-    t.push_back(number<float>(prefix + ".radius", "m", above(0), "Radius of the sphere.",
+    t.push_back(number<float>(prefix + ".radius", "m", above(0),
+                              "Radius of the sphere or the cylinder.",
                               [shape](Scene& s, int i) -> float& { return shape(s, i).radius; })
-                    .only({"sphere"})
+                    .only({"sphere", "cylinder"})
                     .req()
+                    .p);
+    t.push_back(vec3(prefix + ".axis", "", "Direction of the cylinder's axis (any length but zero).",
+                     [shape](Scene& s, int i) -> Vec3& { return shape(s, i).axis; })
+                    .only({"cylinder"})
+                    .p);
+    t.push_back(number<float>(prefix + ".height", "m", above(0),
+                              "Length of the cylinder along its axis, cap to cap (centred on "
+                              "`center`).",
+                              [shape](Scene& s, int i) -> float& { return shape(s, i).height; })
+                    .only({"cylinder"})
+                    .req()
+                    .p);
+    t.push_back(text(prefix + ".file",
+                     "Mesh file (OBJ, PLY, STL, OFF); a relative path is relative to the scene "
+                     "file. Its inside is decided by the generalised winding number, so open "
+                     "seams, duplicated vertices and inside-out or mixed faces still work (with a "
+                     "warning).",
+                     [shape](Scene& s, int i) -> std::string& { return shape(s, i).file; })
+                    .only({"mesh"})
+                    .req()
+                    .p);
+    t.push_back(object(prefix + ".transform",
+                       "Placement of the mesh: scaled about the origin, then rotated, then "
+                       "translated.")
+                    .only({"mesh"})
+                    .def("none")
+                    .p);
+    t.push_back(vec3(prefix + ".transform.translate", "m", "Translation, applied last.",
+                     [shape](Scene& s, int i) -> Vec3& { return shape(s, i).transform.translate; })
+                    .p);
+    t.push_back(object(prefix + ".transform.rotate",
+                       "Rotation by `degrees` about `axis` (right-handed), after the scale.")
+                    .def("none")
+                    .p);
+    t.push_back(vec3(prefix + ".transform.rotate.axis", "", "Axis of the rotation (any length but zero).",
+                     [shape](Scene& s, int i) -> Vec3& { return shape(s, i).transform.rotateAxis; })
+                    .p);
+    t.push_back(number<float>(prefix + ".transform.rotate.degrees", "degrees", closed(-3600, 3600),
+                              "Angle of the rotation.",
+                              [shape](Scene& s, int i) -> float& {
+                                  return shape(s, i).transform.rotateDegrees;
+                              })
+                    .p);
+    t.push_back(numberOrVec3(prefix + ".transform.scale", "", above(0),
+                             "Scale factor about the origin: one number, or one per axis.",
+                             [shape](Scene& s, int i) -> Vec3& { return shape(s, i).transform.scale; })
                     .p);
 }
 
@@ -562,6 +629,8 @@ std::string typeText(const Param& p) {
         return "name";
     case ParamType::Vec3:
         return "[x, y, z]";
+    case ParamType::NumberOrVec3:
+        return "number or [x, y, z]";
     }
     return "";
 }
@@ -596,7 +665,8 @@ std::string rangeText(const Param& p) {
             out += (out.empty() ? "`\"" : ", `\"") + c + "\"`";
         return out;
     }
-    if (p.type == ParamType::Number || p.type == ParamType::Integer || p.type == ParamType::Vec3) {
+    if (p.type == ParamType::Number || p.type == ParamType::Integer || p.type == ParamType::Vec3 ||
+        p.type == ParamType::NumberOrVec3) {
         const std::string r = p.range.text();
         return r == "any" ? "" : r;
     }

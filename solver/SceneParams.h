@@ -18,7 +18,7 @@ namespace scene {
 
 using Json = nlohmann::ordered_json;
 
-enum class ParamType { Object, Array, Number, Integer, String, Enum, Vec3 };
+enum class ParamType { Object, Array, Number, Integer, String, Enum, Vec3, NumberOrVec3 };
 
 /// An allowed interval of numbers; unbounded ends are infinite.
 struct Range {

@@ -1,5 +1,9 @@
 #include "SceneReader.h"
 
+#include <geometry/Errors.h>
+#include <geometry/MeshFile.h>
+#include <geometry/MeshSolid.h>
+
 #include "Sampling.h"
 #include "SceneParams.h"
 
@@ -86,6 +90,8 @@ std::string expectedName(ParamType t) {
         return "a name";
     case ParamType::Vec3:
         return "an array of 3 numbers";
+    case ParamType::NumberOrVec3:
+        return "a number or an array of 3 numbers";
     }
     return "a value";
 }
@@ -133,11 +139,6 @@ std::string vecText(const Vec3& v) {
            formatNumber(v[2], true) + "]";
 }
 
-Box shapeBounds(const Shape& s) {
-    if (s.kind == Shape::Kind::Sphere)
-        return {s.center - Vec3::Constant(s.radius), s.center + Vec3::Constant(s.radius)};
-    return s.box;
-}
 
 /// Validates a parsed document against the parameter table and fills a Scene.
 class Reader {
@@ -148,6 +149,10 @@ public:
         if (!root.is_object())
             fail("", "the scene must be a JSON object, got " + typeName(root));
         walkObject(root, "", "", -1);
+        for (std::size_t i = 0; i < mScene.fluidBlocks.size(); ++i)
+            buildSolid(mScene.fluidBlocks[i].shape, "/fluidBlocks/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
+            buildSolid(mScene.obstacles[i], "/obstacles/" + std::to_string(i));
         checkScene(root);
         mScene.sourcePath = mFile;
         if (!root.contains("name"))
@@ -226,6 +231,14 @@ private:
                               "; valid: " + quotedList(p.choices));
             break;
         }
+        case ParamType::NumberOrVec3:
+            if (v.is_number()) {
+                checkNumber(p.range, v, ptr);
+                break;
+            }
+            if (!v.is_array())
+                fail(ptr, "expected a number or an array of 3 numbers, got " + typeName(v));
+            [[fallthrough]];
         case ParamType::Vec3:
             if (!v.is_array())
                 fail(ptr, "expected an array of 3 numbers, got " + typeName(v));
@@ -287,8 +300,78 @@ private:
                                        " <= min " + formatNumber(b.min[a], true));
     }
 
+    /// Reads a mesh shape's file (relative to the scene file's folder) and places it.
+    geometry::TriangleMesh readMesh(const Shape& s, const std::string& ptr) const {
+        namespace fs = std::filesystem;
+        fs::path path(s.file);
+        if (path.is_relative())
+            path = fs::path(mFile).parent_path() / path;
+        const std::string where = "the mesh " + quote(s.file) +
+                                  (path.string() != s.file ? " (" + path.string() + ")" : "");
+        if (s.file.empty())
+            fail(ptr + "/file", "must name a mesh file");
+        geometry::TriangleMesh mesh;
+        try {
+            mesh = geometry::readMeshFile(path.string());
+        } catch (const geometry::MeshFileError& e) {
+            fail(ptr + "/file", where + ": " + e.problem());
+        }
+        if (mesh.triangles.empty())
+            fail(ptr + "/file", where + " holds no triangles");
+        if (!(geometry::surfaceArea(mesh) > 0.0))
+            fail(ptr + "/file", where + " has no area: every triangle is degenerate");
+        const MeshTransform& t = s.transform;
+        if (t.rotateDegrees != 0.0f && !(t.rotateAxis.norm() > 0.0f))
+            fail(ptr + "/transform/rotate/axis", "the rotation axis must not be zero");
+        const Eigen::Matrix3f rotation =
+            t.rotateDegrees == 0.0f
+                ? Eigen::Matrix3f::Identity()
+                : Eigen::AngleAxisf(t.rotateDegrees * float(3.14159265358979323846 / 180.0),
+                                    t.rotateAxis.normalized())
+                      .toRotationMatrix();
+        for (Vec3& v : mesh.vertices)
+            v = rotation * v.cwiseProduct(t.scale) + t.translate;
+        mesh.normals.clear();
+        return mesh;
+    }
+
+    /// Makes the solid of a fluid block or an obstacle, reading a mesh shape's file.
+    void buildSolid(Shape& s, const std::string& ptr) {
+        if (s.kind == Shape::Kind::Cylinder) {
+            const float n = s.axis.norm();
+            if (!(n > 1e-12f))
+                fail(ptr + "/axis", "the cylinder axis must not be zero");
+            if (std::abs(n - 1.0f) > 4e-7f)
+                s.axis /= n;
+        }
+        if (s.kind != Shape::Kind::Mesh) {
+            s.solid = solidOf(s);
+            return;
+        }
+        const geometry::TriangleMesh mesh = readMesh(s, ptr);
+        std::shared_ptr<const geometry::MeshSolid> solid;
+        try {
+            solid = std::make_shared<const geometry::MeshSolid>(mesh);
+        } catch (const geometry::GeometryError& e) {
+            fail(ptr + "/file", "the mesh " + quote(s.file) + ": " + e.what());
+        }
+        const geometry::MeshTopology& topo = solid->topology();
+        const std::string head = mFile + ": " + ptr + "/file: the mesh " + quote(s.file);
+        if (!topo.closed())
+            mScene.warnings.push_back(
+                head + " is not closed (" + std::to_string(topo.boundaryEdges) +
+                " open and " + std::to_string(topo.nonManifoldEdges) +
+                " non-manifold edges); its inside is decided by the winding number");
+        if (solid->flippedTriangles() > 0)
+            mScene.warnings.push_back(head + ": " + std::to_string(solid->flippedTriangles()) +
+                                      " of " + std::to_string(solid->mesh().triangles.size()) +
+                                      " triangles faced inwards (an inside-out or mixed mesh); "
+                                      "they were turned");
+        s.solid = solid;
+    }
+
     void checkInside(const Shape& s, const std::string& ptr, const std::string& what) const {
-        const Box b = shapeBounds(s);
+        const Box b = solidOf(s)->bounds();
         const Box& c = mScene.container;
         const float eps = 1e-6f * (c.max - c.min).maxCoeff();
         for (int a = 0; a < 3; ++a)

@@ -20,15 +20,12 @@ Box gridDomain(const Scene& scene) {
             scene.container.max + Vec3::Constant(margin)};
 }
 
-Vec3 initialVelocity(const Scene& scene, const Vec3& x) {
-    for (const FluidBlock& b : scene.fluidBlocks) {
-        const Shape& s = b.shape;
-        const bool inside = s.kind == Shape::Kind::Sphere
-                                ? (x - s.center).squaredNorm() <= s.radius * s.radius
-                                : (x.array() >= s.box.min.array()).all() &&
-                                      (x.array() < s.box.max.array()).all();
-        if (inside) return b.velocity;
-    }
+/// The velocity of the first block that holds @a x (the blocks' own sampling rule).
+Vec3 initialVelocity(const Scene& scene, const std::vector<geometry::SolidPtr>& blocks,
+                     const Vec3& x) {
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+        if (inBlock(scene.fluidBlocks[b].shape, *blocks[b], x))
+            return scene.fluidBlocks[b].velocity;
     return Vec3::Zero();
 }
 
@@ -90,12 +87,17 @@ Simulation::Simulation(const Scene& scene)
       mMass(latticeMass(scene.fluid.restDensity, scene.particleSpacing, mKernels)),
       mGrid(gridDomain(scene), scene.supportRadius()),
       mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)) {
+    for (const Shape& o : scene.obstacles)
+        mObstacles.push_back(solidOf(o));
+    std::vector<geometry::SolidPtr> blocks;
+    for (const FluidBlock& b : scene.fluidBlocks)
+        blocks.push_back(solidOf(b.shape));
     const std::vector<Vec3> x = sampleFluid(scene);
     if (x.empty()) throw std::invalid_argument("the scene's fluid blocks hold no particles");
     mFluid.resize(x.size());
     for (std::size_t i = 0; i < x.size(); ++i) {
         mFluid.x[i] = x[i];
-        mFluid.v[i] = initialVelocity(scene, x[i]);
+        mFluid.v[i] = initialVelocity(scene, blocks, x[i]);
         mFluid.id[i] = static_cast<std::uint32_t>(i);
     }
     // Boundary particles: sorted once into their own grid. psi = rho0 V_b with the lattice
@@ -281,7 +283,7 @@ void Simulation::resolveCollisions() {
     // this is a safety net that rarely acts; it makes leaks impossible.
     FluidParticles& f = mFluid;
     const Box& c = mScene.container;
-    const std::vector<Shape>& obstacles = mScene.obstacles;
+    const std::vector<geometry::SolidPtr>& obstacles = mObstacles;
     // Beyond the outermost layer of wall particles: the fluid went through the wall.
     const float wall = boundaryLayers(mScene) * mScene.particleSpacing;
     std::atomic<std::size_t> escaped{0};
@@ -294,30 +296,14 @@ void Simulation::resolveCollisions() {
             if (x[a] < c.min[a]) { x[a] = c.min[a]; v[a] = std::max(v[a], 0.0f); }
             if (x[a] > c.max[a]) { x[a] = c.max[a]; v[a] = std::min(v[a], 0.0f); }
         }
-        for (const Shape& o : obstacles) {
-            if (o.kind == Shape::Kind::Sphere) {
-                const Vec3 d = x - o.center;
-                const float len2 = d.squaredNorm();
-                if (len2 >= o.radius * o.radius) continue;
-                const float len = std::sqrt(len2);
-                const Vec3 nrm = len > 1e-9f ? Vec3(d / len) : Vec3(0, 1, 0);
-                x = o.center + nrm * o.radius;
-                const float vn = v.dot(nrm);
-                if (vn < 0.0f) v -= vn * nrm;
-            } else {
-                if ((x.array() <= o.box.min.array()).any() ||
-                    (x.array() >= o.box.max.array()).any())
-                    continue;
-                int axis = 0;
-                float best = std::numeric_limits<float>::max(), target = 0.0f;
-                for (int a = 0; a < 3; ++a) {
-                    if (x[a] - o.box.min[a] < best) { best = x[a] - o.box.min[a]; axis = a; target = o.box.min[a]; }
-                    if (o.box.max[a] - x[a] < best) { best = o.box.max[a] - x[a]; axis = a; target = o.box.max[a]; }
-                }
-                const bool low = target == o.box.min[axis];
-                x[axis] = target;
-                v[axis] = low ? std::min(v[axis], 0.0f) : std::max(v[axis], 0.0f);
-            }
+        for (const geometry::SolidPtr& o : obstacles) {
+            if (!o->bounds().contains(x) || !o->inside(x))
+                continue;
+            const geometry::SurfacePoint surface = o->closest(x);
+            x = surface.point;
+            const float vn = v.dot(surface.normal);
+            if (vn < 0.0f)
+                v -= vn * surface.normal;
         }
     });
     mEscaped += escaped.load();

@@ -93,6 +93,7 @@ private:
     NeighborGrid mBoundaryGrid;
     NeighborLists mFluidNeighbors, mBoundaryNeighbors;
     std::vector<ForcePtr> mForces;
+    std::vector<geometry::SolidPtr> mObstacles; ///< the scene's obstacles, in its order
     std::vector<std::uint32_t> mOrder;
     std::vector<float> mPressureTerm; ///< p_i / rho_i^2
     double mTime = 0.0;

@@ -8,7 +8,7 @@ target_compile_definitions(test_scene_reader PRIVATE
 gtest_discover_tests(test_scene_reader)
 # --- solver unit tests: kernels, neighbour grid, sampling, time step, forces, conservation,
 # determinism (one executable per file) ---
-foreach(unit Kernels NeighborGrid Sampling TimeStep Forces Conservation Determinism Checkpoint)
+foreach(unit Kernels NeighborGrid Sampling Shapes TimeStep Forces Conservation Determinism Checkpoint)
     string(TOLOWER "${unit}" lower)
     set(target "test_solver_${lower}")
     add_executable(${target} Test${unit}.cc)
@@ -16,6 +16,7 @@ foreach(unit Kernels NeighborGrid Sampling TimeStep Forces Conservation Determin
     gtest_discover_tests(${target})
 endforeach()
 target_link_libraries(test_solver_checkpoint PRIVATE sph::test_support)
+target_link_libraries(test_solver_shapes PRIVATE sph::test_support)
 # --- physics against analytic results and experiments (lead) ---
 add_executable(test_solver_physics TestPhysics.cc)
 target_link_libraries(test_solver_physics PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)

@@ -468,7 +468,7 @@ TEST(SceneFormatDoc, DocumentsEveryKeyWithDefaults) {
              "| `time.maxTimeStep` | number | `0.004166667` | (0, 1] | s |",
              "| `time.timeStepScale` | number | `1` | (0, 1] |",
              "| `container` | object | **required** |",
-             "| `fluidBlocks[].shape` | name | **required** | `\"box\"`, `\"sphere\"` |",
+             "| `fluidBlocks[].shape` | name | **required** | `\"box\"`, `\"sphere\"`, `\"cylinder\"`, `\"mesh\"` |",
              "| `fluid.negativePressure` | name | `\"clamp\"` |",
              "| `forces[].radius` | number | unlimited | > 0 | m | *(type `point`, `vortex`)*",
          })

@@ -121,6 +121,8 @@ int main(int argc, char** argv) {
     try {
         if (frames > 0) sets.push_back("time.frames=" + std::to_string(frames));
         scene = sph::readScene(scenePath, sets);
+        for (const std::string& w : scene.warnings)
+            std::fprintf(stderr, "sph_sim: warning: %s\n", w.c_str());
     } catch (const sph::SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 2;
