@@ -1,9 +1,11 @@
 # sph::geometry: the bottom layer. Triangle meshes and their files, solids (box, sphere,
-# cylinder, mesh: bounds, signed distance, inside, closest point). No OpenVDB, no solver.
+# cylinder, mesh: bounds, signed distance, inside, closest point), rigid motion (pose and
+# velocity at a time). No OpenVDB, no solver.
 add_library(sph_geometry
     MeshFile.cc
     MeshSolid.cc
     PlyReader.cc
+    RigidMotion.cc
     Solids.cc
     TriangleMesh.cc
 )
