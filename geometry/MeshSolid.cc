@@ -78,6 +78,51 @@ MeshSolid::MeshSolid(const TriangleMesh& mesh) : mTopology(analyse(mesh)) {
         mOrder[t] = static_cast<std::uint32_t>(t);
     mNodes.reserve(2 * n / kLeafSize + 2);
     build(0, static_cast<std::uint32_t>(n));
+    if (mTopology.closed())
+        buildSignGrid();
+}
+
+void MeshSolid::buildSignGrid() {
+    // About 40 cells along the longest side: cheap to build, and most points of a particle
+    // simulation lie more than a cell from the surface.
+    const Vec3 ext = mBounds.max - mBounds.min;
+    mGridCell = std::max(ext.maxCoeff() / 40.0f, 1e-6f);
+    mGridOrigin = mBounds.min - Vec3::Constant(mGridCell);
+    for (int a = 0; a < 3; ++a)
+        mGridSize[a] = int(std::ceil(ext[a] / mGridCell)) + 3;
+    mGrid.resize(std::size_t(mGridSize.prod()));
+    for (int k = 0; k < mGridSize[2]; ++k)
+        for (int j = 0; j < mGridSize[1]; ++j)
+            for (int i = 0; i < mGridSize[0]; ++i) {
+                const Vec3 p = mGridOrigin + mGridCell * Vec3(float(i), float(j), float(k));
+                float best;
+                Vec3 point;
+                std::uint32_t tri = 0;
+                nearest(p, best, point, tri);
+                const float d = std::sqrt(best);
+                mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i] =
+                    windingNumber(p) >= 0.5 ? -d : d;
+            }
+}
+
+bool MeshSolid::inside(const Vec3& p) const {
+    if (!mBounds.contains(p))
+        return false;
+    if (!mGrid.empty()) {
+        // The nearest node: |p - node| <= half the cell diagonal.
+        const Vec3 g = (p - mGridOrigin) / mGridCell;
+        const int i = std::clamp(int(std::lround(g.x())), 0, mGridSize[0] - 1),
+                  j = std::clamp(int(std::lround(g.y())), 0, mGridSize[1] - 1),
+                  k = std::clamp(int(std::lround(g.z())), 0, mGridSize[2] - 1);
+        const float d = mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i];
+        const Vec3 node = mGridOrigin + mGridCell * Vec3(float(i), float(j), float(k));
+        // The segment from the node to p is shorter than the node's distance to the surface:
+        // it crosses no triangle, so p is on the node's side (a closed mesh's winding number
+        // changes only across its triangles).
+        if ((p - node).norm() < std::abs(d) * 0.999f)
+            return d < 0;
+    }
+    return windingNumber(p) >= 0.5;
 }
 
 std::uint32_t MeshSolid::build(std::uint32_t first, std::uint32_t count) {

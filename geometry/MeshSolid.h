@@ -28,7 +28,10 @@ public:
     Box bounds() const override { return mBounds; }
     float signedDistance(const Vec3& p) const override;
     SurfacePoint closest(const Vec3& p) const override;
-    bool inside(const Vec3& p) const override { return windingNumber(p) >= 0.5; }
+    /// windingNumber(p) >= 0.5; for a closed mesh answered from a grid of cached signs and
+    /// distances wherever the surface is farther than a cell from the point (exactly: a point
+    /// nearer to a cached node than that node is to the surface is on the node's side).
+    bool inside(const Vec3& p) const override;
 
     /// The generalised winding number of the (welded, oriented) mesh at @a p.
     double windingNumber(const Vec3& p) const;
@@ -59,6 +62,14 @@ private:
     std::vector<std::uint32_t> mOrder; ///< triangle indices in leaf order
     std::vector<Node> mNodes;
     std::vector<Eigen::Vector3f> mFaceNormals;
+
+    /// Nodes of a regular grid over the bounds: the unsigned distance to the surface, negated
+    /// inside (closed meshes only; empty otherwise).
+    void buildSignGrid();
+    std::vector<float> mGrid;
+    Eigen::Vector3i mGridSize = Eigen::Vector3i::Zero(); ///< nodes per axis
+    Vec3 mGridOrigin = Vec3::Zero();
+    float mGridCell = 0;
 };
 
 } // namespace sph::geometry
