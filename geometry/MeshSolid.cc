@@ -28,8 +28,10 @@ double solidAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
     return 2.0 * std::atan2(det, div);
 }
 
-/// The point of triangle (a, b, c) nearest to p (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+/// The point of triangle (a, b, c) nearest to p (Ericson, Real-Time Collision Detection 5.1.5);
+/// @a face is set when it lies inside the triangle rather than on an edge or a corner.
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, bool& face) {
+    face = false;
     const Vec3 ab = b - a, ac = c - a, ap = p - a;
     const float d1 = ab.dot(ap), d2 = ac.dot(ap);
     if (d1 <= 0 && d2 <= 0)
@@ -52,6 +54,7 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
     if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
         return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
     const float denom = 1.0f / (va + vb + vc);
+    face = true;
     return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
@@ -121,6 +124,17 @@ bool MeshSolid::inside(const Vec3& p) const {
         // changes only across its triangles).
         if ((p - node).norm() < std::abs(d) * 0.999f)
             return d < 0;
+        // Near the surface of a closed, outward mesh: when the nearest surface point lies inside
+        // a triangle, p is off that triangle's plane on the side its normal says. Points nearest
+        // to an edge or a corner (and any point of a self-intersecting mesh near where it
+        // intersects itself, which this may answer wrongly) go to the winding number.
+        float best;
+        Vec3 point;
+        std::uint32_t tri = 0;
+        bool face = false;
+        nearest(p, best, point, tri, &face);
+        if (face && best > 0.0f)
+            return (p - point).dot(mFaceNormals[tri]) < 0.0f;
     }
     return windingNumber(p) >= 0.5;
 }
@@ -225,7 +239,8 @@ double MeshSolid::windingNumber(const Vec3& q) const {
     return w / (4.0 * kPi);
 }
 
-void MeshSolid::nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri) const {
+void MeshSolid::nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri,
+                        bool* onFace) const {
     best = std::numeric_limits<float>::max();
     std::uint32_t stack[128];
     int top = 0;
@@ -238,13 +253,16 @@ void MeshSolid::nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& 
             for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
                 const std::uint32_t t = mOrder[k];
                 const Triangle& f = mMesh.triangles[t];
+                bool face;
                 const Vec3 c = closestOnTriangle(p, mMesh.vertices[f[0]], mMesh.vertices[f[1]],
-                                                 mMesh.vertices[f[2]]);
+                                                 mMesh.vertices[f[2]], face);
                 const float d2 = (c - p).squaredNorm();
                 if (d2 < best || (d2 == best && t < tri)) {
                     best = d2;
                     point = c;
                     tri = t;
+                    if (onFace)
+                        *onFace = face;
                 }
             }
             continue;

@@ -52,8 +52,10 @@ private:
         std::uint32_t first = 0, count = 0;               ///< triangles (leaves, count > 0)
     };
     std::uint32_t build(std::uint32_t first, std::uint32_t count);
-    /// The nearest triangle's point to @a p: sets @a best (squared distance), @a point and @a tri.
-    void nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri) const;
+    /// The nearest triangle's point to @a p: sets @a best (squared distance), @a point and @a tri;
+    /// @a onFace (if given) tells whether the point lies inside that triangle, off its edges.
+    void nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri,
+                 bool* onFace = nullptr) const;
 
     TriangleMesh mMesh;
     MeshTopology mTopology;

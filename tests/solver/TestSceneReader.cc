@@ -489,3 +489,17 @@ TEST(SceneFormatDoc, CommittedDocumentIsInSync) {
            "--gtest_filter=SceneFormatDoc.CommittedDocumentIsInSync\n"
         << "(or sph_sim --print-scene-format > docs/scene-format.md)";
 }
+
+// The scenes shipped in scenes/ are valid, with no warning (their meshes are clean).
+TEST(SceneReader, ShippedScenesReadWithoutWarnings) {
+    std::size_t n = 0;
+    for (const auto& entry : fs::directory_iterator(std::string(SPH_SOURCE_DIR) + "/scenes")) {
+        if (entry.path().extension() != ".json")
+            continue;
+        SCOPED_TRACE(entry.path().string());
+        const Scene s = readScene(entry.path().string());
+        EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+        ++n;
+    }
+    EXPECT_GE(n, 5u);
+}

@@ -246,8 +246,9 @@ TEST(Shapes, WaterInAMeshGlassStaysInItAndSettles) {
     EXPECT_EQ(outside, 0u);
     std::printf("glass: %zu particles, max speed after 2 s %.3f m/s, max density error %.4f\n",
                 n, last.maxSpeed, last.maxDensityError);
-    // Measured: 0.059 m/s after 1 s, 0.115 m/s after 2 s (the residual acoustic motion of any
-    // pool under WCSPH, docs/physics.md "Known weaknesses"; a box tank moves as much). The bound
-    // says the glass adds no flow of its own, not that the pool is calm.
+    // Measured: 0.04 m/s after 2 s (0.115 m/s in a run whose inside tests differed in a few
+    // near-wall decisions: the residual acoustic motion of any pool under WCSPH is chaotic,
+    // docs/physics.md "Known weaknesses"). The bound says the glass adds no flow of its own,
+    // not that the pool is calm.
     EXPECT_LT(last.maxSpeed, 0.3f);
 }

@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""Writes the meshes the scenes in scenes/ use (run from anywhere; plain Python 3, no packages).
+
+glass.obj: a drinking glass turned on a lathe about the y axis through the origin: outer
+radius 0.1 m, height 0.16 m, inner radius 0.08 m, a floor 0.02 m thick; 64 segments, closed,
+faces counter-clockwise seen from outside. Placed by each scene's `transform`.
+"""
+import math
+import os
+
+
+def lathe(profile, segments):
+    """Vertices and quads of `profile` ((radius, y) pairs, in order) turned about y."""
+    vertices, faces = [], []
+    for j in range(segments):
+        a = 2 * math.pi * j / segments
+        for r, y in profile:
+            vertices.append((r * math.cos(a), y, r * math.sin(a)))
+    n = len(profile)
+    for j in range(segments):
+        k = (j + 1) % segments
+        for i in range(n - 1):
+            # Counter-clockwise seen from outside for a profile that runs outward along the
+            # bottom and up the outer wall.
+            faces.append((n * j + i, n * j + i + 1, n * k + i + 1, n * k + i))
+    return vertices, faces
+
+
+def write_obj(path, vertices, faces, comment):
+    with open(path, "w") as f:
+        f.write("# " + comment + "\n")
+        for v in vertices:
+            f.write("v %.6f %.6f %.6f\n" % v)
+        for q in faces:
+            a, b, c, d = (i + 1 for i in q)
+            # Quads that touch the axis have two equal vertices there: write triangles.
+            f.write("f %d %d %d\nf %d %d %d\n" % (a, b, c, a, c, d))
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    profile = [(0.0, 0.0), (0.1, 0.0), (0.1, 0.16), (0.08, 0.16), (0.08, 0.02), (0.0, 0.02)]
+    v, f = lathe(profile, 64)
+    write_obj(os.path.join(here, "glass.obj"), v, f,
+              "glass: outer radius 0.1, height 0.16, inner radius 0.08, floor 0.02 (make_meshes.py)")
+
+
+if __name__ == "__main__":
+    main()
