@@ -68,6 +68,12 @@ RigidMotion RigidMotion::oscillation(const Vec3& direction, double amplitude, do
     return m;
 }
 
+Eigen::Vector3d RigidMotion::tangent(std::size_t i) const {
+    // Catmull-Rom: the slope between the neighbours, one-sided at the ends, in m/s.
+    const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < mKeys.size() ? i + 1 : i;
+    return (mKeys[b].offset - mKeys[a].offset).cast<double>() / (mKeys[b].time - mKeys[a].time);
+}
+
 std::size_t RigidMotion::segment(double t) const {
     // The k with keys[k].time <= t < keys[k + 1].time (t inside the keys' span).
     std::size_t lo = 0, hi = mKeys.size() - 1;
@@ -111,11 +117,6 @@ Pose RigidMotion::pose(double t) const {
             offset = p0 + s * (p1 - p0);
         } else {
             // Cubic Hermite with Catmull-Rom tangents (one-sided at the ends), in time units.
-            const auto tangent = [&](std::size_t i) -> Eigen::Vector3d {
-                const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < mKeys.size() ? i + 1 : i;
-                return (mKeys[b].offset - mKeys[a].offset).cast<double>() /
-                       (mKeys[b].time - mKeys[a].time);
-            };
             const double s2 = s * s, s3 = s2 * s;
             offset = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * tangent(k) +
                      (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * tangent(k + 1);
@@ -152,11 +153,6 @@ void RigidMotion::rates(double t, Eigen::Vector3d& linear, Eigen::Vector3d& angu
         if (mInterpolation == Interpolation::Linear) {
             linear = (p1 - p0) / h;
         } else {
-            const auto tangent = [&](std::size_t i) -> Eigen::Vector3d {
-                const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < mKeys.size() ? i + 1 : i;
-                return (mKeys[b].offset - mKeys[a].offset).cast<double>() /
-                       (mKeys[b].time - mKeys[a].time);
-            };
             const double s2 = s * s;
             linear = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * h * tangent(k) +
                       (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * h * tangent(k + 1)) /

@@ -66,6 +66,8 @@ private:
     /// Linear velocity of the pivot's image and angular velocity (rad/s, world axes) at t.
     void rates(double t, Eigen::Vector3d& linear, Eigen::Vector3d& angular) const;
     std::size_t segment(double t) const;
+    /// The smooth curve's velocity at key @a i.
+    Eigen::Vector3d tangent(std::size_t i) const;
 
     Kind mKind = Kind::Still;
     Interpolation mInterpolation = Interpolation::Linear;
