@@ -98,13 +98,21 @@ void MeshSolid::buildSignGrid() {
         for (int j = 0; j < mGridSize[1]; ++j)
             for (int i = 0; i < mGridSize[0]; ++i) {
                 const Vec3 p = mGridOrigin + mGridCell * Vec3(float(i), float(j), float(k));
+                // Distances beyond a few cells are never needed (a query is at most half a
+                // cell diagonal from its node): a bounded search, the sign from the nearest
+                // triangle where it decides, the winding number (cheap far away) otherwise.
+                const float cap = 3 * mGridCell;
                 float best;
                 Vec3 point;
                 std::uint32_t tri = 0;
-                nearest(p, best, point, tri);
-                const float d = std::sqrt(best);
-                mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i] =
-                    windingNumber(p) >= 0.5 ? -d : d;
+                bool face = false;
+                nearest(p, best, point, tri, &face, cap * cap);
+                const bool found = best < cap * cap;
+                const float d = found ? std::sqrt(best) : cap;
+                const bool in = found && face && best > 0.0f
+                                    ? (p - point).dot(mFaceNormals[tri]) < 0.0f
+                                    : windingNumber(p) >= 0.5;
+                mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i] = in ? -d : d;
             }
 }
 
@@ -124,10 +132,17 @@ bool MeshSolid::inside(const Vec3& p) const {
         // changes only across its triangles).
         if ((p - node).norm() < std::abs(d) * 0.999f)
             return d < 0;
-        // Near the surface of a closed, outward mesh: when the nearest surface point lies inside
-        // a triangle, p is off that triangle's plane on the side its normal says. Points nearest
-        // to an edge or a corner (and any point of a self-intersecting mesh near where it
-        // intersects itself, which this may answer wrongly) go to the winding number.
+        return insideNear(p);
+    }
+    return windingNumber(p) >= 0.5;
+}
+
+bool MeshSolid::insideNear(const Vec3& p) const {
+    // A closed, outward mesh: when the nearest surface point lies inside a triangle, p is off
+    // that triangle's plane on the side its normal says. Points nearest to an edge or a corner
+    // (and any point of a self-intersecting mesh near where it intersects itself, which this
+    // may answer wrongly) go to the winding number.
+    if (mTopology.closed()) {
         float best;
         Vec3 point;
         std::uint32_t tri = 0;
@@ -137,6 +152,18 @@ bool MeshSolid::inside(const Vec3& p) const {
             return (p - point).dot(mFaceNormals[tri]) < 0.0f;
     }
     return windingNumber(p) >= 0.5;
+}
+
+float MeshSolid::bandedDistance(const Vec3& p, float band) const {
+    float best;
+    Vec3 point;
+    std::uint32_t tri = 0;
+    nearest(p, best, point, tri, nullptr, band * band);
+    const bool in = inside(p);
+    if (!(best < band * band))
+        return in ? -band : band;
+    const float d = std::sqrt(best);
+    return in ? -d : d;
 }
 
 std::uint32_t MeshSolid::build(std::uint32_t first, std::uint32_t count) {
@@ -240,8 +267,8 @@ double MeshSolid::windingNumber(const Vec3& q) const {
 }
 
 void MeshSolid::nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri,
-                        bool* onFace) const {
-    best = std::numeric_limits<float>::max();
+                        bool* onFace, float limit) const {
+    best = limit;
     std::uint32_t stack[128];
     int top = 0;
     stack[top++] = 0;

@@ -16,6 +16,7 @@
 #include "TriangleMesh.h"
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace sph::geometry {
@@ -32,6 +33,8 @@ public:
     /// distances wherever the surface is farther than a cell from the point (exactly: a point
     /// nearer to a cached node than that node is to the surface is on the node's side).
     bool inside(const Vec3& p) const override;
+    /// Searches the hierarchy only within @a band of @a p.
+    float bandedDistance(const Vec3& p, float band) const override;
 
     /// The generalised winding number of the (welded, oriented) mesh at @a p.
     double windingNumber(const Vec3& p) const;
@@ -54,8 +57,14 @@ private:
     std::uint32_t build(std::uint32_t first, std::uint32_t count);
     /// The nearest triangle's point to @a p: sets @a best (squared distance), @a point and @a tri;
     /// @a onFace (if given) tells whether the point lies inside that triangle, off its edges.
+    /// With @a limit (a squared distance), only triangles nearer than that are looked at;
+    /// @a best stays @a limit when there is none.
     void nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri,
-                 bool* onFace = nullptr) const;
+                 bool* onFace = nullptr,
+                 float limit = std::numeric_limits<float>::max()) const;
+    /// inside() from the nearest triangle when its nearest point is off its edges, else the
+    /// winding number (the grid not asked).
+    bool insideNear(const Vec3& p) const;
 
     TriangleMesh mMesh;
     MeshTopology mTopology;

@@ -29,6 +29,12 @@ public:
     virtual SurfacePoint closest(const Vec3& p) const = 0;
     /// signedDistance(p) < 0, possibly faster.
     virtual bool inside(const Vec3& p) const { return signedDistance(p) < 0.0f; }
+    /// signedDistance(p) where it is within @a band of the surface, else -band inside and band
+    /// outside: what a sampler that looks only near the surface needs, possibly much faster.
+    virtual float bandedDistance(const Vec3& p, float band) const {
+        const float d = signedDistance(p);
+        return d < -band ? -band : d > band ? band : d;
+    }
 };
 
 using SolidPtr = std::shared_ptr<const Solid>;

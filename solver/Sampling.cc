@@ -27,7 +27,7 @@ std::vector<geometry::SolidPtr> obstacleSolids(const Scene& scene) {
 /// Whether @a x lies within @a margin of any of @a solids (inside, or outside by less).
 bool nearAny(const std::vector<geometry::SolidPtr>& solids, const Vec3& x, float margin) {
     for (const geometry::SolidPtr& o : solids)
-        if (o->signedDistance(x) < margin)
+        if (o->bandedDistance(x, 2 * margin) < margin)
             return true;
     return false;
 }
@@ -220,7 +220,7 @@ std::vector<Vec3> sampleBoundary(const Scene& scene) {
             for (long j = r[1][0]; j < r[1][1]; ++j)
                 for (long i = r[0][0]; i < r[0][1]; ++i) {
                     const Vec3 x = c.min + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
-                    const float sd = o->signedDistance(x);
+                    const float sd = o->bandedDistance(x, 2 * depth);
                     if (sd < 0.0f && sd >= -depth) out.push_back(x);
                 }
     }
