@@ -310,6 +310,8 @@ private:
                                   (path.string() != s.file ? " (" + path.string() + ")" : "");
         if (s.file.empty())
             fail(ptr + "/file", "must name a mesh file");
+        if (!geometry::isMeshFileName(s.file))
+            fail(ptr + "/file", quote(s.file) + " is not a mesh file name (.obj, .ply, .stl, .off)");
         geometry::TriangleMesh mesh;
         try {
             mesh = geometry::readMeshFile(path.string());
