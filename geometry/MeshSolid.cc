@@ -102,68 +102,66 @@ void MeshSolid::buildSignGrid() {
                 // cell diagonal from its node): a bounded search, the sign from the nearest
                 // triangle where it decides, the winding number (cheap far away) otherwise.
                 const float cap = 3 * mGridCell;
-                float best;
-                Vec3 point;
-                std::uint32_t tri = 0;
-                bool face = false;
-                nearest(p, best, point, tri, &face, cap * cap);
-                const bool found = best < cap * cap;
-                const float d = found ? std::sqrt(best) : cap;
-                const bool in = found && face && best > 0.0f
-                                    ? (p - point).dot(mFaceNormals[tri]) < 0.0f
-                                    : windingNumber(p) >= 0.5;
+                const Nearest n = nearestOf(p, cap * cap);
+                const bool found = n.d2 < cap * cap;
+                const float d = found ? std::sqrt(n.d2) : cap;
+                const bool in = found ? sideFromNearest(p, n) : windingNumber(p) >= 0.5;
                 mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i] = in ? -d : d;
             }
 }
 
-bool MeshSolid::inside(const Vec3& p) const {
-    if (!mBounds.contains(p))
-        return false;
-    if (!mGrid.empty()) {
-        // The nearest node: |p - node| <= half the cell diagonal.
-        const Vec3 g = (p - mGridOrigin) / mGridCell;
-        const int i = std::clamp(int(std::lround(g.x())), 0, mGridSize[0] - 1),
-                  j = std::clamp(int(std::lround(g.y())), 0, mGridSize[1] - 1),
-                  k = std::clamp(int(std::lround(g.z())), 0, mGridSize[2] - 1);
-        const float d = mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i];
-        const Vec3 node = mGridOrigin + mGridCell * Vec3(float(i), float(j), float(k));
-        // The segment from the node to p is shorter than the node's distance to the surface:
-        // it crosses no triangle, so p is on the node's side (a closed mesh's winding number
-        // changes only across its triangles).
-        if ((p - node).norm() < std::abs(d) * 0.999f)
-            return d < 0;
-        return insideNear(p);
-    }
-    return windingNumber(p) >= 0.5;
+int MeshSolid::gridSide(const Vec3& p) const {
+    // The nearest node: |p - node| <= half the cell diagonal.
+    const Vec3 g = (p - mGridOrigin) / mGridCell;
+    const int i = std::clamp(int(std::lround(g.x())), 0, mGridSize[0] - 1),
+              j = std::clamp(int(std::lround(g.y())), 0, mGridSize[1] - 1),
+              k = std::clamp(int(std::lround(g.z())), 0, mGridSize[2] - 1);
+    const float d = mGrid[(std::size_t(k) * mGridSize[1] + j) * mGridSize[0] + i];
+    const Vec3 node = mGridOrigin + mGridCell * Vec3(float(i), float(j), float(k));
+    // The segment from the node to p is shorter than the node's distance to the surface: it
+    // crosses no triangle, so p is on the node's side (a closed mesh's winding number changes
+    // only across its triangles).
+    if ((p - node).norm() < std::abs(d) * 0.999f)
+        return d < 0 ? 1 : 0;
+    return -1;
 }
 
-bool MeshSolid::insideNear(const Vec3& p) const {
+bool MeshSolid::sideFromNearest(const Vec3& p, const Nearest& n) const {
     // A closed, outward mesh: when the nearest surface point lies inside a triangle, p is off
     // that triangle's plane on the side its normal says. Points nearest to an edge or a corner
     // (and any point of a self-intersecting mesh near where it intersects itself, which this
     // may answer wrongly) go to the winding number.
-    if (mTopology.closed()) {
-        float best;
-        Vec3 point;
-        std::uint32_t tri = 0;
-        bool face = false;
-        nearest(p, best, point, tri, &face);
-        if (face && best > 0.0f)
-            return (p - point).dot(mFaceNormals[tri]) < 0.0f;
-    }
+    if (mTopology.closed() && n.face && n.d2 > 0.0f)
+        return (p - n.point).dot(mFaceNormals[n.tri]) < 0.0f;
     return windingNumber(p) >= 0.5;
 }
 
+MeshSolid::Nearest MeshSolid::nearestOf(const Vec3& p, float limit) const {
+    Nearest n;
+    nearest(p, n.d2, n.point, n.tri, &n.face, limit);
+    return n;
+}
+
+bool MeshSolid::side(const Vec3& p, const Nearest* known) const {
+    if (!mBounds.contains(p))
+        return false;
+    if (mGrid.empty())
+        return windingNumber(p) >= 0.5;
+    if (const int g = gridSide(p); g >= 0)
+        return g == 1;
+    return sideFromNearest(p, known ? *known : nearestOf(p));
+}
+
+bool MeshSolid::inside(const Vec3& p) const {
+    return side(p, nullptr);
+}
+
 float MeshSolid::bandedDistance(const Vec3& p, float band) const {
-    float best;
-    Vec3 point;
-    std::uint32_t tri = 0;
-    nearest(p, best, point, tri, nullptr, band * band);
-    const bool in = inside(p);
-    if (!(best < band * band))
-        return in ? -band : band;
-    const float d = std::sqrt(best);
-    return in ? -d : d;
+    const Nearest n = nearestOf(p, band * band);
+    if (!(n.d2 < band * band))
+        return side(p, nullptr) ? -band : band;
+    const float d = std::sqrt(n.d2);
+    return side(p, &n) ? -d : d;
 }
 
 std::uint32_t MeshSolid::build(std::uint32_t first, std::uint32_t count) {
@@ -307,21 +305,18 @@ void MeshSolid::nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& 
 }
 
 float MeshSolid::signedDistance(const Vec3& p) const {
-    float best;
-    Vec3 point;
-    std::uint32_t tri = 0;
-    nearest(p, best, point, tri);
-    const float d = std::sqrt(best);
-    return inside(p) ? -d : d;
+    const Nearest n = nearestOf(p);
+    const float d = std::sqrt(n.d2);
+    return side(p, &n) ? -d : d;
 }
 
 SurfacePoint MeshSolid::closest(const Vec3& p) const {
-    float best;
+    const Nearest n = nearestOf(p);
     SurfacePoint s;
-    std::uint32_t tri = 0;
-    nearest(p, best, s.point, tri);
-    const float d = std::sqrt(best);
-    const bool in = inside(p);
+    s.point = n.point;
+    const std::uint32_t tri = n.tri;
+    const float d = std::sqrt(n.d2);
+    const bool in = side(p, &n);
     s.distance = in ? -d : d;
     const Vec3 away = p - s.point;
     // Outward: from the surface towards an outside point, away from an inside one.

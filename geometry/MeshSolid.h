@@ -62,9 +62,21 @@ private:
     void nearest(const Vec3& p, float& best, Vec3& point, std::uint32_t& tri,
                  bool* onFace = nullptr,
                  float limit = std::numeric_limits<float>::max()) const;
-    /// inside() from the nearest triangle when its nearest point is off its edges, else the
-    /// winding number (the grid not asked).
-    bool insideNear(const Vec3& p) const;
+    /// The nearest triangle, as nearest() finds it.
+    struct Nearest {
+        float d2 = 0;               ///< squared distance (the limit when none is nearer)
+        Vec3 point = Vec3::Zero();
+        std::uint32_t tri = 0;
+        bool face = false;          ///< the point lies inside the triangle, off its edges
+    };
+    Nearest nearestOf(const Vec3& p, float limit = std::numeric_limits<float>::max()) const;
+    /// The grid's answer: 1 inside, 0 outside, -1 when the surface is too near to tell.
+    int gridSide(const Vec3& p) const;
+    /// Inside from the nearest triangle @a n when its point is off the triangle's edges (closed
+    /// meshes), else the winding number.
+    bool sideFromNearest(const Vec3& p, const Nearest& n) const;
+    /// inside(), reusing @a known (the nearest triangle to @a p, if already found).
+    bool side(const Vec3& p, const Nearest* known) const;
 
     TriangleMesh mMesh;
     MeshTopology mTopology;

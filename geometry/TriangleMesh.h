@@ -59,4 +59,8 @@ TriangleMesh welded(const TriangleMesh& mesh);
 /// @a flipped, if given, gets the number of triangles turned.
 TriangleMesh oriented(const TriangleMesh& mesh, std::size_t* flipped = nullptr);
 
+/// A sphere of @a radius about @a centre: an icosahedron subdivided @a levels times
+/// (20 * 4^levels triangles), closed, counter-clockwise seen from outside.
+TriangleMesh icosphere(int levels, const Vec3& centre = Vec3::Zero(), float radius = 1.0f);
+
 } // namespace sph::geometry

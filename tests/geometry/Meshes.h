@@ -3,8 +3,6 @@
 
 #include <geometry/TriangleMesh.h>
 
-#include <cmath>
-#include <map>
 
 namespace sph::geometry::test {
 
@@ -34,46 +32,6 @@ inline TriangleMesh unshared(const TriangleMesh& m) {
         out.triangles.push_back({base, base + 1, base + 2});
     }
     return out;
-}
-
-/// A unit sphere about @a c of radius @a r: an icosahedron subdivided @a levels times.
-inline TriangleMesh icosphere(int levels, const Vec3& c = Vec3::Zero(), float r = 1.0f) {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                      {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                      {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    for (auto& p : v)
-        p.normalize();
-    std::vector<Triangle> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                               {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                               {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                               {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-        const auto middle = [&](std::uint32_t a, std::uint32_t b) {
-            const auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end())
-                return it->second;
-            v.push_back((v[a] + v[b]).normalized());
-            return mid[key] = std::uint32_t(v.size() - 1);
-        };
-        std::vector<Triangle> g;
-        for (const Triangle& x : f) {
-            const std::uint32_t a = middle(x[0], x[1]), b = middle(x[1], x[2]),
-                                cc = middle(x[2], x[0]);
-            g.push_back({x[0], a, cc});
-            g.push_back({x[1], b, a});
-            g.push_back({x[2], cc, b});
-            g.push_back({a, b, cc});
-        }
-        f.swap(g);
-    }
-    TriangleMesh m;
-    for (const auto& p : v)
-        m.vertices.push_back(c + r * p.cast<float>());
-    m.triangles = f;
-    return m;
 }
 
 } // namespace sph::geometry::test

@@ -12,7 +12,6 @@
 using namespace sph;
 using namespace sph::geometry;
 using sph::geometry::test::cube;
-using sph::geometry::test::icosphere;
 using sph::geometry::test::unshared;
 
 namespace {

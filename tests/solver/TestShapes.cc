@@ -13,7 +13,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <map>
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -21,38 +20,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
-
-/// An icosphere of radius r about c (icosahedron subdivided `levels` times).
-geometry::TriangleMesh icosphere(int levels, const Vec3& c, float r) {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                      {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                      {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    for (auto& p : v) p.normalize();
-    std::vector<geometry::Triangle> f = {
-        {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9},  {5, 11, 4},
-        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6},  {3, 6, 8},
-        {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-        auto middle = [&](std::uint32_t a, std::uint32_t b) {
-            const auto key = std::minmax(a, b);
-            if (auto it = mid.find(key); it != mid.end()) return it->second;
-            v.push_back((v[a] + v[b]).normalized());
-            return mid[key] = std::uint32_t(v.size() - 1);
-        };
-        std::vector<geometry::Triangle> g;
-        for (const auto& x : f) {
-            const std::uint32_t a = middle(x[0], x[1]), b = middle(x[1], x[2]), e = middle(x[2], x[0]);
-            g.insert(g.end(), {{x[0], a, e}, {x[1], b, a}, {x[2], e, b}, {a, b, e}});
-        }
-        f.swap(g);
-    }
-    geometry::TriangleMesh m;
-    for (const auto& p : v) m.vertices.push_back(c + r * p.cast<float>());
-    m.triangles = f;
-    return m;
-}
 
 /// A cup turned on a lathe about the vertical axis through (cx, 0, cz): outer radius R,
 /// height H, inner radius r, floor thickness t (closed, as a glass of thick walls).
@@ -97,7 +64,7 @@ TEST(Shapes, AClosedMeshBlockHoldsItsVolume) {
     Scene s = emptyScene(0.02f);
     FluidBlock b;
     b.shape.kind = Shape::Kind::Mesh;
-    const geometry::TriangleMesh mesh = icosphere(3, Vec3(0.5f, 0.5f, 0.5f), 0.3f);
+    const geometry::TriangleMesh mesh = geometry::icosphere(3, Vec3(0.5f, 0.5f, 0.5f), 0.3f);
     b.shape.solid = std::make_shared<geometry::MeshSolid>(mesh);
     s.fluidBlocks.push_back(b);
     const double exact = geometry::signedVolume(mesh);
@@ -123,7 +90,7 @@ TEST(Shapes, AMeshObstacleGetsAShellAndCutsTheFluid) {
     s.fluidBlocks.push_back(b);
     Shape o;
     o.kind = Shape::Kind::Mesh;
-    o.solid = std::make_shared<geometry::MeshSolid>(icosphere(3, Vec3(0.5f, 0.5f, 0.5f), 0.25f));
+    o.solid = std::make_shared<geometry::MeshSolid>(geometry::icosphere(3, Vec3(0.5f, 0.5f, 0.5f), 0.25f));
     s.obstacles.push_back(o);
     const float half = 0.499f * s.particleSpacing;
     for (const Vec3& x : sampleFluid(s))
@@ -200,7 +167,7 @@ TEST(Shapes, ParticlesThatEnterAMeshObstacleArePutBackOnItsSurface) {
     s.fluidBlocks.push_back(b);
     Shape o;
     o.kind = Shape::Kind::Mesh;
-    o.solid = std::make_shared<geometry::MeshSolid>(icosphere(3, Vec3(0.5f, 0.3f, 0.5f), 0.2f));
+    o.solid = std::make_shared<geometry::MeshSolid>(geometry::icosphere(3, Vec3(0.5f, 0.3f, 0.5f), 0.2f));
     s.obstacles.push_back(o);
     s.time.frames = 12;
     Simulation sim(s);
