@@ -5,6 +5,7 @@ add_library(sph_geometry
     MeshFile.cc
     MeshSolid.cc
     PlyReader.cc
+    PosedSolid.cc
     RigidMotion.cc
     Solids.cc
     TriangleMesh.cc

@@ -35,6 +35,8 @@ public:
     bool inside(const Vec3& p) const override;
     /// Searches the hierarchy only within @a band of @a p.
     float bandedDistance(const Vec3& p, float band) const override;
+    /// The mesh as the solid uses it (mesh()).
+    TriangleMesh surfaceMesh(float) const override { return mMesh; }
 
     /// The generalised winding number of the (welded, oriented) mesh at @a p.
     double windingNumber(const Vec3& p) const;

@@ -173,4 +173,37 @@ Vec3 RigidMotion::velocityAt(const Vec3& x, double t) const {
     return (linear + angular.cross(x.cast<double>() - centre)).cast<float>();
 }
 
+Eigen::Vector3d RigidMotion::linearAcceleration(double t) const {
+    switch (mKind) {
+    case Kind::Still:
+    case Kind::Rotation:
+        break;
+    case Kind::Oscillation: {
+        const double w = 2 * kPi * mFrequency;
+        return mAxis.cast<double>() * (-mRate * w * w * std::sin(w * t + mPhase));
+    }
+    case Kind::Keyframes: {
+        if (mInterpolation == Interpolation::Linear || mKeys.size() == 1 ||
+            t < mKeys.front().time || t >= mKeys.back().time)
+            break;
+        const std::size_t k = segment(t);
+        const double h = mKeys[k + 1].time - mKeys[k].time;
+        const double s = (t - mKeys[k].time) / h;
+        const Eigen::Vector3d p0 = mKeys[k].offset.cast<double>(),
+                              p1 = mKeys[k + 1].offset.cast<double>();
+        return ((12 * s - 6) * p0 + (6 * s - 4) * h * tangent(k) + (-12 * s + 6) * p1 +
+                (6 * s - 2) * h * tangent(k + 1)) /
+               (h * h);
+    }
+    }
+    return Eigen::Vector3d::Zero();
+}
+
+Vec3 RigidMotion::accelerationAt(const Vec3& x, double t) const {
+    Eigen::Vector3d linear, angular;
+    rates(t, linear, angular);
+    const Eigen::Vector3d r = x.cast<double>() - (mPivot + pose(t).offset).cast<double>();
+    return (linearAcceleration(t) + angular.cross(angular.cross(r))).cast<float>();
+}
+
 } // namespace sph::geometry

@@ -61,10 +61,17 @@ public:
     Pose pose(double t) const;
     /// The velocity at time @a t of the obstacle's point that is at world position @a x then.
     Vec3 velocityAt(const Vec3& x, double t) const;
+    /// The acceleration at time @a t of the obstacle's point that is at @a x then: the pivot's
+    /// acceleration plus the centripetal part of the turning. Keyframes contribute within a
+    /// segment only (a linear path's corners at the keys are velocity jumps, not accelerations;
+    /// slerp turns at a constant rate within a segment).
+    Vec3 accelerationAt(const Vec3& x, double t) const;
 
 private:
     /// Linear velocity of the pivot's image and angular velocity (rad/s, world axes) at t.
     void rates(double t, Eigen::Vector3d& linear, Eigen::Vector3d& angular) const;
+    /// The pivot image's acceleration at t (m/s^2).
+    Eigen::Vector3d linearAcceleration(double t) const;
     std::size_t segment(double t) const;
     /// The smooth curve's velocity at key @a i.
     Eigen::Vector3d tangent(std::size_t i) const;

@@ -3,11 +3,14 @@
 /// it, boundary particles on it, collisions against it, drawing it). Box, sphere, cylinder and
 /// triangle mesh implement it; docs/physics.md, "Geometry", says how the mesh answers.
 
+#include "SolidFwd.h"
 #include "Types.h"
 
 #include <memory>
 
 namespace sph::geometry {
+
+struct TriangleMesh;
 
 /// The point of a solid's surface nearest to a query point.
 struct SurfacePoint {
@@ -35,9 +38,11 @@ public:
         const float d = signedDistance(p);
         return d < -band ? -band : d > band ? band : d;
     }
+    /// The surface as closed triangles, counter-clockwise seen from outside, with edges of
+    /// about @a edge (a box's faces are two triangles, a mesh is its own triangles): what is
+    /// drawn and written beside the frames.
+    virtual TriangleMesh surfaceMesh(float edge) const = 0;
 };
-
-using SolidPtr = std::shared_ptr<const Solid>;
 
 /// An axis-aligned box [min, max].
 class BoxSolid final : public Solid {
@@ -47,6 +52,7 @@ public:
     float signedDistance(const Vec3& p) const override;
     SurfacePoint closest(const Vec3& p) const override;
     bool inside(const Vec3& p) const override;
+    TriangleMesh surfaceMesh(float edge) const override;
 
 private:
     Box mBox;
@@ -60,6 +66,7 @@ public:
     float signedDistance(const Vec3& p) const override;
     SurfacePoint closest(const Vec3& p) const override;
     bool inside(const Vec3& p) const override;
+    TriangleMesh surfaceMesh(float edge) const override;
 
 private:
     Vec3 mCenter;
@@ -74,6 +81,7 @@ public:
     Box bounds() const override;
     float signedDistance(const Vec3& p) const override;
     SurfacePoint closest(const Vec3& p) const override;
+    TriangleMesh surfaceMesh(float edge) const override;
 
 private:
     Vec3 mCenter, mAxis;

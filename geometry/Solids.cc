@@ -1,4 +1,5 @@
 #include "Solid.h"
+#include "TriangleMesh.h"
 
 #include <Eigen/Geometry>
 
@@ -133,6 +134,54 @@ SurfacePoint CylinderSolid::closest(const Vec3& p) const {
     const float len = away.norm();
     s.normal = len > 0 ? Vec3(away / len) : (qa > qr ? Vec3(sign * mAxis) : u);
     return s;
+}
+
+// --- surface meshes -------------------------------------------------------------------------
+
+TriangleMesh BoxSolid::surfaceMesh(float) const {
+    TriangleMesh m;
+    for (int c = 0; c < 8; ++c)
+        m.vertices.emplace_back(c & 1 ? mBox.max[0] : mBox.min[0], c & 2 ? mBox.max[1] : mBox.min[1],
+                                c & 4 ? mBox.max[2] : mBox.min[2]);
+    // Two triangles a face, counter-clockwise seen from outside (corner bit 1: x, 2: y, 4: z).
+    m.triangles = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
+                   {2, 6, 7}, {2, 7, 3}, {0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}};
+    return m;
+}
+
+TriangleMesh SphereSolid::surfaceMesh(float edge) const {
+    // The icosahedron's edge is 1.05 radii; each subdivision halves it. At least 1,280
+    // triangles (1% of the volume short), at most 20,480.
+    int levels = 3;
+    while (levels < 5 && 1.05f * mRadius / float(1 << levels) > edge)
+        ++levels;
+    return icosphere(levels, mCenter, mRadius);
+}
+
+TriangleMesh CylinderSolid::surfaceMesh(float edge) const {
+    const int n = std::clamp(int(std::ceil(2 * 3.14159265f * mRadius / std::max(edge, 1e-9f))), 12,
+                             256);
+    const Vec3 u = mAxis.unitOrthogonal(), w = mAxis.cross(u);
+    TriangleMesh m;
+    // Rims: vertex 2k on the bottom cap, 2k + 1 on the top; then the two cap centres.
+    for (int k = 0; k < n; ++k) {
+        const float a = 2 * 3.14159265f * float(k) / float(n);
+        const Vec3 r = mRadius * (std::cos(a) * u + std::sin(a) * w);
+        m.vertices.push_back(mCenter - mHalf * mAxis + r);
+        m.vertices.push_back(mCenter + mHalf * mAxis + r);
+    }
+    const std::uint32_t bottom = std::uint32_t(2 * n), top = bottom + 1;
+    m.vertices.push_back(mCenter - mHalf * mAxis);
+    m.vertices.push_back(mCenter + mHalf * mAxis);
+    // (u, w, axis) is right-handed: increasing angle runs counter-clockwise seen from the top.
+    for (int k = 0; k < n; ++k) {
+        const std::uint32_t b0 = 2 * k, t0 = b0 + 1, b1 = 2 * ((k + 1) % n), t1 = b1 + 1;
+        m.triangles.push_back({b0, b1, t1});
+        m.triangles.push_back({b0, t1, t0});
+        m.triangles.push_back({top, t0, t1});
+        m.triangles.push_back({bottom, b1, b0});
+    }
+    return m;
 }
 
 } // namespace sph::geometry

@@ -232,4 +232,53 @@ TriangleMesh icosphere(int levels, const Vec3& centre, float radius) {
     return m;
 }
 
+TriangleMesh withCreaseNormals(const TriangleMesh& mesh, float creaseDegrees) {
+    const float cosCrease = std::cos(creaseDegrees * float(3.14159265358979323846 / 180.0));
+    std::vector<Vec3> faceNormal; // area-weighted (twice the area)
+    std::vector<Triangle> tris;
+    for (const Triangle& t : mesh.triangles) {
+        const Vec3 n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                           .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+        if (!(n.norm() > 0.0f) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+            continue;
+        tris.push_back(t);
+        faceNormal.push_back(n);
+    }
+    std::vector<std::vector<std::uint32_t>> around(mesh.vertices.size());
+    for (std::uint32_t f = 0; f < tris.size(); ++f)
+        for (std::uint32_t v : tris[f])
+            around[v].push_back(f);
+    TriangleMesh out;
+    // Per original vertex, the split copies made so far: (normal, new index).
+    std::vector<std::vector<std::pair<Vec3, std::uint32_t>>> copies(mesh.vertices.size());
+    for (std::uint32_t f = 0; f < tris.size(); ++f) {
+        const Vec3 nf = faceNormal[f].normalized();
+        Triangle t;
+        for (int c = 0; c < 3; ++c) {
+            const std::uint32_t v = tris[f][c];
+            Vec3 sum = Vec3::Zero();
+            for (std::uint32_t g : around[v])
+                if (faceNormal[g].normalized().dot(nf) >= cosCrease)
+                    sum += faceNormal[g];
+            const Vec3 n = sum.normalized();
+            std::uint32_t index = std::uint32_t(out.vertices.size());
+            bool found = false;
+            for (const auto& [normal, at] : copies[v])
+                if (normal == n) {
+                    index = at;
+                    found = true;
+                    break;
+                }
+            if (!found) {
+                out.vertices.push_back(mesh.vertices[v]);
+                out.normals.push_back(n);
+                copies[v].emplace_back(n, index);
+            }
+            t[c] = index;
+        }
+        out.triangles.push_back(t);
+    }
+    return out;
+}
+
 } // namespace sph::geometry

@@ -59,6 +59,12 @@ TriangleMesh welded(const TriangleMesh& mesh);
 /// @a flipped, if given, gets the number of triangles turned.
 TriangleMesh oriented(const TriangleMesh& mesh, std::size_t* flipped = nullptr);
 
+/// @a mesh with one unit normal per vertex for drawing: the area-weighted normal of the
+/// triangles around a corner that meet it at less than @a creaseDegrees, so a box keeps its
+/// edges and a sphere is smooth; a vertex on a crease is split into one per side. Degenerate
+/// triangles are dropped.
+TriangleMesh withCreaseNormals(const TriangleMesh& mesh, float creaseDegrees = 40.0f);
+
 /// A sphere of @a radius about @a centre: an icosahedron subdivided @a levels times
 /// (20 * 4^levels triangles), closed, counter-clockwise seen from outside.
 TriangleMesh icosphere(int levels, const Vec3& centre = Vec3::Zero(), float radius = 1.0f);

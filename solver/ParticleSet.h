@@ -34,10 +34,14 @@ struct FluidParticles {
     }
 };
 
-/// Static boundary particles (walls and obstacles), after Akinci et al. 2012: each carries
+/// Boundary particles (walls and obstacles), after Akinci et al. 2012: each carries
 /// psi = rho0 * V_b, its mass-like contribution to the fluid density (eq. 8 with m_j -> psi).
+/// A moving obstacle's particles move with it: v and a are those of the obstacle's point
+/// there (zero for the container and still obstacles).
 struct BoundaryParticles {
-    std::vector<Vec3> x;
+    std::vector<Vec3> x;   ///< position, m
+    std::vector<Vec3> v;   ///< velocity, m/s
+    std::vector<Vec3> a;   ///< acceleration, m/s^2
     std::vector<float> psi;
     std::size_t size() const { return x.size(); }
 };

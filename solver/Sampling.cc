@@ -1,5 +1,7 @@
 #include "Sampling.h"
 
+#include <geometry/Solid.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,11 +18,11 @@ std::array<long, 2> latticeRange(float cmin, float d, float a, float b) {
     return {lo, std::max(lo, hi)};
 }
 
-/// The scene's obstacles as solids, once per sampling pass.
+/// The scene's obstacles as solids where they are at t = 0, once per sampling pass.
 std::vector<geometry::SolidPtr> obstacleSolids(const Scene& scene) {
     std::vector<geometry::SolidPtr> out;
     for (const Shape& o : scene.obstacles)
-        out.push_back(solidOf(o));
+        out.push_back(solidAt(o, 0.0));
     return out;
 }
 
@@ -182,7 +184,7 @@ int boundaryLayers(const Scene& scene) {
     return std::max(1, static_cast<int>(std::ceil(scene.kernelRadiusFactor - 1e-4f)));
 }
 
-std::vector<Vec3> sampleBoundary(const Scene& scene) {
+std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleOf) {
     const float d = scene.particleSpacing;
     const long layers = boundaryLayers(scene);
     const Box& c = scene.container;
@@ -208,11 +210,13 @@ std::vector<Vec3> sampleBoundary(const Scene& scene) {
                 const bool inside = i >= 0 && i < n[0] && j >= 0 && j < n[1] && k >= 0 && k < n[2];
                 if (!inside) out.emplace_back(coord(0, i), coord(1, j), coord(2, k));
             }
+    if (obstacleOf)
+        obstacleOf->assign(out.size(), -1);
 
     // Obstacles: lattice points inside the solid within `layers` spacings of its surface.
     const float depth = layers * d;
-    for (const Shape& shape : scene.obstacles) {
-        const geometry::SolidPtr o = solidOf(shape);
+    for (std::size_t index = 0; index < scene.obstacles.size(); ++index) {
+        const geometry::SolidPtr o = solidOf(scene.obstacles[index]);
         const Box b = o->bounds();
         std::array<std::array<long, 2>, 3> r;
         for (int a = 0; a < 3; ++a) r[a] = latticeRange(c.min[a], d, b.min[a], b.max[a]);
@@ -221,7 +225,11 @@ std::vector<Vec3> sampleBoundary(const Scene& scene) {
                 for (long i = r[0][0]; i < r[0][1]; ++i) {
                     const Vec3 x = c.min + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f);
                     const float sd = o->bandedDistance(x, 2 * depth);
-                    if (sd < 0.0f && sd >= -depth) out.push_back(x);
+                    if (sd < 0.0f && sd >= -depth) {
+                        out.push_back(x);
+                        if (obstacleOf)
+                            obstacleOf->push_back(static_cast<int>(index));
+                    }
                 }
     }
     return out;

@@ -37,8 +37,10 @@ double estimateFluidParticles(const Scene& scene);
 int boundaryLayers(const Scene& scene);
 
 /// Boundary particle positions: boundaryLayers() layers outside each container wall and
-/// inside the surface of each obstacle. Deterministic order.
-std::vector<Vec3> sampleBoundary(const Scene& scene);
+/// inside the surface of each obstacle, a moving one as the scene places it (its body frame,
+/// which its motion carries). Deterministic order: the container's, then each obstacle's.
+/// With @a obstacleOf, also the index of each particle's obstacle (-1: the container).
+std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleOf = nullptr);
 
 /// An upper bound on the number of boundary particles, computed without allocating.
 double estimateBoundaryParticles(const Scene& scene);

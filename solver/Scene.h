@@ -5,7 +5,7 @@
 /// structs and validates them, and docs/scene-format.md documents every key.
 /// Units are SI throughout: metres, seconds, kilograms.
 
-#include <geometry/Solid.h>
+#include <geometry/SolidFwd.h>
 #include <geometry/Types.h>
 
 #include <limits>
@@ -24,6 +24,32 @@ struct MeshTransform {
     Vec3 scale = Vec3::Ones();        ///< factors per axis, each > 0
 };
 
+/// How an obstacle moves: the scene's `motion` keys as plain data; motionOf() makes the
+/// geometry::RigidMotion. The obstacle as the scene places it is the body; a pose at time t
+/// carries it, x(t) = R(t) (x - pivot) + pivot + d(t).
+struct Motion {
+    enum class Kind { Still, Keyframes, Rotation, Oscillation };
+    enum class Interpolation { Linear, Smooth };
+    Kind kind = Kind::Still;
+    /// Keyframes: the key times (s, increasing), and per key a translation d (m) and a
+    /// rotation about the pivot (axis x, y, z and degrees); an empty list means none.
+    std::vector<float> times;
+    std::vector<Vec3> translations;
+    std::vector<Eigen::Vector4f> rotations;
+    Interpolation interpolation = Interpolation::Linear;
+    /// Keyframes and Rotation: the point the obstacle turns about. The reader sets it to the
+    /// centre of the obstacle's bounds when the scene does not give it.
+    Vec3 pivot = Vec3::Zero();
+    Vec3 axis = Vec3(0, 1, 0);        ///< Rotation (normalised by the reader)
+    float degreesPerSecond = 0.0f;    ///< Rotation, right-handed about axis
+    Vec3 direction = Vec3(1, 0, 0);   ///< Oscillation (normalised by the reader)
+    float amplitude = 0.0f;           ///< Oscillation, m
+    float frequency = 0.0f;           ///< Oscillation, Hz
+    float phaseDegrees = 0.0f;        ///< Oscillation: d(t) = A sin(2 pi f t + phase)
+
+    bool moves() const { return kind != Kind::Still; }
+};
+
 /// A shape used for fluid blocks and obstacles. Everything that asks where a shape is (sampling,
 /// boundary particles, collisions, containment checks) asks its solid (solidOf()).
 struct Shape {
@@ -36,6 +62,7 @@ struct Shape {
     float height = 0.0f;              ///< Kind::Cylinder, end to end
     std::string file;                 ///< Kind::Mesh: as the scene gives it
     MeshTransform transform;          ///< Kind::Mesh
+    Motion motion;                    ///< obstacles only
     /// The solid, built once by the scene reader (a mesh's is read from `file`); empty for a
     /// shape made in code, for which solidOf() builds a box, sphere or cylinder.
     geometry::SolidPtr solid;
@@ -44,6 +71,10 @@ struct Shape {
 /// The solid of @a shape: shape.solid when set, else a new box, sphere or cylinder.
 /// @throw geometry::GeometryError for a mesh shape that has no solid (never read).
 geometry::SolidPtr solidOf(const Shape& shape);
+
+/// The solid of @a shape where its motion has carried it at time @a t (solidOf(shape) itself
+/// for a shape that does not move).
+geometry::SolidPtr solidAt(const Shape& shape, double t);
 
 /// A block of fluid particles, sampled on a cubic lattice of the scene's particle spacing.
 struct FluidBlock {
@@ -142,7 +173,7 @@ struct Scene {
     Vec3 gravity = Vec3(0.0f, -9.81f, 0.0f); ///< m/s^2
     Box container{Vec3(0, 0, 0), Vec3(1, 1, 1)}; ///< fluid stays inside this box
     std::vector<FluidBlock> fluidBlocks;
-    std::vector<Shape> obstacles;     ///< static solids inside the container
+    std::vector<Shape> obstacles;     ///< solids inside the container, still or moving
     std::vector<ForceField> forces;
     FluidSettings fluid;
     TimeSettings time;

@@ -137,6 +137,176 @@ P array(std::string path, std::string meaning, std::function<std::vector<T>&(Sce
     return x;
 }
 
+P numberList(std::string path, std::string unit, Range r, std::string meaning,
+             Ref<std::vector<float>> ref) {
+    P x = make(std::move(path), ParamType::NumberList, std::move(unit), std::move(meaning));
+    x.p.range = r;
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        std::vector<float>& out = ref(s, i);
+        out.clear();
+        for (const Json& e : v)
+            out.push_back(e.get<float>());
+    };
+    x.p.get = [ref](const Scene& s, int i) {
+        const std::vector<float>& l = ref(const_cast<Scene&>(s), i);
+        return l.empty() ? Json() : Json(l);
+    };
+    return x;
+}
+
+P vec3List(std::string path, std::string unit, std::string meaning, Ref<std::vector<Vec3>> ref) {
+    P x = make(std::move(path), ParamType::Vec3List, std::move(unit), std::move(meaning));
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        std::vector<Vec3>& out = ref(s, i);
+        out.clear();
+        for (const Json& e : v)
+            out.emplace_back(e[0].get<float>(), e[1].get<float>(), e[2].get<float>());
+    };
+    x.p.get = [ref](const Scene& s, int i) {
+        const std::vector<Vec3>& l = ref(const_cast<Scene&>(s), i);
+        if (l.empty())
+            return Json();
+        Json out = Json::array();
+        for (const Vec3& v : l)
+            out.push_back(Json::array({v[0], v[1], v[2]}));
+        return out;
+    };
+    return x;
+}
+
+P rotationList(std::string path, std::string meaning, Ref<std::vector<Eigen::Vector4f>> ref) {
+    P x = make(std::move(path), ParamType::RotationList, "degrees", std::move(meaning));
+    x.p.range = closed(-3600, 3600); // the angle
+    x.p.set = [ref](Scene& s, int i, const Json& v) {
+        std::vector<Eigen::Vector4f>& out = ref(s, i);
+        out.clear();
+        for (const Json& e : v)
+            out.emplace_back(e[0].get<float>(), e[1].get<float>(), e[2].get<float>(),
+                             e[3].get<float>());
+    };
+    x.p.get = [ref](const Scene& s, int i) {
+        const std::vector<Eigen::Vector4f>& l = ref(const_cast<Scene&>(s), i);
+        if (l.empty())
+            return Json();
+        Json out = Json::array();
+        for (const Eigen::Vector4f& v : l)
+            out.push_back(Json::array({v[0], v[1], v[2], v[3]}));
+        return out;
+    };
+    return x;
+}
+
+/// The keys of an obstacle's `motion` at `prefix` ("obstacles[]").
+void addMotion(std::vector<Param>& t, const std::string& prefix, Ref<Shape> shape) {
+    using M = Motion;
+    const std::string m = prefix + ".motion";
+    auto motion = [shape](Scene& s, int i) -> M& { return shape(s, i).motion; };
+    t.push_back(object(m, "How the obstacle moves; without this object it stays still. The "
+                          "obstacle as placed above is the body that the motion carries: at "
+                          "time t it is at R(t) (x - pivot) + pivot + d(t). Its boundary "
+                          "particles move with it (their velocity enters the pressure, the "
+                          "artificial and the wall viscosity), and it must stay within the "
+                          "container's wall layers at every frame.")
+                    .def("still")
+                    .p);
+    t.back().present = [motion](const Scene& s, int i) {
+        return motion(const_cast<Scene&>(s), i).moves();
+    };
+    t.push_back(choice<M::Kind>(m + ".type",
+                                "`keyframes`: through keys of translation and rotation; "
+                                "`rotation`: turning at a constant rate about an axis; "
+                                "`oscillation`: d(t) = direction amplitude sin(2 pi frequency t "
+                                "+ phase); `still`: not moving.",
+                                {{"still", M::Kind::Still},
+                                 {"keyframes", M::Kind::Keyframes},
+                                 {"rotation", M::Kind::Rotation},
+                                 {"oscillation", M::Kind::Oscillation}},
+                                [motion](Scene& s, int i) -> M::Kind& { return motion(s, i).kind; })
+                    .req()
+                    .p);
+    t.back().discriminator = true;
+    t.push_back(numberList(m + ".times", "s", atLeast(0),
+                           "Times of the keys, increasing. Before the first key the obstacle "
+                           "holds the first key's pose, after the last the last key's.",
+                           [motion](Scene& s, int i) -> std::vector<float>& {
+                               return motion(s, i).times;
+                           })
+                    .only({"keyframes"})
+                    .req()
+                    .p);
+    t.back().nonEmpty = true;
+    t.push_back(vec3List(m + ".translations", "m",
+                         "Translation d of each key, one per time.",
+                         [motion](Scene& s, int i) -> std::vector<Vec3>& {
+                             return motion(s, i).translations;
+                         })
+                    .only({"keyframes"})
+                    .def("none")
+                    .p);
+    t.push_back(rotationList(m + ".rotations",
+                             "Rotation of each key about `pivot`, one per time: an axis (any "
+                             "length, not zero where the angle is not) and an angle in degrees, "
+                             "`[x, y, z, degrees]`; between keys the shorter way (slerp).",
+                             [motion](Scene& s, int i) -> std::vector<Eigen::Vector4f>& {
+                                 return motion(s, i).rotations;
+                             })
+                    .only({"keyframes"})
+                    .def("none")
+                    .p);
+    t.push_back(choice<M::Interpolation>(
+                    m + ".interpolation",
+                    "Between keys: `linear` (constant velocity a segment) or `smooth` "
+                    "(translations on a Catmull-Rom spline through the keys, velocity "
+                    "continuous).",
+                    {{"linear", M::Interpolation::Linear}, {"smooth", M::Interpolation::Smooth}},
+                    [motion](Scene& s, int i) -> M::Interpolation& {
+                        return motion(s, i).interpolation;
+                    })
+                    .only({"keyframes"})
+                    .p);
+    t.push_back(vec3(m + ".pivot", "m",
+                     "The point the obstacle turns about (`rotation`: a point on its axis).",
+                     [motion](Scene& s, int i) -> Vec3& { return motion(s, i).pivot; })
+                    .only({"keyframes", "rotation"})
+                    .def("centre of the obstacle's bounds")
+                    .p);
+    t.push_back(vec3(m + ".axis", "", "Axis of the rotation (any length but zero).",
+                     [motion](Scene& s, int i) -> Vec3& { return motion(s, i).axis; })
+                    .only({"rotation"})
+                    .p);
+    t.push_back(number<float>(m + ".degreesPerSecond", "degrees/s", closed(-1e6, 1e6),
+                              "Rate of turning, right-handed about `axis`.",
+                              [motion](Scene& s, int i) -> float& {
+                                  return motion(s, i).degreesPerSecond;
+                              })
+                    .only({"rotation"})
+                    .req()
+                    .p);
+    t.push_back(vec3(m + ".direction", "", "Direction of the oscillation (any length but zero).",
+                     [motion](Scene& s, int i) -> Vec3& { return motion(s, i).direction; })
+                    .only({"oscillation"})
+                    .p);
+    t.push_back(number<float>(m + ".amplitude", "m", atLeast(0),
+                              "Amplitude A: the obstacle moves between -A and A.",
+                              [motion](Scene& s, int i) -> float& { return motion(s, i).amplitude; })
+                    .only({"oscillation"})
+                    .req()
+                    .p);
+    t.push_back(number<float>(m + ".frequency", "Hz", above(0), "Frequency f.",
+                              [motion](Scene& s, int i) -> float& { return motion(s, i).frequency; })
+                    .only({"oscillation"})
+                    .req()
+                    .p);
+    t.push_back(number<float>(m + ".phase", "degrees", closed(-3600, 3600),
+                              "Phase at t = 0 (0: starts at rest position moving along "
+                              "`direction`; 90: starts at +A, at rest).",
+                              [motion](Scene& s, int i) -> float& {
+                                  return motion(s, i).phaseDegrees;
+                              })
+                    .only({"oscillation"})
+                    .p);
+}
+
 const std::vector<std::pair<std::string, Shape::Kind>> kShapes = {
     {"box", Shape::Kind::Box},
     {"sphere", Shape::Kind::Sphere},
@@ -356,9 +526,10 @@ std::vector<Param> buildTable() {
     add(vec3("fluidBlocks[].velocity", "m/s", "Initial velocity of the block's particles.",
              [](S& s, int i) -> Vec3& { return s.fluidBlocks[i].velocity; }));
 
-    add(array<Shape>("obstacles", "Static solids inside the container.",
+    add(array<Shape>("obstacles", "Solids inside the container, still or moving.",
                      [](S& s) -> std::vector<Shape>& { return s.obstacles; }));
     addShape(t, "obstacles[]", "obstacle", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
+    addMotion(t, "obstacles[]", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
 
     using F = ForceField;
     add(array<F>("forces", "External force fields, each an acceleration added to gravity.",
@@ -504,7 +675,12 @@ const std::vector<std::string>& sceneChecks() {
         "The particle spacing is at most the container's size on every axis, and the container "
         "spans at most 1000000 spacings along each axis.",
         "Every fluid block and every obstacle lies inside the container (touching a wall is "
-        "fine).",
+        "fine); a moving obstacle where its motion has it at t = 0.",
+        "A moving obstacle's motion is well formed: key times increase, `translations` and "
+        "`rotations` hold one entry per time, no rotation axis, `rotation` axis or "
+        "`oscillation` direction is zero where it matters; and at every frame time (and every "
+        "key time within the run) the obstacle's bounds stay within the container grown by its "
+        "wall layers and one spacing.",
         "Every force has `start` < `end`, and every vortex a non-zero `axis`.",
         "The memory estimate (200 bytes per fluid and boundary particle, from the sampler's "
         "upper bounds, plus 8 bytes per voxel of the density grid, about (spacing / voxelSize)^3 "
@@ -631,6 +807,12 @@ std::string typeText(const Param& p) {
         return "[x, y, z]";
     case ParamType::NumberOrVec3:
         return "number or [x, y, z]";
+    case ParamType::NumberList:
+        return "array of numbers";
+    case ParamType::Vec3List:
+        return "array of [x, y, z]";
+    case ParamType::RotationList:
+        return "array of [x, y, z, degrees]";
     }
     return "";
 }
@@ -666,7 +848,8 @@ std::string rangeText(const Param& p) {
         return out;
     }
     if (p.type == ParamType::Number || p.type == ParamType::Integer || p.type == ParamType::Vec3 ||
-        p.type == ParamType::NumberOrVec3) {
+        p.type == ParamType::NumberOrVec3 || p.type == ParamType::NumberList ||
+        p.type == ParamType::RotationList) {
         const std::string r = p.range.text();
         return r == "any" ? "" : r;
     }

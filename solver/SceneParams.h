@@ -18,7 +18,12 @@ namespace scene {
 
 using Json = nlohmann::ordered_json;
 
-enum class ParamType { Object, Array, Number, Integer, String, Enum, Vec3, NumberOrVec3 };
+enum class ParamType {
+    Object, Array, Number, Integer, String, Enum, Vec3, NumberOrVec3,
+    NumberList,   ///< [a, b, ...], each number in `range`
+    Vec3List,     ///< [[x, y, z], ...]
+    RotationList, ///< [[x, y, z, degrees], ...]: an axis (any length) and an angle
+};
 
 /// An allowed interval of numbers; unbounded ends are infinite.
 struct Range {

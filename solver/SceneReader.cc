@@ -6,6 +6,9 @@
 
 #include "Sampling.h"
 #include "SceneParams.h"
+#include "Shapes.h"
+
+#include <geometry/PosedSolid.h>
 
 #include <unistd.h>
 
@@ -92,6 +95,12 @@ std::string expectedName(ParamType t) {
         return "an array of 3 numbers";
     case ParamType::NumberOrVec3:
         return "a number or an array of 3 numbers";
+    case ParamType::NumberList:
+        return "an array of numbers";
+    case ParamType::Vec3List:
+        return "an array of [x, y, z] arrays";
+    case ParamType::RotationList:
+        return "an array of [x, y, z, degrees] arrays";
     }
     return "a value";
 }
@@ -153,6 +162,9 @@ public:
             buildSolid(mScene.fluidBlocks[i].shape, "/fluidBlocks/" + std::to_string(i));
         for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
             buildSolid(mScene.obstacles[i], "/obstacles/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
+            checkMotion(mScene.obstacles[i], root.at("obstacles").at(i),
+                        "/obstacles/" + std::to_string(i) + "/motion");
         checkScene(root);
         mScene.sourcePath = mFile;
         if (!root.contains("name"))
@@ -231,6 +243,11 @@ private:
                               "; valid: " + quotedList(p.choices));
             break;
         }
+        case ParamType::NumberList:
+        case ParamType::Vec3List:
+        case ParamType::RotationList:
+            checkList(p, v, ptr);
+            break;
         case ParamType::NumberOrVec3:
             if (v.is_number()) {
                 checkNumber(p.range, v, ptr);
@@ -251,6 +268,31 @@ private:
         }
         if (p.set)
             p.set(mScene, index, v);
+    }
+
+    /// An array of numbers, of [x, y, z] or of [x, y, z, degrees] (the range applies to the
+    /// numbers of a NumberList and to the angle of a RotationList).
+    void checkList(const Param& p, const Json& v, const std::string& ptr) const {
+        if (!v.is_array())
+            fail(ptr, "expected " + expectedName(p.type) + ", got " + typeName(v));
+        if (p.nonEmpty && v.empty())
+            fail(ptr, "must hold at least one element");
+        const std::size_t width = p.type == ParamType::Vec3List ? 3 : 4;
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            const std::string elem = ptr + "/" + std::to_string(i);
+            if (p.type == ParamType::NumberList) {
+                checkNumber(p.range, v[i], elem);
+                continue;
+            }
+            const std::string what = width == 3 ? "[x, y, z]" : "[x, y, z, degrees]";
+            if (!v[i].is_array() || v[i].size() != width)
+                fail(elem, "expected " + what + " (" + std::to_string(width) + " numbers), got " +
+                               (v[i].is_array() ? std::to_string(v[i].size()) + " elements"
+                                                : typeName(v[i])));
+            for (std::size_t k = 0; k < width; ++k)
+                checkNumber(k == 3 ? p.range : scene::Range{}, v[i][k],
+                            elem + "/" + std::to_string(k));
+        }
     }
 
     void walkObject(const Json& j, const std::string& path, const std::string& ptr, int index) {
@@ -372,13 +414,96 @@ private:
         s.solid = solid;
     }
 
+    /// Checks an obstacle's motion keys that need more than their own values, normalises its
+    /// directions and sets the default pivot (@a obstacle: the obstacle's JSON object).
+    void checkMotion(Shape& s, const Json& obstacle, const std::string& ptr) const {
+        Motion& m = s.motion;
+        if (!m.moves())
+            return;
+        const Json& jm = obstacle.at("motion");
+        if (!jm.contains("pivot")) {
+            const Box b = solidOf(s)->bounds();
+            m.pivot = 0.5f * (b.min + b.max);
+        }
+        auto unit = [&](Vec3& v, const std::string& key, const std::string& what) {
+            const float n = v.norm();
+            if (!(n > 1e-12f))
+                fail(ptr + "/" + key, "the " + what + " must not be zero");
+            if (std::abs(n - 1.0f) > 4e-7f)
+                v /= n;
+        };
+        switch (m.kind) {
+        case Motion::Kind::Still:
+            return;
+        case Motion::Kind::Rotation:
+            unit(m.axis, "axis", "rotation axis");
+            return;
+        case Motion::Kind::Oscillation:
+            unit(m.direction, "direction", "oscillation direction");
+            return;
+        case Motion::Kind::Keyframes:
+            break;
+        }
+        const std::size_t n = m.times.size();
+        for (std::size_t k = 1; k < n; ++k)
+            if (!(m.times[k] > m.times[k - 1]))
+                fail(ptr + "/times/" + std::to_string(k),
+                     "key times must increase: " + formatNumber(m.times[k], true) +
+                         " follows " + formatNumber(m.times[k - 1], true));
+        auto sameCount = [&](std::size_t count, const std::string& key) {
+            if (jm.contains(key) && count != n)
+                fail(ptr + "/" + key, "holds " + std::to_string(count) +
+                                          (count == 1 ? " entry" : " entries") + " for " +
+                                          std::to_string(n) + " key times (one per time)");
+        };
+        sameCount(m.translations.size(), "translations");
+        sameCount(m.rotations.size(), "rotations");
+        for (std::size_t k = 0; k < m.rotations.size(); ++k)
+            if (m.rotations[k][3] != 0.0f && !(m.rotations[k].head<3>().norm() > 1e-12f))
+                fail(ptr + "/rotations/" + std::to_string(k),
+                     "the rotation axis must not be zero (the angle is " +
+                         formatNumber(m.rotations[k][3], true) + " degrees)");
+    }
+
+    /// A moving obstacle stays within the container's wall layers and one spacing (the
+    /// neighbour grid's domain) at every frame time and key time of the run.
+    void checkMotionInside(const Shape& s, const std::string& ptr) const {
+        if (!s.motion.moves())
+            return;
+        const geometry::RigidMotion motion = motionOf(s.motion);
+        const Box body = solidOf(s)->bounds();
+        const float margin = (boundaryLayers(mScene) + 1) * mScene.particleSpacing;
+        const Box allowed = mScene.container.expanded(margin);
+        const double end = mScene.time.frames / mScene.time.fps;
+        std::vector<double> times;
+        for (int f = 0; f <= mScene.time.frames; ++f)
+            times.push_back(f / mScene.time.fps);
+        for (float t : s.motion.times)
+            if (t < end)
+                times.push_back(t);
+        for (double t : times) {
+            const Box b = geometry::posedBounds(body, motion.pose(t));
+            for (int a = 0; a < 3; ++a)
+                if (b.min[a] < allowed.min[a] || b.max[a] > allowed.max[a])
+                    fail(ptr + "/motion",
+                         "the motion takes the obstacle outside the container along " +
+                             std::string(kAxes[a]) + ": at t = " + formatNumber(t) +
+                             " s its bounds span " + vecText(b.min) + " to " + vecText(b.max) +
+                             ", and a moving obstacle may reach at most " +
+                             formatNumber(margin, true) + " m beyond the container " +
+                             vecText(mScene.container.min) + " to " +
+                             vecText(mScene.container.max));
+        }
+    }
+
     void checkInside(const Shape& s, const std::string& ptr, const std::string& what) const {
-        const Box b = solidOf(s)->bounds();
+        const Box b = solidAt(s, 0.0)->bounds();
         const Box& c = mScene.container;
         const float eps = 1e-6f * (c.max - c.min).maxCoeff();
         for (int a = 0; a < 3; ++a)
             if (b.min[a] < c.min[a] - eps || b.max[a] > c.max[a] + eps)
                 fail(ptr, "the " + what + " reaches outside the container along " + kAxes[a] +
+                              (s.motion.moves() ? " where its motion starts it (t = 0)" : "") +
                               ": it spans " + vecText(b.min) + " to " + vecText(b.max) +
                               ", the container " + vecText(c.min) + " to " + vecText(c.max));
     }
@@ -428,6 +553,8 @@ private:
                         "fluid block");
         for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
             checkInside(mScene.obstacles[i], "/obstacles/" + std::to_string(i), "obstacle");
+        for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
+            checkMotionInside(mScene.obstacles[i], "/obstacles/" + std::to_string(i));
 
         for (std::size_t i = 0; i < mScene.forces.size(); ++i) {
             ForceField& f = mScene.forces[i];

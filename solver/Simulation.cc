@@ -1,7 +1,10 @@
 #include "Simulation.h"
 
 #include "Sampling.h"
+#include "Shapes.h"
 #include "TimeStep.h"
+
+#include <geometry/PosedSolid.h>
 
 #include <tbb/parallel_reduce.h>
 
@@ -87,8 +90,11 @@ Simulation::Simulation(const Scene& scene)
       mMass(latticeMass(scene.fluid.restDensity, scene.particleSpacing, mKernels)),
       mGrid(gridDomain(scene), scene.supportRadius()),
       mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)) {
-    for (const Shape& o : scene.obstacles)
+    for (const Shape& o : scene.obstacles) {
         mObstacles.push_back(solidOf(o));
+        mMotions.push_back(motionOf(o.motion));
+        mBoundaryMoves = mBoundaryMoves || mMotions.back().moves();
+    }
     std::vector<geometry::SolidPtr> blocks;
     for (const FluidBlock& b : scene.fluidBlocks)
         blocks.push_back(solidOf(b.shape));
@@ -100,16 +106,68 @@ Simulation::Simulation(const Scene& scene)
         mFluid.v[i] = initialVelocity(scene, blocks, x[i]);
         mFluid.id[i] = static_cast<std::uint32_t>(i);
     }
-    // Boundary particles: sorted once into their own grid. psi = rho0 V_b with the lattice
-    // volume V_b = m / rho0 (they sit on the fluid's lattice), see docs/physics.md.
-    mBoundary.x = sampleBoundary(scene);
-    std::vector<std::uint32_t> order;
-    mBoundaryGrid.sort(mBoundary.x, order);
-    std::vector<Vec3> sorted(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = mBoundary.x[order[i]];
-    mBoundary.x.swap(sorted);
-    mBoundary.psi.assign(mBoundary.x.size(), mMass);
+    // Boundary particles: sorted into their own grid, once when nothing moves, else at every
+    // sub-step (placeBoundary). psi = rho0 V_b with the lattice volume V_b = m / rho0 (they
+    // sit on the fluid's lattice), see docs/physics.md.
+    if (mBoundaryMoves) {
+        mBoundaryBody = sampleBoundary(scene, &mBoundaryObstacle);
+        mBoundaryPsi.assign(mBoundaryBody.size(), mMass);
+    } else {
+        mBoundary.x = sampleBoundary(scene);
+        std::vector<std::uint32_t> order;
+        mBoundaryGrid.sort(mBoundary.x, order);
+        std::vector<Vec3> sorted(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = mBoundary.x[order[i]];
+        mBoundary.x.swap(sorted);
+        mBoundary.psi.assign(mBoundary.x.size(), mMass);
+        mBoundary.v.assign(mBoundary.x.size(), Vec3::Zero());
+        mBoundary.a.assign(mBoundary.x.size(), Vec3::Zero());
+    }
     updateDensities();
+}
+
+std::vector<geometry::Pose> Simulation::obstaclePoses() const {
+    std::vector<geometry::Pose> poses;
+    for (const geometry::RigidMotion& m : mMotions)
+        poses.push_back(m.pose(mTime));
+    return poses;
+}
+
+void Simulation::placeBoundary(double t) {
+    if (!mBoundaryMoves || t == mBoundaryTime)
+        return;
+    // From the sampler's order every time, so the boundary's order (and every sum over it)
+    // depends on the time alone, not on the history: a restored run places it the same way.
+    std::vector<geometry::Pose> poses;
+    for (const geometry::RigidMotion& m : mMotions)
+        poses.push_back(m.pose(t));
+    const std::size_t n = mBoundaryBody.size();
+    std::vector<Vec3> x(n), v(n), a(n);
+    forEachParticle(n, [&](std::size_t k) {
+        const int o = mBoundaryObstacle[k];
+        if (o < 0 || !mMotions[o].moves()) {
+            x[k] = mBoundaryBody[k];
+            v[k] = a[k] = Vec3::Zero();
+            return;
+        }
+        x[k] = poses[o].apply(mBoundaryBody[k]);
+        v[k] = mMotions[o].velocityAt(x[k], t);
+        a[k] = mMotions[o].accelerationAt(x[k], t);
+    });
+    std::vector<std::uint32_t> order;
+    mBoundaryGrid.sort(x, order);
+    mBoundary.x.resize(n);
+    mBoundary.v.resize(n);
+    mBoundary.a.resize(n);
+    mBoundary.psi.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        const std::uint32_t k = order[i];
+        mBoundary.x[i] = x[k];
+        mBoundary.v[i] = v[k];
+        mBoundary.a[i] = a[k];
+        mBoundary.psi[i] = mBoundaryPsi[k];
+    });
+    mBoundaryTime = t;
 }
 
 SimulationState Simulation::state() const {
@@ -191,6 +249,7 @@ void Simulation::computeDensityAndPressure() {
 }
 
 void Simulation::updateDensities() {
+    placeBoundary(mTime);
     findNeighbors();
     computeDensityAndPressure();
 }
@@ -216,6 +275,7 @@ void Simulation::computeAccelerations() {
     const float m = mMass;
     const float h = mKernels.h(), eps = 0.01f * h * h;
     const float nuScale = 2.0f * mScene.fluid.artificialViscosity * h * mScene.fluid.speedOfSound;
+    const bool moving = mBoundaryMoves;
     forEachParticle(f.size(), [&](std::size_t i) {
         const Vec3 xi = f.x[i], vi = f.v[i];
         const float pi = mPressureTerm[i], rhoi = f.rho[i];
@@ -247,8 +307,18 @@ void Simulation::computeAccelerations() {
                 const std::uint32_t b = bn[c];
                 const Vec3 r = xi - mBoundary.x[b];
                 const float r2 = r.squaredNorm();
-                const float pb = mEos.limitNegative(pi - mScene.gravity.dot(r) * invRho);
-                const float visc = -nuWall * std::min(vNormal.dot(r), 0.0f) / (r2 + eps);
+                float pb, approach;
+                if (moving) {
+                    // A moving wall (Adami et al. 2012, eq. 27): the pressure extrapolated
+                    // with g - a_b, the approach with the velocity relative to the wall.
+                    const Vec3 vb = mBoundary.v[b];
+                    pb = mEos.limitNegative(pi - (mScene.gravity - mBoundary.a[b]).dot(r) * invRho);
+                    approach = n2 > 0.0f ? (vi - vb).dot(normal) * normal.dot(r) / n2 : 0.0f;
+                } else {
+                    pb = mEos.limitNegative(pi - mScene.gravity.dot(r) * invRho);
+                    approach = vNormal.dot(r);
+                }
+                const float visc = -nuWall * std::min(approach, 0.0f) / (r2 + eps);
                 wall -= r * (mBoundary.psi[b] * (pi + pb + visc) *
                              mKernels.spikyGradFactor(std::sqrt(r2)));
             }
@@ -277,13 +347,23 @@ void Simulation::integrate(double dt) {
     });
 }
 
-void Simulation::resolveCollisions() {
+void Simulation::resolveCollisions(double t) {
     // Step 4 of the seed's loop: a particle that got past the boundary particles is put back
-    // on the solid's surface and loses its velocity into the solid. With boundary particles
-    // this is a safety net that rarely acts; it makes leaks impossible.
+    // on the solid's surface and loses its velocity into the solid (relative to a moving
+    // one). With boundary particles this is a safety net that rarely acts; it makes leaks
+    // impossible.
     FluidParticles& f = mFluid;
     const Box& c = mScene.container;
-    const std::vector<geometry::SolidPtr>& obstacles = mObstacles;
+    // The obstacles where they are at t, and their bounds, once per sub-step.
+    std::vector<geometry::SolidPtr> obstacles;
+    std::vector<Box> bounds;
+    for (std::size_t o = 0; o < mObstacles.size(); ++o) {
+        obstacles.push_back(mMotions[o].moves()
+                                ? std::make_shared<geometry::PosedSolid>(mObstacles[o],
+                                                                         mMotions[o].pose(t))
+                                : mObstacles[o]);
+        bounds.push_back(obstacles.back()->bounds());
+    }
     // Beyond the outermost layer of wall particles: the fluid went through the wall.
     const float wall = boundaryLayers(mScene) * mScene.particleSpacing;
     std::atomic<std::size_t> escaped{0};
@@ -296,12 +376,13 @@ void Simulation::resolveCollisions() {
             if (x[a] < c.min[a]) { x[a] = c.min[a]; v[a] = std::max(v[a], 0.0f); }
             if (x[a] > c.max[a]) { x[a] = c.max[a]; v[a] = std::min(v[a], 0.0f); }
         }
-        for (const geometry::SolidPtr& o : obstacles) {
-            if (!o->bounds().contains(x) || !o->inside(x))
+        for (std::size_t o = 0; o < obstacles.size(); ++o) {
+            if (!bounds[o].contains(x) || !obstacles[o]->inside(x))
                 continue;
-            const geometry::SurfacePoint surface = o->closest(x);
+            const geometry::SurfacePoint surface = obstacles[o]->closest(x);
             x = surface.point;
-            const float vn = v.dot(surface.normal);
+            const Vec3 vWall = mMotions[o].moves() ? mMotions[o].velocityAt(x, t) : Vec3::Zero();
+            const float vn = (v - vWall).dot(surface.normal);
             if (vn < 0.0f)
                 v -= vn * surface.normal;
         }
@@ -317,7 +398,7 @@ double Simulation::step(double remaining) {
                                mScene.time.timeStepScale, mScene.time.maxTimeStep, nu);
     dt = clipToFrame(dt, remaining);
     integrate(dt);
-    resolveCollisions();
+    resolveCollisions(mTime + dt);
     mTime += dt;
     updateDensities(); // neighbours, density and pressure of the new positions
     return dt;
@@ -376,6 +457,10 @@ FrameStats Simulation::advanceFrame() {
         if (s.substeps % 16 == 0) checkStability("during the frame");
     }
     mTime = target;
+    // The last sub-step ends at the frame time up to rounding; a moving boundary is placed at
+    // the frame time itself, as a run restored from this frame's state places it.
+    if (mBoundaryMoves)
+        updateDensities();
     checkStability("at the end of the frame");
     ++mFrame;
 

@@ -2,6 +2,8 @@
 /// @file Simulation.h
 /// Weakly compressible SPH (seed section 2) with boundary particles, advanced one display
 /// frame at a time in adaptive sub-steps. See docs/physics.md for the model and its choices.
+/// Obstacles may move (Scene.h, Motion): their boundary particles are placed from their body
+/// frame at every sub-step's time and sorted again, so the state of a run is the fluid alone.
 
 #include "EquationOfState.h"
 #include "Kernels.h"
@@ -10,6 +12,8 @@
 #include "Scene.h"
 #include "SimulationState.h"
 #include "forces/Force.h"
+
+#include <geometry/RigidMotion.h>
 
 #include <stdexcept>
 #include <vector>
@@ -64,6 +68,12 @@ public:
     ///        count, ids that are not a permutation, non-finite values).
     void restore(const SimulationState& state);
 
+    /// Whether any obstacle moves.
+    bool obstaclesMove() const { return mBoundaryMoves; }
+    /// Where each obstacle's motion has carried it at time(), in the scene's order (the
+    /// identity for a still one).
+    std::vector<geometry::Pose> obstaclePoses() const;
+
     /// Names of the active force models, in the order they are applied.
     std::vector<std::string> forceNames() const;
 
@@ -80,7 +90,12 @@ private:
     void computeDensityAndPressure();
     void computeAccelerations();
     void integrate(double dt);
-    void resolveCollisions();
+    /// Places the moving obstacles' boundary particles at time @a t (positions, velocities,
+    /// accelerations) and sorts the boundary again; nothing when no obstacle moves.
+    void placeBoundary(double t);
+    /// Puts particles that got into a solid back on its surface, the obstacles where they
+    /// are at time @a t.
+    void resolveCollisions(double t);
     void checkStability(const char* where);
 
     Scene mScene;
@@ -93,7 +108,15 @@ private:
     NeighborGrid mBoundaryGrid;
     NeighborLists mFluidNeighbors, mBoundaryNeighbors;
     std::vector<ForcePtr> mForces;
-    std::vector<geometry::SolidPtr> mObstacles; ///< the scene's obstacles, in its order
+    std::vector<geometry::SolidPtr> mObstacles; ///< the scene's obstacles' bodies, in its order
+    std::vector<geometry::RigidMotion> mMotions; ///< of each obstacle
+    bool mBoundaryMoves = false;
+    /// With moving obstacles, the boundary in the sampler's order: positions (a moving
+    /// obstacle's in its body frame), the obstacle of each (-1: the container) and psi.
+    std::vector<Vec3> mBoundaryBody;
+    std::vector<int> mBoundaryObstacle;
+    std::vector<float> mBoundaryPsi;
+    double mBoundaryTime = -1.0; ///< the time the boundary was last placed at
     std::vector<std::uint32_t> mOrder;
     std::vector<float> mPressureTerm; ///< p_i / rho_i^2
     double mTime = 0.0;

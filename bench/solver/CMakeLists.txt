@@ -1,5 +1,7 @@
 add_executable(bench_solver BenchSolver.cc)
 target_link_libraries(bench_solver PRIVATE sph::solver TBB::tbb sph::warnings)
+add_executable(bench_moving_obstacle BenchMovingObstacle.cc)
+target_link_libraries(bench_moving_obstacle PRIVATE sph::solver TBB::tbb sph::warnings)
 # Validation runs behind docs/validation.md (the tests use the same solver/validation/ headers).
 add_executable(validate_dam_break ValidateDamBreak.cc)
 target_link_libraries(validate_dam_break PRIVATE sph::solver TBB::tbb sph::warnings)

@@ -4,6 +4,9 @@
 glass.obj: a drinking glass turned on a lathe about the y axis through the origin: outer
 radius 0.1 m, height 0.16 m, inner radius 0.08 m, a floor 0.02 m thick; 64 segments, closed,
 faces counter-clockwise seen from outside. Placed by each scene's `transform`.
+
+tub.obj: the mixer's vessel, the same lathe shape: outer radius 0.16 m, height 0.2 m, inner
+radius 0.14 m, a floor 0.02 m thick; 96 segments.
 """
 import math
 import os
@@ -43,6 +46,10 @@ def main():
     v, f = lathe(profile, 64)
     write_obj(os.path.join(here, "glass.obj"), v, f,
               "glass: outer radius 0.1, height 0.16, inner radius 0.08, floor 0.02 (make_meshes.py)")
+    profile = [(0.0, 0.0), (0.16, 0.0), (0.16, 0.2), (0.14, 0.2), (0.14, 0.02), (0.0, 0.02)]
+    v, f = lathe(profile, 96)
+    write_obj(os.path.join(here, "tub.obj"), v, f,
+              "tub: outer radius 0.16, height 0.2, inner radius 0.14, floor 0.02 (make_meshes.py)")
 
 
 if __name__ == "__main__":

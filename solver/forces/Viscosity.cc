@@ -22,7 +22,9 @@ void ViscosityMueller2003::addAccelerations(StepContext& ctx) const {
             for (std::uint32_t c = 0, e = ctx.boundaryNeighbors.count(i); c < e; ++c) {
                 const std::uint32_t b = bn[c];
                 const float r = (xi - ctx.boundary.x[b]).norm();
-                wall -= vi * (ctx.boundary.psi[b] / f.rho[i] * k.viscosityLaplacian(r));
+                // Relative to the wall's own velocity (zero unless its obstacle moves).
+                wall -= (vi - ctx.boundary.v[b]) *
+                        (ctx.boundary.psi[b] / f.rho[i] * k.viscosityLaplacian(r));
             }
             acc += wall * (mBoundaryMu / f.rho[i]);
         }

@@ -98,3 +98,60 @@ TEST(RigidMotion, KeysMustBeInOrder) {
     EXPECT_THROW(RigidMotion::keyframes({}, RigidMotion::Interpolation::Linear, Vec3::Zero()),
                  GeometryError);
 }
+
+namespace {
+
+/// The central difference of the velocity along the path of the point that starts at @a x0.
+Vec3 pathAcceleration(const RigidMotion& m, const Vec3& x0, double t) {
+    const double e = 1e-3;
+    const Vec3 ahead = m.pose(t + e).apply(x0), behind = m.pose(t - e).apply(x0);
+    return ((m.velocityAt(ahead, t + e).cast<double>() - m.velocityAt(behind, t - e).cast<double>()) /
+            (2 * e))
+        .cast<float>();
+}
+
+void expectAccelerationsMatchPaths(const RigidMotion& m, double t0, double t1, float tol) {
+    const Vec3 points[] = {Vec3(0.3f, 0.1f, -0.2f), Vec3(1, 1, 1), Vec3(-0.5f, 0.2f, 0.7f)};
+    for (int k = 1; k < 20; ++k) {
+        const double t = t0 + (t1 - t0) * k / 20.0;
+        for (const Vec3& x0 : points) {
+            const Vec3 x = m.pose(t).apply(x0);
+            const Vec3 want = pathAcceleration(m, x0, t);
+            EXPECT_LT((m.accelerationAt(x, t) - want).norm(), tol * std::max(1.0f, want.norm()))
+                << "t " << t << ": " << m.accelerationAt(x, t).transpose() << " against "
+                << want.transpose();
+        }
+    }
+}
+
+} // namespace
+
+TEST(RigidMotion, AccelerationsMatchTheDifferenceOfVelocities) {
+    // Turning: the centripetal omega^2 r towards the axis.
+    const RigidMotion spin = RigidMotion::rotation(Vec3(0.1f, 0, 0), Vec3(0, 0, 1), 90);
+    const Vec3 x(1.1f, 0, 0.5f);
+    EXPECT_TRUE(spin.accelerationAt(x, 0).isApprox(Vec3(-float(kPi * kPi / 4), 0, 0), 1e-5f))
+        << spin.accelerationAt(x, 0).transpose();
+    expectAccelerationsMatchPaths(spin, 0, 2, 2e-3f);
+    // Oscillating: -A w^2 sin(w t + phase) along the direction.
+    const RigidMotion wave = RigidMotion::oscillation(Vec3(0, 2, 0), 0.05, 1.5, 0.3);
+    expectAccelerationsMatchPaths(wave, 0, 1, 2e-3f);
+    // Smooth keys: the second derivative of the spline within each segment, and the
+    // centripetal part of the slerp's turning.
+    std::vector<RigidMotion::Key> keys(4);
+    for (int k = 0; k < 4; ++k) {
+        keys[k].time = 0.5 * k;
+        keys[k].offset = Vec3(0.1f * k * k, 0.05f * (k % 2), 0);
+        keys[k].axis = Vec3(0, 1, 0);
+        keys[k].degrees = 30.0 * k;
+    }
+    const RigidMotion smooth =
+        RigidMotion::keyframes(keys, RigidMotion::Interpolation::Smooth, Vec3(0, 0.5f, 0));
+    for (int s = 0; s < 3; ++s)
+        expectAccelerationsMatchPaths(smooth, 0.5 * s + 0.01, 0.5 * s + 0.49, 5e-3f);
+    // Linear keys: no acceleration of the pivot within a segment.
+    const RigidMotion linear =
+        RigidMotion::keyframes(keys, RigidMotion::Interpolation::Linear, Vec3(0, 0.5f, 0));
+    expectAccelerationsMatchPaths(linear, 0.51, 0.99, 5e-3f);
+    EXPECT_EQ(RigidMotion().accelerationAt(x, 1), Vec3::Zero());
+}

@@ -2,6 +2,8 @@
 // exact answers.
 #include "Meshes.h"
 
+#include <geometry/Solid.h>
+
 #include <gtest/gtest.h>
 
 using namespace sph;
@@ -75,4 +77,27 @@ TEST(TriangleMesh, DegenerateTrianglesAreDroppedByWelding) {
     m.triangles.push_back({0, 8, 1});    // zero area once welded
     EXPECT_EQ(analyse(m).degenerateTriangles, 1u);
     EXPECT_EQ(welded(m).triangles.size(), 12u);
+}
+
+// Drawing normals: a box's corners split into one vertex per face (normals along the axes), a
+// sphere stays one vertex per position with nearly radial normals.
+TEST(TriangleMesh, CreaseNormalsSplitEdgesAndSmoothCurves) {
+    const TriangleMesh box = BoxSolid(Box{Vec3(0, 0, 0), Vec3(1, 2, 3)}).surfaceMesh(1.0f);
+    const TriangleMesh drawn = withCreaseNormals(box);
+    EXPECT_EQ(drawn.vertices.size(), 24u);
+    ASSERT_EQ(drawn.normals.size(), drawn.vertices.size());
+    EXPECT_EQ(drawn.triangles.size(), 12u);
+    for (const Triangle& t : drawn.triangles) {
+        const Vec3 face = (drawn.vertices[t[1]] - drawn.vertices[t[0]])
+                              .cross(drawn.vertices[t[2]] - drawn.vertices[t[0]])
+                              .normalized();
+        for (std::uint32_t v : t)
+            EXPECT_TRUE(drawn.normals[v].isApprox(face, 1e-6f)) << drawn.normals[v].transpose();
+    }
+    const TriangleMesh ball = icosphere(3, Vec3(1, 0, 0), 2.0f);
+    const TriangleMesh smooth = withCreaseNormals(ball);
+    EXPECT_EQ(smooth.vertices.size(), ball.vertices.size());
+    for (std::size_t v = 0; v < smooth.vertices.size(); ++v)
+        EXPECT_GT(smooth.normals[v].dot((smooth.vertices[v] - Vec3(1, 0, 0)).normalized()), 0.999f);
+    EXPECT_NEAR(signedVolume(smooth), signedVolume(ball), 1e-9);
 }

@@ -8,7 +8,8 @@ target_compile_definitions(test_scene_reader PRIVATE
 gtest_discover_tests(test_scene_reader)
 # --- solver unit tests: kernels, neighbour grid, sampling, time step, forces, conservation,
 # determinism (one executable per file) ---
-foreach(unit Kernels NeighborGrid Sampling Shapes TimeStep Forces Conservation Determinism Checkpoint)
+foreach(unit Kernels NeighborGrid Sampling Shapes MovingObstacles TimeStep Forces Conservation Determinism
+             Checkpoint)
     string(TOLOWER "${unit}" lower)
     set(target "test_solver_${lower}")
     add_executable(${target} Test${unit}.cc)
@@ -21,4 +22,6 @@ target_link_libraries(test_solver_shapes PRIVATE sph::test_support)
 add_executable(test_solver_physics TestPhysics.cc)
 target_link_libraries(test_solver_physics PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
 target_compile_definitions(test_solver_physics PRIVATE SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
-gtest_discover_tests(test_solver_physics DISCOVERY_TIMEOUT 30)
+# Label `physics`: validation runs of seconds to minutes each (release: up to 20 s; under
+# ASan up to 200 s); the sanitizer builds run the same code paths in the shorter solver tests.
+gtest_discover_tests(test_solver_physics DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics)

@@ -65,6 +65,8 @@ struct Context {
         boundary.x.clear();
         for (std::uint32_t o : order) boundary.x.push_back(boundaryX[o]);
         boundary.psi.assign(boundary.x.size(), psi);
+        boundary.v.assign(boundary.x.size(), Vec3::Zero());
+        boundary.a.assign(boundary.x.size(), Vec3::Zero());
         grid.buildLists(fluid.x, fluid.x, kernels.h(), fluidNeighbors);
         boundaryGrid.buildLists(fluid.x, boundary.x, kernels.h(), boundaryNeighbors);
     }
