@@ -1,6 +1,8 @@
 # sph::volume: particles -> sparse OpenVDB grids (Rasterize.h) and frame files
 # (FrameWriter.h, which tools include without pulling in OpenVDB).
 add_library(sph_volume
+    Collision.cc
+    Collision.h
     Errors.h
     FrameWriter.cc
     FrameWriter.h
@@ -17,5 +19,5 @@ add_library(sph_volume
 add_library(sph::volume ALIAS sph_volume)
 target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sph_volume
-    PUBLIC OpenVDB::openvdb TBB::tbb
+    PUBLIC OpenVDB::openvdb TBB::tbb sph::geometry
     PRIVATE sph::version sph::warnings)

@@ -2,6 +2,7 @@
 
 #include "volume/FrameWriter.h"
 
+#include "volume/Collision.h"
 #include "volume/Points.h"
 #include "volume/Rasterize.h"
 #include "volume/Surface.h"
@@ -32,6 +33,22 @@ void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata&
 }
 
 } // namespace
+
+struct CollisionGrid::Impl {
+    openvdb::FloatGrid::Ptr grid; ///< null without solids
+};
+
+CollisionGrid::CollisionGrid(const std::vector<geometry::SolidPtr>& solids, float voxelSize,
+                             float halfWidth) {
+    initializeOpenVdb();
+    auto impl = std::make_shared<Impl>();
+    impl->grid = collisionLevelSet(solids, voxelSize, halfWidth);
+    mImpl = std::move(impl);
+}
+
+std::uint64_t CollisionGrid::activeVoxels() const {
+    return mImpl->grid ? mImpl->grid->activeVoxelCount() : 0;
+}
 
 FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const RasterSettings& settings, const FrameMetadata& metadata,
@@ -78,6 +95,15 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
     }
 
     FrameSummary summary;
+    if (options.collision && options.collision->impl().grid) {
+        // The tree and transform shared, the metadata copied: this frame's goes on the copy.
+        openvdb::FloatGrid::Ptr collision =
+            openvdb::gridPtrCast<openvdb::FloatGrid>(options.collision->impl().grid->copyGrid());
+        collision->setSaveFloatAsHalf(options.half);
+        describe(*collision, settings, metadata, view.count);
+        out.push_back(collision);
+        summary.hasCollision = true;
+    }
     summary.activeVoxels = grids.density->activeVoxelCount();
     summary.hasVelocity = bool(grids.vel);
     summary.hasSurface = options.surface;

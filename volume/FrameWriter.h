@@ -7,7 +7,8 @@
 /// velocities and WriteOptions::velocity is set, a `vel` grid (m/s) (see Rasterize.h); when
 /// WriteOptions::surface is set, a `surface` narrow-band level set of density = isoValue
 /// (see Surface.h); when WriteOptions::points is set, a `points` PointDataGrid with the
-/// particles' position, `v`, `density` and `id` (see Points.h).
+/// particles' position, `v`, `density` and `id` (see Points.h); when WriteOptions::collision
+/// is set, a `collision` narrow-band level set of the obstacles (see Collision.h).
 /// Compression: Blosc (zip when OpenVDB lacks Blosc), plus active-mask compression.
 ///
 /// Metadata, on the file and on every grid (lowerCamel keys, OpenVDB's own `creator` key):
@@ -31,10 +32,32 @@
 #include "volume/Errors.h"
 #include "volume/ParticleView.h"
 
+#include <geometry/SolidFwd.h>
+
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace sph::volume {
+
+/// The obstacles' `collision` level set, made once (Collision.h) and put into every frame
+/// written with it: once for obstacles that stay still, once a frame for moving ones.
+class CollisionGrid {
+public:
+    /// The union of @a solids, voxels of @a voxelSize (the density grid's), a band of
+    /// @a halfWidth voxels each side. @throw RasterError for a bad size.
+    CollisionGrid(const std::vector<geometry::SolidPtr>& solids, float voxelSize,
+                  float halfWidth = 3.0f);
+    /// Active voxels (0 without solids).
+    std::uint64_t activeVoxels() const;
+
+    struct Impl;
+    const Impl& impl() const { return *mImpl; }
+
+private:
+    std::shared_ptr<const Impl> mImpl;
+};
 
 /// What goes into a frame file besides `density`.
 struct WriteOptions {
@@ -45,6 +68,8 @@ struct WriteOptions {
     bool points = true;            ///< write `points`, the particles as a PointDataGrid
     /// Voxel size of `points` in particle spacings (about 8 points a voxel at 2).
     float pointsCellInSpacings = 2.0f;
+    /// The obstacles' `collision` level set to write; none when null or empty.
+    std::shared_ptr<const CollisionGrid> collision;
 };
 
 /// What was written.
@@ -54,6 +79,7 @@ struct FrameSummary {
     bool hasVelocity = false;       ///< a `vel` grid was written
     bool hasSurface = false;        ///< a `surface` grid was written
     bool hasPoints = false;         ///< a `points` grid was written
+    bool hasCollision = false;      ///< a `collision` grid was written
 };
 
 /// Rasterises `view` and writes the grids to `path` (conventionally `<prefix>_NNNN.vdb`):

@@ -15,10 +15,20 @@ std::vector<std::string> simCommand(const std::vector<std::string>& args) {
 
 } // namespace
 
-fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frames) {
+fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frames,
+                         SmallObstacle obstacle) {
     const fs::path path = dir / (stem + ".json");
     std::ofstream out(path);
-    out << R"({
+    out << R"({)";
+    if (obstacle != SmallObstacle::None)
+        out << R"(
+  "obstacles": [{"shape": "sphere", "center": [0.2, 0.05, 0.05], "radius": 0.03)"
+            << (obstacle == SmallObstacle::Moving
+                    ? R"(,
+                 "motion": {"type": "oscillation", "direction": [1, 0, 0],
+                            "amplitude": 0.03, "frequency": 2}}],)"
+                    : "}],");
+    out << R"(
   "particles": {"spacing": 0.0125},
   "container": {"min": [0, 0, 0], "max": [0.3, 0.25, 0.1]},
   "fluid": {"viscosity": 0.01, "speedOfSound": 20,

@@ -13,9 +13,15 @@
 
 namespace sph::test {
 
+/// What obstacle the small scene has.
+enum class SmallObstacle { None, Still, Moving };
+
 /// Writes a small dam-break scene (1,024 particles, surface tension on) named
-/// `<stem>.json` into @a dir with @a frames frames; returns its path.
-fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frames);
+/// `<stem>.json` into @a dir with @a frames frames; returns its path. With an obstacle: a
+/// sphere of radius 0.03 at (0.2, 0.05, 0.05), still or oscillating along x (amplitude 0.03,
+/// 2 Hz).
+fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frames,
+                         SmallObstacle obstacle = SmallObstacle::None);
 
 /// A finished sph_sim run: exit status (-1 when killed by a signal), stdout and stderr.
 using SimRun = CommandResult;

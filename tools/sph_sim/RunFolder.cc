@@ -64,8 +64,11 @@ RunFolder::RunFolder(fs::path dir, std::string stem) : mDir(std::move(dir)), mSt
 void RunFolder::scan() {
     mFrames.clear();
     mStates.clear();
+    mObstacleFrames.clear();
     mTemporaries.clear();
     mHasStats = false;
+    mHasStillObstacles = false;
+    const std::string obstacles = mStem + "_obstacles";
     std::error_code ec;
     if (!fs::is_directory(mDir, ec)) return;
     for (const fs::directory_entry& e : fs::directory_iterator(mDir, ec)) {
@@ -73,28 +76,38 @@ void RunFolder::scan() {
         if (const std::size_t t = name.rfind(".tmp."); t != std::string::npos) {
             const std::string base = name.substr(0, t); // what the temporary was to become
             if (base == mStem + ".stats.jsonl" || numberOf(base, mStem, ".vdb") >= 0 ||
-                numberOf(base, mStem, ".state") >= 0)
+                numberOf(base, mStem, ".state") >= 0 || base == obstacles + ".ply" ||
+                numberOf(base, obstacles, ".ply") >= 0)
                 mTemporaries.push_back(e.path());
             continue;
         }
         if (name == mStem + ".stats.jsonl") mHasStats = true;
         if (const int f = numberOf(name, mStem, ".vdb"); f >= 0) mFrames.push_back(f);
         if (const int s = numberOf(name, mStem, ".state"); s >= 0) mStates.push_back(s);
+        if (const int o = numberOf(name, obstacles, ".ply"); o >= 0) mObstacleFrames.push_back(o);
+        if (name == obstacles + ".ply") mHasStillObstacles = true;
     }
     if (ec) throw std::runtime_error(mDir.string() + ": cannot list the folder: " + ec.message());
     std::sort(mFrames.begin(), mFrames.end());
     std::sort(mStates.begin(), mStates.end());
+    std::sort(mObstacleFrames.begin(), mObstacleFrames.end());
 }
 
 std::string RunFolder::framePath(int frame) const { return numbered(mDir, mStem, frame, ".vdb"); }
 std::string RunFolder::statePath(int frame) const { return numbered(mDir, mStem, frame, ".state"); }
 std::string RunFolder::statsPath() const { return (mDir / (mStem + ".stats.jsonl")).string(); }
+std::string RunFolder::obstaclesPath(int frame) const {
+    if (frame <= 0) return (mDir / (mStem + "_obstacles.ply")).string();
+    return numbered(mDir, mStem + "_obstacles", frame, ".ply");
+}
 
 std::string RunFolder::describe() const {
     std::vector<std::string> parts;
     if (!mFrames.empty()) parts.push_back("frames " + ranges(mFrames));
     if (!mStates.empty()) parts.push_back("restart states " + ranges(mStates));
     if (mHasStats) parts.push_back(mStem + ".stats.jsonl");
+    if (!mObstacleFrames.empty()) parts.push_back("obstacle meshes " + ranges(mObstacleFrames));
+    if (mHasStillObstacles) parts.push_back(mStem + "_obstacles.ply");
     std::string out;
     for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
     return out;
@@ -111,6 +124,8 @@ void RunFolder::removeOutputs() {
     for (int f : mFrames) removeFile(framePath(f));
     for (int s : mStates) removeFile(statePath(s));
     if (mHasStats) removeFile(statsPath());
+    for (int o : mObstacleFrames) removeFile(obstaclesPath(o));
+    if (mHasStillObstacles) removeFile(obstaclesPath());
     scan();
 }
 
@@ -119,6 +134,8 @@ void RunFolder::removeAfter(int frame) {
         if (f > frame) removeFile(framePath(f));
     for (int s : mStates)
         if (s > frame) removeFile(statePath(s));
+    for (int o : mObstacleFrames)
+        if (o > frame) removeFile(obstaclesPath(o));
     scan();
 }
 

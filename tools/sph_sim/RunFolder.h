@@ -5,6 +5,8 @@
 ///   DIR/<stem>_0001.vdb ...     frames
 ///   DIR/<stem>_0001.state ...   restart states (the newest two are kept)
 ///   DIR/<stem>.stats.jsonl      per-frame statistics
+///   DIR/<stem>_obstacles.ply    the obstacles' surface, when none moves
+///   DIR/<stem>_obstacles_0001.ply ...  the obstacles' surface each frame, when one moves
 ///   DIR/.<stem>.lock            held (flock) while a run writes
 
 #include <filesystem>
@@ -21,20 +23,29 @@ public:
     std::string framePath(int frame) const;
     std::string statePath(int frame) const;
     std::string statsPath() const;
+    /// The obstacles' mesh of @a frame (moving obstacles), or of the whole run (frame 0).
+    std::string obstaclesPath(int frame = 0) const;
 
     const std::vector<int>& frames() const { return mFrames; }  ///< ascending
     const std::vector<int>& states() const { return mStates; }  ///< ascending
     bool hasStats() const { return mHasStats; }
-    /// True when the folder holds no frame, state or statistics of this scene.
-    bool empty() const { return mFrames.empty() && mStates.empty() && !mHasStats; }
+    /// Frames with an obstacle mesh (ascending), and whether the still obstacles' one is there.
+    const std::vector<int>& obstacleFrames() const { return mObstacleFrames; }
+    bool hasStillObstacles() const { return mHasStillObstacles; }
+    /// True when the folder holds no frame, state, statistics or obstacle mesh of this scene.
+    bool empty() const {
+        return mFrames.empty() && mStates.empty() && !mHasStats && mObstacleFrames.empty() &&
+               !mHasStillObstacles;
+    }
     /// "frames 1-40, restart states 39-40, statistics" (what empty() looks at).
     std::string describe() const;
     /// Frame numbers in 1 .. @a upTo without a frame file.
     std::vector<int> missingFrames(int upTo) const;
 
-    /// Deletes this scene's frames, states and statistics (for --overwrite).
+    /// Deletes this scene's frames, states, statistics and obstacle meshes (for --overwrite).
     void removeOutputs();
-    /// Deletes this scene's frames and states after @a frame (a resumed run rewrites them).
+    /// Deletes this scene's frames, states and obstacle meshes after @a frame (a resumed run
+    /// rewrites them).
     void removeAfter(int frame);
     /// Deletes this scene's temporaries left by killed runs (*.tmp.<pid>); returns how many.
     int removeTemporaries();
@@ -48,8 +59,8 @@ private:
     void scan();
     std::filesystem::path mDir;
     std::string mStem;
-    std::vector<int> mFrames, mStates;
-    bool mHasStats = false;
+    std::vector<int> mFrames, mStates, mObstacleFrames;
+    bool mHasStats = false, mHasStillObstacles = false;
     std::vector<std::filesystem::path> mTemporaries;
 };
 

@@ -1,6 +1,7 @@
 /// sph_sim: runs a JSON scene and writes one sparse VDB frame per display frame.
 ///   sph_sim SCENE.json [-o DIR] [--frames N] [--threads N] [--set key.path=value ...]
 ///           [--resume [--force] | --overwrite] [--checkpoint-every N]
+#include "ObstacleOutput.h"
 #include "Progress.h"
 #include "RunFolder.h"
 #include "StatsLog.h"
@@ -89,6 +90,10 @@ int main(int argc, char** argv) {
                  "Do not write the `surface` level set (the slowest grid to make)");
     app.add_flag("--no-points", noPoints, "Do not write the `points` PointDataGrid");
     app.add_flag("--no-vel", noVel, "Do not write the `vel` grid");
+    bool noCollision = false;
+    app.add_flag("--no-collision", noCollision,
+                 "Do not write the obstacles' `collision` level set into the frames (their "
+                 "meshes DIR/<stem>_obstacles*.ply are still written)");
     float prune = 1e-3f;
     app.add_option("--prune", prune,
                    "Leave density voxels at or below this rho/rho0 inactive (smaller files; 0 "
@@ -233,6 +238,9 @@ int main(int argc, char** argv) {
                          scene.time.frames, scene.time.fps, outDir.c_str(), models.c_str(),
                          scene.fluid.artificialViscosity);
         }
+        // The obstacles' mesh beside the frames (written again by a run from frame 1).
+        sph::tools::ObstacleOutput obstacles(scene, raster.voxelSize);
+        obstacles.writeStill(folder, firstFrame == 1);
         sph::tools::ProgressBar bar(scene.time.frames, !quiet, firstFrame - 1);
         std::signal(SIGINT, requestStop);
         std::signal(SIGTERM, requestStop);
@@ -247,8 +255,11 @@ int main(int argc, char** argv) {
             meta.time = s.time;
             meta.fps = scene.time.fps;
             meta.sceneName = scene.name;
-            // Frame, statistics, then restart state: a kill between them leaves a state that
-            // is older than the newest frame, and resuming rewrites that frame identically.
+            // Obstacle mesh, frame, statistics, then restart state: a kill between them leaves
+            // a state that is older than the newest frame, and resuming rewrites that frame
+            // (and its obstacle mesh) identically.
+            writeOptions.collision =
+                obstacles.atFrame(s.frame, sim.obstaclePoses(), folder, !noCollision);
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
                 folder.framePath(s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
             stats.append(s, sim.fluid().size(), written.activeVoxels);
