@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds sphvdb with sanitizers and runs the tests under them (docs/robustness.md, Sanitizers).
 #   sanitize.sh asan   AddressSanitizer + LeakSanitizer + UBSan in build-asan/: the whole suite
-#                      but the `dcc` label
+#                      but the labels `dcc` and `physics`
 #   sanitize.sh tsan   ThreadSanitizer in build-tsan/: the test programs that run parallel code,
 #                      against a oneTBB built from Debian's source with -fsanitize=thread
 #   sanitize.sh [all]  both
@@ -100,8 +100,12 @@ log_path=$reports/asan"
 log_path=$reports/ubsan"
     # dcc: Blender and python3-openvdb reading the frames; our code in it (sph_sim and
     # sph_surface writing them) is run by the tools and surfacing tests as well.
-    log "asan: ctest (all but label dcc and the GL tests)"
-    run_ctest "$build" "$reports" -LE dcc -E "$gl_tests"
+    # physics: test_solver_physics, validation runs of the same step (sloshing, dam breaks, a
+    # resting column, a pool in a mesh glass) that the determinism, conservation, force,
+    # shape and moving-obstacle tests run under ASan in seconds; under ASan they took 20 to
+    # 208 s each and most of the stage (docs/robustness.md). The release stage runs them.
+    log "asan: ctest (all but labels dcc and physics, and the GL tests)"
+    run_ctest "$build" "$reports" -LE 'dcc|physics' -E "$gl_tests"
     # The tests that make a GL context (Mesa llvmpipe through EGL) again without LeakSanitizer:
     # every such process has two indirect leaks of 56 bytes allocated by uninstrumented code
     # (the frame-pointer unwinder stops at once, the caller's address lies in no loaded
@@ -112,7 +116,7 @@ log_path=$reports/ubsan"
     # temporary directory", its exit status 5 in place of the program's).
     log "asan: ctest (the GL tests, detect_leaks=0, one at a time)"
     ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
-        run_ctest "$build" "$reports" -LE dcc -R "$gl_tests" -j 1
+        run_ctest "$build" "$reports" -LE 'dcc|physics' -R "$gl_tests" -j 1
     log "asan: ctest done"
     unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
 }

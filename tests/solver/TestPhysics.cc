@@ -2,13 +2,17 @@
 /// of a linear field on the lattice, a hydrostatic start, a resting column (hydrostatic
 /// pressure, density at the floor), a zero-gravity cube rounding under surface tension, and the
 /// dam break surge front against Koshizuka and Oka 1996 and Martin and Moyce 1952, and the first
-/// sloshing mode of a tank against linear water-wave theory. Resolutions are coarse so the suite
+/// sloshing mode of a tank against linear water-wave theory, and a pool resting in a mesh glass. Resolutions are coarse so the suite
 /// stays fast; docs/validation.md has the same checks (bench/solver/validate_*, which share the
 /// scenes and measurements of solver/validation/) at finer resolution.
 #include "solver/Simulation.h"
 #include "solver/validation/DamBreak.h"
 #include "solver/validation/RestingColumn.h"
 #include "solver/validation/Sloshing.h"
+
+#include "Vessels.h"
+
+#include <geometry/MeshSolid.h>
 
 #include <gtest/gtest.h>
 
@@ -205,4 +209,45 @@ TEST(Physics, SloshingTankFollowsLinearTheory) {
     // 3.5 periods, a damping ratio of 0.10) but does not vanish or grow.
     EXPECT_LT(r.lastAmplitude, 0.5 * r.firstAmplitude);
     EXPECT_GT(r.lastAmplitude, 0.05 * r.firstAmplitude);
+}
+
+// A resting pool in a mesh vessel (a glass turned on a lathe, tests/solver/Vessels.h) stays in
+// it for 2 s: no particle outside the glass, none lost, no flow of its own.
+TEST(Physics, WaterInAMeshGlassStaysInItAndSettles) {
+    // A glass of 2.5 spacings thick walls (inner radius 8 d), water 10 d deep, 2 s.
+    const float d = 0.01f;
+    Scene s;
+    s.particleSpacing = d;
+    s.container = {Vec3::Zero(), Vec3(0.22f, 0.2f, 0.22f)};
+    s.fluid.initialPressure = InitialPressure::Hydrostatic;
+    const float r = 0.08f, t = 0.02f;
+    Shape glass;
+    glass.kind = Shape::Kind::Mesh;
+    glass.solid = std::make_shared<geometry::MeshSolid>(test::cup(0.11f, 0.11f, 0.105f, 0.16f, r, t, 48));
+    s.obstacles.push_back(glass);
+    FluidBlock b;
+    b.shape.kind = Shape::Kind::Cylinder;
+    b.shape.center = Vec3(0.11f, t + 0.05f, 0.11f);
+    b.shape.radius = r;
+    b.shape.height = 0.1f;
+    s.fluidBlocks.push_back(b);
+    s.time.fps = 20;
+    Simulation sim(s);
+    const std::size_t n = sim.fluid().size();
+    FrameStats last;
+    for (int f = 0; f < 40; ++f) last = sim.advanceFrame();
+    ASSERT_EQ(sim.fluid().size(), n);
+    std::size_t outside = 0;
+    for (const Vec3& x : sim.fluid().x) {
+        const float radial = std::hypot(x.x() - 0.11f, x.z() - 0.11f);
+        outside += radial > r + 0.5f * d || x.y() < t - 0.5f * d;
+    }
+    EXPECT_EQ(outside, 0u);
+    std::printf("glass: %zu particles, max speed after 2 s %.3f m/s, max density error %.4f\n",
+                n, last.maxSpeed, last.maxDensityError);
+    // Measured: 0.04 m/s after 2 s (0.115 m/s in a run whose inside tests differed in a few
+    // near-wall decisions: the residual acoustic motion of any pool under WCSPH is chaotic,
+    // docs/physics.md "Known weaknesses"). The bound says the glass adds no flow of its own,
+    // not that the pool is calm.
+    EXPECT_LT(last.maxSpeed, 0.3f);
 }

@@ -6,6 +6,8 @@
 #include "solver/SceneReader.h"
 #include "solver/Simulation.h"
 
+#include "Vessels.h"
+
 #include <Files.h>
 #include <geometry/MeshSolid.h>
 
@@ -15,31 +17,12 @@
 #include <fstream>
 
 using namespace sph;
+using sph::test::cup;
 namespace fs = std::filesystem;
 
 namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
-
-/// A cup turned on a lathe about the vertical axis through (cx, 0, cz): outer radius R,
-/// height H, inner radius r, floor thickness t (closed, as a glass of thick walls).
-geometry::TriangleMesh cup(float cx, float cz, float R, float H, float r, float t, int n) {
-    const float profile[6][2] = {{0, 0}, {R, 0}, {R, H}, {r, H}, {r, t}, {0, t}};
-    geometry::TriangleMesh m;
-    for (int j = 0; j < n; ++j) {
-        const float a = float(2 * kPiD * j / n);
-        for (const auto& p : profile)
-            m.vertices.emplace_back(cx + p[0] * std::cos(a), p[1], cz + p[0] * std::sin(a));
-    }
-    for (int j = 0; j < n; ++j)
-        for (std::uint32_t i = 0; i + 1 < 6; ++i) {
-            const std::uint32_t a = 6 * j + i, b = 6 * j + i + 1, c = 6 * ((j + 1) % n) + i + 1,
-                                d = 6 * ((j + 1) % n) + i;
-            m.triangles.push_back({a, b, c});
-            m.triangles.push_back({a, c, d});
-        }
-    return m;
-}
 
 Scene emptyScene(float d) {
     Scene s;
@@ -181,41 +164,3 @@ TEST(Shapes, ParticlesThatEnterAMeshObstacleArePutBackOnItsSurface) {
     EXPECT_GT(below, 0u);
 }
 
-TEST(Shapes, WaterInAMeshGlassStaysInItAndSettles) {
-    // A glass of 2.5 spacings thick walls (inner radius 8 d), water 10 d deep, 2 s.
-    const float d = 0.01f;
-    Scene s = emptyScene(d);
-    s.gravity = Vec3(0, -9.81f, 0);
-    s.container = {Vec3::Zero(), Vec3(0.22f, 0.2f, 0.22f)};
-    s.fluid.initialPressure = InitialPressure::Hydrostatic;
-    const float r = 0.08f, t = 0.02f;
-    Shape glass;
-    glass.kind = Shape::Kind::Mesh;
-    glass.solid = std::make_shared<geometry::MeshSolid>(cup(0.11f, 0.11f, 0.105f, 0.16f, r, t, 48));
-    s.obstacles.push_back(glass);
-    FluidBlock b;
-    b.shape.kind = Shape::Kind::Cylinder;
-    b.shape.center = Vec3(0.11f, t + 0.05f, 0.11f);
-    b.shape.radius = r;
-    b.shape.height = 0.1f;
-    s.fluidBlocks.push_back(b);
-    s.time.fps = 20;
-    Simulation sim(s);
-    const std::size_t n = sim.fluid().size();
-    FrameStats last;
-    for (int f = 0; f < 40; ++f) last = sim.advanceFrame();
-    ASSERT_EQ(sim.fluid().size(), n);
-    std::size_t outside = 0;
-    for (const Vec3& x : sim.fluid().x) {
-        const float radial = std::hypot(x.x() - 0.11f, x.z() - 0.11f);
-        outside += radial > r + 0.5f * d || x.y() < t - 0.5f * d;
-    }
-    EXPECT_EQ(outside, 0u);
-    std::printf("glass: %zu particles, max speed after 2 s %.3f m/s, max density error %.4f\n",
-                n, last.maxSpeed, last.maxDensityError);
-    // Measured: 0.04 m/s after 2 s (0.115 m/s in a run whose inside tests differed in a few
-    // near-wall decisions: the residual acoustic motion of any pool under WCSPH is chaotic,
-    // docs/physics.md "Known weaknesses"). The bound says the glass adds no flow of its own,
-    // not that the pool is calm.
-    EXPECT_LT(last.maxSpeed, 0.3f);
-}
