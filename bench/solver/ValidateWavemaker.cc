@@ -1,0 +1,94 @@
+/// validate_wavemaker: a piston wavemaker's wave height against linear wavemaker theory,
+/// Biesel's H / S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh); prints a Markdown row for
+/// docs/validation.md and the per-gauge detail. The scene and the measurement are
+/// solver/validation/Wavemaker.h (the test TestPhysics.PistonWavemakerFollowsBiesel uses the
+/// same).
+///   validate_wavemaker [PARTICLES_PER_DEPTH=10] [KH=1.5] [SPEED_OF_SOUND=0 (10 sqrt(g h))]
+///   [H_OVER_DEPTH=0.1] [SLAB_PARTICLES=4] [SERIES.csv]
+#include "solver/validation/Wavemaker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+int main(int argc, char** argv) {
+    using namespace sph;
+    try {
+        const int per = argc > 1 ? std::atoi(argv[1]) : 10;
+        const double kh = argc > 2 ? std::atof(argv[2]) : 1.5;
+        const float cs = argc > 3 ? static_cast<float>(std::atof(argv[3])) : 0.0f;
+        const double hOverDepth = argc > 4 ? std::atof(argv[4]) : 0.1;
+        const int slab = argc > 5 ? std::atoi(argv[5]) : 4;
+        if (per < 4 || !(kh > 0.05) || cs < 0.0f || !(hOverDepth > 0.0) || slab < 1) {
+            std::fprintf(stderr, "usage: validate_wavemaker [PARTICLES_PER_DEPTH>=4] [KH>0.05] "
+                                 "[SPEED_OF_SOUND>=0, 0 = 10 sqrt(g h)] [H_OVER_DEPTH>0] "
+                                 "[SLAB_PARTICLES>=1] [SERIES.csv]\n");
+            return 2;
+        }
+        const auto start = std::chrono::steady_clock::now();
+        validation::WavemakerSetup setup;
+        const Scene scene = validation::wavemakerScene(per, kh, cs, hOverDepth, slab, &setup);
+        Simulation sim(scene);
+        const validation::WavemakerResult r = validation::measureWavemaker(sim, setup);
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const validation::WaveGauge& G = r.gauges[validation::kWavemakerMainGauge];
+        std::printf("| h/d | particles | c_s | period | stroke | kh | H measured (%g h) | H Biesel | "
+                    "difference | window | waves | period measured | wall |\n"
+                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                    validation::kWavemakerGauges[validation::kWavemakerMainGauge]);
+        std::printf("| %d | %zu | %.2f m/s | %.4f s | %.2f mm | %.3f | %.2f mm | %.2f mm | %+.1f%% | "
+                    "%.2f-%.2f s | %zu | %.4f s (%+.2f%%) | %.0f s |\n",
+                    per, sim.fluid().size(), scene.fluid.speedOfSound, r.period,
+                    1e3 * setup.stroke, setup.kh, 1e3 * G.height, 1e3 * r.bieselHeight,
+                    100.0 * (G.height / r.bieselHeight - 1.0), G.windowStart, G.windowEnd,
+                    G.heights.size(), G.period, 100.0 * (G.period / r.period - 1.0), wall);
+        std::printf("\nflume: paddle face x = %.3f m, far wall %.3f m beyond it; c_g = %.4f m/s; "
+                    "%zu boundary particles; simulated %.3f s; H/S Biesel = %.4f; window "
+                    "a = %.3f m, F(ka) = %.4f\n",
+                    setup.paddleFace, setup.length, r.groupVelocity, sim.boundary().x.size(),
+                    sim.time(), r.bieselRatio, r.windowHalfWidth, r.windowFactor);
+        std::printf("| gauge | window | waves | H mean | H min..max | H / Biesel | H of the "
+                    "first harmonic | / Biesel | period |\n|---|---|---|---|---|---|---|---|---|\n");
+        for (const validation::WaveGauge& g : r.gauges) {
+            double lo = 0.0, hi = 0.0;
+            if (!g.heights.empty()) {
+                lo = *std::min_element(g.heights.begin(), g.heights.end());
+                hi = *std::max_element(g.heights.begin(), g.heights.end());
+            }
+            std::printf("| %.1f h | %.2f-%.2f s | %zu | %.2f mm | %.2f..%.2f mm | %.3f | %.2f mm | "
+                        "%.3f | %.4f s |\n",
+                        g.distance / setup.depth, g.windowStart, g.windowEnd, g.heights.size(),
+                        1e3 * g.height, 1e3 * lo, 1e3 * hi, g.height / r.bieselHeight,
+                        1e3 * g.fitHeight, g.fitHeight / r.bieselHeight, g.period);
+        }
+        std::printf("\nk theory %.3f 1/m, from the phase lag between the gauges %.3f 1/m "
+                    "(%+.1f%%); decay of the first harmonic along the flume %.3f 1/m, its height "
+                    "extrapolated to the paddle %.2f mm (%+.1f%% of Biesel)\n",
+                    r.k, r.measuredK, 100.0 * (r.measuredK / r.k - 1.0), r.decayRate,
+                    1e3 * r.extrapolatedHeight, 100.0 * (r.extrapolatedHeight / r.bieselHeight - 1.0));
+        if (argc > 6) {
+            std::FILE* out = std::fopen(argv[6], "w");
+            if (!out)
+                throw std::runtime_error(std::string(argv[6]) + ": cannot write");
+            std::fprintf(out, "t");
+            for (const validation::WaveGauge& g : r.gauges)
+                std::fprintf(out, ",eta_%gh", g.distance / setup.depth);
+            std::fprintf(out, "\n");
+            for (std::size_t k = 0; k < r.t.size(); ++k) {
+                std::fprintf(out, "%.4f", r.t[k]);
+                for (const validation::WaveGauge& g : r.gauges)
+                    std::fprintf(out, ",%.6e", g.eta[k]);
+                std::fprintf(out, "\n");
+            }
+            std::fclose(out);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "validate_wavemaker: %s\n", e.what());
+        return 1;
+    }
+}
