@@ -10,8 +10,8 @@
 /// piston) gives the height of the progressive wave far from the paddle,
 ///   H / S = 2 (cosh(2 k h) - 1) / (sinh(2 k h) + 2 k h),   omega^2 = g k tanh(k h),
 /// once the evanescent (standing, exponentially decaying) modes have died out, which they
-/// have 2 depths from the paddle (the first decays as exp(-k_1 x), k_1 h > pi / 2; at the
-/// periods used here k_1 h is about 2.9, exp(-2 k_1 h) < 0.003).
+/// have 2 depths from the paddle (the first decays as exp(-k_1 x), omega^2 = -g k_1 tan(k_1 h),
+/// k_1 h > pi / 2; at k h = 0.8 and 1.5, k_1 h = 2.96 and 2.67, exp(-2 k_1 h) < 0.005).
 ///
 /// The measurement: the free-surface elevation eta(t) at gauges 2, 3 and 4 depths from the
 /// paddle's mean face, from the fluid mass in a smooth window in x over the slab's whole
@@ -200,7 +200,8 @@ struct WavemakerResult {
 /// few particles that bounce along the slab's edges (physics.md, "Known weaknesses"). d^3 is
 /// a particle's volume at rest density (the fluid is sampled on the lattice of spacing d at
 /// rho0); it measures the mass-equivalent elevation, which exceeds the surface's by the
-/// column's compression under the crest, at most g h / c_s^2 = 1% of eta. The window's
+/// column's compression under the crest, at most g h / c_s^2 of eta (1% at c_s = 10 sqrt(g h),
+/// 0.5% at 20 m/s). The window's
 /// response to a wave cos(k x) is F = sin(k a) / (k a) pi^2 / (pi^2 - (k a)^2) (0.998 at
 /// k h = 0.8, 0.991 at 1.5); heights are divided by it.
 inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& setup,

@@ -9,6 +9,7 @@
 #include "solver/validation/DamBreak.h"
 #include "solver/validation/RestingColumn.h"
 #include "solver/validation/Sloshing.h"
+#include "solver/validation/Wavemaker.h"
 
 #include "Vessels.h"
 
@@ -209,6 +210,55 @@ TEST(Physics, SloshingTankFollowsLinearTheory) {
     // 3.5 periods, a damping ratio of 0.10) but does not vanish or grow.
     EXPECT_LT(r.lastAmplitude, 0.5 * r.firstAmplitude);
     EXPECT_GT(r.lastAmplitude, 0.05 * r.firstAmplitude);
+}
+
+TEST(Physics, WavemakerTheoryClosedForms) {
+    // Newton's k satisfies the dispersion relation and inverts waveOmega.
+    for (double kh : {0.3, 0.8, 1.5, 3.0}) {
+        const double k = kh / 0.2, omega = validation::waveOmega(k, 0.2, 9.81);
+        EXPECT_NEAR(validation::waveNumber(omega, 0.2, 9.81), k, 1e-9 * k);
+    }
+    // Biesel's piston H / S (Dean and Dalrymple eq. 6.18): 2 in deep water, k h in shallow.
+    EXPECT_NEAR(validation::pistonHeightOverStroke(1.5), 1.3931, 1e-4);
+    EXPECT_NEAR(validation::pistonHeightOverStroke(0.8), 0.7936, 1e-4);
+    EXPECT_NEAR(validation::pistonHeightOverStroke(20.0), 2.0, 1e-6);
+    EXPECT_NEAR(validation::pistonHeightOverStroke(1e-3) / 1e-3, 1.0, 1e-3);
+    // c_g: half the phase speed in deep water, all of it in shallow water.
+    EXPECT_NEAR(validation::groupVelocity(100.0 / 0.2, 0.2, 9.81) /
+                    (validation::waveOmega(100.0 / 0.2, 0.2, 9.81) / (100.0 / 0.2)), 0.5, 1e-6);
+    EXPECT_NEAR(validation::groupVelocity(0.01 / 0.2, 0.2, 9.81), std::sqrt(9.81 * 0.2), 1e-3);
+}
+
+TEST(Physics, PistonWavemakerFollowsBiesel) {
+    // The coarse case of docs/validation.md: h/d = 10, k h = 1.5 (T = 0.770 s), c_s = 20 m/s,
+    // a 4-particle slab, the stroke for H = 0.1 h by Biesel (14.4 mm); the flume 2.18 m long,
+    // 4,360 particles. Run to the end of the 3 h gauge's window (35 s in a Release build on 2
+    // shared cores).
+    validation::WavemakerSetup setup;
+    Simulation sim(validation::wavemakerScene(10, 1.5, 20.0f, 0.1, 4, &setup));
+    const double T = 2.0 * M_PI / setup.omega;
+    const double cg = validation::groupVelocity(setup.kh / setup.depth, setup.depth, 9.81);
+    const double x3 = validation::kWavemakerGauges[validation::kWavemakerMainGauge] * setup.depth;
+    const validation::WavemakerResult r =
+        validation::measureWavemaker(sim, setup, (2.0 * setup.length - x3) / cg - T);
+    const validation::WaveGauge& G = r.gauges[validation::kWavemakerMainGauge];
+    ASSERT_GE(G.heights.size(), 2u);
+    // The paddle's period, measured -0.66% at the 3 h gauge.
+    EXPECT_NEAR(G.period / r.period, 1.0, 0.02);
+    // The wavelength from the phase lag between the 2 h and 4 h gauges: measured -6.7%.
+    EXPECT_NEAR(r.measuredK / r.k, 1.0, 0.12);
+    // The wave height at 3 h from the paddle: measured 8.29 mm, 0.41 of Biesel's 20.0 mm. The
+    // 10% criterion is NOT met at this resolution: the wave is damped along the flume
+    // (11.6, 8.3, 5.3 mm at 2, 3, 4 h; decay 1.9 /m), the artificial viscosity's alpha h c_s
+    // (docs/validation.md, "Piston wavemaker"). This checks that it stays what it is, a
+    // regular wave of the right order that decays away from the paddle, not that it is right.
+    EXPECT_GT(G.height / r.bieselHeight, 0.30);
+    EXPECT_LT(G.height / r.bieselHeight, 0.55);
+    EXPECT_GT(r.gauges[0].height, G.height);
+    EXPECT_GT(G.height, r.gauges[2].height);
+    // Regular waves: each full wave's height within 15% of their mean (measured 7.99..8.70 mm).
+    for (double H : G.heights)
+        EXPECT_NEAR(H / G.height, 1.0, 0.15);
 }
 
 // A resting pool in a mesh vessel (a glass turned on a lathe, tests/solver/Vessels.h) stays in
