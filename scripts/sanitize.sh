@@ -24,17 +24,20 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
 supp=$root/tests/sanitizers
 
-# The test programs with parallel code (TBB loops, the viewer's loader thread) and the CLI
-# tests of the tools that run it. The others are single-threaded and stay with asan.
+# The test programs with parallel code (TBB loops, the viewer's loader thread, sph_surface
+# and sph_render under their CLI tests). The others are single-threaded and stay with asan.
 # test_solver_physics is not among them: its validation runs (sloshing, dam break, resting
 # column: 132, 75 and more seconds each under TSan) go through the same parallel loops as
 # test_solver_determinism, test_solver_conservation and test_solver_forces, which TSan runs;
-# asan runs it.
+# the release stage runs it. Nor is test_sph_sim_cli: it checks processes and files (kill -9 and --resume,
+# full disks, locks), and the threads inside sph_sim are the solver's and the rasteriser's
+# loops that the solver and volume tests run under TSan; under TSan its runs took 380 of the
+# stage's 560 test-seconds (docs/robustness.md). Release and asan run it.
 tsan_targets=(
     test_solver_neighborgrid test_solver_forces test_solver_timestep test_solver_conservation
-    test_solver_determinism
-    test_volume_Rasterize test_volume_FrameWriter test_volume_Surface test_volume_Points
-    sph_surfacing_tests test_sph_sim_cli TestRender TestRenderTools
+    test_solver_determinism test_solver_movingobstacles
+    test_volume
+    sph_surfacing_tests TestRender TestRenderTools
 )
 
 # The tests that create an OpenGL context (EGL or GLFW under Xvfb).

@@ -51,3 +51,5 @@ else()
                     "OpenVDB 10's chunk readers and is not used; corrupt frames rely on this "
                     "release's own checks (docs/robustness.md)")
 endif()
+# One translation unit (CMake's unity build), as sph_volume: the OpenVDB headers once.
+set_target_properties(sph_surfacing PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

@@ -21,3 +21,6 @@ target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sph_volume
     PUBLIC OpenVDB::openvdb TBB::tbb sph::geometry
     PRIVATE sph::version sph::warnings)
+# One translation unit for the library (CMake's unity build): its sources all instantiate the
+# same OpenVDB trees, parsed and compiled once instead of once a file (docs/robustness.md).
+set_target_properties(sph_volume PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

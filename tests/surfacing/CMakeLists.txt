@@ -16,6 +16,8 @@ if(TARGET sph_surface)
     add_dependencies(sph_surfacing_tests sph_surface)
 endif()
 gtest_discover_tests(sph_surfacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS surfacing)
+# One translation unit (CMake's unity build): the test files share the OpenVDB instantiations.
+set_target_properties(sph_surfacing_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 
 # Hostile input: corrupt copies of real frames (written by sph::volume) in-process and through
 # sph_surface.
@@ -49,7 +51,7 @@ endif()
 # OpenVDB writes, refusing chunks whose size disagrees with the node, in-process and through
 # sph_surface.
 add_executable(sph_openvdb_chunk_guard_tests TestOpenVdbChunkGuard.cc)
-target_link_libraries(sph_openvdb_chunk_guard_tests PRIVATE sph::surfacing GTest::gtest_main
+target_link_libraries(sph_openvdb_chunk_guard_tests PRIVATE sph::surfacing sph::test_support GTest::gtest_main
                                                             sph::warnings)
 if(TARGET sph_surface)
     target_compile_definitions(sph_openvdb_chunk_guard_tests PRIVATE

@@ -52,24 +52,4 @@ inline ::testing::AssertionResult isCleanClosedMesh(const TriangleMesh& mesh) {
     return ::testing::AssertionSuccess();
 }
 
-/// Removes the scratch directories when the test program exits.
-struct ScratchDirs {
-    std::vector<std::filesystem::path> dirs;
-    ~ScratchDirs() {
-        std::error_code ec;
-        for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
-    }
-};
-
-/// A fresh empty directory under the system temp directory, removed at exit.
-inline std::filesystem::path scratchDir(const std::string& name) {
-    static ScratchDirs all;
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                      ("sph_surfacing_" + name + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    all.dirs.push_back(dir);
-    return dir;
-}
-
 } // namespace sph::surfacing::test

@@ -1,6 +1,8 @@
 // Mesh files: assimp reads back what we wrote (counts, normals, winding), atomically written.
 #include "TestHelpers.h"
 
+#include <Files.h>
+
 #include <surfacing/Errors.h>
 #include <surfacing/MarchingCubes.h>
 #include <surfacing/MeshIO.h>
@@ -12,7 +14,7 @@
 
 using namespace sph::surfacing;
 using sph::surfacing::test::emptyFog;
-using sph::surfacing::test::scratchDir;
+using sph::test::scratchDir;
 
 namespace {
 

@@ -6,6 +6,8 @@
 // through sph_surface.
 #include "TestHelpers.h"
 
+#include <Files.h>
+
 #include <surfacing/Errors.h>
 #include <surfacing/OpenVdbChunkGuard.h>
 #include <surfacing/VdbIO.h>
@@ -37,7 +39,7 @@
 #endif
 
 using namespace sph::surfacing;
-using sph::surfacing::test::scratchDir;
+using sph::test::scratchDir;
 namespace fs = std::filesystem;
 namespace io = openvdb::io;
 

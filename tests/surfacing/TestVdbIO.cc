@@ -1,6 +1,8 @@
 // Reading frame files: every way of failing is a FrameReadError naming the file.
 #include "TestHelpers.h"
 
+#include <Files.h>
+
 #include <surfacing/Errors.h>
 #include <surfacing/VdbIO.h>
 
@@ -8,7 +10,7 @@
 
 using namespace sph::surfacing;
 using sph::surfacing::test::emptyFog;
-using sph::surfacing::test::scratchDir;
+using sph::test::scratchDir;
 
 namespace {
 
