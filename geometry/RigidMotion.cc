@@ -165,12 +165,17 @@ void RigidMotion::rates(double t, Eigen::Vector3d& linear, Eigen::Vector3d& angu
     }
 }
 
-Vec3 RigidMotion::velocityAt(const Vec3& x, double t) const {
-    Eigen::Vector3d linear, angular;
-    rates(t, linear, angular);
+RigidMotion::Kinematics RigidMotion::kinematics(double t) const {
+    Kinematics k;
+    rates(t, k.linear, k.angular);
     // The pivot's image moves with the offset; the body turns about it.
-    const Eigen::Vector3d centre = (mPivot + pose(t).offset).cast<double>();
-    return (linear + angular.cross(x.cast<double>() - centre)).cast<float>();
+    k.centre = (mPivot + pose(t).offset).cast<double>();
+    k.linearAcceleration = linearAcceleration(t);
+    return k;
+}
+
+Vec3 RigidMotion::velocityAt(const Vec3& x, double t) const {
+    return kinematics(t).velocity(x);
 }
 
 Eigen::Vector3d RigidMotion::linearAcceleration(double t) const {
@@ -200,10 +205,7 @@ Eigen::Vector3d RigidMotion::linearAcceleration(double t) const {
 }
 
 Vec3 RigidMotion::accelerationAt(const Vec3& x, double t) const {
-    Eigen::Vector3d linear, angular;
-    rates(t, linear, angular);
-    const Eigen::Vector3d r = x.cast<double>() - (mPivot + pose(t).offset).cast<double>();
-    return (linearAcceleration(t) + angular.cross(angular.cross(r))).cast<float>();
+    return kinematics(t).acceleration(x);
 }
 
 } // namespace sph::geometry

@@ -32,6 +32,22 @@ struct Pose {
 
 class RigidMotion {
 public:
+    /// The rates of the motion at one time, for the velocity and acceleration of many points.
+    struct Kinematics {
+        Eigen::Vector3d linear = Eigen::Vector3d::Zero();   ///< velocity of the pivot's image
+        Eigen::Vector3d angular = Eigen::Vector3d::Zero();  ///< rad/s, world axes
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();   ///< the pivot's image
+        Eigen::Vector3d linearAcceleration = Eigen::Vector3d::Zero();
+        /// As RigidMotion::velocityAt() and accelerationAt() at that time.
+        Vec3 velocity(const Vec3& x) const {
+            return (linear + angular.cross(x.cast<double>() - centre)).cast<float>();
+        }
+        Vec3 acceleration(const Vec3& x) const {
+            const Eigen::Vector3d r = x.cast<double>() - centre;
+            return (linearAcceleration + angular.cross(angular.cross(r))).cast<float>();
+        }
+    };
+
     enum class Kind { Still, Keyframes, Rotation, Oscillation };
     enum class Interpolation {
         Linear, ///< offsets along straight lines, rotations by slerp, at constant speed a segment
@@ -66,6 +82,8 @@ public:
     /// segment only (a linear path's corners at the keys are velocity jumps, not accelerations;
     /// slerp turns at a constant rate within a segment).
     Vec3 accelerationAt(const Vec3& x, double t) const;
+    /// The rates at time @a t (velocityAt() and accelerationAt() of many points at once).
+    Kinematics kinematics(double t) const;
 
 private:
     /// Linear velocity of the pivot's image and angular velocity (rad/s, world axes) at t.

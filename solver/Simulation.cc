@@ -139,10 +139,18 @@ void Simulation::placeBoundary(double t) {
     // From the sampler's order every time, so the boundary's order (and every sum over it)
     // depends on the time alone, not on the history: a restored run places it the same way.
     std::vector<geometry::Pose> poses;
-    for (const geometry::RigidMotion& m : mMotions)
+    std::vector<geometry::RigidMotion::Kinematics> rates;
+    for (const geometry::RigidMotion& m : mMotions) {
         poses.push_back(m.pose(t));
+        rates.push_back(m.kinematics(t));
+    }
     const std::size_t n = mBoundaryBody.size();
-    std::vector<Vec3> x(n), v(n), a(n);
+    std::vector<Vec3>& x = mPlaced.x;
+    std::vector<Vec3>& v = mPlaced.v;
+    std::vector<Vec3>& a = mPlaced.a;
+    x.resize(n);
+    v.resize(n);
+    a.resize(n);
     forEachParticle(n, [&](std::size_t k) {
         const int o = mBoundaryObstacle[k];
         if (o < 0 || !mMotions[o].moves()) {
@@ -151,10 +159,10 @@ void Simulation::placeBoundary(double t) {
             return;
         }
         x[k] = poses[o].apply(mBoundaryBody[k]);
-        v[k] = mMotions[o].velocityAt(x[k], t);
-        a[k] = mMotions[o].accelerationAt(x[k], t);
+        v[k] = rates[o].velocity(x[k]);
+        a[k] = rates[o].acceleration(x[k]);
     });
-    std::vector<std::uint32_t> order;
+    std::vector<std::uint32_t>& order = mPlaced.order;
     mBoundaryGrid.sort(x, order);
     mBoundary.x.resize(n);
     mBoundary.v.resize(n);

@@ -117,6 +117,11 @@ private:
     std::vector<int> mBoundaryObstacle;
     std::vector<float> mBoundaryPsi;
     double mBoundaryTime = -1.0; ///< the time the boundary was last placed at
+    /// placeBoundary()'s buffers, kept to spare the allocations (and page faults) each step.
+    struct {
+        std::vector<Vec3> x, v, a;
+        std::vector<std::uint32_t> order;
+    } mPlaced;
     std::vector<std::uint32_t> mOrder;
     std::vector<float> mPressureTerm; ///< p_i / rho_i^2
     double mTime = 0.0;
