@@ -10,6 +10,7 @@ add_library(sph_renderer
     Camera.cc
     Image.cc
     Mesh.cc
+    Obstacles.cc
     Offscreen.cc
     Options.cc
     Renderer.cc

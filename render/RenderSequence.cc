@@ -1,14 +1,17 @@
 #include "RenderSequence.h"
 
 #include "Errors.h"
+#include "Obstacles.h"
 #include "Offscreen.h"
 #include "Sequence.h"
 #include "VideoWriter.h"
 
 #include <tbb/parallel_for.h>
 
+#include <exception>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <memory>
 
 namespace fs = std::filesystem;
@@ -69,23 +72,56 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
         throw RenderError("picture size " + std::to_string(options.width) + "x" +
                           std::to_string(options.height) + " is not positive");
     }
+    // Each frame's obstacle mesh, every one found before anything is loaded or written.
+    const ObstacleFiles obstacleFiles = ObstacleFiles::resolve(options.obstacles);
+    std::vector<std::string> obstaclePaths; // one a frame, none without obstacles
+    std::vector<std::string> distinctObstacles;
+    std::map<std::string, size_t> obstacleIndex;
+    if (!obstacleFiles.empty()) {
+        for (const FrameFile& frame : frames) {
+            obstaclePaths.push_back(obstacleFiles.pathFor(frame));
+            if (obstacleIndex.emplace(obstaclePaths.back(), distinctObstacles.size()).second)
+                distinctObstacles.push_back(obstaclePaths.back());
+        }
+    }
 
-    // Pass 1: bounds of the whole sequence, for one camera and one floor for every frame.
-    std::vector<Bounds> bounds(frames.size());
+    // Pass 1: bounds of the whole sequence, obstacles included, for one camera and one floor
+    // for every frame. A fluid mesh that does not load is skipped, an obstacle mesh is fatal.
+    std::vector<Bounds> bounds(frames.size()), obstacleBounds(distinctObstacles.size());
     std::vector<std::string> errors(frames.size());
-    tbb::parallel_for(size_t(0), frames.size(), [&](size_t i) {
-        Loaded loaded = tryLoad(frames[i].path);
-        if (loaded.mesh) {
-            bounds[i] = loaded.mesh->bounds;
-        } else {
-            errors[i] = loaded.error;
+    std::vector<std::exception_ptr> obstacleErrors(distinctObstacles.size());
+    std::unique_ptr<Mesh> stillObstacles; // the one obstacle mesh of every frame, kept
+    tbb::parallel_for(size_t(0), frames.size() + distinctObstacles.size(), [&](size_t i) {
+        if (i < frames.size()) {
+            Loaded loaded = tryLoad(frames[i].path);
+            if (loaded.mesh) {
+                bounds[i] = loaded.mesh->bounds;
+            } else {
+                errors[i] = loaded.error;
+            }
+            return;
+        }
+        const size_t o = i - frames.size();
+        try {
+            auto mesh = std::make_unique<Mesh>(loadObstacleMesh(distinctObstacles[o]));
+            obstacleBounds[o] = mesh->bounds;
+            if (distinctObstacles.size() == 1)
+                stillObstacles = std::move(mesh);
+        } catch (const RenderError&) {
+            obstacleErrors[o] = std::current_exception();
         }
     });
+    for (const std::exception_ptr& error : obstacleErrors) {
+        if (error)
+            std::rethrow_exception(error);
+    }
     SequenceRenderResult result;
     std::vector<size_t> good;
     for (size_t i = 0; i < frames.size(); ++i) {
         if (errors[i].empty()) {
             result.bounds.add(bounds[i]);
+            if (!obstaclePaths.empty())
+                result.bounds.add(obstacleBounds[obstacleIndex.at(obstaclePaths[i])]);
             good.push_back(i);
         } else {
             result.skipped.push_back(errors[i]);
@@ -109,6 +145,8 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     Framebuffer target(options.width, options.height, options.samples);
     Renderer renderer;
     renderer.setFloor(result.bounds);
+    if (stillObstacles)
+        renderer.setObstacles(*stillObstacles);
     result.camera =
         sequenceCamera(result.bounds, float(options.width) / float(options.height), options.camera);
     std::unique_ptr<VideoWriter> video;
@@ -117,20 +155,36 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
                                               options.fps);
     }
 
-    // Pass 2: load the next mesh while this one is drawn and written.
-    std::future<Loaded> next = std::async(std::launch::async, tryLoad, frames[good[0]].path);
+    // Pass 2: load the next mesh (and its obstacles, when they change from frame to frame)
+    // while this one is drawn and written.
+    struct FrameMeshes {
+        Loaded fluid;
+        std::unique_ptr<Mesh> obstacles; // null: the ones uploaded already
+    };
+    const auto load = [&](size_t k) {
+        FrameMeshes meshes;
+        meshes.fluid = tryLoad(frames[good[k]].path);
+        if (!obstaclePaths.empty() && !stillObstacles &&
+            (k == 0 || obstaclePaths[good[k]] != obstaclePaths[good[k - 1]])) {
+            meshes.obstacles = std::make_unique<Mesh>(loadObstacleMesh(obstaclePaths[good[k]]));
+        }
+        return meshes;
+    };
+    std::future<FrameMeshes> next = std::async(std::launch::async, load, size_t(0));
     for (size_t k = 0; k < good.size(); ++k) {
-        Loaded loaded = next.get();
+        FrameMeshes loaded = next.get(); // an obstacle mesh that no longer loads throws here
         if (k + 1 < good.size()) {
-            next = std::async(std::launch::async, tryLoad, frames[good[k + 1]].path);
+            next = std::async(std::launch::async, load, k + 1);
         }
         const FrameFile& frame = frames[good[k]];
-        if (!loaded.mesh) {
-            result.skipped.push_back(loaded.error);
-            say("skipping " + loaded.error);
+        if (loaded.obstacles)
+            renderer.setObstacles(*loaded.obstacles);
+        if (!loaded.fluid.mesh) {
+            result.skipped.push_back(loaded.fluid.error);
+            say("skipping " + loaded.fluid.error);
             continue;
         }
-        renderer.setMesh(*loaded.mesh);
+        renderer.setMesh(*loaded.fluid.mesh);
         target.bind();
         renderer.draw(result.camera, options.width, options.height, options.look);
         const Image image = target.read();
@@ -138,6 +192,8 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
         if (video)
             video->addFrame(image);
         ++result.rendered;
+        if (!obstaclePaths.empty())
+            result.obstacleFiles.push_back(obstaclePaths[good[k]]);
     }
     if (video)
         video->finish();

@@ -33,6 +33,9 @@ Camera sequenceCamera(const Bounds& bounds, float aspect, const CameraOptions& o
 struct SequenceRenderOptions {
     std::string inputFolder;  ///< folder of meshes, one a frame
     std::string outputFolder; ///< created if missing; gets <mesh stem>.png per mesh
+    /// --obstacles: one mesh for every frame, a folder or a list of numbered obstacle meshes
+    /// (ObstacleFiles::resolve()); empty: no obstacles.
+    std::vector<std::string> obstacles;
     int width = 1280;
     int height = 720;
     int samples = 4; ///< multisampling
@@ -46,16 +49,21 @@ struct SequenceRenderOptions {
 struct SequenceRenderResult {
     int rendered = 0;                 ///< PNGs written
     std::vector<std::string> skipped; ///< one message per mesh that could not be loaded
-    Bounds bounds;                    ///< of every mesh that loaded
+    Bounds bounds;                    ///< of every mesh that loaded, obstacles included
     Camera camera;                    ///< the camera used for every frame
     std::string glDescription;        ///< GL renderer and version
+    /// The obstacle mesh drawn in each picture, in the order rendered (empty without obstacles).
+    std::vector<std::string> obstacleFiles;
 };
 
 /// Renders every mesh of options.inputFolder with one fixed camera into options.outputFolder
 /// (PNGs written atomically), and pipes the frames to ffmpeg when a video is asked for.
-/// Meshes that cannot be loaded are reported through @a log and skipped.
-/// @throw SequenceError for a bad input folder or when no mesh loads; ImageError, GlError,
-///        VideoError for failures writing the results.
+/// Meshes that cannot be loaded are reported through @a log and skipped. With obstacles, each
+/// frame's obstacle mesh is drawn with it, and the camera and floor are framed on both.
+/// @throw SequenceError for a bad input folder or obstacles path, or when no mesh loads;
+///        MeshError naming an obstacle mesh that is missing or cannot be loaded (before
+///        anything is written); ImageError, GlError, VideoError for failures writing the
+///        results.
 SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
                                     const std::function<void(const std::string&)>& log = {});
 

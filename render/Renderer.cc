@@ -73,7 +73,8 @@ Eigen::Vector3f defaultLightDirection(const Camera& camera) {
 
 Renderer::Renderer()
     : mProgram(std::make_unique<ShaderProgram>(kSurfaceVertexShader, kSurfaceFragmentShader)),
-      mMesh(std::make_unique<Buffers>()), mFloor(std::make_unique<Buffers>()) {
+      mMesh(std::make_unique<Buffers>()), mObstacles(std::make_unique<Buffers>()),
+      mFloor(std::make_unique<Buffers>()) {
     checkGl("creating the renderer");
 }
 
@@ -82,6 +83,11 @@ Renderer::~Renderer() = default;
 void Renderer::setMesh(const Mesh& mesh) {
     mMesh->upload(mesh.positions, mesh.normals, mesh.indices);
     checkGl("uploading a mesh");
+}
+
+void Renderer::setObstacles(const Mesh& obstacles) {
+    mObstacles->upload(obstacles.positions, obstacles.normals, obstacles.indices);
+    checkGl("uploading the obstacles");
 }
 
 void Renderer::setFloor(const Bounds& sceneBounds) {
@@ -149,11 +155,16 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
         drawBuffers(*mFloor);
     }
 
-    glUniform3fv(mProgram->uniform("uColor"), 1, settings.color.data());
-    glUniform1f(mProgram->uniform("uAlpha"), settings.alpha);
     glUniform1i(mProgram->uniform("uChecker"), 0);
     if (settings.wireframe)
         glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    // Obstacles first, opaque, so that see-through water blends over them.
+    glUniform3fv(mProgram->uniform("uColor"), 1, settings.obstacleColor.data());
+    glUniform1f(mProgram->uniform("uAlpha"), 1.0f);
+    drawBuffers(*mObstacles);
+
+    glUniform3fv(mProgram->uniform("uColor"), 1, settings.color.data());
+    glUniform1f(mProgram->uniform("uAlpha"), settings.alpha);
     if (settings.alpha < 1.0f) {
         // Without sorting: far faces first, then near ones, both blended over what is behind.
         glEnable(GL_BLEND);

@@ -18,6 +18,8 @@ namespace render {
 struct RenderSettings {
     Eigen::Vector3f color = Eigen::Vector3f(0.20f, 0.45f, 0.85f); ///< object colour (water)
     float alpha = 1.0f;                                           ///< 1 opaque, < 1 blended
+    /// Colour of the obstacles (Renderer::setObstacles()), always opaque: a neutral grey.
+    Eigen::Vector3f obstacleColor = Eigen::Vector3f::Constant(0.5f);
     Eigen::Vector3f lightColor = Eigen::Vector3f::Ones();
     /// Direction towards the light in world space; unset: above and to the left of the camera.
     std::optional<Eigen::Vector3f> lightDirection;
@@ -31,7 +33,7 @@ struct RenderSettings {
 /// up, a little to the left of and behind the camera, so that what the camera sees is lit.
 Eigen::Vector3f defaultLightDirection(const Camera& camera);
 
-/// GPU state for drawing meshes: the shader program, the mesh and floor buffers.
+/// GPU state for drawing meshes: the shader program, the mesh, obstacle and floor buffers.
 /// Needs a current OpenGL 3.3 core context for its whole life.
 class Renderer {
 public:
@@ -43,9 +45,13 @@ public:
 
     /// Uploads @a mesh, replacing the previous one (an empty mesh draws nothing).
     void setMesh(const Mesh& mesh);
+    /// Uploads the obstacles' mesh, drawn opaque in RenderSettings::obstacleColor with the same
+    /// shader, replacing the previous one (an empty mesh, the default, draws none).
+    void setObstacles(const Mesh& obstacles);
     /// Places the floor just under @a sceneBounds, reaching well beyond them in x and z.
     void setFloor(const Bounds& sceneBounds);
-    /// Clears the bound framebuffer and draws floor and mesh into a width x height viewport.
+    /// Clears the bound framebuffer and draws floor, obstacles and mesh into a width x height
+    /// viewport.
     /// @throw GlError if OpenGL reports an error.
     void draw(const Camera& camera, int width, int height, const RenderSettings& settings);
 
@@ -55,6 +61,7 @@ private:
 
     std::unique_ptr<ShaderProgram> mProgram;
     std::unique_ptr<Buffers> mMesh;
+    std::unique_ptr<Buffers> mObstacles;
     std::unique_ptr<Buffers> mFloor;
     float mFloorCell = 0.1f;
     bool mHasFloor = false;

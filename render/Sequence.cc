@@ -1,6 +1,7 @@
 #include "Sequence.h"
 
 #include "Errors.h"
+#include "Obstacles.h"
 
 #include <algorithm>
 #include <cctype>
@@ -80,9 +81,19 @@ std::vector<FrameFile> listSequence(const std::string& folder) {
         throw SequenceError(folder, "no such folder");
     if (!fs::is_directory(status))
         throw SequenceError(folder, "not a folder");
-    std::vector<FrameFile> frames = listFilesIn(folder, isMeshFile);
-    if (frames.empty())
-        throw SequenceError(folder, "no meshes (.ply, .obj, .stl, .off) in the folder");
+    // sph_sim's obstacle meshes sit beside its frames: they are drawn with --obstacles, not
+    // played as frames of fluid.
+    std::vector<FrameFile> frames = listFilesIn(folder, [](const std::string& name) {
+        return isMeshFile(name) && !isObstacleMeshName(name);
+    });
+    if (frames.empty()) {
+        const bool obstacles = !listFilesIn(folder, isObstacleMeshName).empty();
+        throw SequenceError(folder,
+                            std::string("no meshes (.ply, .obj, .stl, .off) in the folder") +
+                                (obstacles ? " but obstacle meshes (<stem>_obstacles*.ply: "
+                                             "give them with --obstacles)"
+                                           : ""));
+    }
     return frames;
 }
 

@@ -36,7 +36,8 @@ std::vector<FrameFile> listFilesIn(const std::string& folder,
                                    const std::function<bool(const std::string&)>& accept);
 
 /// Lists the mesh files of @a folder, sorted by frame number, then by name. Files without a
-/// number come first. Other files and sub-folders are ignored.
+/// number come first. Other files, sub-folders and obstacle meshes (isObstacleMeshName(),
+/// Obstacles.h: `<stem>_obstacles.ply`, `<stem>_obstacles_0001.ply` ...) are ignored.
 /// @throw SequenceError if @a folder does not exist, is not a folder, cannot be read or holds
 ///        no mesh file.
 std::vector<FrameFile> listSequence(const std::string& folder);

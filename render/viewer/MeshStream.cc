@@ -12,7 +12,8 @@ MeshStream::MeshStream(std::vector<FrameFile> frames, size_t lookahead,
                        std::function<Mesh(const std::string&)> load)
     : mFrames(std::move(frames)),
       mLookahead(lookahead == 0 ? mFrames.size() : std::min(lookahead, mFrames.size())),
-      mLog(std::move(log)), mLoad(load ? std::move(load) : loadMesh), mBroken(mFrames.size(), false), mEverTried(mFrames.size(), false) {
+      mLog(std::move(log)), mLoad(load ? std::move(load) : loadMesh),
+      mBroken(mFrames.size(), false), mErrors(mFrames.size()), mEverTried(mFrames.size(), false) {
     mThread = std::thread([this] { run(); });
 }
 
@@ -84,6 +85,11 @@ size_t MeshStream::brokenCount() const {
     return count;
 }
 
+std::string MeshStream::error(size_t index) const {
+    std::lock_guard<std::mutex> lock(mMutex);
+    return index < mErrors.size() ? mErrors[index] : std::string();
+}
+
 void MeshStream::run() {
     std::unique_lock<std::mutex> lock(mMutex);
     while (!mStop) {
@@ -122,6 +128,7 @@ void MeshStream::run() {
                 mLoaded[todo] = std::move(mesh);
         } else {
             mBroken[todo] = true;
+            mErrors[todo] = error;
             if (mLog) {
                 lock.unlock();
                 mLog("skipping " + error);

@@ -52,6 +52,8 @@ public:
     Bounds bounds() const;
     /// Frames that failed to load so far.
     size_t brokenCount() const;
+    /// Why frame @a index is Broken (what the loader threw, "file: problem"); empty otherwise.
+    std::string error(size_t index) const;
 
 private:
     bool inWindow(size_t index) const;
@@ -66,7 +68,8 @@ private:
     mutable std::condition_variable mChanged;
     std::map<size_t, std::shared_ptr<const Mesh>> mLoaded;
     std::vector<bool> mBroken;
-    size_t mTried = 0; // frames tried at least once (for waitAll)
+    std::vector<std::string> mErrors; // of the broken frames
+    size_t mTried = 0;                // frames tried at least once (for waitAll)
     std::vector<bool> mEverTried;
     size_t mPosition = 0;
     Bounds mBounds;

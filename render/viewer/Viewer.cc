@@ -4,6 +4,7 @@
 
 #include "render/Errors.h"
 #include "render/Image.h"
+#include "render/Obstacles.h"
 #include "render/Offscreen.h"
 #include "render/Sequence.h"
 
@@ -14,7 +15,10 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <mutex>
 
 namespace sph {
@@ -157,10 +161,49 @@ ViewerResult runViewer(const ViewerOptions& options) {
     };
     if (!note.empty())
         log(note);
+    std::error_code ec;
+    if (options.obstacles.empty() && options.inputs.size() == 1 &&
+        std::filesystem::is_directory(options.inputs[0], ec) &&
+        !listFilesIn(options.inputs[0], isObstacleMeshName).empty()) {
+        log(options.inputs[0] + ": holds obstacle meshes too; --obstacles " + options.inputs[0] +
+            " draws them");
+    }
+    // Each frame's obstacle mesh, all found before a window opens: one for every frame is
+    // loaded now, changing ones stream beside the frames.
+    const ObstacleFiles obstacleFiles = ObstacleFiles::resolve(options.obstacles);
+    std::vector<FrameFile> obstacleFrames;
+    bool stillObstacles = true;
+    for (size_t i = 0; !obstacleFiles.empty() && i < frameCount; ++i) {
+        obstacleFrames.push_back(frameFileOf(obstacleFiles.pathFor(frames[i])));
+        stillObstacles = stillObstacles && obstacleFrames.back().path == obstacleFrames[0].path;
+    }
+    Mesh still;
+    if (!obstacleFrames.empty() && stillObstacles)
+        still = loadObstacleMesh(obstacleFrames[0].path);
+    const size_t lookahead = options.preload ? 0 : options.lookahead;
+    std::unique_ptr<MeshStream> obstacles;
+    if (!obstacleFrames.empty() && !stillObstacles)
+        obstacles = std::make_unique<MeshStream>(std::move(obstacleFrames), lookahead,
+                                                 std::function<void(const std::string&)>(),
+                                                 loadObstacleMesh);
+    // An obstacle mesh that does not load stops the player (a broken fluid frame is skipped).
+    const auto obstacleFailed = [&obstacles](size_t index) {
+        throw RenderError(obstacles->error(index));
+    };
+
     const VdbMeshing vdb = options.vdb;
-    MeshStream stream(std::move(frames), options.preload ? 0 : options.lookahead, log,
+    MeshStream stream(std::move(frames), lookahead, log,
                       [vdb](const std::string& path) { return loadFrame(path, vdb); });
     if (options.preload) {
+        if (obstacles) {
+            obstacles->waitAll();
+            for (size_t i = 0; i < frameCount; ++i) {
+                MeshStream::State state;
+                obstacles->get(i, state);
+                if (state == MeshStream::State::Broken)
+                    obstacleFailed(i);
+            }
+        }
         stream.waitAll();
         if (stream.brokenCount() == frameCount)
             throw SequenceError(where, noneLoaded);
@@ -193,6 +236,7 @@ ViewerResult runViewer(const ViewerOptions& options) {
     glfwSetFramebufferSizeCallback(window, onResize);
 
     Renderer renderer;
+    renderer.setObstacles(still);
     if (options.samples > 1)
         glEnable(GL_MULTISAMPLE);
     Bounds floorBounds;
@@ -206,7 +250,12 @@ ViewerResult runViewer(const ViewerOptions& options) {
     bool started = false;
     std::deque<Clock::time_point> advances; // for the measured rate in the title
     Image lastPicture;
-    stream.seek(current);
+    const auto seek = [&](size_t index) {
+        stream.seek(index);
+        if (obstacles)
+            obstacles->seek(index);
+    };
+    seek(current);
 
     const auto advance = [&](long by) {
         // Next frame in the given direction; broken ones are passed over.
@@ -217,7 +266,7 @@ ViewerResult runViewer(const ViewerOptions& options) {
             if (state != MeshStream::State::Broken)
                 break;
         }
-        stream.seek(current);
+        seek(current);
         ++wanted;
     };
 
@@ -231,9 +280,21 @@ ViewerResult runViewer(const ViewerOptions& options) {
             advance(p.step < 0 ? -1 : 1);
             continue;
         }
+        std::shared_ptr<const Mesh> obstacleMesh;
+        if (obstacles && mesh) {
+            MeshStream::State obstacleState;
+            obstacleMesh = obstacles->get(current, obstacleState);
+            if (obstacleState == MeshStream::State::Broken)
+                obstacleFailed(current);
+            if (!obstacleMesh)
+                mesh = nullptr; // shown when both are there
+        }
         if (mesh && displayed != wanted) {
-            if (shownIndex != current)
+            if (shownIndex != current) {
                 renderer.setMesh(*mesh);
+                if (obstacleMesh)
+                    renderer.setObstacles(*obstacleMesh);
+            }
             shownIndex = current;
             displayed = wanted;
             ++shown;
@@ -250,7 +311,10 @@ ViewerResult runViewer(const ViewerOptions& options) {
         }
 
         // The camera follows the bounds seen so far until the user moves it.
-        const Bounds seen = stream.bounds();
+        Bounds seen = stream.bounds();
+        seen.add(still.bounds);
+        if (obstacles && !seen.empty())
+            seen.add(obstacles->bounds());
         if (!seen.empty() && (seen.min != floorBounds.min || seen.max != floorBounds.max)) {
             floorBounds = seen;
             renderer.setFloor(floorBounds);
@@ -305,9 +369,8 @@ ViewerResult runViewer(const ViewerOptions& options) {
         }
         if (displayed != wanted || !started) {
             glfwPollEvents();
-            if (stream.get(current, state) == nullptr && state == MeshStream::State::Pending) {
+            if (!mesh) // waiting for the loader (the frame or its obstacles)
                 std::this_thread::sleep_for(std::chrono::milliseconds(2));
-            }
         } else if (p.paused) {
             glfwWaitEventsTimeout(0.25);
         } else {

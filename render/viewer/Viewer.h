@@ -18,6 +18,9 @@ struct ViewerOptions {
     /// One folder of meshes or VDB frames, or mesh and VDB files (listFrames()).
     std::vector<std::string> inputs;
     VdbMeshing vdb;       ///< how VDB frames are meshed
+    /// --obstacles: one mesh for every frame, or a folder or list of numbered obstacle meshes
+    /// matched to the frames by number (ObstacleFiles::resolve()); empty: none.
+    std::vector<std::string> obstacles;
     bool preload = false; ///< load every mesh before playing (otherwise stream)
     double fps = 30.0;    ///< playback rate, sequence frames per second
     int width = 1280;     ///< window size in screen coordinates
@@ -34,9 +37,12 @@ struct ViewerOptions {
 extern const char* const kViewerControls;
 
 /// Opens the window and plays until it is closed or an exit-after limit is reached.
-/// Broken meshes and VDB frames are reported on stderr and skipped.
-/// @throw SequenceError for a bad folder or file list, or when no frame loads; GlError when no window or
-///        OpenGL 3.3 core context can be made; ImageError if the screenshot cannot be written.
+/// Broken meshes and VDB frames are reported on stderr and skipped; obstacle meshes are drawn
+/// with their frames, and one that is missing or cannot be loaded is an error.
+/// @throw SequenceError for a bad folder or file list, or when no frame loads; MeshError or
+///        RenderError naming an obstacle mesh that is missing or does not load; GlError when
+///        no window or OpenGL 3.3 core context can be made; ImageError if the screenshot cannot
+///        be written.
 /// What a run of the viewer did.
 struct ViewerResult {
     long shown = 0;    ///< frames shown

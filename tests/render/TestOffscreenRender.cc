@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -35,6 +36,15 @@ protected:
         target.bind();
         sRenderer->draw(camera, width, height, look);
         return target.read();
+    }
+
+    /// render() with @a obstacles drawn beside @a mesh (the renderer has none afterwards).
+    static Image renderWithObstacles(const Mesh& mesh, const Mesh& obstacles, const Camera& camera,
+                                     const RenderSettings& look, int width, int height) {
+        sRenderer->setObstacles(obstacles);
+        const Image image = render(mesh, camera, look, width, height);
+        sRenderer->setObstacles(Mesh());
+        return image;
     }
 
     /// A black background, no floor, white light, grey object: values easy to predict.
@@ -226,4 +236,159 @@ TEST_F(OffscreenRender, MultisamplingSoftensEdgesOnly) {
     // Somewhere on the rim a pixel is partly covered: neither background nor surface alone.
     const uint8_t black[3] = {0, 0, 0};
     EXPECT_NE(countDifferent(sharp, black), countDifferent(smooth, black));
+}
+
+namespace {
+
+/// A pixel of a lit surface of colour (4, 2, 1) x k under white light: R = 2 G = 4 B, to the
+/// rounding of 8 bits (ambient light alone gives R = 15 to the colour (0.6, 0.3, 0.15)).
+bool hasObstacleHue(const uint8_t* p) {
+    return p[0] >= 10 && std::abs(2.0 * p[1] - p[0]) <= 2.0 && std::abs(4.0 * p[2] - p[0]) <= 4.0;
+}
+
+/// The thesis's Phong factor (0.1 + max(n.l, 0) + 0.5 (v.r)^32, white light) of the point of
+/// the sphere (@a centre, @a r) seen through the middle of pixel (@a x, @a y) of a square
+/// picture of @a size pixels, lit from @a light.
+double phongOnSphere(const Camera& camera, int size, int x, int y, const Eigen::Vector3f& centre,
+                     float r, const Eigen::Vector3f& light) {
+    const Eigen::Matrix4f view = camera.view();
+    const Eigen::Vector3d s = view.block<1, 3>(0, 0).transpose().cast<double>();
+    const Eigen::Vector3d u = view.block<1, 3>(1, 0).transpose().cast<double>();
+    const Eigen::Vector3d f = -view.block<1, 3>(2, 0).transpose().cast<double>();
+    const double t = std::tan(camera.fovY * 3.14159265358979 / 360.0);
+    const double nx = (x + 0.5) / size * 2.0 - 1.0, ny = 1.0 - (y + 0.5) / size * 2.0;
+    const Eigen::Vector3d dir = (f + nx * t * s + ny * t * u).normalized();
+    const Eigen::Vector3d eye = camera.eye().cast<double>(), o = eye - centre.cast<double>();
+    const double b = o.dot(dir), c = o.squaredNorm() - double(r) * r;
+    const Eigen::Vector3d hit = eye + (-b - std::sqrt(b * b - c)) * dir;
+    const Eigen::Vector3d n = (hit - centre.cast<double>()).normalized();
+    const Eigen::Vector3d l = light.cast<double>().normalized(), v = -dir;
+    const double diffuse = std::max(n.dot(l), 0.0);
+    const Eigen::Vector3d reflected = -l + 2.0 * n.dot(l) * n;
+    const double specular =
+        diffuse > 0.0 ? 0.5 * std::pow(std::max(v.dot(reflected), 0.0), 32.0) : 0.0;
+    return 0.1 + diffuse + specular;
+}
+
+} // namespace
+
+TEST_F(OffscreenRender, ObstaclesAreDrawnInTheirOwnColourWhereTheCameraProjectsThem) {
+    // Water: a box on the left; the obstacle: a sphere on the right, both in front of the eye.
+    const Mesh water =
+        test::makeBox(Eigen::Vector3f(-1.6f, -0.5f, -0.5f), Eigen::Vector3f(-0.6f, 0.5f, 0.5f));
+    const Eigen::Vector3f centre(1.0f, 0.0f, 0.0f);
+    const float r = 0.5f;
+    const Mesh sphere = test::makeSphere(centre, r, 192, 96);
+    Camera camera;
+    camera.azimuth = 0.0f;
+    camera.elevation = 0.0f;
+    camera.distance = 6.0f;
+    camera.sceneRadius = 2.0f;
+    RenderSettings look = plainLook();
+    look.color = Eigen::Vector3f(0.2f, 0.45f, 0.85f);
+    look.obstacleColor = Eigen::Vector3f(0.6f, 0.3f, 0.15f); // lit at most 1.6x: never clamped
+    look.lightDirection = Eigen::Vector3f(0, 0, 1);
+    const int size = 400;
+    const Image image = renderWithObstacles(water, sphere, camera, look, size, size);
+
+    // Where the sphere projects. Seen at angle alpha off the optical axis, a sphere of angular
+    // radius beta (sin beta = r / d, d from the eye to its centre) has for outline an ellipse
+    // centred at f sin(alpha) cos(alpha) / k from the picture's centre, semi-axes
+    // f sin(beta) cos(beta) / k along that direction and f sin(beta) / sqrt(k) across it, with
+    // k = cos^2(alpha) - sin^2(beta) and f the focal length in pixels. Here it is off along +x.
+    const double pi = 3.14159265358979;
+    const double f = size / 2.0 / std::tan(20.0 * pi / 180.0);
+    const Eigen::Vector3d toCentre = (centre - camera.eye()).cast<double>();
+    const double d = toCentre.norm();
+    const double cosAlpha = toCentre.z() / -d, sinAlpha = toCentre.x() / d;
+    const double sinBeta = r / d, cosBeta = std::sqrt(1.0 - sinBeta * sinBeta);
+    const double k = cosAlpha * cosAlpha - sinBeta * sinBeta;
+    const Eigen::Vector2d ellipse(size / 2.0 + f * sinAlpha * cosAlpha / k, size / 2.0);
+    const double a = f * sinBeta * cosBeta / k, b = f * sinBeta / std::sqrt(k);
+    const Eigen::Vector2f at = camera.project(centre, size, size);
+    EXPECT_NEAR(size / 2.0 + f * sinAlpha / cosAlpha, at.x(), 0.01); // tan(alpha), as projected
+    size_t obstacle = 0, inner = 0, innerObstacle = 0, outerObstacle = 0;
+    double sx = 0, sy = 0;
+    for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) {
+            const uint8_t* p = image.at(x, y);
+            const double ex = (x + 0.5 - ellipse.x()) / a, ey = (y + 0.5 - ellipse.y()) / b;
+            const double rho = std::sqrt(ex * ex + ey * ey);
+            const bool hue = hasObstacleHue(p);
+            if (hue) {
+                ++obstacle;
+                sx += x + 0.5;
+                sy += y + 0.5;
+            }
+            if (rho < 0.98) {
+                ++inner;
+                innerObstacle += hue;
+            } else if (rho > 1.02) {
+                outerObstacle += hue;
+            }
+        }
+    }
+    EXPECT_EQ(inner, innerObstacle) << "pixels inside the projected sphere without its hue";
+    EXPECT_EQ(0u, outerObstacle) << "pixels of the obstacle's hue outside the projected sphere";
+    EXPECT_NEAR(1.0, double(obstacle) / (pi * a * b), 0.005)
+        << obstacle << " pixels of the obstacle's hue, " << pi * a * b << " expected";
+    EXPECT_NEAR(ellipse.x(), sx / double(obstacle), 0.1);
+    EXPECT_NEAR(ellipse.y(), sy / double(obstacle), 0.1);
+    // Shaded by the Phong model in the obstacle's colour, as computed for the point of the
+    // sphere seen through the pixel.
+    const int px = int(at.x()), py = int(at.y());
+    const double lit = phongOnSphere(camera, size, px, py, centre, r, *look.lightDirection);
+    EXPECT_NEAR(lit * 0.6 * 255.0, image.at(px, py)[0], 2.0);
+    EXPECT_NEAR(lit * 0.3 * 255.0, image.at(px, py)[1], 2.0);
+    EXPECT_NEAR(lit * 0.15 * 255.0, image.at(px, py)[2], 2.0);
+
+    // The water keeps its colour: blue over green over red in the middle of its front face.
+    const Eigen::Vector2f waterAt = camera.project(Eigen::Vector3f(-1.1f, 0.0f, 0.5f), size, size);
+    const uint8_t* w = image.at(int(waterAt.x()), int(waterAt.y()));
+    EXPECT_GT(w[2], w[1]);
+    EXPECT_GT(w[1], w[0]);
+    EXPECT_FALSE(hasObstacleHue(w));
+
+    // The default obstacle colour is a neutral grey: every obstacle pixel has R = G = B.
+    look.obstacleColor = RenderSettings().obstacleColor;
+    const Image grey = renderWithObstacles(water, sphere, camera, look, size, size);
+    const uint8_t* g = grey.at(int(at.x()), int(at.y()));
+    EXPECT_GT(g[0], 100);
+    EXPECT_EQ(g[0], g[1]);
+    EXPECT_EQ(g[0], g[2]);
+    size_t greyPixels = 0;
+    for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) {
+            const uint8_t* p = grey.at(x, y);
+            const double ex = (x + 0.5 - ellipse.x()) / a, ey = (y + 0.5 - ellipse.y()) / b;
+            if (ex * ex + ey * ey < 0.98 * 0.98)
+                greyPixels += p[0] > 0 && p[0] == p[1] && p[0] == p[2];
+        }
+    }
+    EXPECT_EQ(inner, greyPixels);
+}
+
+TEST_F(OffscreenRender, ObstaclesAreOpaqueAndSeeThroughWaterBlendsOverThem) {
+    // Water (red, alpha 0.5) at z = 0.5 in front of an obstacle wall (blue) at z = 0; both fill
+    // the view and face the light and the eye: lit 1.6 x their colour.
+    Camera camera;
+    camera.azimuth = 0.0f;
+    camera.elevation = 0.0f;
+    camera.distance = 2.0f;
+    RenderSettings look = plainLook();
+    look.color = Eigen::Vector3f(1.0f, 0.0f, 0.0f);
+    look.obstacleColor = Eigen::Vector3f(0.0f, 0.0f, 0.5f);
+    look.lightDirection = Eigen::Vector3f(0, 0, 1);
+    look.alpha = 0.5f;
+    const Image image = renderWithObstacles(test::makeQuad(10.0f, 0.5f),
+                                            test::makeQuad(10.0f, 0.0f), camera, look, 64, 64);
+    const uint8_t* p = image.at(32, 32);
+    EXPECT_NEAR(0.5 * 255.0, p[0], 2.0); // half of the clamped red
+    EXPECT_EQ(0, p[1]);
+    EXPECT_NEAR(0.5 * 0.8 * 255.0, p[2], 2.0); // half of the obstacle's 0.8, no background
+    // Without the water the obstacle alone, opaque whatever the water's alpha.
+    const Image alone =
+        renderWithObstacles(Mesh(), test::makeQuad(10.0f, 0.0f), camera, look, 64, 64);
+    EXPECT_EQ(0, alone.at(32, 32)[0]);
+    EXPECT_NEAR(0.8 * 255.0, alone.at(32, 32)[2], 1.0);
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -147,4 +148,180 @@ TEST(RenderSequence, CameraOptionsOverrideTheFraming) {
     camera = sequenceCamera(bounds, 1.0f, options);
     EXPECT_TRUE(camera.eye().isApprox(Eigen::Vector3f(1, 1, -5), 1e-5f));
     EXPECT_TRUE(camera.target.isApprox(Eigen::Vector3f(1, 0, 1)));
+}
+
+namespace {
+
+const Eigen::Vector3f kObstacleColour(0.6f, 0.3f, 0.15f); // R = 2 G = 4 B when lit
+
+/// Where makeSequence()'s frame @a frame has its obstacle: a box moving along +x in front of
+/// the spheres, 0.3 m wide.
+Eigen::Vector3f obstacleCentre(int frame) {
+    return Eigen::Vector3f(-0.8f + 0.04f * float(frame), 0.15f, 0.5f);
+}
+
+/// sph_sim's names for the obstacles of makeSequence()'s frames 5, 7 (whose fluid mesh is
+/// broken), 10 and 15, in a folder of their own.
+std::string makeObstacles() {
+    const std::string folder = test::makeTempFolder("obstacles");
+    for (int frame : {5, 7, 10, 15}) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/dam_obstacles_%04d.ply", frame);
+        const Eigen::Vector3f c = obstacleCentre(frame), h = Eigen::Vector3f::Constant(0.15f);
+        test::writeMesh(folder + name, test::makeBox(c - h, c + h));
+    }
+    return folder;
+}
+
+/// Centroid of the pixels of the obstacle's hue, and how many there are.
+std::pair<Eigen::Vector2f, size_t> obstaclePixels(const Image& image) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    size_t n = 0;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const uint8_t* p = image.at(x, y);
+            if (p[0] >= 10 && std::abs(2.0 * p[1] - p[0]) <= 2.0 &&
+                std::abs(4.0 * p[2] - p[0]) <= 4.0) {
+                sum += Eigen::Vector2d(x + 0.5, y + 0.5);
+                ++n;
+            }
+        }
+    }
+    return {n ? Eigen::Vector2f((sum / double(n)).cast<float>()) : Eigen::Vector2f(-1, -1), n};
+}
+
+SequenceRenderOptions obstacleOptions(const std::string& input, const std::string& output,
+                                      const std::vector<std::string>& obstacles) {
+    SequenceRenderOptions options;
+    options.inputFolder = input;
+    options.outputFolder = output;
+    options.obstacles = obstacles;
+    options.width = 320;
+    options.height = 240;
+    options.samples = 0;
+    options.look.obstacleColor = kObstacleColour;
+    return options;
+}
+
+} // namespace
+
+TEST(RenderSequence, NumberedObstaclesAreMatchedToTheFramesByNumber) {
+    const std::string input = makeSequence();
+    const std::string obstacles = makeObstacles();
+    const std::string output = test::makeTempFolder("withobstacles");
+    const SequenceRenderResult result = renderSequence(obstacleOptions(input, output, {obstacles}));
+    EXPECT_EQ(3, result.rendered);
+    EXPECT_EQ((std::vector<std::string>{obstacles + "/dam_obstacles_0005.ply",
+                                        obstacles + "/dam_obstacles_0010.ply",
+                                        obstacles + "/dam_obstacles_0015.ply"}),
+              result.obstacleFiles);
+    // The camera is framed on the obstacles too: the box of frame 5 reaches further left and
+    // the boxes nearer than any sphere (frame 7, whose fluid mesh is broken, is not drawn).
+    EXPECT_NEAR(-0.75f, result.bounds.min.x(), 1e-5f);
+    EXPECT_NEAR(0.65f, result.bounds.max.z(), 1e-5f);
+    EXPECT_NEAR(-0.3f, result.bounds.min.z(), 1e-5f);
+    EXPECT_NEAR(-0.05f, result.bounds.min.y(), 1e-5f);
+    EXPECT_TRUE(result.camera.target.isApprox(result.bounds.center(), 1e-5f));
+
+    // Each picture shows its own frame's box where the camera projects it, and no other.
+    const int frames[] = {5, 10, 15};
+    for (int frame : frames) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "/dam_%04d.png", frame);
+        const auto [at, count] = obstaclePixels(readPng(output + name));
+        ASSERT_GT(count, 200u) << name;
+        for (int other : frames) {
+            const Eigen::Vector2f projected =
+                result.camera.project(obstacleCentre(other), 320, 240);
+            if (other == frame) {
+                EXPECT_LT((at - projected).norm(), 3.0f)
+                    << name << ": centroid " << at.transpose() << ", box projects to "
+                    << projected.transpose();
+            } else {
+                EXPECT_GT((at - projected).norm(), 10.0f) << name << " shows frame " << other;
+            }
+        }
+    }
+
+    // One mesh for every frame: the same box, at the same place, in every picture.
+    const std::string still = test::makeTempFolder("stillobstacle");
+    const SequenceRenderResult once =
+        renderSequence(obstacleOptions(input, still, {obstacles + "/dam_obstacles_0010.ply"}));
+    EXPECT_EQ(std::vector<std::string>(3, obstacles + "/dam_obstacles_0010.ply"),
+              once.obstacleFiles);
+    const auto first = obstaclePixels(readPng(still + "/dam_0005.png"));
+    const auto last = obstaclePixels(readPng(still + "/dam_0015.png"));
+    EXPECT_GT(first.second, 200u);
+    EXPECT_LT((first.first - once.camera.project(obstacleCentre(10), 320, 240)).norm(), 3.0f);
+    EXPECT_LT((first.first - last.first).norm(), 1.0f);
+    fs::remove_all(input);
+    fs::remove_all(obstacles);
+    fs::remove_all(output);
+    fs::remove_all(still);
+}
+
+TEST(RenderSequence, AMissingOrBrokenObstacleMeshIsAnErrorBeforeAnythingIsWritten) {
+    const std::string input = makeSequence();
+    const std::string obstacles = makeObstacles();
+    const std::string output = test::makeTempFolder("obstaclefail") + "/renders";
+    SequenceRenderOptions options = obstacleOptions(input, output, {obstacles});
+    options.videoPath = fs::path(output).parent_path().string() + "/dam.mp4";
+
+    // Frame 10 without its obstacles: the error names the file it should be.
+    fs::remove(obstacles + "/dam_obstacles_0010.ply");
+    try {
+        renderSequence(options);
+        FAIL() << "rendered frame 10 without its obstacle mesh";
+    } catch (const MeshError& e) {
+        EXPECT_EQ(obstacles + "/dam_obstacles_0010.ply: no such obstacle mesh (for frame 10, " +
+                      input + "/dam_0010.ply)",
+                  std::string(e.what()));
+    }
+    // Even frame 7, whose fluid mesh is broken, needs its own.
+    options.obstacles = {obstacles + "/dam_obstacles_0005.ply",
+                         obstacles + "/dam_obstacles_0015.ply"};
+    try {
+        renderSequence(options);
+        FAIL() << "rendered with a list of obstacles that lacks frame 7";
+    } catch (const MeshError& e) {
+        EXPECT_EQ(obstacles + "/dam_obstacles_0007.ply", e.file());
+    }
+
+    // An obstacle mesh that does not load is no skipped frame: nothing is drawn.
+    std::ofstream(obstacles + "/dam_obstacles_0010.ply") << "ply\nnot a mesh\n";
+    options.obstacles = {obstacles};
+    try {
+        renderSequence(options);
+        FAIL() << "rendered with a broken obstacle mesh";
+    } catch (const MeshError& e) {
+        EXPECT_EQ(obstacles + "/dam_obstacles_0010.ply", e.file());
+        EXPECT_EQ(0u, std::string(e.what()).find(obstacles + "/dam_obstacles_0010.ply: "))
+            << e.what();
+    }
+    // One without faces neither.
+    std::ofstream(obstacles + "/dam_obstacles_0010.ply")
+        << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+           "property float z\nelement face 0\nproperty list uchar int vertex_indices\n"
+           "end_header\n0 0 0\n";
+    try {
+        renderSequence(options);
+        FAIL() << "rendered with an obstacle mesh without faces";
+    } catch (const MeshError& e) {
+        EXPECT_EQ(obstacles + "/dam_obstacles_0010.ply: no triangles (an obstacle mesh must "
+                              "have faces)",
+                  std::string(e.what()));
+    }
+    // A path that is not there.
+    options.obstacles = {obstacles + "/none"};
+    try {
+        renderSequence(options);
+        FAIL() << "rendered with a missing --obstacles path";
+    } catch (const SequenceError& e) {
+        EXPECT_EQ(obstacles + "/none: no such obstacle mesh or folder", std::string(e.what()));
+    }
+    EXPECT_FALSE(fs::exists(output));
+    EXPECT_FALSE(fs::exists(options.videoPath));
+    fs::remove_all(input);
+    fs::remove_all(obstacles);
+    fs::remove_all(fs::path(output).parent_path());
 }

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -256,4 +257,135 @@ TEST(SphView, RejectsABadFolderAndNoDisplay) {
     EXPECT_NE(std::string::npos, badExit.out.find("--exit-after: 'soon'")) << badExit.out;
     fs::remove_all(root);
     fs::remove_all(input);
+}
+
+namespace {
+
+/// Pixels of the colour (0.6, 0.3, 0.15) lit by white light: R = 2 G = 4 B to 8-bit rounding.
+size_t obstacleHuePixels(const Image& image) {
+    size_t n = 0;
+    for (size_t i = 0; i < image.pixels.size(); i += 4) {
+        const uint8_t* p = &image.pixels[i];
+        n += p[0] >= 10 && std::abs(2.0 * p[1] - p[0]) <= 2.0 && std::abs(4.0 * p[2] - p[0]) <= 4.0;
+    }
+    return n;
+}
+
+/// sph_sim's obstacle meshes for makeSequence(@a frames): a box beside the drop, one a frame.
+std::string makeObstacles(int frames) {
+    const std::string folder = test::makeTempFolder("toolobstacles");
+    for (int k = 0; k < frames; ++k) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/drop_obstacles_%04d.ply", k + 1);
+        const Eigen::Vector3f c(0.8f, 0.2f + 0.1f * k, 0.0f), h(0.2f, 0.2f, 0.2f);
+        test::writeMesh(folder + name, test::makeBox(c - h, c + h));
+    }
+    return folder;
+}
+
+const std::string kObstacleColourArg = " --obstacle-color 0.6,0.3,0.15";
+
+} // namespace
+
+TEST(SphRender, DrawsTheObstaclesInTheirColourAndRejectsMissingOnes) {
+    const std::string input = makeSequence(3);
+    const std::string obstacles = makeObstacles(3);
+    const std::string output = input + "/renders";
+    const CommandResult r =
+        run(quote(SPH_RENDER_EXE) + " " + input + " -o " + output +
+            " --size 96x64 --samples 0 --obstacles " + obstacles + kObstacleColourArg);
+    ASSERT_EQ(0, r.exitCode) << r.out;
+    EXPECT_NE(std::string::npos, r.out.find("sph_render: obstacles drawn from " + obstacles +
+                                            "/drop_obstacles_0001.ply ... (3 meshes)\n"))
+        << r.out;
+    for (const char* name : {"drop_0001.png", "drop_0002.png", "drop_0003.png"})
+        EXPECT_GT(obstacleHuePixels(readPng(output + "/" + name)), 96u * 64u / 40u) << name;
+    // Without --obstacles, no pixel has their hue.
+    const CommandResult plain =
+        run(quote(SPH_RENDER_EXE) + " " + input + " -o " + output + " --size 96x64 --samples 0 -q");
+    ASSERT_EQ(0, plain.exitCode) << plain.out;
+    EXPECT_EQ(0u, obstacleHuePixels(readPng(output + "/drop_0001.png")));
+
+    // A missing --obstacles path, or a frame without its obstacle mesh: exit 1, nothing written.
+    const std::string fresh = input + "/fresh";
+    const CommandResult missing = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + fresh +
+                                      " --obstacles " + obstacles + "/none");
+    EXPECT_EQ(1, missing.exitCode);
+    EXPECT_EQ("sph_render: " + obstacles + "/none: no such obstacle mesh or folder\n", missing.out);
+    fs::remove(obstacles + "/drop_obstacles_0002.ply");
+    const CommandResult gap = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + fresh +
+                                  " --video " + input + "/drop.mp4 --obstacles " + obstacles);
+    EXPECT_EQ(1, gap.exitCode);
+    EXPECT_EQ("sph_render: " + obstacles +
+                  "/drop_obstacles_0002.ply: no such obstacle mesh (for "
+                  "frame 2, " +
+                  input + "/drop_0002.ply)\n",
+              gap.out);
+    const CommandResult badColour =
+        run(quote(SPH_RENDER_EXE) + " " + input + " -o " + fresh + " --obstacle-color 1,2");
+    EXPECT_EQ(1, badColour.exitCode);
+    EXPECT_NE(std::string::npos, badColour.out.find("--obstacle-color: '1,2' needs 3 numbers"))
+        << badColour.out;
+    EXPECT_FALSE(fs::exists(fresh));
+    EXPECT_FALSE(fs::exists(input + "/drop.mp4"));
+    fs::remove_all(input);
+    fs::remove_all(obstacles);
+}
+
+TEST(SphView, DrawsTheObstaclesAndRejectsMissingOnes) {
+    const std::string input = makeSequence(3);
+    const std::string obstacles = makeObstacles(3);
+    // Checked before a window opens: no display needed.
+    const CommandResult missing = run("env -u DISPLAY " + quote(SPH_VIEW_EXE) + " " + input +
+                                      " --obstacles " + obstacles + "/none --exit-after 1");
+    EXPECT_EQ(1, missing.exitCode);
+    EXPECT_EQ("sph_view: " + obstacles + "/none: no such obstacle mesh or folder\n", missing.out);
+    std::ofstream(obstacles + "/drop_obstacles_0003.ply") << "broken\n";
+    const CommandResult broken =
+        run("env -u DISPLAY " + quote(SPH_VIEW_EXE) + " " + input + " --obstacles " + obstacles +
+            "/drop_obstacles_0003.ply --exit-after 1");
+    EXPECT_EQ(1, broken.exitCode);
+    EXPECT_EQ(0u, broken.out.find("sph_view: " + obstacles + "/drop_obstacles_0003.ply: "))
+        << broken.out;
+
+    const Xvfb server;
+    ASSERT_FALSE(server.display().empty()) << "Xvfb did not start (package xvfb)";
+    // A sequence whose third obstacle mesh is broken: frames 1 and 2 play, then it stops.
+    const std::string shot = input + "/shot.png";
+    const CommandResult stops =
+        runView(server, input + " --fps 60 --exit-after 10 --size 160x120 --obstacles " +
+                            obstacles + " --screenshot " + shot);
+    EXPECT_EQ(1, stops.exitCode) << stops.out;
+    EXPECT_NE(std::string::npos,
+              stops.out.find("sph_view: " + obstacles + "/drop_obstacles_0003.ply: "))
+        << stops.out;
+    fs::remove(obstacles + "/drop_obstacles_0003.ply");
+    const CommandResult gap =
+        runView(server, input + " --preload --obstacles " + obstacles + " --exit-after 1");
+    EXPECT_EQ(1, gap.exitCode);
+    EXPECT_EQ("sph_view: " + obstacles +
+                  "/drop_obstacles_0003.ply: no such obstacle mesh (for "
+                  "frame 3, " +
+                  input + "/drop_0003.ply)\n",
+              gap.out);
+
+    // With all of them: played, and the obstacles in their colour in the picture.
+    const std::string good = makeObstacles(3);
+    const CommandResult r =
+        runView(server, input +
+                            " --fps 60 --exit-after 4 --size 160x120 --samples 0 "
+                            "--obstacles " +
+                            good + kObstacleColourArg + " --screenshot " + shot);
+    ASSERT_EQ(0, r.exitCode) << r.out;
+    EXPECT_GT(obstacleHuePixels(readPng(shot)), 160u * 120u / 40u);
+    const CommandResult still = runView(server, input +
+                                                    " --preload --exit-after 2 --size 160x120 "
+                                                    "--samples 0 --obstacles " +
+                                                    good + "/drop_obstacles_0002.ply" +
+                                                    kObstacleColourArg + " --screenshot " + shot);
+    ASSERT_EQ(0, still.exitCode) << still.out;
+    EXPECT_GT(obstacleHuePixels(readPng(shot)), 160u * 120u / 40u);
+    fs::remove_all(input);
+    fs::remove_all(obstacles);
+    fs::remove_all(good);
 }

@@ -11,6 +11,9 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <set>
+#include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
     using namespace sph::render;
@@ -19,7 +22,9 @@ int main(int argc, char** argv) {
                  "the whole sequence. Needs no display (EGL).",
                  "sph_render"};
     app.set_version_flag("--version", std::string("sph_render ") + sph::kVersion);
-    std::string input, output, size = "1280x720", camera, eye, target, video, color, background;
+    std::string input, output, size = "1280x720", camera, eye, target, video, color, background,
+                               obstacleColor;
+    std::vector<std::string> obstacles;
     double fps = 30.0;
     float alpha = 1.0f, fov = 40.0f;
     int samples = 4;
@@ -47,6 +52,13 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     app.add_option("--color", color, "R,G,B object colour in [0,1] (default 0.2,0.45,0.85)");
+    app.add_option("--obstacles", obstacles,
+                   "The obstacles sph_sim wrote beside the frames, drawn with the fluid: one mesh "
+                   "for every frame (DIR/dam_obstacles.ply), or a folder or a list of numbered "
+                   "ones (DIR/dam_obstacles_0007.ply goes with dam_0007.ply); every frame must "
+                   "have its own");
+    app.add_option("--obstacle-color", obstacleColor,
+                   "R,G,B obstacle colour in [0,1] (default 0.5,0.5,0.5), opaque");
     app.add_option("--alpha", alpha, "Opacity of the surface, 1 opaque")
         ->capture_default_str()
         ->check(CLI::Range(0.0f, 1.0f));
@@ -61,6 +73,7 @@ int main(int argc, char** argv) {
     try {
         SequenceRenderOptions options;
         options.inputFolder = input;
+        options.obstacles = obstacles;
         options.outputFolder = output;
         std::tie(options.width, options.height) = parseSize(size, "--size");
         if (!camera.empty()) {
@@ -80,6 +93,8 @@ int main(int argc, char** argv) {
         options.camera.fovY = fov;
         if (!color.empty())
             options.look.color = parseVector3(color, "--color");
+        if (!obstacleColor.empty())
+            options.look.obstacleColor = parseVector3(obstacleColor, "--obstacle-color");
         if (!background.empty())
             options.look.background = parseVector3(background, "--background");
         options.look.alpha = alpha;
@@ -99,6 +114,15 @@ int main(int argc, char** argv) {
                         output.c_str(), options.width, options.height, seconds,
                         result.glDescription.c_str(), video.empty() ? "" : ", video ",
                         video.c_str());
+            if (!result.obstacleFiles.empty()) {
+                const std::set<std::string> distinct(result.obstacleFiles.begin(),
+                                                     result.obstacleFiles.end());
+                std::printf(
+                    "sph_render: obstacles drawn from %s%s\n", result.obstacleFiles.front().c_str(),
+                    distinct.size() == 1
+                        ? " in every picture"
+                        : (" ... (" + std::to_string(distinct.size()) + " meshes)").c_str());
+            }
             if (!result.skipped.empty()) {
                 std::printf("sph_render: %zu meshes skipped (see above)\n", result.skipped.size());
             }

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
                  "sph_view"};
     app.set_version_flag("--version", std::string("sph_view ") + sph::kVersion);
     ViewerOptions options;
-    std::string size = "1280x720", exitAfter, color;
+    std::string size = "1280x720", exitAfter, color, obstacleColor;
     app.add_option("frames", options.inputs,
                    "A folder of meshes (.ply, .obj, .stl, .off) or, if it holds none, of VDB "
                    "frames (.vdb), ordered by the frame number in their names; or mesh and VDB "
@@ -69,6 +69,13 @@ int main(int argc, char** argv) {
                    "Write the last frame drawn to this PNG "
                    "on quitting");
     app.add_option("--color", color, "R,G,B object colour in [0,1]");
+    app.add_option("--obstacles", options.obstacles,
+                   "The obstacles sph_sim wrote beside the frames, drawn with the fluid: one mesh "
+                   "for every frame (DIR/dam_obstacles.ply), or a folder or a list of numbered "
+                   "ones (DIR/dam_obstacles_0007.ply goes with dam_0007); every frame must have "
+                   "its own");
+    app.add_option("--obstacle-color", obstacleColor,
+                   "R,G,B obstacle colour in [0,1] (default 0.5,0.5,0.5), opaque");
     app.add_option("--alpha", options.look.alpha, "Opacity of the surface, 1 opaque")
         ->capture_default_str()
         ->check(CLI::Range(0.0f, 1.0f));
@@ -85,6 +92,8 @@ int main(int argc, char** argv) {
             parseExitAfter(exitAfter, options);
         if (!color.empty())
             options.look.color = parseVector3(color, "--color");
+        if (!obstacleColor.empty())
+            options.look.obstacleColor = parseVector3(obstacleColor, "--obstacle-color");
         options.look.floor = !noFloor;
         // As sph_surface: 2 when some frames could not be loaded (each named on stderr).
         return runViewer(options).broken == 0 ? 0 : 2;
