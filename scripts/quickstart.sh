@@ -2,7 +2,8 @@
 # Quick start, command one: installs what is missing, builds, and runs the main job: the
 # default scene through the whole pipeline (simulate -> VDB frames -> meshes -> pictures).
 #   scripts/quickstart.sh [SCENE.json]      (default: scenes/dam_break.json)
-# Output: out/<scene>/frames/*.vdb, meshes/*.ply, renders/*.png and out/<scene>/<scene>.mp4
+# Output: out/<scene>/frames/*.vdb (and the obstacles' *_obstacles*.ply), meshes/*.ply,
+# renders/*.png (obstacles drawn in grey) and out/<scene>/<scene>.mp4
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 scene=${1:-$root/scenes/dam_break.json}
@@ -16,5 +17,13 @@ rm -rf "$out/frames" "$out/meshes" "$out/renders"
 mkdir -p "$out"
 "$bin/sph_sim/sph_sim" "$scene" -o "$out/frames" ${SPH_SIM_ARGS:-}
 "$bin/sph_surface/sph_surface" "$out/frames/${stem}"_*.vdb -o "$out/meshes"
-"$bin/sph_render/sph_render" "$out/meshes" -o "$out/renders" --video "$out/$stem.mp4"
+# sph_sim writes the obstacles' surface beside the frames: once when none moves, else one a frame.
+obstacles=()
+if [[ -f "$out/frames/${stem}_obstacles_0001.ply" ]]; then
+    obstacles=(--obstacles "$out/frames")
+elif [[ -f "$out/frames/${stem}_obstacles.ply" ]]; then
+    obstacles=(--obstacles "$out/frames/${stem}_obstacles.ply")
+fi
+"$bin/sph_render/sph_render" "$out/meshes" -o "$out/renders" --video "$out/$stem.mp4" \
+    ${obstacles[@]+"${obstacles[@]}"}
 echo "quickstart: pictures in $out/renders, video $out/$stem.mp4"

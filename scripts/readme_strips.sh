@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Renders the README's gallery: for each example scene a strip of 4 frames side by side,
 # docs/images/strip_<scene>.png, through sph_sim -> sph_surface -> sph_render at a coarse
-# resolution (a few minutes in all on 2 cores). Needs ImageMagick's `convert`.
+# resolution (a few minutes in all on 2 cores; obstacles in grey, from sph_sim's obstacle
+# meshes). Needs ImageMagick's `convert`.
 #
-#   bash scripts/readme_strips.sh            # all four scenes
+#   bash scripts/readme_strips.sh            # every scene of the specs below
 #   bash scripts/readme_strips.sh forces     # only some (scene stems)
 #
 # Tools: $SPH_SIM, $SPH_SURFACE, $SPH_RENDER, else build/, build-lead/, build-surfacing/,
@@ -46,17 +47,23 @@ cleanup() {
 trap cleanup EXIT
 mkdir -p "$images"
 
-# scene stem | frames | fps | frames shown | --set overrides
+# scene stem | frames | fps | frames shown | --set overrides | sph_render options (optional)
 specs=(
     "dam_break|45|60|1 12 24 45|particles.spacing=0.0103"
     "dam_break_surface_tension|45|60|1 12 24 45|particles.spacing=0.0103"
     "cube_to_sphere|24|240|1 4 8 24|particles.spacing=0.0067"
-    "forces|150|60|30 90 126 150|particles.spacing=0.024"
+    # the sphere sits under the water: see-through water shows it
+    "forces|150|60|30 90 126 150|particles.spacing=0.024|--alpha 0.4"
+    # from above, into the glass and the tub
+    "glass|90|60|1 15 30 90|particles.spacing=0.008|--camera 30,50"
+    # the paddle (half a turn a second, symmetric under a half turn) at 45, 90, 135 and 0 degrees
+    "mixer|72|24|6 12 42 72|particles.spacing=0.012|--camera 30,60"
+    "wave_tank|120|30|30 60 90 120|particles.spacing=0.02|--camera 25,30"
 )
 
 selected=("$@")
 for spec in "${specs[@]}"; do
-    IFS='|' read -r stem frames fps shown sets <<<"$spec"
+    IFS='|' read -r stem frames fps shown sets look <<<"$spec"
     if (( ${#selected[@]} )) && [[ " ${selected[*]} " != *" $stem "* ]]; then continue; fi
     scene="$repo/scenes/$stem.json"
     [[ -f "$scene" ]] || die "$scene: no such scene"
@@ -75,8 +82,18 @@ for spec in "${specs[@]}"; do
     done
     "$surface" "${vdbs[@]}" -o "$dir/meshes" >"$dir/surface.log" 2>&1 \
         || die "$stem: sph_surface failed: $(tail -n 3 "$dir/surface.log")"
-    # All four meshes in one folder: sph_render frames one camera on all of them.
-    "$render" "$dir/meshes" -o "$dir/renders" --size "$size" -q >"$dir/render.log" 2>&1 \
+    # The obstacles sph_sim wrote beside the frames: one mesh when none moves, else one a frame
+    # (sph_render picks the shown frames' ones out of the folder by number).
+    obstacles=()
+    if [[ -f "$dir/frames/${stem}_obstacles_0001.ply" ]]; then
+        obstacles=(--obstacles "$dir/frames")
+    elif [[ -f "$dir/frames/${stem}_obstacles.ply" ]]; then
+        obstacles=(--obstacles "$dir/frames/${stem}_obstacles.ply")
+    fi
+    # All four meshes in one folder: sph_render frames one camera on all of them (and on their
+    # obstacles).
+    "$render" "$dir/meshes" -o "$dir/renders" --size "$size" $look -q \
+        ${obstacles[@]+"${obstacles[@]}"} >"$dir/render.log" 2>&1 \
         || die "$stem: sph_render failed: $(tail -n 3 "$dir/render.log")"
     labelled=()
     for f in $shown; do
