@@ -11,7 +11,7 @@ add_test(NAME dcc.setup
                  --scenes ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(dcc.setup PROPERTIES FIXTURES_SETUP dcc_frames LABELS dcc TIMEOUT 120)
 
-foreach(check pyopenvdb blender_volume blender_mesh)
+foreach(check pyopenvdb blender_volume blender_mesh blender_obstacles)
     add_test(NAME dcc.${check} COMMAND ${dcc_python} ${dcc_driver} ${check} --work ${dcc_work})
     set_tests_properties(dcc.${check} PROPERTIES FIXTURES_REQUIRED dcc_frames LABELS dcc
                          TIMEOUT 180)

@@ -6,11 +6,14 @@ see them. Run with /usr/bin/python3 (Debian's python3-openvdb only works there).
     dcc_test.py pyopenvdb      --work DIR
     dcc_test.py blender_volume --work DIR     (SPH_DCC_IMAGE_OUT=x.png also saves the render)
     dcc_test.py blender_mesh   --work DIR
+    dcc_test.py blender_obstacles --work DIR
     dcc_test.py cleanup        --work DIR
 
-`setup` makes a 4-frame dam break (coarse, 10 fps so the frames differ) with every grid and a
-1-frame cube_to_sphere meshed by sph_surface as OBJ and PLY. Missing Blender or pyopenvdb is a
-failure, not a skip: scripts/install-deps.sh installs both."""
+`setup` makes a 4-frame dam break (coarse, 10 fps so the frames differ) with every grid, a
+1-frame cube_to_sphere meshed by sph_surface as OBJ and PLY, a 1-frame forces (its still sphere
+obstacle, forces_obstacles.ply) and a 3-frame wave_tank (its moving paddle,
+wave_tank_obstacles_0001.ply ...). Missing Blender or pyopenvdb is a failure, not a skip:
+scripts/install-deps.sh installs both."""
 
 import argparse
 import json
@@ -27,6 +30,10 @@ import vdbheader  # noqa: E402
 FRAMES = 4
 DAM_SPACING = 0.0146
 DAM_FPS = 10
+TANK_FRAMES = 3
+TANK_FPS = 20  # the paddle (1.2 Hz) is 9, 17 and 23 mm out at frames 1, 2, 3
+TANK_SPACING = 0.025
+SOURCE = os.path.dirname(os.path.dirname(HERE))
 LEAF_DIM = 8  # OpenVDB leaf nodes are 8^3 voxels (Tree_*_5_4_3)
 METADATA_KEYS = ["frame", "time", "fps", "sceneName", "voxelSize", "supportRadius",
                  "particleMass", "restDensity", "particleSpacing", "particleCount", "isoValue",
@@ -68,6 +75,31 @@ def setup(args):
              "-o", os.path.join(args.work, "meshes"), "--format", fmt])
     for path in framePaths(args.work):
         check(os.path.isfile(path), f"{path}: sph_sim did not write it")
+    # Obstacles: a still sphere (one mesh) and a moving paddle (one mesh a frame).
+    run([args.sim, os.path.join(args.scenes, "forces.json"), "-o", os.path.join(args.work, "still"),
+         "-q", "--frames", "1", "--set", "particles.spacing=0.04", "--no-points"])
+    check(os.path.isfile(stillObstaclesPath(args.work)),
+          f"{stillObstaclesPath(args.work)}: sph_sim did not write it")
+    run([args.sim, os.path.join(args.scenes, "wave_tank.json"), "-o", tankFolder(args.work),
+         "-q", "--frames", str(TANK_FRAMES), "--set", f"particles.spacing={TANK_SPACING}",
+         "--set", f"time.fps={TANK_FPS}", "--no-points"])
+    for frame in range(1, TANK_FRAMES + 1):
+        for path in tankPaths(args.work, frame):
+            check(os.path.isfile(path), f"{path}: sph_sim did not write it")
+
+
+def stillObstaclesPath(work):
+    return os.path.join(work, "still", "forces_obstacles.ply")
+
+
+def tankFolder(work):
+    return os.path.join(work, "tank")
+
+
+def tankPaths(work, frame):
+    """The VDB frame and the obstacle mesh of frame @a frame of the wave tank."""
+    return (os.path.join(tankFolder(work), f"wave_tank_{frame:04d}.vdb"),
+            os.path.join(tankFolder(work), f"wave_tank_obstacles_{frame:04d}.ply"))
 
 
 def importPyopenvdb():
@@ -216,10 +248,37 @@ def meshFileFacts(path):
 def blenderMesh(args):
     facts = [meshFileFacts(os.path.join(args.work, "meshes", "cube_to_sphere_0001." + ext))
              for ext in ("obj", "ply")]
+    facts.append(meshFileFacts(stillObstaclesPath(args.work)))  # sph_sim's sphere obstacle
     expectedPath = os.path.join(args.work, "mesh_expected.json")
     with open(expectedPath, "w") as f:
         json.dump(facts, f, indent=1)
     runBlender("blender_mesh.py", [expectedPath])
+
+
+def blenderObstacles(args):
+    with open(os.path.join(SOURCE, "scenes", "wave_tank.json")) as f:
+        paddle = json.load(f)["obstacles"][0]
+    check(paddle["motion"]["type"] == "oscillation" and paddle["motion"]["direction"] == [1, 0, 0]
+          and paddle["motion"].get("phase", 0) == 0,
+          f"scenes/wave_tank.json: the paddle's motion changed: {paddle['motion']}")
+    meshes, vdbs = [], []
+    for frame in range(1, TANK_FRAMES + 1):
+        vdb, ply = tankPaths(args.work, frame)
+        fileMeta, _ = vdbheader.readGrids(vdb)
+        check(fileMeta["frame"] == frame, f"{vdb}: frame {fileMeta['frame']}")
+        facts = meshFileFacts(ply)
+        facts.update(frame=frame, time=fileMeta["time"])
+        meshes.append(facts)
+        vdbs.append(vdb)
+    expected = {"folder": tankFolder(args.work), "stem": "wave_tank", "meshes": meshes,
+                "vdbs": vdbs, "docs": os.path.join(SOURCE, "docs", "dcc.md"),
+                "paddle": {"min": paddle["min"], "max": paddle["max"],
+                           "amplitude": paddle["motion"]["amplitude"],
+                           "frequency": paddle["motion"]["frequency"]}}
+    expectedPath = os.path.join(args.work, "obstacles_expected.json")
+    with open(expectedPath, "w") as f:
+        json.dump(expected, f, indent=1)
+    runBlender("blender_obstacles.py", [expectedPath])
 
 
 def runBlender(script, scriptArgs):
@@ -245,7 +304,7 @@ def cleanup(args):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("step", choices=["setup", "pyopenvdb", "blender_volume",
-                                         "blender_mesh", "cleanup"])
+                                         "blender_mesh", "blender_obstacles", "cleanup"])
     parser.add_argument("--work", required=True)
     parser.add_argument("--sim")
     parser.add_argument("--surface")
@@ -260,6 +319,8 @@ def main():
         blenderVolume(args)
     elif args.step == "blender_mesh":
         blenderMesh(args)
+    elif args.step == "blender_obstacles":
+        blenderObstacles(args)
     else:
         cleanup(args)
     print(f"dcc_test: {args.step}: OK")
