@@ -1,6 +1,7 @@
 # sph::surfacing: VDB grids -> triangle meshes (our marching cubes, volumeToMesh as the
 # reference), mesh files through assimp. See docs/surfacing.md.
 add_library(sph_surfacing
+    SurfacingUnit.cc # includes the .cc files below but OpenVdbChunkGuard.cc: one translation unit
     AnalyticGrids.cc
     FrameNames.cc
     MarchingCubes.cc
@@ -51,5 +52,5 @@ else()
                     "OpenVDB 10's chunk readers and is not used; corrupt frames rely on this "
                     "release's own checks (docs/robustness.md)")
 endif()
-# One translation unit (CMake's unity build), as sph_volume: the OpenVDB headers once.
-set_target_properties(sph_surfacing PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+set_source_files_properties(AnalyticGrids.cc FrameNames.cc MarchingCubes.cc McTables.cc MeshIO.cc
+    MeshStats.cc Surfacer.cc VdbIO.cc VdbMesher.cc PROPERTIES HEADER_FILE_ONLY ON)

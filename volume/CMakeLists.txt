@@ -1,6 +1,7 @@
 # sph::volume: particles -> sparse OpenVDB grids (Rasterize.h) and frame files
 # (FrameWriter.h, which tools include without pulling in OpenVDB).
 add_library(sph_volume
+    VolumeUnit.cc # includes the .cc files below: the library is one translation unit
     Collision.cc
     Collision.h
     Errors.h
@@ -21,6 +22,5 @@ target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sph_volume
     PUBLIC OpenVDB::openvdb TBB::tbb sph::geometry
     PRIVATE sph::version sph::warnings)
-# One translation unit for the library (CMake's unity build): its sources all instantiate the
-# same OpenVDB trees, parsed and compiled once instead of once a file (docs/robustness.md).
-set_target_properties(sph_volume PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+set_source_files_properties(Collision.cc FrameWriter.cc Points.cc Rasterize.cc Surface.cc
+    VdbFile.cc PROPERTIES HEADER_FILE_ONLY ON)

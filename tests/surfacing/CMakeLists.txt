@@ -1,5 +1,6 @@
 # sph::surfacing tests: analytic grids built in code, both meshers, file formats, the CLI.
 add_executable(sph_surfacing_tests
+    SurfacingTestsUnit.cc # includes the .cc files below: one translation unit
     TestAnalyticShapes.cc
     TestFrameNames.cc
     TestMarchingCubes.cc
@@ -16,8 +17,10 @@ if(TARGET sph_surface)
     add_dependencies(sph_surfacing_tests sph_surface)
 endif()
 gtest_discover_tests(sph_surfacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS surfacing)
-# One translation unit (CMake's unity build): the test files share the OpenVDB instantiations.
-set_target_properties(sph_surfacing_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+set_source_files_properties(TestAnalyticShapes.cc TestFrameNames.cc TestMarchingCubes.cc
+    TestMcTables.cc TestMeshIO.cc TestSphSurfaceCli.cc TestVdbIO.cc PROPERTIES HEADER_FILE_ONLY ON)
+# GCC warns of test fixtures in anonymous namespaces once their files are included.
+target_compile_options(sph_surfacing_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
 
 # Hostile input: corrupt copies of real frames (written by sph::volume) in-process and through
 # sph_surface.

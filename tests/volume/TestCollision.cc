@@ -42,10 +42,12 @@ TEST(Collision, TheBandHoldsTheSignedDistanceOfTheUnion) {
         const float d = std::min(solids[0]->signedDistance(x), solids[1]->signedDistance(x));
         const openvdb::Coord c(i, 20, 30);
         EXPECT_EQ(acc.isValueOn(c), std::abs(d) < 0.03f) << "i " << i;
-        if (d < -0.03f)
+        if (d < -0.03f) {
             EXPECT_FLOAT_EQ(acc.getValue(c), -0.03f) << "i " << i;
-        if (d > 0.03f)
+        }
+        if (d > 0.03f) {
             EXPECT_FLOAT_EQ(acc.getValue(c), 0.03f) << "i " << i;
+        }
     }
     EXPECT_EQ(volume::collisionLevelSet({}, voxel), nullptr);
     EXPECT_THROW(volume::collisionLevelSet(solids, 0.0f), volume::RasterError);
