@@ -2,7 +2,7 @@
 
 #include "surfacing/MeshIO.h"
 
-#include <geometry/PosedSolid.h>
+#include <geometry/Solid.h>
 #include <geometry/TriangleMesh.h>
 
 #include <filesystem>
@@ -10,21 +10,15 @@
 namespace sph::tools {
 
 ObstacleOutput::ObstacleOutput(const Scene& scene, float voxelSize)
-    : mVoxelSize(voxelSize), mEdge(scene.particleSpacing) {
-    for (const Shape& o : scene.obstacles) {
-        mBodies.push_back(solidOf(o));
-        mMoving.push_back(o.motion.moves());
+    : mObstacles(scene.obstacles), mVoxelSize(voxelSize), mEdge(scene.particleSpacing) {
+    for (const Shape& o : mObstacles)
         mMoves = mMoves || o.motion.moves();
-    }
 }
 
-std::vector<geometry::SolidPtr>
-ObstacleOutput::placed(const std::vector<geometry::Pose>& poses) const {
+std::vector<geometry::SolidPtr> ObstacleOutput::placed(double time) const {
     std::vector<geometry::SolidPtr> out;
-    for (std::size_t o = 0; o < mBodies.size(); ++o)
-        out.push_back(mMoving[o] && o < poses.size()
-                          ? std::make_shared<geometry::PosedSolid>(mBodies[o], poses[o])
-                          : mBodies[o]);
+    for (const Shape& o : mObstacles)
+        out.push_back(solidAt(o, time));
     return out;
 }
 
@@ -50,22 +44,21 @@ void ObstacleOutput::writeStill(const RunFolder& folder, bool rewrite) const {
     const std::string path = folder.obstaclesPath();
     if (!rewrite && std::filesystem::exists(path))
         return;
-    writeMesh(mBodies, path);
+    writeMesh(placed(0.0), path);
 }
 
 std::shared_ptr<const volume::CollisionGrid>
-ObstacleOutput::atFrame(int frame, const std::vector<geometry::Pose>& poses,
-                        const RunFolder& folder, bool grid) {
+ObstacleOutput::atFrame(int frame, double time, const RunFolder& folder, bool grid) {
     if (empty())
         return nullptr;
     if (!mMoves) {
         if (!grid)
             return nullptr;
         if (!mStill)
-            mStill = std::make_shared<const volume::CollisionGrid>(mBodies, mVoxelSize);
+            mStill = std::make_shared<const volume::CollisionGrid>(placed(0.0), mVoxelSize);
         return mStill;
     }
-    const std::vector<geometry::SolidPtr> solids = placed(poses);
+    const std::vector<geometry::SolidPtr> solids = placed(time);
     writeMesh(solids, folder.obstaclesPath(frame));
     if (!grid)
         return nullptr;

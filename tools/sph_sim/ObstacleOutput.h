@@ -10,8 +10,6 @@
 #include "solver/Scene.h"
 #include "volume/FrameWriter.h"
 
-#include <geometry/RigidMotion.h>
-
 #include <memory>
 #include <vector>
 
@@ -22,7 +20,7 @@ public:
     /// For the obstacles of @a scene, the level set on voxels of @a voxelSize.
     ObstacleOutput(const Scene& scene, float voxelSize);
 
-    bool empty() const { return mBodies.empty(); }
+    bool empty() const { return mObstacles.empty(); }
     bool moves() const { return mMoves; }
 
     /// When no obstacle moves: writes <stem>_obstacles.ply unless it is there already
@@ -30,21 +28,19 @@ public:
     /// @throw surfacing::MeshWriteError naming the file.
     void writeStill(const RunFolder& folder, bool rewrite) const;
 
-    /// The `collision` grid of a frame whose obstacles are at @a poses (Simulation::
-    /// obstaclePoses(), one per obstacle): made once when none moves, else each call, which
-    /// also writes that frame's <stem>_obstacles_NNNN.ply. Null without obstacles or
-    /// without @a grid (the mesh is written all the same).
+    /// The `collision` grid of frame @a frame at time @a time (the obstacles where solidAt()
+    /// has them, as the solver does): made once when none moves, else each call, which also
+    /// writes that frame's <stem>_obstacles_NNNN.ply. Null without obstacles or without
+    /// @a grid (the mesh is written all the same).
     /// @throw surfacing::MeshWriteError naming the file.
-    std::shared_ptr<const volume::CollisionGrid> atFrame(int frame,
-                                                         const std::vector<geometry::Pose>& poses,
+    std::shared_ptr<const volume::CollisionGrid> atFrame(int frame, double time,
                                                          const RunFolder& folder, bool grid = true);
 
 private:
-    std::vector<geometry::SolidPtr> placed(const std::vector<geometry::Pose>& poses) const;
+    std::vector<geometry::SolidPtr> placed(double time) const;
     void writeMesh(const std::vector<geometry::SolidPtr>& solids, const std::string& path) const;
 
-    std::vector<geometry::SolidPtr> mBodies;
-    std::vector<bool> mMoving;
+    std::vector<Shape> mObstacles;
     bool mMoves = false;
     float mVoxelSize, mEdge;
     std::shared_ptr<const volume::CollisionGrid> mStill;

@@ -259,7 +259,7 @@ int main(int argc, char** argv) {
             // a state that is older than the newest frame, and resuming rewrites that frame
             // (and its obstacle mesh) identically.
             writeOptions.collision =
-                obstacles.atFrame(s.frame, sim.obstaclePoses(), folder, !noCollision);
+                obstacles.atFrame(s.frame, s.time, folder, !noCollision);
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
                 folder.framePath(s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
             stats.append(s, sim.fluid().size(), written.activeVoxels);
