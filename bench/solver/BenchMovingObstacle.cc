@@ -4,6 +4,8 @@
 /// run alternately `--rounds` times for `--steps` sub-steps each from the same start, one JSON
 /// line per run and the ratio of the medians at the end. See docs/performance.md.
 ///   bench_moving_obstacle [--spacing D] [--cube L] [--steps N] [--rounds R] [--threads T]
+#include "BenchScene.h"
+
 #include "solver/Simulation.h"
 
 #include <tbb/global_control.h>
@@ -19,13 +21,8 @@
 namespace {
 
 sph::Scene scene(double spacing, float L, bool moving) {
-    sph::Scene s;
+    sph::Scene s = sph::bench::damBreak(spacing, L);
     s.name = moving ? "moving" : "still";
-    s.particleSpacing = static_cast<float>(spacing);
-    s.container = {sph::Vec3(0, 0, 0), sph::Vec3(4 * L, 3 * L, 1.5f * L)};
-    sph::FluidBlock block;
-    block.shape.box = {sph::Vec3(0, 0, 0), sph::Vec3(L, L, L)};
-    s.fluidBlocks.push_back(block);
     sph::Shape paddle;
     paddle.box = {sph::Vec3(1.7f * L, 0.05f * L, 0.7f * L), sph::Vec3(2.3f * L, 0.8f * L, 0.8f * L)};
     if (moving) {
@@ -35,9 +32,6 @@ sph::Scene scene(double spacing, float L, bool moving) {
         paddle.motion.degreesPerSecond = 90.0f;
     }
     s.obstacles.push_back(paddle);
-    s.fluid.viscosity = 0.01f;
-    s.fluid.speedOfSound = 10.0f * std::sqrt(2.0f * 9.81f * L);
-    s.time.maxTimeStep = 1.0f;
     return s;
 }
 

@@ -3,6 +3,8 @@
 /// 4 x 3 x 1.5 box scaled to it), with and without surface tension.
 ///   bench_solver [--spacing D] [--cube L] [--steps N] [--simulate SECONDS] [--surface-tension G]
 /// Prints one JSON line per run. See docs/performance.md.
+#include "BenchScene.h"
+
 #include "solver/Simulation.h"
 
 #include <tbb/global_control.h>
@@ -30,21 +32,11 @@ int main(int argc, char** argv) {
     }
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               threads > 0 ? threads : tbb::info::default_concurrency());
-    sph::Scene s;
-    s.name = "bench_dam_break";
-    s.particleSpacing = static_cast<float>(spacing);
-    const float L = static_cast<float>(cube);
-    s.container = {sph::Vec3(0, 0, 0), sph::Vec3(4 * L, 3 * L, 1.5f * L)};
-    sph::FluidBlock block;
-    block.shape.box = {sph::Vec3(0, 0, 0), sph::Vec3(L, L, L)};
-    s.fluidBlocks.push_back(block);
-    s.fluid.viscosity = 0.01f;
-    s.fluid.speedOfSound = 10.0f * std::sqrt(2.0f * 9.81f * L); // ~10 x the fastest flow
+    sph::Scene s = sph::bench::damBreak(spacing, static_cast<float>(cube));
     if (gamma > 0) {
         s.fluid.surfaceTensionModel = sph::SurfaceTensionModel::Akinci2013;
         s.fluid.surfaceTension = static_cast<float>(gamma);
     }
-    s.time.maxTimeStep = 1.0f;
 
     const auto t0 = std::chrono::steady_clock::now();
     sph::Simulation sim(s);
