@@ -59,6 +59,10 @@ specs=(
     # the paddle (half a turn a second, symmetric under a half turn) at 45, 90, 135 and 0 degrees
     "mixer|72|24|6 12 42 72|particles.spacing=0.012|--camera 30,60"
     "wave_tank|120|30|30 60 90 120|particles.spacing=0.02|--camera 25,30"
+    # the tap's jet and the glass filling, from the side
+    "faucet|90|30|10 30 60 90|particles.spacing=0.006|--camera 15,20"
+    # over the ramp, past the pillar and out of the open end
+    "obstacle_course|60|30|8 20 35 60|particles.spacing=0.02|--camera 35,35"
 )
 
 selected=("$@")

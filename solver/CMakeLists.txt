@@ -4,6 +4,7 @@ add_library(sph_solver
     Checkpoint.cc
     NeighborGrid.cc
     Sampling.cc
+    Flow.cc
     Shapes.cc
     Simulation.cc
     forces/ExternalForces.cc

@@ -9,7 +9,7 @@
 ///  32  f64      simulated time, s
 ///  40  u64      particle count N
 ///  48  u32      length S of the scene JSON
-///  52  u32      0 (reserved)
+///  52  u32      next particle id (format 2; 0 in format 1, where the ids are 0 .. N-1)
 ///  56  V bytes version, S bytes scene JSON, N x 3 f32 positions, N x 3 f32 velocities,
 ///      N u32 ids
 /// end  u64      FNV-1a 64 of every byte before it
@@ -138,7 +138,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     put<double>(out, s.time);
     put<std::uint64_t>(out, n);
     put<std::uint32_t>(out, static_cast<std::uint32_t>(c.sceneJson.size()));
-    put<std::uint32_t>(out, 0);
+    put<std::uint32_t>(out, s.nextId);
     putBytes(out, c.version.data(), c.version.size());
     putBytes(out, c.sceneJson.data(), c.sceneJson.size());
     for (const Vec3& x : s.x) putBytes(out, x.data(), 12);
@@ -213,10 +213,10 @@ Checkpoint readCheckpoint(const std::string& path) {
         throw bad("not a sphvdb restart state (wrong magic bytes)");
     }
     const auto format = get<std::uint32_t>(in, 8);
-    if (format != kCheckpointFormatVersion) {
+    if (format != kCheckpointFormatVersion && format != 1) {
         ::close(fd);
         throw bad("restart state format version " + std::to_string(format) +
-                  ", this build reads version " + std::to_string(kCheckpointFormatVersion));
+                  ", this build reads versions 1 to " + std::to_string(kCheckpointFormatVersion));
     }
     const auto total = get<std::uint64_t>(in, 16);
     if (total != size) {
@@ -229,6 +229,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     const auto time = get<double>(in, 32);
     const auto n = get<std::uint64_t>(in, 40);
     const auto sceneLength = get<std::uint32_t>(in, 48);
+    const auto nextId = format == 1 ? static_cast<std::uint32_t>(n) : get<std::uint32_t>(in, 52);
     const std::uint64_t expected =
         kHeaderBytes + std::uint64_t(versionLength) + sceneLength + n * 28 + 8;
     if (n > (size / 28) || expected != size) {
@@ -251,6 +252,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     SimulationState& s = c.state;
     s.frame = frame;
     s.time = time;
+    s.nextId = nextId;
     s.x.resize(n);
     s.v.resize(n);
     s.id.resize(n);

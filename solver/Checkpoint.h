@@ -24,8 +24,9 @@ struct Checkpoint {
     std::string version;     ///< sphvdb version that wrote it
 };
 
-/// Format version written by this build (readCheckpoint() reads only this one).
-constexpr std::uint32_t kCheckpointFormatVersion = 1;
+/// Format version written by this build; readCheckpoint() reads it and version 1 (before
+/// sources and sinks, with ids 0 .. N-1: its next id is N).
+constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
 /// The scene as compared on resume: sceneToJsonText() without what may change between a run
 /// and its continuation (time.frames, the description).

@@ -208,7 +208,14 @@ std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleO
         for (long j = -layers; j < n[1] + layers; ++j)
             for (long i = -layers; i < n[0] + layers; ++i) {
                 const bool inside = i >= 0 && i < n[0] && j >= 0 && j < n[1] && k >= 0 && k < n[2];
-                if (!inside) out.emplace_back(coord(0, i), coord(1, j), coord(2, k));
+                // No wall beyond an open face (its edges and corners with the other walls
+                // neither): the fluid flows out there.
+                const long idx[3] = {i, j, k};
+                bool beyondOpen = false;
+                for (int a = 0; a < 3; ++a)
+                    beyondOpen = beyondOpen || (idx[a] < 0 && scene.open(a, false)) ||
+                                 (idx[a] >= n[a] && scene.open(a, true));
+                if (!inside && !beyondOpen) out.emplace_back(coord(0, i), coord(1, j), coord(2, k));
             }
     if (obstacleOf)
         obstacleOf->assign(out.size(), -1);

@@ -36,7 +36,7 @@ double estimateFluidParticles(const Scene& scene);
 /// Number of boundary layers needed to cover the kernel support: ceil(h / d).
 int boundaryLayers(const Scene& scene);
 
-/// Boundary particle positions: boundaryLayers() layers outside each container wall and
+/// Boundary particle positions: boundaryLayers() layers outside each closed container wall and
 /// inside the surface of each obstacle, a moving one as the scene places it (its body frame,
 /// which its motion carries). Deterministic order: the container's, then each obstacle's.
 /// With @a obstacleOf, also the index of each particle's obstacle (-1: the container).

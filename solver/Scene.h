@@ -8,6 +8,7 @@
 #include <geometry/SolidFwd.h>
 #include <geometry/Types.h>
 
+#include <array>
 #include <limits>
 #include <memory>
 #include <string>
@@ -81,6 +82,36 @@ struct FluidBlock {
     Shape shape;
     Vec3 velocity = Vec3::Zero();     ///< initial velocity, m/s
 };
+
+/// A nozzle that emits fluid (inflow): particles enter on a square lattice of the particle
+/// spacing in the nozzle's plane, one layer each time the previous one has moved a spacing
+/// on, all with the velocity `speed` along `direction`. The layers are timed from the scene
+/// alone (layer k enters at start + (k + 1/2) d / speed), so emission needs no state of its own.
+struct Source {
+    enum class Kind { Disc, Rectangle };
+    Kind kind = Kind::Disc;
+    Vec3 center = Vec3::Zero();         ///< centre of the nozzle, m
+    Vec3 direction = Vec3(0, -1, 0);    ///< where the fluid goes (normalised by the reader)
+    float radius = 0.0f;                ///< Disc, m
+    float width = 0.0f, height = 0.0f;  ///< Rectangle, m
+    /// Rectangle: the direction of its width (projected into the nozzle's plane); zero means
+    /// the automatic choice of sourceFrame().
+    Vec3 widthDirection = Vec3::Zero();
+    float speed = 0.0f;                 ///< m/s; 0 when the scene gives `flowRate` instead
+    float flowRate = 0.0f;              ///< m^3/s; 0 when the scene gives `speed`
+    float startTime = 0.0f;             ///< s, emits for startTime <= t < endTime
+    float endTime = std::numeric_limits<float>::infinity();
+};
+
+/// A region that removes the fluid particles that enter it (outflow), while it is active.
+struct Sink {
+    Shape shape;
+    float startTime = 0.0f;             ///< s, removes for startTime <= t < endTime
+    float endTime = std::numeric_limits<float>::infinity();
+};
+
+/// The faces of the container, as indices into Scene::openFaces: 2 axis + (1 for the max side).
+enum class Face { MinX, MaxX, MinY, MaxY, MinZ, MaxZ };
 
 /// How the Tait pressure is treated where the density falls below rest (free surface).
 enum class NegativePressure {
@@ -173,7 +204,12 @@ struct Scene {
     Vec3 gravity = Vec3(0.0f, -9.81f, 0.0f); ///< m/s^2
     Box container{Vec3(0, 0, 0), Vec3(1, 1, 1)}; ///< fluid stays inside this box
     std::vector<FluidBlock> fluidBlocks;
+    /// Faces of the container without a wall (indexed by Face): fluid that crosses one leaves
+    /// the simulation.
+    std::array<bool, 6> openFaces{};
     std::vector<Shape> obstacles;     ///< solids inside the container, still or moving
+    std::vector<Source> sources;      ///< inflows
+    std::vector<Sink> sinks;          ///< outflows
     std::vector<ForceField> forces;
     FluidSettings fluid;
     TimeSettings time;
@@ -181,6 +217,14 @@ struct Scene {
     /// What the reader noticed but accepted (an open or inside-out mesh), one line each,
     /// "file: /json/pointer: what"; sph_sim prints them.
     std::vector<std::string> warnings;
+
+    bool open(int axis, bool maxSide) const { return openFaces[2 * axis + (maxSide ? 1 : 0)]; }
+    /// Whether the number of fluid particles can change during a run.
+    bool particleCountChanges() const {
+        bool anyOpen = false;
+        for (bool o : openFaces) anyOpen = anyOpen || o;
+        return anyOpen || !sources.empty() || !sinks.empty();
+    }
 
     float supportRadius() const { return kernelRadiusFactor * particleSpacing; }
     float voxelSize() const { return output.voxelSize > 0 ? output.voxelSize : 0.5f * particleSpacing; }

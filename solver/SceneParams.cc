@@ -196,6 +196,29 @@ P rotationList(std::string path, std::string meaning, Ref<std::vector<Eigen::Vec
     return x;
 }
 
+/// The container's open faces: a list of face names.
+P faceList(std::string path, std::string meaning) {
+    static const char* const kNames[6] = {"-x", "+x", "-y", "+y", "-z", "+z"};
+    P x = make(std::move(path), ParamType::EnumList, "", std::move(meaning));
+    for (const char* n : kNames)
+        x.p.choices.push_back(n);
+    x.p.set = [](Scene& s, int, const Json& v) {
+        s.openFaces.fill(false);
+        for (const Json& e : v)
+            for (int f = 0; f < 6; ++f)
+                if (e.get<std::string>() == kNames[f])
+                    s.openFaces[f] = true;
+    };
+    x.p.get = [](const Scene& s, int) {
+        Json out = Json::array();
+        for (int f = 0; f < 6; ++f)
+            if (s.openFaces[f])
+                out.push_back(kNames[f]);
+        return out.empty() ? Json() : out;
+    };
+    return x;
+}
+
 /// The keys of an obstacle's `motion` at `prefix` ("obstacles[]").
 void addMotion(std::vector<Param>& t, const std::string& prefix, Ref<Shape> shape) {
     using M = Motion;
@@ -449,6 +472,11 @@ std::vector<Param> buildTable() {
     add(vec3("container.max", "m", "Upper corner; greater than `min` on every axis.",
              [](S& s, int) -> Vec3& { return s.container.max; })
             .req());
+    add(faceList("container.open",
+                 "Faces without a wall, from `\"-x\"`, `\"+x\"`, `\"-y\"`, `\"+y\"`, "
+                 "`\"-z\"`, `\"+z\"` (`\"-x\"` is the face at `min` x): fluid that crosses one "
+                 "leaves the simulation (an outflow).")
+            .def("none (closed)"));
 
     add(object("fluid", "Material of the fluid."));
     add(number<float>("fluid.restDensity", "kg/m^3", above(0), "Rest density rho0.",
@@ -517,10 +545,10 @@ std::vector<Param> buildTable() {
 
     add(array<FluidBlock>("fluidBlocks",
                           "The initial fluid: the union of these shapes, sampled on the lattice of "
-                          "the particle spacing, outside obstacles.",
+                          "the particle spacing, outside obstacles. Needs at least one element "
+                          "unless the scene has `sources`.",
                           [](S& s) -> std::vector<FluidBlock>& { return s.fluidBlocks; })
-            .req());
-    t.back().nonEmpty = true;
+            .def("**required** without `sources`"));
     addShape(t, "fluidBlocks[]", "block",
              [](S& s, int i) -> Shape& { return s.fluidBlocks[i].shape; });
     add(vec3("fluidBlocks[].velocity", "m/s", "Initial velocity of the block's particles.",
@@ -530,6 +558,78 @@ std::vector<Param> buildTable() {
                      [](S& s) -> std::vector<Shape>& { return s.obstacles; }));
     addShape(t, "obstacles[]", "obstacle", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
     addMotion(t, "obstacles[]", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
+
+    using Src = Source;
+    add(array<Src>("sources",
+                   "Inflows: nozzles that emit fluid. Particles enter on a square lattice of the "
+                   "particle spacing in the nozzle's plane, a layer each time the one before has "
+                   "moved a spacing on, and a lattice point closer than 3/4 spacing to fluid "
+                   "already there (or inside an obstacle) is skipped.",
+                   [](S& s) -> std::vector<Src>& { return s.sources; }));
+    add(choice<Src::Kind>("sources[].shape",
+                          "`disc` (`radius`) or `rectangle` (`width` by `height`).",
+                          {{"disc", Src::Kind::Disc}, {"rectangle", Src::Kind::Rectangle}},
+                          [](S& s, int i) -> Src::Kind& { return s.sources[i].kind; })
+            .req());
+    t.back().discriminator = true;
+    add(vec3("sources[].center", "m", "Centre of the nozzle.",
+             [](S& s, int i) -> Vec3& { return s.sources[i].center; })
+            .req());
+    add(vec3("sources[].direction", "", "Direction of the flow, normal to the nozzle (any "
+             "length but zero).",
+             [](S& s, int i) -> Vec3& { return s.sources[i].direction; }));
+    add(number<float>("sources[].radius", "m", above(0), "Radius of the disc.",
+                      [](S& s, int i) -> float& { return s.sources[i].radius; })
+            .only({"disc"})
+            .req());
+    add(number<float>("sources[].width", "m", above(0),
+                      "Width of the rectangle (round(width / spacing) lattice points, at least "
+                      "one).",
+                      [](S& s, int i) -> float& { return s.sources[i].width; })
+            .only({"rectangle"})
+            .req());
+    add(number<float>("sources[].height", "m", above(0), "Height of the rectangle.",
+                      [](S& s, int i) -> float& { return s.sources[i].height; })
+            .only({"rectangle"})
+            .req());
+    add(vec3("sources[].widthDirection", "",
+             "Direction of the rectangle's width (projected into the nozzle's plane; not along "
+             "`direction`).",
+             [](S& s, int i) -> Vec3& { return s.sources[i].widthDirection; })
+            .only({"rectangle"})
+            .def("the axis least aligned with `direction`"));
+    add(number<float>("sources[].speed", "m/s", above(0),
+                      "Speed of the emitted fluid; give exactly one of `speed` and `flowRate`. "
+                      "Below fluid.speedOfSound.",
+                      [](S& s, int i) -> float& { return s.sources[i].speed; })
+            .def("-"));
+    t.back().get = [](const S& s, int i) {
+        return s.sources[i].speed > 0 ? Json(s.sources[i].speed) : Json();
+    };
+    add(number<float>("sources[].flowRate", "m^3/s", above(0),
+                      "Volume emitted per second, instead of `speed`: the speed is the flow rate "
+                      "over the nozzle lattice's area (its points times spacing^2).",
+                      [](S& s, int i) -> float& { return s.sources[i].flowRate; })
+            .def("-"));
+    t.back().get = [](const S& s, int i) {
+        return s.sources[i].flowRate > 0 ? Json(s.sources[i].flowRate) : Json();
+    };
+    add(number<float>("sources[].start", "s", atLeast(0), "Start of the emission.",
+                      [](S& s, int i) -> float& { return s.sources[i].startTime; }));
+    add(number<float>("sources[].end", "s", above(0),
+                      "End of the emission (emits for start <= t < end); greater than `start`.",
+                      [](S& s, int i) -> float& { return s.sources[i].endTime; })
+            .def("unlimited"));
+
+    add(array<Sink>("sinks", "Outflows: regions that remove the fluid particles in them.",
+                    [](S& s) -> std::vector<Sink>& { return s.sinks; }));
+    addShape(t, "sinks[]", "sink", [](S& s, int i) -> Shape& { return s.sinks[i].shape; });
+    add(number<float>("sinks[].start", "s", atLeast(0), "Start of the removal.",
+                      [](S& s, int i) -> float& { return s.sinks[i].startTime; }));
+    add(number<float>("sinks[].end", "s", above(0),
+                      "End of the removal (removes for start <= t < end); greater than `start`.",
+                      [](S& s, int i) -> float& { return s.sinks[i].endTime; })
+            .def("unlimited"));
 
     using F = ForceField;
     add(array<F>("forces", "External force fields, each an acceleration added to gravity.",
@@ -682,8 +782,14 @@ const std::vector<std::string>& sceneChecks() {
         "key time within the run) the obstacle's bounds stay within the container grown by its "
         "wall layers and one spacing.",
         "Every force has `start` < `end`, and every vortex a non-zero `axis`.",
+        "The scene has at least one fluid block or source.",
+        "Every source has exactly one of `speed` and `flowRate`, `start` < `end`, a non-zero "
+        "`direction` (and a rectangle a `widthDirection` not along it), every point of its "
+        "nozzle lattice inside the container, and an emission speed below fluid.speedOfSound "
+        "(more than a tenth of it is a warning: density errors grow past about 1%).",
+        "Every sink has `start` < `end` and overlaps the container.",
         "The memory estimate (200 bytes per fluid and boundary particle, from the sampler's "
-        "upper bounds, plus 8 bytes per voxel of the density grid, about (spacing / voxelSize)^3 "
+        "upper bounds and what the sources emit over the run, plus 8 bytes per voxel of the density grid, about (spacing / voxelSize)^3 "
         "per fluid particle) is below the machine's physical memory.",
         "Every fluid block holds at least one particle of the lattice outside the obstacles "
         "(blocks overlapping each other share their particles).",
@@ -813,6 +919,8 @@ std::string typeText(const Param& p) {
         return "array of [x, y, z]";
     case ParamType::RotationList:
         return "array of [x, y, z, degrees]";
+    case ParamType::EnumList:
+        return "array of names";
     }
     return "";
 }
@@ -841,7 +949,7 @@ std::string defaultText(const Param& p, const Scene& docScene) {
 }
 
 std::string rangeText(const Param& p) {
-    if (p.type == ParamType::Enum) {
+    if (p.type == ParamType::Enum || p.type == ParamType::EnumList) {
         std::string out;
         for (const std::string& c : p.choices)
             out += (out.empty() ? "`\"" : ", `\"") + c + "\"`";
@@ -872,6 +980,8 @@ std::string sceneFormatMarkdown() {
     docScene.fluidBlocks.resize(1);
     docScene.obstacles.resize(1);
     docScene.forces.resize(1);
+    docScene.sources.resize(1);
+    docScene.sinks.resize(1);
 
     std::ostringstream md;
     md << "# Scene format\n\n"

@@ -23,6 +23,7 @@ enum class ParamType {
     NumberList,   ///< [a, b, ...], each number in `range`
     Vec3List,     ///< [[x, y, z], ...]
     RotationList, ///< [[x, y, z, degrees], ...]: an axis (any length) and an angle
+    EnumList,     ///< ["name", ...], each one of `choices`, none twice
 };
 
 /// An allowed interval of numbers; unbounded ends are infinite.

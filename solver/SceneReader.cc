@@ -4,6 +4,7 @@
 #include <geometry/MeshFile.h>
 #include <geometry/MeshSolid.h>
 
+#include "Flow.h"
 #include "Sampling.h"
 #include "SceneParams.h"
 #include "Shapes.h"
@@ -101,6 +102,8 @@ std::string expectedName(ParamType t) {
         return "an array of [x, y, z] arrays";
     case ParamType::RotationList:
         return "an array of [x, y, z, degrees] arrays";
+    case ParamType::EnumList:
+        return "an array of names";
     }
     return "a value";
 }
@@ -162,6 +165,8 @@ public:
             buildSolid(mScene.fluidBlocks[i].shape, "/fluidBlocks/" + std::to_string(i));
         for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
             buildSolid(mScene.obstacles[i], "/obstacles/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.sinks.size(); ++i)
+            buildSolid(mScene.sinks[i].shape, "/sinks/" + std::to_string(i));
         for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
             checkMotion(mScene.obstacles[i], root.at("obstacles").at(i),
                         "/obstacles/" + std::to_string(i) + "/motion");
@@ -247,6 +252,23 @@ private:
         case ParamType::Vec3List:
         case ParamType::RotationList:
             checkList(p, v, ptr);
+            break;
+        case ParamType::EnumList:
+            if (!v.is_array())
+                fail(ptr, "expected an array of names (from " + quotedList(p.choices) + "), got " +
+                              typeName(v));
+            for (std::size_t i = 0; i < v.size(); ++i) {
+                const std::string elem = ptr + "/" + std::to_string(i);
+                if (!v[i].is_string())
+                    fail(elem, "expected a name (one of " + quotedList(p.choices) + "), got " +
+                                   typeName(v[i]));
+                const std::string name = v[i].get<std::string>();
+                if (std::find(p.choices.begin(), p.choices.end(), name) == p.choices.end())
+                    fail(elem, "unknown name " + quote(name) + "; valid: " + quotedList(p.choices));
+                for (std::size_t k = 0; k < i; ++k)
+                    if (v[k] == v[i])
+                        fail(elem, quote(name) + " is given twice");
+            }
             break;
         case ParamType::NumberOrVec3:
             if (v.is_number()) {
@@ -531,6 +553,9 @@ private:
         for (std::size_t i = 0; i < mScene.obstacles.size(); ++i)
             if (mScene.obstacles[i].kind == Shape::Kind::Box)
                 checkBox(mScene.obstacles[i].box, "/obstacles/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.sinks.size(); ++i)
+            if (mScene.sinks[i].shape.kind == Shape::Kind::Box)
+                checkBox(mScene.sinks[i].shape.box, "/sinks/" + std::to_string(i));
         for (std::size_t i = 0; i < mScene.forces.size(); ++i)
             if (mScene.forces[i].hasRegion)
                 checkBox(mScene.forces[i].region, "/forces/" + std::to_string(i) + "/region");
@@ -574,6 +599,16 @@ private:
             }
         }
 
+        if (mScene.fluidBlocks.empty() && mScene.sources.empty())
+            fail(root.contains("fluidBlocks") ? "/fluidBlocks" : "",
+                 root.contains("fluidBlocks")
+                     ? "must hold at least one element when the scene has no \"sources\""
+                     : "missing required key \"fluidBlocks\" (or \"sources\" to emit the fluid)");
+        for (std::size_t i = 0; i < mScene.sources.size(); ++i)
+            checkSource(mScene.sources[i], root["sources"][i], "/sources/" + std::to_string(i));
+        for (std::size_t i = 0; i < mScene.sinks.size(); ++i)
+            checkSink(mScene.sinks[i], root["sinks"][i], "/sinks/" + std::to_string(i));
+
         checkMemory();
 
         for (std::size_t i = 0; i < mScene.fluidBlocks.size(); ++i) {
@@ -588,8 +623,73 @@ private:
         }
     }
 
+    void checkWindow(float start, float end, const Json& j, const std::string& ptr) const {
+        if (!(start < end))
+            fail(ptr + (j.contains("end") ? "/end" : "/start"),
+                 "\"end\" (" + formatNumber(end, true) + ") must be greater than \"start\" (" +
+                     formatNumber(start, true) + ")");
+    }
+
+    void checkSource(Source& s, const Json& j, const std::string& ptr) {
+        const bool hasSpeed = j.contains("speed"), hasRate = j.contains("flowRate");
+        if (hasSpeed == hasRate)
+            fail(ptr, hasSpeed ? "give either \"speed\" or \"flowRate\", not both"
+                               : "give one of \"speed\" and \"flowRate\"");
+        checkWindow(s.startTime, s.endTime, j, ptr);
+        const float n = s.direction.norm();
+        if (!(n > 1e-12f))
+            fail(ptr + "/direction", "the direction must not be zero");
+        if (std::abs(n - 1.0f) > 4e-7f)
+            s.direction /= n;
+        if (s.kind == Source::Kind::Rectangle && j.contains("widthDirection")) {
+            const Vec3 w = s.widthDirection - s.direction * s.direction.dot(s.widthDirection);
+            if (!(w.norm() > 1e-3f * s.widthDirection.norm()))
+                fail(ptr + "/widthDirection",
+                     s.widthDirection.norm() > 0.0f
+                         ? "the width direction must not be along \"direction\""
+                         : "the width direction must not be zero");
+        }
+        const float d = mScene.particleSpacing;
+        const Box& c = mScene.container;
+        for (const Vec3& p : nozzlePoints(s, d))
+            if ((p.array() <= c.min.array()).any() || (p.array() >= c.max.array()).any())
+                fail(ptr, "the nozzle reaches outside the container: its lattice point " +
+                              vecText(p) + " is not inside " + vecText(c.min) + " to " +
+                              vecText(c.max));
+        const double speed = emissionSpeed(s, d);
+        const float cs = mScene.fluid.speedOfSound;
+        const std::string key = ptr + (hasSpeed ? "/speed" : "/flowRate");
+        const std::string what =
+            hasSpeed ? "the speed " + formatNumber(speed, true) + " m/s"
+                     : "the flow rate gives the speed " + formatNumber(float(speed), true) +
+                           " m/s (over " + std::to_string(nozzlePoints(s, d).size()) +
+                           " lattice points of " + formatNumber(d, true) + " m)";
+        const std::string is = hasSpeed ? " is" : ", which is";
+        if (!(speed < cs))
+            fail(key, what + is + " not below fluid.speedOfSound (" + formatNumber(cs, true) +
+                          " m/s): the weakly compressible model needs c_s about 10 times the "
+                          "fastest flow");
+        if (speed > 0.1 * cs)
+            mScene.warnings.push_back(mFile + ": " + key + ": " + what + is +
+                                      " more than a tenth of fluid.speedOfSound (" +
+                                      formatNumber(cs, true) +
+                                      " m/s); density errors grow past about 1%");
+    }
+
+    void checkSink(const Sink& s, const Json& j, const std::string& ptr) const {
+        checkWindow(s.startTime, s.endTime, j, ptr);
+        const Box b = solidOf(s.shape)->bounds();
+        const Box& c = mScene.container;
+        for (int a = 0; a < 3; ++a)
+            if (b.max[a] <= c.min[a] || b.min[a] >= c.max[a])
+                fail(ptr, "the sink lies outside the container along " + std::string(kAxes[a]) +
+                              ": it spans " + vecText(b.min) + " to " + vecText(b.max) +
+                              ", the container " + vecText(c.min) + " to " + vecText(c.max));
+    }
+
     void checkMemory() const {
-        const double fluid = estimateFluidParticles(mScene);
+        const double fluid = estimateFluidParticles(mScene) +
+                             estimateEmittedParticles(mScene, mScene.time.frames / mScene.time.fps);
         const double boundary = estimateBoundaryParticles(mScene);
         const double ratio = double(mScene.particleSpacing) / mScene.voxelSize();
         const double voxels = fluid * ratio * ratio * ratio;
@@ -626,6 +726,8 @@ Json defaultValue(const Param& p) {
         s.fluidBlocks.resize(1);
         s.obstacles.resize(1);
         s.forces.resize(1);
+        s.sources.resize(1);
+        s.sinks.resize(1);
         return s;
     }();
     return p.get ? p.get(docScene, 0) : Json();
@@ -731,6 +833,10 @@ void applyOverride(Json& root, const std::string& text, std::vector<Applied>& ap
             parent->erase("radius");
         if (cur->path == "particles.radius")
             parent->erase("spacing");
+        if (cur->path == "sources[].speed")
+            parent->erase("flowRate");
+        if (cur->path == "sources[].flowRate")
+            parent->erase("speed");
         if (cur->discriminator && value.is_string())
             for (const Param* k : scene::children(cur->parent()))
                 if (!k->appliesTo(value.get<std::string>()))

@@ -9,6 +9,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -89,7 +90,8 @@ Simulation::Simulation(const Scene& scene)
     : mScene(scene), mKernels(scene.supportRadius()), mEos(scene.fluid),
       mMass(latticeMass(scene.fluid.restDensity, scene.particleSpacing, mKernels)),
       mGrid(gridDomain(scene), scene.supportRadius()),
-      mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)) {
+      mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)),
+      mFlow(scene) {
     for (const Shape& o : scene.obstacles) {
         mObstacles.push_back(solidOf(o));
         mMotions.push_back(motionOf(o.motion));
@@ -99,13 +101,15 @@ Simulation::Simulation(const Scene& scene)
     for (const FluidBlock& b : scene.fluidBlocks)
         blocks.push_back(solidOf(b.shape));
     const std::vector<Vec3> x = sampleFluid(scene);
-    if (x.empty()) throw std::invalid_argument("the scene's fluid blocks hold no particles");
+    if (x.empty() && scene.sources.empty())
+        throw std::invalid_argument("the scene's fluid blocks hold no particles");
     mFluid.resize(x.size());
     for (std::size_t i = 0; i < x.size(); ++i) {
         mFluid.x[i] = x[i];
         mFluid.v[i] = initialVelocity(scene, blocks, x[i]);
         mFluid.id[i] = static_cast<std::uint32_t>(i);
     }
+    mNextId = static_cast<std::uint32_t>(x.size());
     // Boundary particles: sorted into their own grid, once when nothing moves, else at every
     // sub-step (placeBoundary). psi = rho0 V_b with the lattice volume V_b = m / rho0 (they
     // sit on the fluid's lattice), see docs/physics.md.
@@ -179,27 +183,40 @@ void Simulation::placeBoundary(double t) {
 }
 
 SimulationState Simulation::state() const {
-    return SimulationState{mFrame, mTime, mFluid.x, mFluid.v, mFluid.id};
+    return SimulationState{mFrame, mTime, mFluid.x, mFluid.v, mFluid.id, mNextId};
 }
 
 void Simulation::restore(const SimulationState& s) {
-    const std::size_t n = mFluid.size();
-    if (s.x.size() != n || s.v.size() != n || s.id.size() != n)
-        throw std::invalid_argument("the state holds " + std::to_string(s.x.size()) +
-                                    " fluid particles, the scene makes " + std::to_string(n));
-    std::vector<char> seen(n, 0);
+    const std::size_t n = s.x.size();
+    if (s.v.size() != n || s.id.size() != n)
+        throw std::invalid_argument("the state's positions, velocities and ids differ in count");
+    if (!mScene.particleCountChanges() && n != mFluid.size())
+        throw std::invalid_argument("the state holds " + std::to_string(n) +
+                                    " fluid particles, the scene makes " +
+                                    std::to_string(mFluid.size()));
+    if (n > s.nextId)
+        throw std::invalid_argument("the state holds " + std::to_string(n) +
+                                    " fluid particles but its next id is " +
+                                    std::to_string(s.nextId));
+    std::vector<std::uint32_t> ids = s.id;
+    std::sort(ids.begin(), ids.end());
     for (std::size_t i = 0; i < n; ++i) {
-        if (s.id[i] >= n || seen[s.id[i]])
-            throw std::invalid_argument("the state's particle ids are not a permutation");
-        seen[s.id[i]] = 1;
+        if (ids[i] >= s.nextId || (i > 0 && ids[i] == ids[i - 1]))
+            throw std::invalid_argument(
+                ids[i] >= s.nextId ? "the state's particle id " + std::to_string(ids[i]) +
+                                         " is not below its next id " + std::to_string(s.nextId)
+                                   : "the state's particle id " + std::to_string(ids[i]) +
+                                         " is repeated");
         if (!s.x[i].allFinite() || !s.v[i].allFinite())
             throw std::invalid_argument("the state holds non-finite positions or velocities");
     }
     if (s.frame < 0 || !(s.time >= 0.0))
         throw std::invalid_argument("the state's frame or time is negative");
+    mFluid.resize(n);
     mFluid.x = s.x;
     mFluid.v = s.v;
     mFluid.id = s.id;
+    mNextId = s.nextId;
     mFrame = s.frame;
     mTime = s.time;
     // The arrays are already in cell order: the stable counting sort keeps it, and the
@@ -355,6 +372,27 @@ void Simulation::integrate(double dt) {
     });
 }
 
+std::vector<geometry::SolidPtr> Simulation::obstaclesAt(double t) const {
+    std::vector<geometry::SolidPtr> obstacles;
+    for (std::size_t o = 0; o < mObstacles.size(); ++o)
+        obstacles.push_back(mMotions[o].moves()
+                                ? std::make_shared<geometry::PosedSolid>(mObstacles[o],
+                                                                         mMotions[o].pose(t))
+                                : mObstacles[o]);
+    return obstacles;
+}
+
+bool Simulation::exchangeParticles(double before, double after) {
+    if (!mFlow.active())
+        return false;
+    const std::size_t removed = mFlow.remove(mFluid, after);
+    const std::size_t emitted =
+        mScene.sources.empty() ? 0 : mFlow.emit(mFluid, before, after, obstaclesAt(after), mNextId);
+    mRemoved += removed;
+    mEmitted += emitted;
+    return removed + emitted > 0;
+}
+
 void Simulation::resolveCollisions(double t) {
     // Step 4 of the seed's loop: a particle that got past the boundary particles is put back
     // on the solid's surface and loses its velocity into the solid (relative to a moving
@@ -363,27 +401,33 @@ void Simulation::resolveCollisions(double t) {
     FluidParticles& f = mFluid;
     const Box& c = mScene.container;
     // The obstacles where they are at t, and their bounds, once per sub-step.
-    std::vector<geometry::SolidPtr> obstacles;
+    const std::vector<geometry::SolidPtr> obstacles = obstaclesAt(t);
     std::vector<Box> bounds;
-    for (std::size_t o = 0; o < mObstacles.size(); ++o) {
-        obstacles.push_back(mMotions[o].moves()
-                                ? std::make_shared<geometry::PosedSolid>(mObstacles[o],
-                                                                         mMotions[o].pose(t))
-                                : mObstacles[o]);
-        bounds.push_back(obstacles.back()->bounds());
-    }
-    // Beyond the outermost layer of wall particles: the fluid went through the wall.
+    for (const geometry::SolidPtr& o : obstacles)
+        bounds.push_back(o->bounds());
+    // Beyond the outermost layer of wall particles: the fluid went through the wall. Across an
+    // open face the fluid leaves (exchangeParticles removes it).
     const float wall = boundaryLayers(mScene) * mScene.particleSpacing;
+    std::array<bool, 6> open = mScene.openFaces;
     std::atomic<std::size_t> escaped{0};
     forEachParticle(f.size(), [&](std::size_t i) {
         Vec3& x = f.x[i];
         Vec3& v = f.v[i];
-        if ((x.array() < c.min.array() - wall).any() || (x.array() > c.max.array() + wall).any())
-            escaped.fetch_add(1, std::memory_order_relaxed);
+        bool through = false;
         for (int a = 0; a < 3; ++a) {
-            if (x[a] < c.min[a]) { x[a] = c.min[a]; v[a] = std::max(v[a], 0.0f); }
-            if (x[a] > c.max[a]) { x[a] = c.max[a]; v[a] = std::min(v[a], 0.0f); }
+            if (x[a] < c.min[a] && !open[2 * a]) {
+                through = through || x[a] < c.min[a] - wall;
+                x[a] = c.min[a];
+                v[a] = std::max(v[a], 0.0f);
+            }
+            if (x[a] > c.max[a] && !open[2 * a + 1]) {
+                through = through || x[a] > c.max[a] + wall;
+                x[a] = c.max[a];
+                v[a] = std::min(v[a], 0.0f);
+            }
         }
+        if (through)
+            escaped.fetch_add(1, std::memory_order_relaxed);
         for (std::size_t o = 0; o < obstacles.size(); ++o) {
             if (!bounds[o].contains(x) || !obstacles[o]->inside(x))
                 continue;
@@ -407,7 +451,9 @@ double Simulation::step(double remaining) {
     dt = clipToFrame(dt, remaining);
     integrate(dt);
     resolveCollisions(mTime + dt);
+    const double before = mTime;
     mTime += dt;
+    exchangeParticles(before, mTime);
     updateDensities(); // neighbours, density and pressure of the new positions
     return dt;
 }
@@ -456,6 +502,7 @@ FrameStats Simulation::advanceFrame() {
     FrameStats s;
     const double target = (mFrame + 1) / mScene.time.fps;
     s.minTimeStep = 1e30;
+    mEmitted = mRemoved = 0;
     while (target - mTime > 1e-9 * target) {
         const double dt = step(target - mTime);
         ++s.substeps;
@@ -464,10 +511,13 @@ FrameStats Simulation::advanceFrame() {
         s.maxDensityError = std::max(s.maxDensityError, mStepMaxDensityError);
         if (s.substeps % 16 == 0) checkStability("during the frame");
     }
+    const double reached = mTime;
     mTime = target;
     // The last sub-step ends at the frame time up to rounding; a moving boundary is placed at
-    // the frame time itself, as a run restored from this frame's state places it.
-    if (mBoundaryMoves)
+    // the frame time itself, and a layer a source emits in between is added, as a run
+    // restored from this frame's state has them.
+    const bool exchanged = exchangeParticles(reached, target);
+    if (mBoundaryMoves || exchanged)
         updateDensities();
     checkStability("at the end of the frame");
     ++mFrame;
@@ -485,7 +535,9 @@ FrameStats Simulation::advanceFrame() {
     s.time = mTime;
     s.kineticEnergy = ke;
     s.maxSpeed = std::sqrt(vmax2);
-    s.meanDensityError = static_cast<float>(err / mFluid.size());
+    s.meanDensityError = mFluid.size() ? static_cast<float>(err / mFluid.size()) : 0.0f;
+    s.emitted = mEmitted;
+    s.removed = mRemoved;
     if (s.substeps == 0) s.minTimeStep = 0.0;
     s.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return s;

@@ -6,6 +6,7 @@
 /// frame at every sub-step's time and sorted again, so the state of a run is the fluid alone.
 
 #include "EquationOfState.h"
+#include "Flow.h"
 #include "Kernels.h"
 #include "NeighborGrid.h"
 #include "ParticleSet.h"
@@ -36,6 +37,8 @@ struct FrameStats {
     float meanDensityError = 0.0f; ///< mean of max(rho - rho0, 0) / rho0 at the frame's end
     double kineticEnergy = 0.0;    ///< sum m |v|^2 / 2 at the frame's end, J
     float maxSpeed = 0.0f;         ///< m/s
+    std::size_t emitted = 0;       ///< particles the sources added during the frame
+    std::size_t removed = 0;       ///< particles sinks and open faces took during the frame
     double wallSeconds = 0.0;
 };
 
@@ -65,7 +68,8 @@ public:
 
     /// Continues from @a state, taken from a Simulation of the same scene.
     /// @throw std::invalid_argument when it cannot belong to this scene (another particle
-    ///        count, ids that are not a permutation, non-finite values).
+    ///        count where the scene's cannot change, repeated ids or ids from nextId on,
+    ///        non-finite values).
     void restore(const SimulationState& state);
 
     /// Whether any obstacle moves.
@@ -96,6 +100,11 @@ private:
     /// Puts particles that got into a solid back on its surface, the obstacles where they
     /// are at time @a t.
     void resolveCollisions(double t);
+    /// The obstacles where they are at time @a t, in the scene's order.
+    std::vector<geometry::SolidPtr> obstaclesAt(double t) const;
+    /// Removes what the sinks and open faces take at @a after and adds what the sources emit
+    /// after @a before up to @a after; returns whether anything changed.
+    bool exchangeParticles(double before, double after);
     void checkStability(const char* where);
 
     Scene mScene;
@@ -110,6 +119,9 @@ private:
     std::vector<ForcePtr> mForces;
     std::vector<geometry::SolidPtr> mObstacles; ///< the scene's obstacles' bodies, in its order
     std::vector<geometry::RigidMotion> mMotions; ///< of each obstacle
+    ParticleFlow mFlow;            ///< sources, sinks and open faces
+    std::uint32_t mNextId = 0;     ///< the id the next emitted particle gets
+    std::size_t mEmitted = 0, mRemoved = 0; ///< during the frame being computed
     bool mBoundaryMoves = false;
     /// With moving obstacles, the boundary in the sampler's order: positions (a moving
     /// obstacle's in its body frame), the obstacle of each (-1: the container) and psi.

@@ -1,8 +1,8 @@
 #pragma once
 /// @file SimulationState.h
 /// Everything a Simulation needs to continue bit-identically from the end of a frame: the
-/// fluid's positions, velocities and ids in their current (cell-sorted) order, the time and
-/// the frame. Densities, pressures, neighbours and normals are recomputed from these; the
+/// fluid's positions, velocities and ids in their current (cell-sorted) order, the time, the
+/// frame and the next particle id (sources emit particles, sinks remove them). Densities, pressures, neighbours and normals are recomputed from these; the
 /// boundary is sampled again from the scene.
 
 #include "Scene.h"
@@ -17,7 +17,8 @@ struct SimulationState {
     double time = 0.0;             ///< simulated time, s
     std::vector<Vec3> x;           ///< positions, m, in the solver's current order
     std::vector<Vec3> v;           ///< velocities, m/s
-    std::vector<std::uint32_t> id; ///< stable ids, a permutation of 0 .. size-1
+    std::vector<std::uint32_t> id; ///< stable ids, unique, each below nextId
+    std::uint32_t nextId = 0;      ///< the id of the next emitted particle (>= size)
 };
 
 } // namespace sph

@@ -7,6 +7,9 @@ faces counter-clockwise seen from outside. Placed by each scene's `transform`.
 
 tub.obj: the mixer's vessel, the same lathe shape: outer radius 0.16 m, height 0.2 m, inner
 radius 0.14 m, a floor 0.02 m thick; 96 segments.
+
+ramp.obj: the obstacle course's ramp, a wedge: it rises from (0, 0) to a height of 0.1 m over
+0.3 m along x and drops vertically there; 0.3 m deep along z from z = 0; closed.
 """
 import math
 import os
@@ -40,6 +43,27 @@ def write_obj(path, vertices, faces, comment):
             f.write("f %d %d %d\nf %d %d %d\n" % (a, b, c, a, c, d))
 
 
+def write_triangles(path, vertices, triangles, comment):
+    with open(path, "w") as f:
+        f.write("# " + comment + "\n")
+        for v in vertices:
+            f.write("v %.6f %.6f %.6f\n" % v)
+        for t in triangles:
+            f.write("f %d %d %d\n" % tuple(i + 1 for i in t))
+
+
+def ramp(length, height, depth):
+    """A wedge, counter-clockwise seen from outside: the slope faces up and back (-x)."""
+    v = [(0, 0, 0), (length, 0, 0), (length, height, 0),
+         (0, 0, depth), (length, 0, depth), (length, height, depth)]
+    a, b, c, a2, b2, c2 = range(6)
+    t = [(a, c, b), (a2, b2, c2),             # the two ends (-z, +z)
+         (a, b, b2), (a, b2, a2),             # the bottom (-y)
+         (b, c, c2), (b, c2, b2),             # the drop (+x)
+         (a, a2, c2), (a, c2, c)]             # the slope
+    return v, t
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     profile = [(0.0, 0.0), (0.1, 0.0), (0.1, 0.16), (0.08, 0.16), (0.08, 0.02), (0.0, 0.02)]
@@ -50,6 +74,9 @@ def main():
     v, f = lathe(profile, 96)
     write_obj(os.path.join(here, "tub.obj"), v, f,
               "tub: outer radius 0.16, height 0.2, inner radius 0.14, floor 0.02 (make_meshes.py)")
+    v, t = ramp(0.3, 0.1, 0.3)
+    write_triangles(os.path.join(here, "ramp.obj"), v, t,
+                    "ramp: 0.3 long, 0.1 high, 0.3 deep, a wedge (make_meshes.py)")
 
 
 if __name__ == "__main__":

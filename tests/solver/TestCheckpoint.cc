@@ -92,6 +92,7 @@ TEST(Checkpoint, FileRoundTripsExactly) {
     EXPECT_TRUE(sameBits(back.state.x, c.state.x));
     EXPECT_TRUE(sameBits(back.state.v, c.state.v));
     EXPECT_EQ(back.state.id, c.state.id);
+    EXPECT_EQ(back.state.nextId, c.state.nextId);
     // Size: 56-byte header, strings, 28 bytes a particle, 8-byte checksum.
     EXPECT_EQ(fs::file_size(path), 56 + 5 + c.sceneJson.size() + 28 * c.state.x.size() + 8);
     for (const auto& e : fs::directory_iterator(dir))
@@ -125,7 +126,7 @@ TEST(Checkpoint, DamageIsReportedNamingTheFile) {
     expectError(magic, "not a sphvdb restart state");
     std::string version = bytes;
     version[8] = 9;
-    expectError(version, "format version 9, this build reads version 1");
+    expectError(version, "format version 9, this build reads versions 1 to 2");
     std::string count = bytes;
     count[47] = 0x40; // an absurd particle count must not be allocated
     expectError(count, "do not add up");
@@ -188,4 +189,44 @@ TEST(Checkpoint, SceneChangesAreListedByKey) {
     b = smallScene();
     b.time.frames = 7;
     EXPECT_EQ(describeSceneChanges(checkpointSceneJson(a), checkpointSceneJson(b)), "");
+}
+
+namespace {
+std::uint64_t fnv1a(const std::string& bytes) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+} // namespace
+
+// The next id is stored (format 2, at byte 52); a format-1 state, from before sources and
+// sinks, still reads, with ids 0 .. N-1 and so the next id N.
+TEST(Checkpoint, NextIdIsStoredAndFormatOneStillReads) {
+    Simulation sim(smallScene());
+    SimulationState st = sim.state();
+    st.nextId = static_cast<std::uint32_t>(st.x.size()) + 77;
+    const fs::path dir = sph::test::scratchDir("nextid");
+    const std::string path = (dir / "s.state").string();
+    writeCheckpoint(path, Checkpoint{st, checkpointSceneJson(sim.scene()), "v"});
+    std::string bytes = sph::test::slurp(path);
+    ASSERT_EQ(bytes[8], 2);
+    std::uint32_t stored;
+    std::memcpy(&stored, bytes.data() + 52, 4);
+    EXPECT_EQ(stored, st.nextId);
+    EXPECT_EQ(readCheckpoint(path).state.nextId, st.nextId);
+
+    bytes[8] = 1;
+    std::memset(&bytes[52], 0, 4);
+    const std::uint64_t sum = fnv1a(bytes.substr(0, bytes.size() - 8));
+    std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
+    writeBytes(path, bytes);
+    const Checkpoint old = readCheckpoint(path);
+    EXPECT_EQ(old.state.nextId, st.x.size());
+    Simulation resumed(smallScene());
+    resumed.restore(old.state);
+    EXPECT_EQ(resumed.state().nextId, st.x.size());
+    fs::remove_all(dir);
 }

@@ -40,6 +40,26 @@ fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frame
     return path;
 }
 
+fs::path writeFlowScene(const fs::path& dir, const std::string& stem, int frames) {
+    const fs::path path = dir / (stem + ".json");
+    std::ofstream out(path);
+    out << R"({
+  "obstacles": [{"shape": "sphere", "center": [0.2, 0.05, 0.05], "radius": 0.03,
+                 "motion": {"type": "oscillation", "direction": [1, 0, 0],
+                            "amplitude": 0.03, "frequency": 2}}],
+  "particles": {"spacing": 0.0125},
+  "container": {"min": [0, 0, 0], "max": [0.3, 0.25, 0.1], "open": ["+x"]},
+  "fluid": {"viscosity": 0.01, "speedOfSound": 20,
+            "surfaceTension": {"model": "akinci2013", "coefficient": 0.5}},
+  "fluidBlocks": [{"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.2, 0.1]}],
+  "sources": [{"shape": "disc", "center": [0.15, 0.22, 0.05], "radius": 0.02, "speed": 1}],
+  "sinks": [{"shape": "box", "min": [0, 0, 0], "max": [0.05, 0.03, 0.1]}],
+  "time": {"fps": 60, "frames": )"
+        << frames << R"(}
+})";
+    return path;
+}
+
 SimRun runSim(const std::vector<std::string>& args) {
     return runProgram(simCommand(args));
 }

@@ -23,6 +23,11 @@ enum class SmallObstacle { None, Still, Moving };
 fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frames,
                          SmallObstacle obstacle = SmallObstacle::None);
 
+/// Writes the small scene with everything that changes during a run: the oscillating sphere,
+/// a disc source pouring from above, a sink in one floor corner and the container open at +x;
+/// `<stem>.json` in @a dir with @a frames frames (60 fps).
+fs::path writeFlowScene(const fs::path& dir, const std::string& stem, int frames);
+
 /// A finished sph_sim run: exit status (-1 when killed by a signal), stdout and stderr.
 using SimRun = CommandResult;
 

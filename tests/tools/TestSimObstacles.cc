@@ -1,7 +1,8 @@
 // The obstacles leave sph_sim: their surface beside the frames (one mesh when none moves, one
 // a frame when one does, where the motion has it at the frame's time) and a `collision` grid
 // in every frame file; --overwrite and --resume treat the meshes like the frames, and a run
-// killed and resumed with a moving obstacle writes the same frames and meshes.
+// killed and resumed with a moving obstacle writes the same frames and meshes, also with
+// sources, sinks and an open face changing the particle count (whose statistics say so).
 
 #include "SimTestSupport.h"
 
@@ -14,6 +15,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <thread>
 
@@ -96,12 +98,15 @@ TEST(SimObstacles, AStillObstacleIsOneMeshAndInEveryFrame) {
     EXPECT_EQ(slurp(plain / "plain_0001.vdb").find("collision"), std::string::npos);
 }
 
-TEST(SimObstacles, KilledAndResumedWithAMovingObstacleWritesTheSameFramesAndMeshes) {
-    constexpr int kFrames = 10;
-    const fs::path dir = scratchDir("moving_resume");
-    const fs::path scene = writeSmallScene(dir, "small", kFrames, SmallObstacle::Moving);
+namespace {
+
+/// Runs @a scene to the end, killed after frame 3 and after frame 7 and resumed each time
+/// with the other thread count, and compares its frames and obstacle meshes with a run
+/// straight through.
+void expectKilledAndResumedRunIsTheSame(const fs::path& dir, const fs::path& scene, int frames) {
     const fs::path ref = dir / "ref", out = dir / "out";
     ASSERT_EQ(runSim({scene.string(), "-o", ref.string(), "-q", "--no-surface"}).exitCode, 0);
+    const int kFrames = frames;
     // Killed twice, once after frame 3 and once after frame 7 were written, resumed each time
     // with the other thread count.
     int kills = 0;
@@ -126,4 +131,34 @@ TEST(SimObstacles, KilledAndResumedWithAMovingObstacleWritesTheSameFramesAndMesh
         const std::string mesh = numbered("small_obstacles", f, ".ply");
         EXPECT_EQ(slurp(ref / mesh), slurp(out / mesh)) << mesh;
     }
+}
+
+} // namespace
+
+TEST(SimObstacles, KilledAndResumedWithAMovingObstacleWritesTheSameFramesAndMeshes) {
+    const fs::path dir = scratchDir("moving_resume");
+    expectKilledAndResumedRunIsTheSame(dir, writeSmallScene(dir, "small", 10, SmallObstacle::Moving),
+                                       10);
+}
+
+TEST(SimFlow, KilledAndResumedWithSourcesAndSinksWritesTheSameFrames) {
+    const fs::path dir = scratchDir("flow_resume");
+    expectKilledAndResumedRunIsTheSame(dir, writeFlowScene(dir, "small", 10), 10);
+    // The statistics count what came and went, and the particles add up.
+    std::ifstream stats(dir / "out" / "small.stats.jsonl");
+    long emitted = 0, removed = 0, particles = 0, lines = 0;
+    for (std::string line; std::getline(stats, line); ++lines) {
+        auto field = [&](const std::string& key) {
+            const auto at = line.find("\"" + key + "\":");
+            EXPECT_NE(at, std::string::npos) << line;
+            return at == std::string::npos ? 0L : std::stol(line.substr(at + key.size() + 3));
+        };
+        emitted += field("emitted");
+        removed += field("removed");
+        particles = field("particles");
+    }
+    EXPECT_EQ(lines, 10);
+    EXPECT_GT(emitted, 0);
+    EXPECT_GT(removed, 0);
+    EXPECT_EQ(particles, 1024 + emitted - removed);
 }

@@ -34,7 +34,8 @@ void StatsLog::append(const FrameStats& s, std::size_t particles, std::uint64_t 
          << ",\"maxDensityError\":" << s.maxDensityError
          << ",\"meanDensityError\":" << s.meanDensityError
          << ",\"kineticEnergy\":" << s.kineticEnergy << ",\"maxSpeed\":" << s.maxSpeed
-         << ",\"particles\":" << particles << ",\"activeVoxels\":" << activeVoxels
+         << ",\"particles\":" << particles << ",\"emitted\":" << s.emitted
+         << ",\"removed\":" << s.removed << ",\"activeVoxels\":" << activeVoxels
          << ",\"wallSeconds\":" << s.wallSeconds << "}";
     mLines.push_back(line.str());
 
