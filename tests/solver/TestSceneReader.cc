@@ -227,8 +227,13 @@ TEST(SceneReader, BadScenesGiveTheirExpectedMessage) {
             expected.pop_back();
         const std::string contains = "contains: ";
         if (expected.rfind(contains, 0) == 0) {
+            // Every line "contains: text" is a part the message must hold.
             EXPECT_NE(actual.find(file.string() + ": "), std::string::npos) << actual;
-            EXPECT_NE(actual.find(expected.substr(contains.size())), std::string::npos) << actual;
+            std::istringstream lines(expected);
+            for (std::string line; std::getline(lines, line);) {
+                ASSERT_EQ(line.rfind(contains, 0), 0u) << "every line must start with contains:";
+                EXPECT_NE(actual.find(line.substr(contains.size())), std::string::npos) << actual;
+            }
         } else {
             const auto at = expected.find("{file}");
             ASSERT_NE(at, std::string::npos) << "expected text must start with {file}";
