@@ -59,8 +59,8 @@ specs=(
     # the paddle (half a turn a second, symmetric under a half turn) at 45, 90, 135 and 0 degrees
     "mixer|72|24|6 12 42 72|particles.spacing=0.012|--camera 30,60"
     "wave_tank|120|30|30 60 90 120|particles.spacing=0.02|--camera 25,30"
-    # the tap's jet and the glass filling, from the side
-    "faucet|90|30|10 30 60 90|particles.spacing=0.006|--camera 15,20"
+    # the tap's jet and the glass filling, from above
+    "faucet|90|30|10 30 60 90|particles.spacing=0.006|--camera 30,55"
     # over the ramp, past the pillar and out of the open end
     "obstacle_course|60|30|8 20 35 60|particles.spacing=0.02|--camera 35,35"
 )
@@ -113,8 +113,8 @@ for spec in "${specs[@]}"; do
         convert "$dir/strip.png" -colors 255 "$dir/strip.png"
     fi
     mv "$dir/strip.png" "$out.tmp" && mv "$out.tmp" "$out"
-    particles="$(head -n 1 "$dir/frames/$stem.stats.jsonl" \
+    particles="$(tail -n 1 "$dir/frames/$stem.stats.jsonl" \
         | sed 's/.*"particles":\([0-9]*\).*/\1/')"
-    say "$stem: $particles particles, sph_sim ${simSeconds} s ->" \
+    say "$stem: $particles particles at the end, sph_sim ${simSeconds} s ->" \
         "docs/images/strip_$stem.png ($(stat -c %s "$out") bytes)"
 done

@@ -372,7 +372,12 @@ openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string
     }
     checkGrid(*grid, path, gridName);
     if (grid->tree().activeVoxelCount() == 0) {
-        throw FrameReadError(path, "grid '" + gridName + "': empty (no active voxels)");
+        // A frame of sph_sim with no particles in it (before a source starts, after the last
+        // has drained) is empty by right: it says so in its metadata, and meshes to nothing.
+        const auto count = grid->getMetadata<openvdb::Int64Metadata>("particleCount");
+        if (!count || count->value() != 0) {
+            throw FrameReadError(path, "grid '" + gridName + "': empty (no active voxels)");
+        }
     }
     return grid;
 }

@@ -20,7 +20,9 @@ constexpr openvdb::Index64 kMaxActiveTileVoxels = openvdb::Index64(1) << 28;
 /// What cannot be guarded from outside OpenVDB is in docs/robustness.md.
 /// @throw FrameReadError naming the file when it is missing, not a VDB file, truncated or
 ///        corrupt, has no grid of that name, the grid is not a float grid, it has no active
-///        voxels or fails the checks above.
+///        voxels (unless its `particleCount` metadata is 0: a frame of sph_sim with no fluid
+///        in it, before a source starts or after the fluid has drained, which is returned
+///        empty) or fails the checks above.
 openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string& gridName);
 
 } // namespace sph::surfacing

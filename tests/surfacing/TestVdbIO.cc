@@ -101,4 +101,14 @@ TEST(VdbIO, EmptyGrid) {
     const auto dir = scratchDir("vdbio_empty");
     const std::string path = writeVdb(dir / "f.vdb", {emptyFog()});
     EXPECT_EQ(path + ": grid 'density': empty (no active voxels)", readError(path));
+    // A frame that says it holds no particles (sph_sim before a source starts) is empty by
+    // right and reads as an empty grid; one that claims particles is still refused.
+    auto none = emptyFog();
+    none->insertMeta("particleCount", openvdb::Int64Metadata(0));
+    const std::string noParticles = writeVdb(dir / "none.vdb", {none});
+    EXPECT_EQ(0u, sph::surfacing::readFloatGrid(noParticles, "density")->activeVoxelCount());
+    auto claims = emptyFog();
+    claims->insertMeta("particleCount", openvdb::Int64Metadata(12));
+    const std::string claimed = writeVdb(dir / "claims.vdb", {claims});
+    EXPECT_EQ(claimed + ": grid 'density': empty (no active voxels)", readError(claimed));
 }
