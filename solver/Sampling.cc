@@ -1,12 +1,19 @@
 #include "Sampling.h"
 
+#include "Kernels.h"
+#include "NeighborGrid.h"
+#include "StepContext.h"
+
 #include <geometry/Solid.h>
+#include <geometry/TriangleMesh.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <tuple>
+#include <unordered_map>
 
 namespace sph {
 namespace {
@@ -220,10 +227,18 @@ std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleO
     if (obstacleOf)
         obstacleOf->assign(out.size(), -1);
 
-    // Obstacles: lattice points inside the solid within `layers` spacings of its surface.
+    // Obstacles: lattice points inside the solid within `layers` spacings of its surface, or
+    // points on its surface.
     const float depth = layers * d;
     for (std::size_t index = 0; index < scene.obstacles.size(); ++index) {
         const geometry::SolidPtr o = solidOf(scene.obstacles[index]);
+        if (scene.obstacles[index].sampling == Shape::Sampling::Surface) {
+            const std::vector<Vec3> surface = sampleSurface(*o, d, static_cast<int>(layers));
+            out.insert(out.end(), surface.begin(), surface.end());
+            if (obstacleOf)
+                obstacleOf->resize(out.size(), static_cast<int>(index));
+            continue;
+        }
         const Box b = o->bounds();
         std::array<std::array<long, 2>, 3> r;
         for (int a = 0; a < 3; ++a) r[a] = latticeRange(c.min[a], d, b.min[a], b.max[a]);
@@ -242,6 +257,130 @@ std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleO
     return out;
 }
 
+std::vector<Vec3> sampleSurface(const geometry::Solid& solid, float d, int layers) {
+    const geometry::TriangleMesh mesh = solid.surfaceMesh(d);
+    // Points of the surface: a barycentric grid of at most d on every triangle, put on the
+    // solid's own surface (a sphere's, not its icosphere's), with the normal there.
+    // On the surface closest() cannot tell the normal from the sign of a zero distance: there
+    // the triangle's own normal is taken, turned outwards by asking the solid once. Each
+    // triangle's candidates of every layer are made in parallel, in the triangle's slot.
+    // Layer k lies (k + 1/2) d inside the surface, and a point must land at least d / 4
+    // inside the solid (layer 0: a point of a convex edge moved along one face's normal lands
+    // on the other face; walls down to d / 2 thick keep their middle sheet), a point of a
+    // deeper layer d / 2 (else its wall is too thin for it).
+    const std::size_t nt = mesh.triangles.size();
+    std::vector<std::vector<Vec3>> perTriangle(nt * std::size_t(layers));
+    forEachParticle(nt, [&](std::size_t ti) {
+        const geometry::Triangle& t = mesh.triangles[ti];
+        const Vec3 a = mesh.vertices[t[0]], b = mesh.vertices[t[1]], c = mesh.vertices[t[2]];
+        const Vec3 cross = (b - a).cross(c - a);
+        if (!(cross.norm() > 0.0f))
+            return; // degenerate
+        Vec3 normal = cross.normalized();
+        const Vec3 centre = (a + b + c) / 3.0f;
+        if (solid.signedDistance(centre + normal * (0.25f * d)) <
+            solid.signedDistance(centre - normal * (0.25f * d)))
+            normal = -normal;
+        const float longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const int n = std::max(1, static_cast<int>(std::ceil(longest / d)));
+        for (int i = 0; i <= n; ++i)
+            for (int j = 0; i + j <= n; ++j) {
+                geometry::SurfacePoint p =
+                    solid.closest(a + (b - a) * (float(i) / n) + (c - a) * (float(j) / n));
+                if (!(std::abs(p.distance) > 1e-3f * d))
+                    p.normal = normal;
+                for (int layer = 0; layer < layers; ++layer) {
+                    const Vec3 x = p.point - p.normal * ((layer + 0.5f) * d);
+                    if (solid.signedDistance(x) <= (layer > 0 ? -0.5f : -0.25f) * d)
+                        perTriangle[std::size_t(layer) * nt + ti].push_back(x);
+                }
+            }
+    });
+    // Thinned on a hash grid of cells d / 2, layer by layer in the mesh's order: a point
+    // closer than d / 2 to one kept is dropped (shared edges and vertices, slivers, a dense
+    // mesh, the two faces of a thin wall meeting).
+    const float r = 0.5f * d, r2 = r * r;
+    auto cellOf = [r](const Vec3& x) {
+        return std::array<long, 3>{static_cast<long>(std::floor(x.x() / r)),
+                                   static_cast<long>(std::floor(x.y() / r)),
+                                   static_cast<long>(std::floor(x.z() / r))};
+    };
+    auto key = [](long i, long j, long k) {
+        return (std::uint64_t(i & 0x1fffff) << 42) | (std::uint64_t(j & 0x1fffff) << 21) |
+               std::uint64_t(k & 0x1fffff);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+    std::vector<Vec3> kept;
+    for (const std::vector<Vec3>& points : perTriangle)
+        for (const Vec3& x : points) {
+            const std::array<long, 3> cell = cellOf(x);
+            bool near = false;
+            for (long k = cell[2] - 1; k <= cell[2] + 1 && !near; ++k)
+                for (long j = cell[1] - 1; j <= cell[1] + 1 && !near; ++j)
+                    for (long i = cell[0] - 1; i <= cell[0] + 1 && !near; ++i) {
+                        const auto it = grid.find(key(i, j, k));
+                        if (it == grid.end())
+                            continue;
+                        for (std::uint32_t q : it->second)
+                            near = near || (kept[q] - x).squaredNorm() < r2;
+                    }
+            if (near)
+                continue;
+            grid[key(cell[0], cell[1], cell[2])].push_back(static_cast<std::uint32_t>(kept.size()));
+            kept.push_back(x);
+        }
+    return kept;
+}
+
+std::vector<float> boundaryVolumes(const std::vector<Vec3>& boundary, float h) {
+    const Kernels kernels(h);
+    Box bounds{Vec3::Constant(std::numeric_limits<float>::max()),
+               Vec3::Constant(-std::numeric_limits<float>::max())};
+    for (const Vec3& x : boundary) {
+        bounds.min = bounds.min.cwiseMin(x);
+        bounds.max = bounds.max.cwiseMax(x);
+    }
+    std::vector<float> volume(boundary.size(), 0.0f);
+    if (boundary.empty())
+        return volume;
+    NeighborGrid grid(bounds.expanded(h), h);
+    std::vector<std::uint32_t> order;
+    grid.sort(boundary, order);
+    std::vector<Vec3> sorted(boundary.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        sorted[i] = boundary[order[i]];
+    NeighborLists lists;
+    grid.buildLists(sorted, sorted, h, lists);
+    forEachParticle(sorted.size(), [&](std::size_t i) {
+        float sum = 0.0f;
+        const std::uint32_t* nb = lists.data(i);
+        for (std::uint32_t c = 0; c < lists.count(i); ++c)
+            sum += kernels.poly6((sorted[i] - sorted[nb[c]]).squaredNorm());
+        volume[order[i]] = 1.0f / sum;
+    });
+    return volume;
+}
+
+float surfaceBoundaryScale(float h, float d, int layers) {
+    const Kernels k(h);
+    const int reach = static_cast<int>(std::ceil(h / d)) + layers + 1;
+    // A flat wall: `layers` sheets of the boundary at heights 0, -d, ..., the fluid's lattice
+    // at heights d, 2d, ..., the fluid particle p at height d, all on the square lattice.
+    double lattice = 0.0, boundaryAtTop = 0.0, boundaryAtP = 0.0, fluidAtP = 0.0;
+    for (int z = -reach; z <= reach; ++z)
+        for (int y = -reach; y <= reach; ++y)
+            for (int x = -reach; x <= reach; ++x) {
+                const float w = k.poly6(d * d * static_cast<float>(x * x + y * y + z * z));
+                lattice += w;
+                const bool sheet = z <= 0 && z > -layers; // offset from a point of the top sheet
+                if (sheet) boundaryAtTop += w;
+                if (z <= -1 && z > -1 - layers) boundaryAtP += w; // offset p - boundary point
+                if (z >= 0) fluidAtP += w;                        // offset p - fluid point
+            }
+    // rho(p) / rho0 = fluidAtP / lattice + gamma V sum_b W = 1, V = 1 / boundaryAtTop.
+    return static_cast<float>((1.0 - fluidAtP / lattice) * boundaryAtTop / boundaryAtP);
+}
+
 double estimateBoundaryParticles(const Scene& scene) {
     const double d = scene.particleSpacing;
     const double layers = boundaryLayers(scene);
@@ -254,6 +393,11 @@ double estimateBoundaryParticles(const Scene& scene) {
     }
     double n = outer - inner;
     for (const Shape& o : scene.obstacles) {
+        if (o.sampling == Shape::Sampling::Surface) {
+            // No two closer than d / 2: at most about 4.6 / d^2 a square metre.
+            n += 5.0 * geometry::surfaceArea(solidOf(o)->surfaceMesh(scene.particleSpacing)) / (d * d);
+            continue;
+        }
         const Box b = solidOf(o)->bounds();
         double cells = 1;
         for (int a = 0; a < 3; ++a) cells *= std::floor(std::max(0.0, double(b.max[a] - b.min[a])) / d) + 1;

@@ -37,10 +37,33 @@ double estimateFluidParticles(const Scene& scene);
 int boundaryLayers(const Scene& scene);
 
 /// Boundary particle positions: boundaryLayers() layers outside each closed container wall and
-/// inside the surface of each obstacle, a moving one as the scene places it (its body frame,
-/// which its motion carries). Deterministic order: the container's, then each obstacle's.
+/// inside the surface of each obstacle (or, with `boundary: "surface"`, sampleSurface()), a
+/// moving one as the scene places it (its body frame, which its motion carries). Deterministic order: the container's, then each obstacle's.
 /// With @a obstacleOf, also the index of each particle's obstacle (-1: the container).
 std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleOf = nullptr);
+
+/// Boundary points that follow the surface of @a solid (after Akinci et al. 2012): each
+/// triangle of solid.surfaceMesh(d) on a barycentric grid of at most d, put on the solid's own
+/// surface (closest()), then @a layers layers (k + 1/2) d inside it along the normal (a point
+/// must then lie at least d / 4 inside the solid, of a deeper layer d / 2), thinned so that no two are
+/// closer than d / 2 (the first kept, layer by layer in the mesh's order: deterministic). The
+/// fluid starts d / 2 outside the surface, so its first layer is a spacing from the first
+/// sheet, as from a lattice wall; the two faces of a wall a spacing thick give one sheet in
+/// its middle.
+std::vector<Vec3> sampleSurface(const geometry::Solid& solid, float d, int layers = 1);
+
+/// Akinci et al. 2012's volume of each boundary particle, V_b = 1 / sum_k W(x_b - x_k) over
+/// all boundary particles k (itself included) with the poly6 kernel of support @a h.
+std::vector<float> boundaryVolumes(const std::vector<Vec3>& boundary, float h);
+
+/// The factor gamma on a surface-sampled boundary particle's psi = gamma rho0 V_b that gives
+/// a fluid particle of the lattice beside a flat wall the rest density, as a lattice wall
+/// does: @a layers sheets of the boundary, the first a spacing from the fluid's first layer
+/// (where sampleSurface() puts them), the fluid's lattice on the other side, all with the
+/// poly6 kernel of support @a h and the lattice mass for spacing @a d. On that flat wall
+/// gamma rho0 V_b is the lattice mass m, so a thick wall acts as a lattice wall; where a thin
+/// wall has fewer layers, V_b and so psi are larger (Akinci's compensation).
+float surfaceBoundaryScale(float h, float d, int layers);
 
 /// An upper bound on the number of boundary particles, computed without allocating.
 double estimateBoundaryParticles(const Scene& scene);

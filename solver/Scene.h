@@ -64,6 +64,12 @@ struct Shape {
     std::string file;                 ///< Kind::Mesh: as the scene gives it
     MeshTransform transform;          ///< Kind::Mesh
     Motion motion;                    ///< obstacles only
+    /// Obstacles only: how their boundary particles are placed (docs/physics.md, "Boundaries").
+    enum class Sampling {
+        Lattice,  ///< the fluid's lattice points inside the solid within the kernel support
+        Surface,  ///< one layer on the surface, each with its own volume (Akinci et al. 2012)
+    };
+    Sampling sampling = Sampling::Lattice;
     /// The solid, built once by the scene reader (a mesh's is read from `file`); empty for a
     /// shape made in code, for which solidOf() builds a box, sphere or cylinder.
     geometry::SolidPtr solid;

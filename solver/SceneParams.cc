@@ -557,6 +557,14 @@ std::vector<Param> buildTable() {
     add(array<Shape>("obstacles", "Solids inside the container, still or moving.",
                      [](S& s) -> std::vector<Shape>& { return s.obstacles; }));
     addShape(t, "obstacles[]", "obstacle", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
+    add(choice<Shape::Sampling>(
+        "obstacles[].boundary",
+        "How the obstacle's boundary particles are placed: `lattice`, the fluid's lattice points "
+        "inside the solid within the kernel support (exact rest density beside a flat wall); "
+        "`surface`, one layer sampled on the surface, each with its own volume (Akinci et al. "
+        "2012), for walls thinner than the support (docs/physics.md, \"Boundaries\").",
+        {{"lattice", Shape::Sampling::Lattice}, {"surface", Shape::Sampling::Surface}},
+        [](S& s, int i) -> Shape::Sampling& { return s.obstacles[i].sampling; }));
     addMotion(t, "obstacles[]", [](S& s, int i) -> Shape& { return s.obstacles[i]; });
 
     using Src = Source;

@@ -113,17 +113,38 @@ Simulation::Simulation(const Scene& scene)
     // Boundary particles: sorted into their own grid, once when nothing moves, else at every
     // sub-step (placeBoundary). psi = rho0 V_b with the lattice volume V_b = m / rho0 (they
     // sit on the fluid's lattice), see docs/physics.md.
+    // Surface-sampled obstacles (Akinci et al. 2012) have psi = rho0 V_b with V_b from the
+    // boundary's own number density around each, taken where the scene places the bodies.
+    std::vector<int> owner;
+    std::vector<Vec3> placed = sampleBoundary(scene, &owner);
+    std::vector<float> psi(placed.size(), mMass);
+    bool anySurface = false;
+    for (const Shape& o : scene.obstacles)
+        anySurface = anySurface || o.sampling == Shape::Sampling::Surface;
+    if (anySurface) {
+        const std::vector<float> volume = boundaryVolumes(placed, mKernels.h());
+        const float gamma =
+            surfaceBoundaryScale(mKernels.h(), scene.particleSpacing, boundaryLayers(scene));
+        for (std::size_t k = 0; k < placed.size(); ++k)
+            if (owner[k] >= 0 && scene.obstacles[owner[k]].sampling == Shape::Sampling::Surface)
+                psi[k] = gamma * scene.fluid.restDensity * volume[k];
+    }
     if (mBoundaryMoves) {
-        mBoundaryBody = sampleBoundary(scene, &mBoundaryObstacle);
-        mBoundaryPsi.assign(mBoundaryBody.size(), mMass);
+        mBoundaryBody = std::move(placed);
+        mBoundaryObstacle = std::move(owner);
+        mBoundaryPsi = std::move(psi);
     } else {
-        mBoundary.x = sampleBoundary(scene);
+        mBoundary.x = std::move(placed);
         std::vector<std::uint32_t> order;
         mBoundaryGrid.sort(mBoundary.x, order);
         std::vector<Vec3> sorted(order.size());
-        for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = mBoundary.x[order[i]];
+        std::vector<float> sortedPsi(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) {
+            sorted[i] = mBoundary.x[order[i]];
+            sortedPsi[i] = psi[order[i]];
+        }
         mBoundary.x.swap(sorted);
-        mBoundary.psi.assign(mBoundary.x.size(), mMass);
+        mBoundary.psi.swap(sortedPsi);
         mBoundary.v.assign(mBoundary.x.size(), Vec3::Zero());
         mBoundary.a.assign(mBoundary.x.size(), Vec3::Zero());
     }

@@ -1,7 +1,7 @@
 // bench_mesh_sampling [LEVELS] [SPACING]: the time to make a mesh solid of an icosphere of
 // 20 * 4^LEVELS triangles (default 6: 81,920) of radius 0.4 m, to fill it with fluid on the
-// lattice of SPACING (default 0.01 m) and to sample it as an obstacle's boundary shell, each
-// once, with the thread count TBB chooses. docs/performance.md, "Mesh shapes".
+// lattice of SPACING (default 0.01 m) and to sample it as an obstacle's boundary shell (on
+// the lattice, and on the surface: `boundary: "surface"`), each once, with the thread count TBB chooses. docs/performance.md, "Mesh shapes".
 #include <geometry/MeshSolid.h>
 #include <solver/Sampling.h>
 
@@ -49,7 +49,13 @@ int main(int argc, char** argv) {
     t0 = std::chrono::steady_clock::now();
     const std::size_t boundary = sampleBoundary(s).size();
     const double shell = seconds(t0);
+    s.obstacles[0].sampling = Shape::Sampling::Surface;
+    t0 = std::chrono::steady_clock::now();
+    const std::size_t surface = sampleBoundary(s).size();
+    const double sheets = seconds(t0);
     std::printf("mesh of %zu triangles: solid %.2f s; fluid inside at spacing %g: %zu particles "
-                "in %.2f s; boundary with it as an obstacle: %zu particles in %.2f s\n",
-                mesh.triangles.size(), build, double(spacing), fluid, fill, boundary, shell);
+                "in %.2f s; boundary with it as an obstacle: %zu particles in %.2f s (lattice), "
+                "%zu in %.2f s (surface)\n",
+                mesh.triangles.size(), build, double(spacing), fluid, fill, boundary, shell,
+                surface, sheets);
 }

@@ -301,3 +301,48 @@ TEST(Physics, WaterInAMeshGlassStaysInItAndSettles) {
     // not that the pool is calm.
     EXPECT_LT(last.maxSpeed, 0.3f);
 }
+
+// A thin shell: the same kind of glass with walls and floor one spacing thick, its boundary
+// sampled on the surface (`boundary: "surface"`, where both faces' first layers meet in the
+// middle of the wall). The resting pool stays in it for 2 s, none lost, no flow of its own.
+TEST(Physics, AGlassOneSpacingThickHoldsWaterWithSurfaceSampling) {
+    const float d = 0.01f;
+    Scene s;
+    s.particleSpacing = d;
+    s.container = {Vec3::Zero(), Vec3(0.2f, 0.2f, 0.2f)};
+    s.fluid.initialPressure = InitialPressure::Hydrostatic;
+    const float r = 0.07f, t = d;
+    Shape glass;
+    glass.kind = Shape::Kind::Mesh;
+    glass.solid = std::make_shared<geometry::MeshSolid>(test::cup(0.1f, 0.1f, r + d, 0.14f, r, t, 64));
+    glass.sampling = Shape::Sampling::Surface;
+    s.obstacles.push_back(glass);
+    FluidBlock b;
+    b.shape.kind = Shape::Kind::Cylinder;
+    b.shape.center = Vec3(0.1f, t + 0.05f, 0.1f);
+    b.shape.radius = r;
+    b.shape.height = 0.1f;
+    s.fluidBlocks.push_back(b);
+    s.time.fps = 20;
+    Simulation sim(s);
+    const std::size_t n = sim.fluid().size();
+    FrameStats last;
+    float worst = 0.0f;
+    for (int f = 0; f < 40; ++f) {
+        last = sim.advanceFrame();
+        worst = std::max(worst, last.maxDensityError);
+    }
+    ASSERT_EQ(sim.fluid().size(), n);
+    std::size_t outside = 0;
+    for (const Vec3& x : sim.fluid().x) {
+        const float radial = std::hypot(x.x() - 0.1f, x.z() - 0.1f);
+        outside += radial > r + 0.5f * d || x.y() < t - 0.5f * d;
+    }
+    EXPECT_EQ(outside, 0u);
+    std::printf("thin glass: %zu particles, max speed after 2 s %.3f m/s, max density error "
+                "%.4f (worst frame %.4f)\n", n, last.maxSpeed, last.maxDensityError, worst);
+    EXPECT_LT(last.maxSpeed, 0.3f);
+    // Measured: 0.2% in the last frame, 4.2% at worst (the first frames, while the pool
+    // settles on the thin floor).
+    EXPECT_LT(last.maxDensityError, 0.01f);
+}

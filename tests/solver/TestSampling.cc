@@ -8,10 +8,13 @@
 #include "solver/Sampling.h"
 #include "solver/Simulation.h"
 
+#include <geometry/Solid.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <tuple>
@@ -480,5 +483,82 @@ TEST(Sampling, OnlySupportedFluidIsCompressed) {
     for (const Vec3& g : std::vector<Vec3>{Vec3(1.0f, -9.81f, 0.0f), Vec3::Zero()}) {
         s.gravity = g;
         EXPECT_EQ(asSet(sampleFluid(s)), asSet(x0));
+    }
+}
+
+TEST(SurfaceSampling, LayersFollowTheSurfaceAndKeepTheirDistance) {
+    const float d = 0.02f;
+    const geometry::BoxSolid cube(Box{Vec3(0, 0, 0), Vec3(0.2f, 0.2f, 0.2f)});
+    for (int layers : {1, 2}) {
+        const std::vector<Vec3> p = sampleSurface(cube, d, layers);
+        ASSERT_GT(p.size(), 6u * 81u * layers); // at least a d lattice on every face
+        std::size_t inFirst = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            // Inside, at most the layers' depth, at least d / 4 (near an edge a point moved
+            // along one face's normal is closer to the other face).
+            const float sd = cube.signedDistance(p[i]);
+            EXPECT_LE(sd, -0.25f * d + 1e-6f) << p[i].transpose();
+            EXPECT_GE(sd, -(layers + 0.5f) * d) << p[i].transpose();
+            inFirst += std::abs(sd + 0.5f * d) < 1e-5f;
+            for (std::size_t j = 0; j < i; ++j)
+                ASSERT_GE((p[i] - p[j]).norm(), 0.5f * d - 1e-6f) << i << " " << j;
+        }
+        EXPECT_GT(inFirst, 6u * 81u);
+        // Deterministic: the same points in the same order.
+        EXPECT_EQ(sampleSurface(cube, d, layers), p);
+    }
+    // A plate one spacing thick: both faces' first layers meet in its middle, one sheet, and
+    // no deeper layer fits.
+    const geometry::BoxSolid plate(Box{Vec3(0, 0, 0), Vec3(0.2f, d, 0.2f)});
+    std::size_t middle = 0;
+    const std::vector<Vec3> sheet = sampleSurface(plate, d, 2);
+    for (const Vec3& x : sheet) {
+        EXPECT_LE(plate.signedDistance(x), 1e-6f);
+        middle += std::abs(x.y() - 0.5f * d) < 1e-5f;
+    }
+    EXPECT_GT(middle, 0.8 * sheet.size());
+}
+
+TEST(SurfaceSampling, FluidBesideASurfaceWallHasTheRestDensity) {
+    // A block of fluid resting (no compression) against a surface-sampled box obstacle: the
+    // particles that touch the obstacle's faces have the rest density as beside a lattice
+    // wall, within 3% (the sheet's own sampling is not the lattice's; gamma is fixed by the
+    // flat lattice wall, not fitted here), for h = 1.5 d to 3 d.
+    const float d = 0.02f;
+    for (float factor : {1.5f, 2.0f, 3.0f}) {
+        Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(0.6f, 0.4f, 0.6f)});
+        s.kernelRadiusFactor = factor;
+        s.gravity = Vec3::Zero();
+        addBlock(s, boxShape(Vec3::Zero(), Vec3(0.6f, 0.4f, 0.6f)));
+        Shape cube = boxShape(Vec3(0.2f, 0.1f, 0.2f), Vec3(0.4f, 0.3f, 0.4f));
+        cube.sampling = Shape::Sampling::Surface;
+        s.obstacles.push_back(cube);
+        const Simulation sim(s);
+        const FluidParticles& f = sim.fluid();
+        const geometry::BoxSolid solid(cube.box);
+        const float h = sim.supportRadius();
+        std::size_t checked = 0;
+        float lo = 2.0f, hi = 0.0f;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+            // The first layer outside a face (d / 2 from it), far enough from the face's edges
+            // that the support sees that face alone.
+            const Vec3 c = (f.x[i] - Vec3(0.3f, 0.2f, 0.3f)).cwiseAbs();
+            int outward = -1, central = 0;
+            for (int a = 0; a < 3; ++a) {
+                if (std::abs(c[a] - (0.1f + 0.5f * d)) < 1e-4f)
+                    outward = a;
+                central += c[a] < 0.1f - h;
+            }
+            if (outward < 0 || central != 2)
+                continue;
+            ++checked;
+            lo = std::min(lo, f.rho[i] / s.fluid.restDensity);
+            hi = std::max(hi, f.rho[i] / s.fluid.restDensity);
+            EXPECT_NEAR(f.rho[i] / s.fluid.restDensity, 1.0f, 0.03f)
+                << "h / d " << factor << " at " << f.x[i].transpose();
+        }
+        EXPECT_GT(checked, 6u) << factor;
+        std::printf("h / d %.1f: rho / rho0 beside the face %.4f to %.4f (%zu particles)\n",
+                    factor, lo, hi, checked);
     }
 }
