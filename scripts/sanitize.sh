@@ -35,7 +35,7 @@ supp=$root/tests/sanitizers
 # stage's 560 test-seconds (docs/robustness.md). Release and asan run it.
 tsan_targets=(
     test_solver_neighborgrid test_solver_forces test_solver_timestep test_solver_conservation
-    test_solver_determinism test_solver_movingobstacles
+    test_solver_determinism test_solver_movingobstacles test_solver_flow
     test_volume
     sph_surfacing_tests TestRender TestRenderTools
 )
