@@ -31,4 +31,13 @@ FrameRange parseFrameRange(const std::string& text);
 std::vector<std::size_t> selectFrames(const std::vector<std::string>& framePaths,
                                       const std::optional<FrameRange>& range);
 
+/// The frame files that command-line arguments name, in order: a file as it is (a missing one
+/// is reported when it is read); a folder as its `.vdb` files; a pattern with `{}` (any
+/// number) or `%d` / `%04d` (printf style: exactly four digits) in its file name as the files
+/// of its folder that match, ordered by that number (`frames/dam_{}.vdb`,
+/// `frames/dam_%04d.vdb`). A folder's files are ordered by frame number, then name.
+/// @throw SettingsError naming the argument when a folder holds no `.vdb` file, a pattern
+///        matches none, or the pattern's folder cannot be read.
+std::vector<std::string> expandFrameArguments(const std::vector<std::string>& arguments);
+
 } // namespace sph::surfacing

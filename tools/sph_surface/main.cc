@@ -161,7 +161,8 @@ int run(const Options& opt) {
             tbb::global_control::max_allowed_parallelism, std::size_t(opt.threads));
     }
 
-    const std::vector<std::size_t> selected = surf::selectFrames(opt.frames, range);
+    const std::vector<std::string> frames = surf::expandFrameArguments(opt.frames);
+    const std::vector<std::size_t> selected = surf::selectFrames(frames, range);
     if (selected.empty()) {
         std::cerr << "sph_surface: --frames " << opt.frameRange << ": no frame in range\n";
         return 1;
@@ -178,10 +179,10 @@ int run(const Options& opt) {
     std::vector<std::string> meshPaths;
     std::map<std::string, std::string> owner;
     for (std::size_t i : selected) {
-        meshPaths.push_back(surf::meshPathFor(opt.frames[i], opt.outDir, settings.format));
-        const auto [it, fresh] = owner.emplace(meshPaths.back(), opt.frames[i]);
+        meshPaths.push_back(surf::meshPathFor(frames[i], opt.outDir, settings.format));
+        const auto [it, fresh] = owner.emplace(meshPaths.back(), frames[i]);
         if (!fresh) {
-            std::cerr << opt.frames[i] << ": same mesh name " << meshPaths.back() << " as "
+            std::cerr << frames[i] << ": same mesh name " << meshPaths.back() << " as "
                       << it->second << "\n";
             return 1;
         }
@@ -192,7 +193,7 @@ int run(const Options& opt) {
     Progress progress(selected.size());
     // Frames are independent: one task each (each mesher is itself parallel).
     tbb::parallel_for(std::size_t(0), selected.size(), [&](std::size_t n) {
-        outcomes[n] = processFrame(opt.frames[selected[n]], meshPaths[n], settings, opt.compare);
+        outcomes[n] = processFrame(frames[selected[n]], meshPaths[n], settings, opt.compare);
         if (!outcomes[n].ok)
             progress.message(outcomes[n].error);
         progress.advance();
@@ -209,13 +210,13 @@ int run(const Options& opt) {
     }
 
     if (opt.compare) {
-        printComparison(opt.frames, selected, outcomes);
+        printComparison(frames, selected, outcomes);
         nlohmann::json doc = nlohmann::json::array();
         for (std::size_t n = 0; n < selected.size(); ++n) {
             if (!outcomes[n].comparison)
                 continue;
             nlohmann::json entry = surf::toJson(*outcomes[n].comparison);
-            entry["frame"] = opt.frames[selected[n]];
+            entry["frame"] = frames[selected[n]];
             doc.push_back(entry);
         }
         const std::filesystem::path jsonPath = std::filesystem::path(opt.outDir) / "compare.json";
@@ -251,7 +252,10 @@ int main(int argc, char** argv) {
     CLI::App app{"sph_surface: mesh the density grid of each frame file (.vdb), one mesh file "
                  "per frame, named after it (frames/dam_0007.vdb -> DIR/dam_0007.ply)."};
     app.set_version_flag("--version", std::string("sph_surface ") + sph::kVersion);
-    app.add_option("FRAMES", opt.frames, "frame files (.vdb)")->required();
+    app.add_option("FRAMES", opt.frames,
+                   "frame files (.vdb), folders of them, or patterns: frames/dam_{}.vdb (any "
+                   "number) or frames/dam_%04d.vdb (four digits), ordered by the number")
+        ->required();
     app.add_option("-o,--output", opt.outDir, "output directory (created if missing)")->required();
     app.add_option("--grid", opt.gridName, "name of the float grid to mesh")->capture_default_str();
     app.add_option("--iso", opt.iso,
