@@ -88,6 +88,23 @@ std::string checkpointSceneJson(const Scene& scene) {
     return j.dump(1);
 }
 
+namespace {
+
+/// Keys added to the scene format after states were first written, removed where they hold
+/// what their absence meant, so that a state of an older build compares equal to the same
+/// scene read now: no `sources` or `sinks`, an obstacle's `boundary` "lattice".
+void dropImplicitDefaults(nlohmann::json& j) {
+    for (const char* key : {"sources", "sinks"})
+        if (j.contains(key) && j[key].is_array() && j[key].empty())
+            j.erase(key);
+    if (j.contains("obstacles") && j["obstacles"].is_array())
+        for (nlohmann::json& o : j["obstacles"])
+            if (o.is_object() && o.contains("boundary") && o["boundary"] == "lattice")
+                o.erase("boundary");
+}
+
+} // namespace
+
 std::string describeSceneChanges(const std::string& before, const std::string& after) {
     nlohmann::json a, b;
     try {
@@ -96,6 +113,8 @@ std::string describeSceneChanges(const std::string& before, const std::string& a
     } catch (const nlohmann::json::exception&) {
         return before == after ? "" : "(the stored scene cannot be parsed)\n";
     }
+    dropImplicitDefaults(a);
+    dropImplicitDefaults(b);
     // Scene values are floats: show them with float precision, not as the doubles they became.
     auto shown = [](const nlohmann::json& v) {
         auto one = [](const nlohmann::json& x) {

@@ -143,6 +143,7 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
     const float d = mSpacing;
     const Box& c = mContainer;
     const float minGap2 = 0.5625f * d * d; // (3/4 d)^2
+    const float half = 0.499f * d;         // the initial fluid's distance from walls (Sampling.cc)
     std::size_t added = 0;
     for (const Nozzle& nozzle : mNozzles) {
         const long long first = layersEmitted(nozzle.source, d, before);
@@ -176,13 +177,25 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
         f.v.reserve(f.size() + fresh.size());
         f.id.reserve(f.size() + fresh.size());
         for (const Vec3& x : fresh) {
-            if ((x.array() <= c.min.array()).any() || (x.array() >= c.max.array()).any())
-                continue;
+            // As the initial fluid: at least (about) half a spacing from a closed wall and
+            // from an obstacle, so that no particle starts against the boundary's first layer.
             bool blocked = false;
+            for (int a = 0; a < 3; ++a) {
+                blocked = blocked || x[a] <= c.min[a] || x[a] >= c.max[a] ||
+                          (!mOpen[2 * a] && x[a] - c.min[a] < half) ||
+                          (!mOpen[2 * a + 1] && c.max[a] - x[a] < half);
+            }
+            if (blocked)
+                continue;
             for (const Vec3& y : neighbours)
                 blocked = blocked || (x - y).squaredNorm() < minGap2;
             for (const geometry::SolidPtr& o : obstacles)
-                blocked = blocked || (o->bounds().contains(x) && o->inside(x));
+                blocked = blocked || (o->bounds().expanded(half).contains(x) &&
+                                      o->bandedDistance(x, 2 * half) < half);
+            // Nor into an active sink, which would take it before anyone saw it.
+            for (const Drain& s : mSinks)
+                blocked = blocked || (s.start <= after && after < s.end && s.bounds.contains(x) &&
+                                      (s.box || s.solid->inside(x)));
             if (blocked)
                 continue;
             if (nextId == std::numeric_limits<std::uint32_t>::max())

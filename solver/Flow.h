@@ -58,8 +58,9 @@ public:
 
     /// Appends the layers that the sources emit after @a before up to @a after, where the
     /// emission has carried them by @a after, with new ids from @a nextId on. A lattice point
-    /// closer than 3/4 of a spacing to a fluid particle, inside one of @a obstacles or outside
-    /// the container is skipped. Returns how many were added.
+    /// closer than 3/4 of a spacing to a fluid particle, closer than half a spacing to a
+    /// closed container face or to one of @a obstacles (as the initial fluid), outside the
+    /// container or inside a sink active at @a after is skipped. Returns how many were added.
     /// @throw std::overflow_error when the ids would run out (2^32 particles emitted).
     std::size_t emit(FluidParticles& fluid, double before, double after,
                      const std::vector<geometry::SolidPtr>& obstacles,

@@ -394,8 +394,9 @@ double estimateBoundaryParticles(const Scene& scene) {
     double n = outer - inner;
     for (const Shape& o : scene.obstacles) {
         if (o.sampling == Shape::Sampling::Surface) {
-            // No two closer than d / 2: at most about 4.6 / d^2 a square metre.
-            n += 5.0 * geometry::surfaceArea(solidOf(o)->surfaceMesh(scene.particleSpacing)) / (d * d);
+            // No two closer than d / 2: at most about 4.6 / d^2 a square metre and layer.
+            n += 5.0 * layers *
+                 geometry::surfaceArea(solidOf(o)->surfaceMesh(scene.particleSpacing)) / (d * d);
             continue;
         }
         const Box b = solidOf(o)->bounds();

@@ -651,11 +651,21 @@ private:
         }
         const float d = mScene.particleSpacing;
         const Box& c = mScene.container;
-        for (const Vec3& p : nozzlePoints(s, d))
+        const float half = 0.499f * d; // as the initial fluid (Sampling.cc)
+        for (const Vec3& p : nozzlePoints(s, d)) {
             if ((p.array() <= c.min.array()).any() || (p.array() >= c.max.array()).any())
                 fail(ptr, "the nozzle reaches outside the container: its lattice point " +
                               vecText(p) + " is not inside " + vecText(c.min) + " to " +
                               vecText(c.max));
+            for (int a = 0; a < 3; ++a)
+                if ((!mScene.open(a, false) && p[a] - c.min[a] < half) ||
+                    (!mScene.open(a, true) && c.max[a] - p[a] < half))
+                    fail(ptr, "the nozzle's lattice point " + vecText(p) +
+                                  " is closer than half a spacing (" + formatNumber(0.5f * d, true) +
+                                  " m) to the container's wall at " + kAxes[a] + " = " +
+                                  formatNumber(p[a] - c.min[a] < half ? c.min[a] : c.max[a], true) +
+                                  "; fluid would start against the wall");
+        }
         const double speed = emissionSpeed(s, d);
         const float cs = mScene.fluid.speedOfSound;
         const std::string key = ptr + (hasSpeed ? "/speed" : "/flowRate");

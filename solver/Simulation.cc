@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace sph {
@@ -474,7 +475,9 @@ double Simulation::step(double remaining) {
     resolveCollisions(mTime + dt);
     const double before = mTime;
     mTime += dt;
-    exchangeParticles(before, mTime);
+    // Not past the frame's end, which the last sub-step may overshoot by rounding: the next
+    // frame (and a run restored from this one) emits from the frame time on.
+    exchangeParticles(before, std::min(mTime, mFrameEnd));
     updateDensities(); // neighbours, density and pressure of the new positions
     return dt;
 }
@@ -524,6 +527,7 @@ FrameStats Simulation::advanceFrame() {
     const double target = (mFrame + 1) / mScene.time.fps;
     s.minTimeStep = 1e30;
     mEmitted = mRemoved = 0;
+    mFrameEnd = target;
     while (target - mTime > 1e-9 * target) {
         const double dt = step(target - mTime);
         ++s.substeps;
@@ -537,7 +541,8 @@ FrameStats Simulation::advanceFrame() {
     // The last sub-step ends at the frame time up to rounding; a moving boundary is placed at
     // the frame time itself, and a layer a source emits in between is added, as a run
     // restored from this frame's state has them.
-    const bool exchanged = exchangeParticles(reached, target);
+    const bool exchanged = exchangeParticles(std::min(reached, target), target);
+    mFrameEnd = std::numeric_limits<double>::infinity();
     if (mBoundaryMoves || exchanged)
         updateDensities();
     checkStability("at the end of the frame");

@@ -16,6 +16,7 @@
 
 #include <geometry/RigidMotion.h>
 
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -122,6 +123,9 @@ private:
     ParticleFlow mFlow;            ///< sources, sinks and open faces
     std::uint32_t mNextId = 0;     ///< the id the next emitted particle gets
     std::size_t mEmitted = 0, mRemoved = 0; ///< during the frame being computed
+    /// The time the frame being computed ends at (infinite outside advanceFrame): emission
+    /// stops there even when the last sub-step overshoots it by rounding.
+    double mFrameEnd = std::numeric_limits<double>::infinity();
     bool mBoundaryMoves = false;
     /// With moving obstacles, the boundary in the sampler's order: positions (a moving
     /// obstacle's in its body frame), the obstacle of each (-1: the container) and psi.

@@ -9,6 +9,7 @@ add_library(sph_surfacing
     MeshIO.cc
     MeshStats.cc
     OpenVdbChunkGuard.cc # checked io::bloscFromStream/unzipFromStream, see below
+    Smoothing.cc
     Surfacer.cc
     VdbIO.cc
     VdbMesher.cc # the only translation unit including openvdb/tools/VolumeToMesh.h
@@ -53,4 +54,4 @@ else()
                     "release's own checks (docs/robustness.md)")
 endif()
 set_source_files_properties(AnalyticGrids.cc FrameNames.cc MarchingCubes.cc McTables.cc MeshIO.cc
-    MeshStats.cc Surfacer.cc VdbIO.cc VdbMesher.cc PROPERTIES HEADER_FILE_ONLY ON)
+    MeshStats.cc Smoothing.cc Surfacer.cc VdbIO.cc VdbMesher.cc PROPERTIES HEADER_FILE_ONLY ON)

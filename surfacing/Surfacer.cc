@@ -76,6 +76,11 @@ MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPa
     TriangleMesh mesh;
     try {
         mesh = meshGrid(*grid, settings.mesher, iso, settings.adaptivity);
+        if (settings.smoothing.iterations > 0) {
+            SmoothingSettings smoothing = settings.smoothing;
+            smoothing.maxDisplacement = static_cast<float>(grid->voxelSize()[0]);
+            taubinSmooth(mesh, smoothing);
+        }
     } catch (const SettingsError& e) {
         throw SettingsError(framePath, e.what());
     }

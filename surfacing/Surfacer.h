@@ -4,6 +4,7 @@
 
 #include "MeshIO.h"
 #include "MeshStats.h"
+#include "Smoothing.h"
 #include "TriangleMesh.h"
 
 #include <nlohmann/json.hpp>
@@ -37,6 +38,9 @@ struct SurfaceSettings {
     Mesher mesher = Mesher::MarchingCubes;
     MeshFormat format = MeshFormat::Ply;
     double adaptivity = 0.0;
+    /// Taubin smoothing after meshing (off: 0 iterations); its maxDisplacement is replaced
+    /// by the grid's voxel size.
+    SmoothingSettings smoothing;
 };
 
 /// What one mesher made of one grid.

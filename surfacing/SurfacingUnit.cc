@@ -9,6 +9,7 @@
 #include "McTables.cc"
 #include "MeshIO.cc"
 #include "MeshStats.cc"
+#include "Smoothing.cc"
 #include "Surfacer.cc"
 #include "VdbIO.cc"
 #include "VdbMesher.cc"

@@ -16,7 +16,7 @@ foreach(unit Kernels NeighborGrid Sampling Shapes MovingObstacles Flow TimeStep 
     target_link_libraries(${target} PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
     gtest_discover_tests(${target})
 endforeach()
-target_link_libraries(test_solver_checkpoint PRIVATE sph::test_support)
+target_link_libraries(test_solver_checkpoint PRIVATE sph::test_support nlohmann_json::nlohmann_json)
 target_link_libraries(test_solver_shapes PRIVATE sph::test_support)
 # --- physics against analytic results and experiments (lead) ---
 add_executable(test_solver_physics TestPhysics.cc)

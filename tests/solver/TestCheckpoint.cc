@@ -8,6 +8,7 @@
 #include "Files.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -229,4 +230,26 @@ TEST(Checkpoint, NextIdIsStoredAndFormatOneStillReads) {
     resumed.restore(old.state);
     EXPECT_EQ(resumed.state().nextId, st.x.size());
     fs::remove_all(dir);
+}
+
+// A state written before sources, sinks and surface boundaries existed has a scene text
+// without those keys; the same scene read now has them at their defaults: no change.
+TEST(Checkpoint, KeysAddedSinceAreNotChanges) {
+    Scene s = smallScene();
+    Shape ball;
+    ball.kind = Shape::Kind::Sphere;
+    ball.center = Vec3(0.3f, 0.1f, 0.1f);
+    ball.radius = 0.04f;
+    s.obstacles.push_back(ball);
+    const std::string now = checkpointSceneJson(s);
+    nlohmann::json old = nlohmann::json::parse(now);
+    ASSERT_TRUE(old.contains("sources"));
+    old.erase("sources");
+    old.erase("sinks");
+    old["obstacles"][0].erase("boundary");
+    EXPECT_EQ(describeSceneChanges(old.dump(1), now), "");
+    // A real change in one of them is still one.
+    s.obstacles[0].sampling = Shape::Sampling::Surface;
+    EXPECT_NE(describeSceneChanges(old.dump(1), checkpointSceneJson(s)).find("/obstacles/0/boundary"),
+              std::string::npos);
 }

@@ -6,6 +6,7 @@ add_executable(sph_surfacing_tests
     TestMarchingCubes.cc
     TestMcTables.cc
     TestMeshIO.cc
+    TestSmoothing.cc
     TestSphSurfaceCli.cc
     TestVdbIO.cc
 )
@@ -18,7 +19,8 @@ if(TARGET sph_surface)
 endif()
 gtest_discover_tests(sph_surfacing_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS surfacing)
 set_source_files_properties(TestAnalyticShapes.cc TestFrameNames.cc TestMarchingCubes.cc
-    TestMcTables.cc TestMeshIO.cc TestSphSurfaceCli.cc TestVdbIO.cc PROPERTIES HEADER_FILE_ONLY ON)
+    TestMcTables.cc TestMeshIO.cc TestSmoothing.cc TestSphSurfaceCli.cc TestVdbIO.cc
+    PROPERTIES HEADER_FILE_ONLY ON)
 # GCC warns of test fixtures in anonymous namespaces once their files are included.
 target_compile_options(sph_surfacing_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
 

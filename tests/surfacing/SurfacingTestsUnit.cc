@@ -7,5 +7,6 @@
 #include "TestMarchingCubes.cc"
 #include "TestMcTables.cc"
 #include "TestMeshIO.cc"
+#include "TestSmoothing.cc"
 #include "TestSphSurfaceCli.cc"
 #include "TestVdbIO.cc"

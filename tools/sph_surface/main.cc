@@ -39,6 +39,9 @@ struct Options {
     std::string format = "ply";
     int threads = 0;
     double adaptivity = 0.0;
+    int smooth = 0;
+    float smoothLambda = 0.5f;
+    float smoothMu = -0.53f;
     std::string frameRange;
     bool compare = false;
 };
@@ -109,6 +112,11 @@ FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
                 throw surf::SettingsError(frame, e.what());
             }
             const bool ours = settings.mesher == surf::Mesher::MarchingCubes;
+            if (settings.smoothing.iterations > 0) { // the table compares the raw meshes
+                surf::SmoothingSettings smoothing = settings.smoothing;
+                smoothing.maxDisplacement = static_cast<float>(grid->voxelSize()[0]);
+                surf::taubinSmooth(ours ? mc : vdb, smoothing);
+            }
             surf::writeMesh(ours ? mc : vdb, meshPath, settings.format);
             out.mesh = ours ? out.comparison->mc : out.comparison->vdb;
         }
@@ -148,6 +156,18 @@ int run(const Options& opt) {
     settings.mesher = surf::parseMesher(opt.mesher);
     settings.format = surf::parseMeshFormat(opt.format);
     settings.adaptivity = opt.adaptivity;
+    settings.smoothing.iterations = opt.smooth;
+    settings.smoothing.lambda = opt.smoothLambda;
+    settings.smoothing.mu = opt.smoothMu;
+    if (opt.smooth > 0) { // checked once here, not per frame
+        surf::TriangleMesh none;
+        surf::SmoothingSettings check = settings.smoothing;
+        try {
+            surf::taubinSmooth(none, check);
+        } catch (const surf::SettingsError& e) {
+            throw surf::SettingsError("", std::string("--smooth: ") + e.what());
+        }
+    }
     if (!(opt.adaptivity >= 0.0 && opt.adaptivity <= 1.0)) {
         throw surf::SettingsError("", "--adaptivity must lie in [0, 1]");
     }
@@ -276,6 +296,15 @@ int main(int argc, char** argv) {
     app.add_option("--frames", opt.frameRange,
                    "only frames A-B (or A): numbers from the last digits of each file name; "
                    "a name without digits counts as its position in the list (from 0)");
+    app.add_option("--smooth", opt.smooth,
+                   "Taubin lambda/mu smoothing of each mesh: this many pairs of steps (0: off); "
+                   "keeps the volume, no vertex moves more than a voxel")
+        ->check(CLI::Range(0, 1000))
+        ->capture_default_str();
+    app.add_option("--smooth-lambda", opt.smoothLambda, "the shrinking step, in (0, 1)")
+        ->capture_default_str();
+    app.add_option("--smooth-mu", opt.smoothMu, "the inflating step, below -lambda")
+        ->capture_default_str();
     app.add_flag("--compare", opt.compare,
                  "run both meshers on every frame; print a table and write DIR/compare.json "
                  "(the mesh written is still the --mesher one)");
