@@ -22,6 +22,10 @@ esac
 jobs=${SPH_JOBS:-$(nproc)}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
+# These builds carry debug info (-g1), for which ccache by default hashes the build folder: a
+# clone in another folder missed every object (the warm CI run of ccce282). Not hashing it
+# only leaves the debug info's compilation folder that of the first clone.
+export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-true}
 supp=$root/tests/sanitizers
 
 # The test programs with parallel code (TBB loops, the viewer's loader thread, sph_surface
@@ -107,8 +111,11 @@ log_path=$reports/ubsan"
     # resting column, a pool in a mesh glass) that the determinism, conservation, force,
     # shape and moving-obstacle tests run under ASan in seconds; under ASan they took 20 to
     # 208 s each and most of the stage (docs/robustness.md). The release stage runs them.
-    log "asan: ctest (all but labels dcc and physics, and the GL tests)"
-    run_ctest "$build" "$reports" -LE 'dcc|physics' -E "$gl_tests"
+    # ChangingCount.OneAndTwoThreadsBitIdentical (34 s under ASan) runs the flow scene twice to
+    # compare thread counts, which is TSan's part; ASan sees the same code in the other flow
+    # tests.
+    log "asan: ctest (all but labels dcc and physics, the GL tests and the flow's thread test)"
+    run_ctest "$build" "$reports" -LE 'dcc|physics' -E "$gl_tests|^ChangingCount\.OneAndTwoThreads"
     # The tests that make a GL context (Mesa llvmpipe through EGL) again without LeakSanitizer:
     # every such process has two indirect leaks of 56 bytes allocated by uninstrumented code
     # (the frame-pointer unwinder stops at once, the caller's address lies in no loaded
@@ -220,9 +227,13 @@ run_tsan() {
     export TSAN_OPTIONS="halt_on_error=1:abort_on_error=1:second_deadlock_stack=1:\
 ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp:print_suppressions=0:\
 log_path=$reports/tsan"
-    # Programs not in tsan_targets are registered but not built: skip them (_NOT_BUILT).
+    # Programs not in tsan_targets are registered but not built: skip them (_NOT_BUILT). Of
+    # the flow and moving-obstacle programs, TSan runs the tests that compare thread counts
+    # and the short ones; the restore, sink, open-face, bad-state and stirring tests (146 of
+    # its test-seconds in the cold run of ccce282) run single-threaded checks that release and
+    # ASan make.
     log "tsan: ctest (${tsan_targets[*]})"
-    run_ctest "$build" "$reports" -LE dcc -E '_NOT_BUILT$'
+    run_ctest "$build" "$reports" -LE dcc -E '_NOT_BUILT$|^ChangingCount\.(RestoredRun|BadStates)|^Sink\.|^OpenFace\.|^MovingObstacle\.RotatingPaddle'
     log "tsan: ctest done"
     unset TSAN_OPTIONS
 }
