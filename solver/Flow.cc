@@ -57,10 +57,10 @@ double emissionSpeed(const Source& s, float d) {
     return s.flowRate / (n * double(d) * d);
 }
 
-long long layersEmitted(const Source& s, float d, double t) {
-    // Layer k enters at start + (k + 1/2) d / speed, so that by any time the emitted volume
-    // is the flow rate times the time to within half a layer.
-    const double perLayer = d / emissionSpeed(s, d);
+namespace {
+
+/// layersEmitted() with the time between layers, d / speed, given.
+long long layersBy(const Source& s, double perLayer, double t) {
     const double due = (t - s.startTime) / perLayer - 0.5;
     if (!(due >= 0.0))
         return 0;
@@ -71,6 +71,14 @@ long long layersEmitted(const Source& s, float d, double t) {
         k = std::min(k, static_cast<long long>(std::max(0.0, std::ceil(window))));
     }
     return k;
+}
+
+} // namespace
+
+long long layersEmitted(const Source& s, float d, double t) {
+    // Layer k enters at start + (k + 1/2) d / speed, so that by any time the emitted volume
+    // is the flow rate times the time to within half a layer.
+    return layersBy(s, d / emissionSpeed(s, d), t);
 }
 
 double estimateEmittedParticles(const Scene& scene, double duration) {
@@ -88,7 +96,7 @@ ParticleFlow::ParticleFlow(const Scene& scene)
     for (const Source& s : scene.sources) {
         const double speed = emissionSpeed(s, d);
         mNozzles.push_back({s, nozzlePoints(s, d),
-                            Vec3(nozzleFrame(s).normal * static_cast<float>(speed)), speed});
+                            Vec3(nozzleFrame(s).normal * static_cast<float>(speed)), d / speed});
     }
     for (const Sink& s : scene.sinks) {
         geometry::SolidPtr solid = solidOf(s.shape);
@@ -137,6 +145,14 @@ std::size_t ParticleFlow::remove(FluidParticles& f, double t) const {
     return removed;
 }
 
+bool ParticleFlow::emits(double before, double after) const {
+    for (const Nozzle& nozzle : mNozzles)
+        if (layersBy(nozzle.source, nozzle.perLayer, after) >
+            layersBy(nozzle.source, nozzle.perLayer, before))
+            return true;
+    return false;
+}
+
 std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
                                const std::vector<geometry::SolidPtr>& obstacles,
                                std::uint32_t& nextId) const {
@@ -146,15 +162,15 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
     const float half = 0.499f * d;         // the initial fluid's distance from walls (Sampling.cc)
     std::size_t added = 0;
     for (const Nozzle& nozzle : mNozzles) {
-        const long long first = layersEmitted(nozzle.source, d, before);
-        const long long last = layersEmitted(nozzle.source, d, after);
+        const long long first = layersBy(nozzle.source, nozzle.perLayer, before);
+        const long long last = layersBy(nozzle.source, nozzle.perLayer, after);
         if (last <= first)
             continue;
         // The new points, where each layer's emission has carried it by `after`.
         std::vector<Vec3> fresh;
         Box reach{Vec3::Constant(std::numeric_limits<float>::max()),
                   Vec3::Constant(-std::numeric_limits<float>::max())};
-        const double perLayer = d / nozzle.speed;
+        const double perLayer = nozzle.perLayer;
         for (long long k = first; k < last; ++k) {
             const double entered = nozzle.source.startTime + (double(k) + 0.5) * perLayer;
             const Vec3 offset = nozzle.velocity * static_cast<float>(after - entered);
@@ -176,6 +192,9 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
         f.x.reserve(f.size() + fresh.size());
         f.v.reserve(f.size() + fresh.size());
         f.id.reserve(f.size() + fresh.size());
+        std::vector<Box> obstacleReach;
+        for (const geometry::SolidPtr& o : obstacles)
+            obstacleReach.push_back(o->bounds().expanded(half));
         for (const Vec3& x : fresh) {
             // As the initial fluid: at least (about) half a spacing from a closed wall and
             // from an obstacle, so that no particle starts against the boundary's first layer.
@@ -189,9 +208,9 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
                 continue;
             for (const Vec3& y : neighbours)
                 blocked = blocked || (x - y).squaredNorm() < minGap2;
-            for (const geometry::SolidPtr& o : obstacles)
-                blocked = blocked || (o->bounds().expanded(half).contains(x) &&
-                                      o->bandedDistance(x, 2 * half) < half);
+            for (std::size_t o = 0; o < obstacles.size(); ++o)
+                blocked = blocked || (obstacleReach[o].contains(x) &&
+                                      obstacles[o]->bandedDistance(x, 2 * half) < half);
             // Nor into an active sink, which would take it before anyone saw it.
             for (const Drain& s : mSinks)
                 blocked = blocked || (s.start <= after && after < s.end && s.bounds.contains(x) &&

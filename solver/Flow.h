@@ -56,6 +56,9 @@ public:
     /// every other array is resized. Returns how many were removed.
     std::size_t remove(FluidParticles& fluid, double t) const;
 
+    /// Whether a source emits a layer after @a before up to @a after.
+    bool emits(double before, double after) const;
+
     /// Appends the layers that the sources emit after @a before up to @a after, where the
     /// emission has carried them by @a after, with new ids from @a nextId on. A lattice point
     /// closer than 3/4 of a spacing to a fluid particle, closer than half a spacing to a
@@ -71,7 +74,7 @@ private:
         Source source;
         std::vector<Vec3> points;
         Vec3 velocity;
-        double speed;
+        double perLayer; ///< s between layers, d / speed
     };
     struct Drain {
         geometry::SolidPtr solid;

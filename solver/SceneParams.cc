@@ -47,6 +47,14 @@ struct P {
         p.defaultText = std::move(t);
         return std::move(*this);
     }
+    /// Written back only when not 0 (a key that is one of two alternatives, 0 when unset).
+    P&& absentWhenZero() && {
+        p.get = [get = std::move(p.get)](const Scene& s, int i) {
+            Json v = get(s, i);
+            return v.is_number() && v.get<double>() == 0.0 ? Json() : v;
+        };
+        return std::move(*this);
+    }
     P&& setter(std::function<void(Scene&, int, const Json&)> f) && {
         p.set = std::move(f);
         return std::move(*this);
@@ -610,18 +618,14 @@ std::vector<Param> buildTable() {
                       "Speed of the emitted fluid; give exactly one of `speed` and `flowRate`. "
                       "Below fluid.speedOfSound.",
                       [](S& s, int i) -> float& { return s.sources[i].speed; })
-            .def("-"));
-    t.back().get = [](const S& s, int i) {
-        return s.sources[i].speed > 0 ? Json(s.sources[i].speed) : Json();
-    };
+            .def("-")
+            .absentWhenZero());
     add(number<float>("sources[].flowRate", "m^3/s", above(0),
                       "Volume emitted per second, instead of `speed`: the speed is the flow rate "
                       "over the nozzle lattice's area (its points times spacing^2).",
                       [](S& s, int i) -> float& { return s.sources[i].flowRate; })
-            .def("-"));
-    t.back().get = [](const S& s, int i) {
-        return s.sources[i].flowRate > 0 ? Json(s.sources[i].flowRate) : Json();
-    };
+            .def("-")
+            .absentWhenZero());
     add(number<float>("sources[].start", "s", atLeast(0), "Start of the emission.",
                       [](S& s, int i) -> float& { return s.sources[i].startTime; }));
     add(number<float>("sources[].end", "s", above(0),

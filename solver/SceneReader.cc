@@ -403,13 +403,8 @@ private:
 
     /// Makes the solid of a fluid block or an obstacle, reading a mesh shape's file.
     void buildSolid(Shape& s, const std::string& ptr) {
-        if (s.kind == Shape::Kind::Cylinder) {
-            const float n = s.axis.norm();
-            if (!(n > 1e-12f))
-                fail(ptr + "/axis", "the cylinder axis must not be zero");
-            if (std::abs(n - 1.0f) > 4e-7f)
-                s.axis /= n;
-        }
+        if (s.kind == Shape::Kind::Cylinder)
+            normalise(s.axis, ptr + "/axis", "cylinder axis");
         if (s.kind != Shape::Kind::Mesh) {
             s.solid = solidOf(s);
             return;
@@ -448,11 +443,7 @@ private:
             m.pivot = 0.5f * (b.min + b.max);
         }
         auto unit = [&](Vec3& v, const std::string& key, const std::string& what) {
-            const float n = v.norm();
-            if (!(n > 1e-12f))
-                fail(ptr + "/" + key, "the " + what + " must not be zero");
-            if (std::abs(n - 1.0f) > 4e-7f)
-                v /= n;
+            normalise(v, ptr + "/" + key, what);
         };
         switch (m.kind) {
         case Motion::Kind::Still:
@@ -585,18 +576,9 @@ private:
             ForceField& f = mScene.forces[i];
             const std::string ptr = "/forces/" + std::to_string(i);
             const Json& jf = root["forces"][i];
-            if (!(f.startTime < f.endTime))
-                fail(ptr + (jf.contains("end") ? "/end" : "/start"),
-                     "\"end\" (" + formatNumber(f.endTime, true) + ") must be greater than " +
-                         "\"start\" (" + formatNumber(f.startTime, true) + ")");
-            if (f.kind == ForceField::Kind::Vortex) {
-                const float n = f.axis.norm();
-                if (!(n > 1e-12f))
-                    fail(ptr + "/axis", "the vortex axis must not be zero");
-                // Normalise once: an axis that is already unit length (within float rounding)
-                // stays as it is, so a scene written out and read back is the same scene.
-                if (std::abs(n - 1.0f) > 4e-7f) f.axis /= n;
-            }
+            checkWindow(f.startTime, f.endTime, jf, ptr);
+            if (f.kind == ForceField::Kind::Vortex)
+                normalise(f.axis, ptr + "/axis", "vortex axis");
         }
 
         if (mScene.fluidBlocks.empty() && mScene.sources.empty())
@@ -623,6 +605,18 @@ private:
         }
     }
 
+    /// Makes @a v unit length, refusing a zero one ("the <what> must not be zero" at @a ptr).
+    /// A vector already unit length within float rounding stays as it is, so that a scene
+    /// written out and read back is the same scene.
+    void normalise(Vec3& v, const std::string& ptr, const std::string& what) const {
+        const float n = v.norm();
+        if (!(n > 1e-12f))
+            fail(ptr, "the " + what + " must not be zero");
+        if (std::abs(n - 1.0f) > 4e-7f)
+            v /= n;
+    }
+
+    /// A time window: `end` (at @a ptr, or `start` when the scene gives no end) after `start`.
     void checkWindow(float start, float end, const Json& j, const std::string& ptr) const {
         if (!(start < end))
             fail(ptr + (j.contains("end") ? "/end" : "/start"),
@@ -636,11 +630,7 @@ private:
             fail(ptr, hasSpeed ? "give either \"speed\" or \"flowRate\", not both"
                                : "give one of \"speed\" and \"flowRate\"");
         checkWindow(s.startTime, s.endTime, j, ptr);
-        const float n = s.direction.norm();
-        if (!(n > 1e-12f))
-            fail(ptr + "/direction", "the direction must not be zero");
-        if (std::abs(n - 1.0f) > 4e-7f)
-            s.direction /= n;
+        normalise(s.direction, ptr + "/direction", "direction");
         if (s.kind == Source::Kind::Rectangle && j.contains("widthDirection")) {
             const Vec3 w = s.widthDirection - s.direction * s.direction.dot(s.widthDirection);
             if (!(w.norm() > 1e-3f * s.widthDirection.norm()))

@@ -408,8 +408,10 @@ bool Simulation::exchangeParticles(double before, double after) {
     if (!mFlow.active())
         return false;
     const std::size_t removed = mFlow.remove(mFluid, after);
-    const std::size_t emitted =
-        mScene.sources.empty() ? 0 : mFlow.emit(mFluid, before, after, obstaclesAt(after), mNextId);
+    // The obstacles are posed only when a layer is due (every d / speed seconds).
+    const std::size_t emitted = mFlow.emits(before, after)
+                                    ? mFlow.emit(mFluid, before, after, obstaclesAt(after), mNextId)
+                                    : 0;
     mRemoved += removed;
     mEmitted += emitted;
     return removed + emitted > 0;

@@ -15,7 +15,7 @@
 
 namespace sph::surfacing {
 
-void taubinSmooth(TriangleMesh& mesh, const SmoothingSettings& s) {
+void checkSmoothing(const SmoothingSettings& s) {
     if (s.iterations < 0)
         throw SettingsError("", "smoothing iterations must not be negative");
     if (!(s.lambda > 0.0f && s.lambda < 1.0f))
@@ -23,6 +23,10 @@ void taubinSmooth(TriangleMesh& mesh, const SmoothingSettings& s) {
     if (!(s.mu < -s.lambda))
         throw SettingsError("", "smoothing mu must be below -lambda (" + std::to_string(-s.lambda) +
                                     "), got " + std::to_string(s.mu));
+}
+
+void taubinSmooth(TriangleMesh& mesh, const SmoothingSettings& s) {
+    checkSmoothing(s);
     if (s.iterations == 0 || mesh.triangles.empty())
         return;
     const std::size_t n = mesh.points.size();

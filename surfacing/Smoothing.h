@@ -18,6 +18,9 @@ struct SmoothingSettings {
     float maxDisplacement = 0.0f;
 };
 
+/// @throw SettingsError for lambda outside (0, 1), mu >= -lambda or iterations < 0.
+void checkSmoothing(const SmoothingSettings& settings);
+
 /// Smooths @a mesh in place with the normal part of the umbrella Laplacian (the mean of each
 /// vertex's neighbours along edges, minus the vertex, projected on its normal), every vertex
 /// from the previous positions (so the result does not depend on the order or the thread
@@ -25,7 +28,7 @@ struct SmoothingSettings {
 /// volume is the mesher's again (to first order), moves each vertex back within
 /// maxDisplacement of its start and recomputes the normals (area-weighted). Vertices on an
 /// open edge of the mesh stay where they are.
-/// @throw SettingsError for lambda outside (0, 1), mu >= -lambda or iterations < 0.
+/// @throw SettingsError as checkSmoothing().
 void taubinSmooth(TriangleMesh& mesh, const SmoothingSettings& settings);
 
 } // namespace sph::surfacing

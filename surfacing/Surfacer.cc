@@ -68,6 +68,15 @@ MeshSummary summarize(const TriangleMesh& mesh, double seconds) {
     return s;
 }
 
+void smoothMesh(TriangleMesh& mesh, const SurfaceSettings& settings,
+                const openvdb::FloatGrid& grid) {
+    if (settings.smoothing.iterations == 0)
+        return;
+    SmoothingSettings smoothing = settings.smoothing;
+    smoothing.maxDisplacement = static_cast<float>(grid.voxelSize()[0]);
+    taubinSmooth(mesh, smoothing);
+}
+
 MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPath,
                          const SurfaceSettings& settings) {
     const openvdb::FloatGrid::Ptr grid = readFloatGrid(framePath, settings.gridName);
@@ -76,11 +85,7 @@ MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPa
     TriangleMesh mesh;
     try {
         mesh = meshGrid(*grid, settings.mesher, iso, settings.adaptivity);
-        if (settings.smoothing.iterations > 0) {
-            SmoothingSettings smoothing = settings.smoothing;
-            smoothing.maxDisplacement = static_cast<float>(grid->voxelSize()[0]);
-            taubinSmooth(mesh, smoothing);
-        }
+        smoothMesh(mesh, settings, *grid);
     } catch (const SettingsError& e) {
         throw SettingsError(framePath, e.what());
     }

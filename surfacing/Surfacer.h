@@ -43,6 +43,11 @@ struct SurfaceSettings {
     SmoothingSettings smoothing;
 };
 
+/// Smooths @a mesh as @a settings say (nothing with 0 iterations), no vertex moving more
+/// than a voxel of @a grid, the grid it was meshed from.
+void smoothMesh(TriangleMesh& mesh, const SurfaceSettings& settings,
+                const openvdb::FloatGrid& grid);
+
 /// What one mesher made of one grid.
 struct MeshSummary {
     std::size_t vertices = 0;

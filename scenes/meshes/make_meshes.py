@@ -66,14 +66,15 @@ def ramp(length, height, depth):
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    profile = [(0.0, 0.0), (0.1, 0.0), (0.1, 0.16), (0.08, 0.16), (0.08, 0.02), (0.0, 0.02)]
-    v, f = lathe(profile, 64)
-    write_obj(os.path.join(here, "glass.obj"), v, f,
-              "glass: outer radius 0.1, height 0.16, inner radius 0.08, floor 0.02 (make_meshes.py)")
-    profile = [(0.0, 0.0), (0.16, 0.0), (0.16, 0.2), (0.14, 0.2), (0.14, 0.02), (0.0, 0.02)]
-    v, f = lathe(profile, 96)
-    write_obj(os.path.join(here, "tub.obj"), v, f,
-              "tub: outer radius 0.16, height 0.2, inner radius 0.14, floor 0.02 (make_meshes.py)")
+    # (name, outer radius, height, inner radius, floor, segments)
+    for name, outer, height, inner, floor, segments in [("glass", 0.1, 0.16, 0.08, 0.02, 64),
+                                                         ("tub", 0.16, 0.2, 0.14, 0.02, 96)]:
+        profile = [(0.0, 0.0), (outer, 0.0), (outer, height), (inner, height), (inner, floor),
+                   (0.0, floor)]
+        v, f = lathe(profile, segments)
+        write_obj(os.path.join(here, name + ".obj"), v, f,
+                  "%s: outer radius %g, height %g, inner radius %g, floor %g (make_meshes.py)"
+                  % (name, outer, height, inner, floor))
     v, t = ramp(0.3, 0.1, 0.3)
     write_triangles(os.path.join(here, "ramp.obj"), v, t,
                     "ramp: 0.3 long, 0.1 high, 0.3 deep, a wedge (make_meshes.py)")

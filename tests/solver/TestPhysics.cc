@@ -261,38 +261,64 @@ TEST(Physics, PistonWavemakerFollowsBiesel) {
         EXPECT_NEAR(H / G.height, 1.0, 0.15);
 }
 
-// A resting pool in a mesh vessel (a glass turned on a lathe, tests/solver/Vessels.h) stays in
-// it for 2 s: no particle outside the glass, none lost, no flow of its own.
-TEST(Physics, WaterInAMeshGlassStaysInItAndSettles) {
-    // A glass of 2.5 spacings thick walls (inner radius 8 d), water 10 d deep, 2 s.
-    const float d = 0.01f;
-    Scene s;
+namespace {
+
+/// A pool in a glass turned on a lathe (tests/solver/Vessels.h) about the vertical axis
+/// through the centre of a container side x 0.2 x side: outer radius R, height H, inner
+/// radius r, floor t, its boundary sampled as @a sampling; the water a cylinder of radius r,
+/// 0.1 m tall, standing on the floor; hydrostatic start, 20 fps.
+struct GlassPool {
+    Scene scene;
+    float centre, r, t;
+};
+
+GlassPool glassPool(float d, float side, float R, float H, float r, float t, int segments,
+                    Shape::Sampling sampling) {
+    GlassPool g{Scene(), 0.5f * side, r, t};
+    Scene& s = g.scene;
     s.particleSpacing = d;
-    s.container = {Vec3::Zero(), Vec3(0.22f, 0.2f, 0.22f)};
+    s.container = {Vec3::Zero(), Vec3(side, 0.2f, side)};
     s.fluid.initialPressure = InitialPressure::Hydrostatic;
-    const float r = 0.08f, t = 0.02f;
     Shape glass;
     glass.kind = Shape::Kind::Mesh;
-    glass.solid = std::make_shared<geometry::MeshSolid>(test::cup(0.11f, 0.11f, 0.105f, 0.16f, r, t, 48));
+    glass.solid = std::make_shared<geometry::MeshSolid>(test::cup(g.centre, g.centre, R, H, r, t, segments));
+    glass.sampling = sampling;
     s.obstacles.push_back(glass);
     FluidBlock b;
     b.shape.kind = Shape::Kind::Cylinder;
-    b.shape.center = Vec3(0.11f, t + 0.05f, 0.11f);
+    b.shape.center = Vec3(g.centre, t + 0.05f, g.centre);
     b.shape.radius = r;
     b.shape.height = 0.1f;
     s.fluidBlocks.push_back(b);
     s.time.fps = 20;
-    Simulation sim(s);
+    return g;
+}
+
+/// The particles more than half a spacing into the glass's wall or floor, or beyond.
+std::size_t outsideTheGlass(const GlassPool& g, const Simulation& sim) {
+    const float d = g.scene.particleSpacing;
+    std::size_t outside = 0;
+    for (const Vec3& x : sim.fluid().x) {
+        const float radial = std::hypot(x.x() - g.centre, x.z() - g.centre);
+        outside += radial > g.r + 0.5f * d || x.y() < g.t - 0.5f * d;
+    }
+    return outside;
+}
+
+} // namespace
+
+// A resting pool in a mesh vessel (a glass turned on a lathe, tests/solver/Vessels.h) stays in
+// it for 2 s: no particle outside the glass, none lost, no flow of its own.
+TEST(Physics, WaterInAMeshGlassStaysInItAndSettles) {
+    // A glass of 2.5 spacings thick walls (inner radius 8 d), water 10 d deep, 2 s.
+    const GlassPool g = glassPool(0.01f, 0.22f, 0.105f, 0.16f, 0.08f, 0.02f, 48,
+                                  Shape::Sampling::Lattice);
+    Simulation sim(g.scene);
     const std::size_t n = sim.fluid().size();
     FrameStats last;
     for (int f = 0; f < 40; ++f) last = sim.advanceFrame();
     ASSERT_EQ(sim.fluid().size(), n);
-    std::size_t outside = 0;
-    for (const Vec3& x : sim.fluid().x) {
-        const float radial = std::hypot(x.x() - 0.11f, x.z() - 0.11f);
-        outside += radial > r + 0.5f * d || x.y() < t - 0.5f * d;
-    }
-    EXPECT_EQ(outside, 0u);
+    EXPECT_EQ(outsideTheGlass(g, sim), 0u);
     std::printf("glass: %zu particles, max speed after 2 s %.3f m/s, max density error %.4f\n",
                 n, last.maxSpeed, last.maxDensityError);
     // Measured: 0.04 m/s after 2 s (0.115 m/s in a run whose inside tests differed in a few
@@ -307,24 +333,8 @@ TEST(Physics, WaterInAMeshGlassStaysInItAndSettles) {
 // middle of the wall). The resting pool stays in it for 2 s, none lost, no flow of its own.
 TEST(Physics, AGlassOneSpacingThickHoldsWaterWithSurfaceSampling) {
     const float d = 0.01f;
-    Scene s;
-    s.particleSpacing = d;
-    s.container = {Vec3::Zero(), Vec3(0.2f, 0.2f, 0.2f)};
-    s.fluid.initialPressure = InitialPressure::Hydrostatic;
-    const float r = 0.07f, t = d;
-    Shape glass;
-    glass.kind = Shape::Kind::Mesh;
-    glass.solid = std::make_shared<geometry::MeshSolid>(test::cup(0.1f, 0.1f, r + d, 0.14f, r, t, 64));
-    glass.sampling = Shape::Sampling::Surface;
-    s.obstacles.push_back(glass);
-    FluidBlock b;
-    b.shape.kind = Shape::Kind::Cylinder;
-    b.shape.center = Vec3(0.1f, t + 0.05f, 0.1f);
-    b.shape.radius = r;
-    b.shape.height = 0.1f;
-    s.fluidBlocks.push_back(b);
-    s.time.fps = 20;
-    Simulation sim(s);
+    const GlassPool g = glassPool(d, 0.2f, 0.07f + d, 0.14f, 0.07f, d, 64, Shape::Sampling::Surface);
+    Simulation sim(g.scene);
     const std::size_t n = sim.fluid().size();
     FrameStats last;
     float worst = 0.0f;
@@ -333,12 +343,7 @@ TEST(Physics, AGlassOneSpacingThickHoldsWaterWithSurfaceSampling) {
         worst = std::max(worst, last.maxDensityError);
     }
     ASSERT_EQ(sim.fluid().size(), n);
-    std::size_t outside = 0;
-    for (const Vec3& x : sim.fluid().x) {
-        const float radial = std::hypot(x.x() - 0.1f, x.z() - 0.1f);
-        outside += radial > r + 0.5f * d || x.y() < t - 0.5f * d;
-    }
-    EXPECT_EQ(outside, 0u);
+    EXPECT_EQ(outsideTheGlass(g, sim), 0u);
     std::printf("thin glass: %zu particles, max speed after 2 s %.3f m/s, max density error "
                 "%.4f (worst frame %.4f)\n", n, last.maxSpeed, last.maxDensityError, worst);
     EXPECT_LT(last.maxSpeed, 0.3f);

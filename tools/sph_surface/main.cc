@@ -112,11 +112,7 @@ FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
                 throw surf::SettingsError(frame, e.what());
             }
             const bool ours = settings.mesher == surf::Mesher::MarchingCubes;
-            if (settings.smoothing.iterations > 0) { // the table compares the raw meshes
-                surf::SmoothingSettings smoothing = settings.smoothing;
-                smoothing.maxDisplacement = static_cast<float>(grid->voxelSize()[0]);
-                surf::taubinSmooth(ours ? mc : vdb, smoothing);
-            }
+            surf::smoothMesh(ours ? mc : vdb, settings, *grid); // the table compares raw meshes
             surf::writeMesh(ours ? mc : vdb, meshPath, settings.format);
             out.mesh = ours ? out.comparison->mc : out.comparison->vdb;
         }
@@ -159,11 +155,9 @@ int run(const Options& opt) {
     settings.smoothing.iterations = opt.smooth;
     settings.smoothing.lambda = opt.smoothLambda;
     settings.smoothing.mu = opt.smoothMu;
-    if (opt.smooth > 0) { // checked once here, not per frame
-        surf::TriangleMesh none;
-        surf::SmoothingSettings check = settings.smoothing;
-        try {
-            surf::taubinSmooth(none, check);
+    if (opt.smooth > 0) {
+        try { // once here, not per frame
+            surf::checkSmoothing(settings.smoothing);
         } catch (const surf::SettingsError& e) {
             throw surf::SettingsError("", std::string("--smooth: ") + e.what());
         }
