@@ -11,6 +11,8 @@ add_library(sph_solver
     forces/Registry.cc
     forces/SurfaceTension.cc
     forces/Viscosity.cc
+    pressure/Registry.cc
+    pressure/Wcsph.cc
 )
 add_library(sph::solver ALIAS sph_solver)
 target_include_directories(sph_solver PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")

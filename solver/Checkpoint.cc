@@ -12,6 +12,8 @@
 ///  52  u32      next particle id (format 2; 0 in format 1, where the ids are 0 .. N-1)
 ///  56  V bytes version, S bytes scene JSON, N x 3 f32 positions, N x 3 f32 velocities,
 ///      N u32 ids
+///      (format 3) u32 field count F, then F times: u32 name length L, L bytes name,
+///      N f32 values (the carried fields of ParticleFields.h)
 /// end  u64      FNV-1a 64 of every byte before it
 
 #include "Checkpoint.h"
@@ -92,8 +94,12 @@ namespace {
 
 /// Keys added to the scene format after states were first written, removed where they hold
 /// what their absence meant, so that a state of an older build compares equal to the same
-/// scene read now: no `sources` or `sinks`, an obstacle's `boundary` "lattice".
+/// scene read now: no `sources` or `sinks`, an obstacle's `boundary` "lattice", no
+/// `kernel.type` but "mueller2003".
 void dropImplicitDefaults(nlohmann::json& j) {
+    if (j.contains("kernel") && j["kernel"].is_object() &&
+        j["kernel"].value("type", "") == "mueller2003")
+        j["kernel"].erase("type");
     for (const char* key : {"sources", "sinks"})
         if (j.contains(key) && j[key].is_array() && j[key].empty())
             j.erase(key);
@@ -144,9 +150,15 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     const std::size_t n = s.x.size();
     if (s.v.size() != n || s.id.size() != n)
         throw CheckpointError(path + ": cannot write restart state: inconsistent particle arrays");
+    for (const NamedField& f : s.fields)
+        if (f.values.size() != n)
+            throw CheckpointError(path + ": cannot write restart state: the field '" + f.name +
+                                  "' has " + std::to_string(f.values.size()) + " values for " +
+                                  std::to_string(n) + " particles");
     std::vector<unsigned char> out;
-    const std::uint64_t total =
-        kHeaderBytes + c.version.size() + c.sceneJson.size() + n * (3 * 4 + 3 * 4 + 4) + 8;
+    std::uint64_t total =
+        kHeaderBytes + c.version.size() + c.sceneJson.size() + n * (3 * 4 + 3 * 4 + 4) + 4 + 8;
+    for (const NamedField& f : s.fields) total += 4 + f.name.size() + 4 * n;
     out.reserve(total);
     putBytes(out, kMagic, sizeof kMagic);
     put<std::uint32_t>(out, kCheckpointFormatVersion);
@@ -163,6 +175,12 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     for (const Vec3& x : s.x) putBytes(out, x.data(), 12);
     for (const Vec3& v : s.v) putBytes(out, v.data(), 12);
     putBytes(out, s.id.data(), n * 4);
+    put<std::uint32_t>(out, static_cast<std::uint32_t>(s.fields.size()));
+    for (const NamedField& f : s.fields) {
+        put<std::uint32_t>(out, static_cast<std::uint32_t>(f.name.size()));
+        putBytes(out, f.name.data(), f.name.size());
+        putBytes(out, f.values.data(), 4 * n);
+    }
     put<std::uint64_t>(out, fnv1a(out.data(), out.size()));
 
     const std::string tmp = path + ".tmp." + std::to_string(long(::getpid()));
@@ -232,7 +250,7 @@ Checkpoint readCheckpoint(const std::string& path) {
         throw bad("not a sphvdb restart state (wrong magic bytes)");
     }
     const auto format = get<std::uint32_t>(in, 8);
-    if (format != kCheckpointFormatVersion && format != 1) {
+    if (format < 1 || format > kCheckpointFormatVersion) {
         ::close(fd);
         throw bad("restart state format version " + std::to_string(format) +
                   ", this build reads versions 1 to " + std::to_string(kCheckpointFormatVersion));
@@ -251,7 +269,8 @@ Checkpoint readCheckpoint(const std::string& path) {
     const auto nextId = format == 1 ? static_cast<std::uint32_t>(n) : get<std::uint32_t>(in, 52);
     const std::uint64_t expected =
         kHeaderBytes + std::uint64_t(versionLength) + sceneLength + n * 28 + 8;
-    if (n > (size / 28) || expected != size) {
+    // Format 3 appends the fields, whose lengths are checked as they are read.
+    if (n > (size / 28) || (format < 3 ? expected != size : expected + 4 > size)) {
         ::close(fd);
         throw bad("corrupt restart state: its lengths do not add up to the file size");
     }
@@ -278,6 +297,29 @@ Checkpoint readCheckpoint(const std::string& path) {
     for (std::size_t i = 0; i < n; ++i, at += 12) std::memcpy(s.x[i].data(), in.data() + at, 12);
     for (std::size_t i = 0; i < n; ++i, at += 12) std::memcpy(s.v[i].data(), in.data() + at, 12);
     std::memcpy(s.id.data(), in.data() + at, n * 4);
+    at += n * 4;
+    if (format >= 3) {
+        const auto fields = get<std::uint32_t>(in, at);
+        at += 4;
+        const std::size_t end = size - 8;
+        for (std::uint32_t k = 0; k < fields; ++k) {
+            if (end - at < 4) throw bad("corrupt restart state: its fields overrun the file");
+            const auto length = get<std::uint32_t>(in, at);
+            at += 4;
+            if (length == 0 || length > 256 || end - at < length + 4 * n)
+                throw bad("corrupt restart state: field " + std::to_string(k) +
+                          " has a bad name length or overruns the file");
+            NamedField f;
+            f.name.assign(reinterpret_cast<const char*>(in.data() + at), length);
+            at += length;
+            f.values.resize(n);
+            std::memcpy(f.values.data(), in.data() + at, 4 * n);
+            at += 4 * n;
+            s.fields.push_back(std::move(f));
+        }
+        if (at != end)
+            throw bad("corrupt restart state: its lengths do not add up to the file size");
+    }
     if (frame < 0 || !std::isfinite(time) || time < 0.0)
         throw bad("corrupt restart state: frame " + std::to_string(frame) + ", time " +
                   std::to_string(time));

@@ -24,9 +24,10 @@ struct Checkpoint {
     std::string version;     ///< sphvdb version that wrote it
 };
 
-/// Format version written by this build; readCheckpoint() reads it and version 1 (before
-/// sources and sinks, with ids 0 .. N-1: its next id is N).
-constexpr std::uint32_t kCheckpointFormatVersion = 2;
+/// Format version written by this build; readCheckpoint() reads it, version 2 (before the
+/// carried fields: it has none) and version 1 (before sources and sinks, with ids 0 .. N-1:
+/// its next id is N).
+constexpr std::uint32_t kCheckpointFormatVersion = 3;
 
 /// The scene as compared on resume: sceneToJsonText() without what may change between a run
 /// and its continuation (time.frames, the description).

@@ -139,6 +139,7 @@ std::size_t ParticleFlow::remove(FluidParticles& f, double t) const {
         f.x[kept] = f.x[i];
         f.v[kept] = f.v[i];
         f.id[kept] = f.id[i];
+        f.carried.move(i, kept);
         ++kept;
     }
     f.resize(kept);

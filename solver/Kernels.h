@@ -1,9 +1,17 @@
 #pragma once
 /// @file Kernels.h
-/// The smoothing kernels of the seed model (section 2.3), after Mueller et al. 2003, and the
-/// cohesion and adhesion splines of Akinci et al. 2013. All take the support radius h and
-/// vanish for r > h. Functions of r take the distance; `...Grad` return dW/dr * (1 / r)
-/// so that grad W(r_ij) = r_ij * gradFactor(r) without a square root or a division by r.
+/// The smoothing kernels, each defined once: the seed model's pair (section 2.3, after
+/// Mueller et al. 2003: poly6 for densities, spiky for pressure gradients), the cubic spline
+/// and the Wendland C2 kernel (one kernel for both), and the cohesion and adhesion splines of
+/// Akinci et al. 2013. All take the support radius h and vanish for r >= h. Functions of r
+/// take the distance; `...GradFactor` return dW/dr * (1 / r) so that
+/// grad W(r_ij) = r_ij * gradFactor(r) without a division by r. The scene's `kernel.type`
+/// picks what density() and gradFactor() are.
+/// @see J. J. Monaghan, "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68, 2005 (the
+///      cubic spline, here with support h: q = r / h, M4 with smoothing length h / 2).
+/// @see H. Wendland, "Piecewise polynomial, positive definite and compactly supported radial
+///      functions of minimal degree", Adv. Comput. Math. 4, 1995 (C2 in 3D:
+///      (1 - q)^4 (1 + 4 q)); normalised as in Dehnen and Aly, MNRAS 425, 2012.
 /// @see M. Mueller, D. Charypar, M. Gross, "Particle-based fluid simulation for interactive
 ///      applications", SCA 2003.
 /// @see N. Akinci, G. Akinci, M. Teschner, "Versatile surface tension and adhesion for SPH
@@ -15,11 +23,19 @@ namespace sph {
 
 inline constexpr float kPi = 3.14159265358979323846f;
 
+/// What density() and gradFactor() use (strings in the scene file).
+enum class KernelType {
+    Mueller2003, ///< poly6 for densities, spiky for gradients (the seed's pair)
+    CubicSpline, ///< the M4 cubic spline for both
+    WendlandC2,  ///< the Wendland C2 kernel for both
+};
+
 /// Precomputed constants for a support radius h.
 class Kernels {
 public:
-    explicit Kernels(float h)
-        : mH(h), mH2(h * h),
+    explicit Kernels(float h, KernelType type = KernelType::Mueller2003)
+        : mType(type), mH(h), mH2(h * h), mInvH(1.0f / h),
+          mCubic(8.0f / (kPi * h * h * h)), mWendland(21.0f / (2.0f * kPi * h * h * h)),
           mPoly6(315.0f / (64.0f * kPi * std::pow(h, 9.0f))),
           mSpikyGrad(-45.0f / (kPi * std::pow(h, 6.0f))),
           mViscLap(45.0f / (kPi * std::pow(h, 6.0f))),
@@ -29,6 +45,79 @@ public:
 
     float h() const { return mH; }
     float h2() const { return mH2; }
+    KernelType type() const { return mType; }
+
+    /// The kernel W of densities (eq. 8), taking r^2: poly6, the cubic spline or Wendland C2.
+    float density(float r2) const {
+        switch (mType) {
+        case KernelType::Mueller2003: return poly6(r2);
+        case KernelType::CubicSpline: return cubic(std::sqrt(r2));
+        case KernelType::WendlandC2: return wendland(std::sqrt(r2));
+        }
+        return 0.0f;
+    }
+    /// (1/r) dW/dr of gradients (pressure, eq. 11): spiky, the cubic spline or Wendland C2.
+    float gradFactor(float r) const {
+        switch (mType) {
+        case KernelType::Mueller2003: return spikyGradFactor(r);
+        case KernelType::CubicSpline: return cubicGradFactor(r);
+        case KernelType::WendlandC2: return wendlandGradFactor(r);
+        }
+        return 0.0f;
+    }
+
+    /// Calls f(W, gradFactor) with the density kernel of r^2 and the gradient factor of r
+    /// of this type as callables of their own type, so that a loop over neighbours is
+    /// compiled once per kernel with no switch inside (and the seed's pair exactly as it was).
+    template <typename F> void visit(F&& f) const {
+        switch (mType) {
+        case KernelType::Mueller2003:
+            f([this](float r2) { return poly6(r2); }, [this](float r) { return spikyGradFactor(r); });
+            return;
+        case KernelType::CubicSpline:
+            f([this](float r2) { return cubic(std::sqrt(r2)); },
+              [this](float r) { return cubicGradFactor(r); });
+            return;
+        case KernelType::WendlandC2:
+            f([this](float r2) { return wendland(std::sqrt(r2)); },
+              [this](float r) { return wendlandGradFactor(r); });
+            return;
+        }
+    }
+
+    /// Cubic spline: 8 / (pi h^3) (6 q^3 - 6 q^2 + 1) for q <= 1/2, 16 / (pi h^3) (1 - q)^3
+    /// up to q = 1.
+    float cubic(float r) const {
+        const float q = r * mInvH;
+        if (q >= 1.0f) return 0.0f;
+        if (q <= 0.5f) return mCubic * (6.0f * q * q * (q - 1.0f) + 1.0f);
+        const float d = 1.0f - q;
+        return 2.0f * mCubic * d * d * d;
+    }
+    /// (1/r) dW/dr of the cubic spline: 8 / (pi h^3) (18 q - 12) / h^2 for q <= 1/2,
+    /// -48 / (pi h^3) (1 - q)^2 / (q h^2) up to q = 1; finite at r = 0.
+    float cubicGradFactor(float r) const {
+        const float q = r * mInvH;
+        if (q >= 1.0f) return 0.0f;
+        const float s = mCubic * mInvH * mInvH;
+        if (q <= 0.5f) return s * (18.0f * q - 12.0f);
+        const float d = 1.0f - q;
+        return -6.0f * s * d * d / q;
+    }
+    /// Wendland C2: 21 / (2 pi h^3) (1 - q)^4 (1 + 4 q).
+    float wendland(float r) const {
+        const float q = r * mInvH;
+        if (q >= 1.0f) return 0.0f;
+        const float d = 1.0f - q, d2 = d * d;
+        return mWendland * d2 * d2 * (1.0f + 4.0f * q);
+    }
+    /// (1/r) dW/dr of Wendland C2: -20 * 21 / (2 pi h^5) (1 - q)^3; finite at r = 0.
+    float wendlandGradFactor(float r) const {
+        const float q = r * mInvH;
+        if (q >= 1.0f) return 0.0f;
+        const float d = 1.0f - q;
+        return -20.0f * mWendland * mInvH * mInvH * d * d * d;
+    }
 
     /// Eq. (6): W_poly6 = 315 / (64 pi h^9) (h^2 - r^2)^3, taking r^2.
     float poly6(float r2) const {
@@ -75,7 +164,8 @@ public:
     }
 
 private:
-    float mH, mH2, mPoly6, mSpikyGrad, mViscLap, mCohesion, mCohesionOffset, mAdhesion;
+    KernelType mType;
+    float mH, mH2, mInvH, mCubic, mWendland, mPoly6, mSpikyGrad, mViscLap, mCohesion, mCohesionOffset, mAdhesion;
 };
 
 } // namespace sph

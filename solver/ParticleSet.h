@@ -2,6 +2,7 @@
 /// @file ParticleSet.h
 /// Structure-of-arrays particle storage for the fluid and the static boundary.
 
+#include "ParticleFields.h"
 #include "Scene.h"
 
 #include <cstdint>
@@ -11,6 +12,8 @@ namespace sph {
 
 /// The fluid: all particles have the same mass. Arrays are kept in neighbour-grid cell
 /// order (re-sorted every sub-step for cache locality); `id` is the stable identity.
+/// x, v, id and the `carried` fields live across sub-steps (the sort permutes them, the
+/// restart state holds them); a, rho, p and n are recomputed every sub-step.
 struct FluidParticles {
     std::vector<Vec3> x;           ///< position, m
     std::vector<Vec3> v;           ///< velocity, m/s
@@ -19,6 +22,7 @@ struct FluidParticles {
     std::vector<float> p;          ///< pressure, Pa
     std::vector<Vec3> n;           ///< Akinci 2013 surface normal (eq. 18), dimensionless
     std::vector<std::uint32_t> id; ///< stable particle id, 0 .. size-1 at creation
+    ParticleFields carried;        ///< what models keep across sub-steps, by name
 
     std::size_t size() const { return x.size(); }
 
@@ -31,6 +35,7 @@ struct FluidParticles {
         p.resize(count);
         n.resize(count);
         id.resize(count);
+        carried.resize(count);
     }
 };
 

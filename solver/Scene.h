@@ -5,6 +5,8 @@
 /// structs and validates them, and docs/scene-format.md documents every key.
 /// Units are SI throughout: metres, seconds, kilograms.
 
+#include "Kernels.h"
+
 #include <geometry/SolidFwd.h>
 #include <geometry/Types.h>
 
@@ -207,6 +209,7 @@ struct Scene {
     std::string description;          ///< free text from the scene file
     float particleSpacing = 0.02f;    ///< lattice spacing d of the initial fluid, m
     float kernelRadiusFactor = 2.0f;  ///< support radius h = factor * spacing
+    KernelType kernelType = KernelType::Mueller2003; ///< density and gradient kernels
     Vec3 gravity = Vec3(0.0f, -9.81f, 0.0f); ///< m/s^2
     Box container{Vec3(0, 0, 0), Vec3(1, 1, 1)}; ///< fluid stays inside this box
     std::vector<FluidBlock> fluidBlocks;

@@ -471,6 +471,16 @@ std::vector<Param> buildTable() {
     add(number<float>("kernel.supportFactor", "", closed(1.5, 4),
                       "Support radius h of the kernels in particle spacings: h = supportFactor d.",
                       [](S& s, int) -> float& { return s.kernelRadiusFactor; }));
+    add(choice<KernelType>(
+        "kernel.type",
+        "Kernels of densities and pressure gradients: `mueller2003` poly6 and spiky (the "
+        "seed's pair), `cubicSpline` the cubic spline for both, `wendlandC2` the Wendland C2 "
+        "kernel for both. Viscosity, surface tension and the frames' density grid keep their "
+        "own kernels (docs/physics.md).",
+        {{"mueller2003", KernelType::Mueller2003},
+         {"cubicSpline", KernelType::CubicSpline},
+         {"wendlandC2", KernelType::WendlandC2}},
+        [](S& s, int) -> KernelType& { return s.kernelType; }));
 
     add(object("container", "The box that holds the fluid; its walls are boundary particles.")
             .req());

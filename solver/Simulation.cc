@@ -83,16 +83,16 @@ float Simulation::latticeMass(float rho0, float d, const Kernels& k) {
     for (int z = -reach; z <= reach; ++z)
         for (int y = -reach; y <= reach; ++y)
             for (int x = -reach; x <= reach; ++x)
-                sum += k.poly6(d * d * static_cast<float>(x * x + y * y + z * z));
+                sum += k.density(d * d * static_cast<float>(x * x + y * y + z * z));
     return static_cast<float>(rho0 / sum);
 }
 
 Simulation::Simulation(const Scene& scene)
-    : mScene(scene), mKernels(scene.supportRadius()), mEos(scene.fluid),
+    : mScene(scene), mKernels(scene.supportRadius(), scene.kernelType),
       mMass(latticeMass(scene.fluid.restDensity, scene.particleSpacing, mKernels)),
       mGrid(gridDomain(scene), scene.supportRadius()),
       mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)),
-      mFlow(scene) {
+      mPressure(makePressureSolver(scene, mFluid)), mFlow(scene) {
     for (const Shape& o : scene.obstacles) {
         mObstacles.push_back(solidOf(o));
         mMotions.push_back(motionOf(o.motion));
@@ -205,7 +205,8 @@ void Simulation::placeBoundary(double t) {
 }
 
 SimulationState Simulation::state() const {
-    return SimulationState{mFrame, mTime, mFluid.x, mFluid.v, mFluid.id, mNextId};
+    return SimulationState{mFrame, mTime, mFluid.x, mFluid.v, mFluid.id, mNextId,
+                           mFluid.carried.all()};
 }
 
 void Simulation::restore(const SimulationState& s) {
@@ -234,6 +235,7 @@ void Simulation::restore(const SimulationState& s) {
     }
     if (s.frame < 0 || !(s.time >= 0.0))
         throw std::invalid_argument("the state's frame or time is negative");
+    mFluid.carried.restore(s.fields, n); // checks them all before taking any
     mFluid.resize(n);
     mFluid.x = s.x;
     mFluid.v = s.v;
@@ -260,30 +262,36 @@ void Simulation::findNeighbors() {
     permute(mFluid.v, mOrder, tmp);
     std::vector<std::uint32_t> tmpId;
     permute(mFluid.id, mOrder, tmpId);
+    mFluid.carried.permute(mOrder, mScratch);
     const float h = mKernels.h();
     mGrid.buildLists(mFluid.x, mFluid.x, h, mFluidNeighbors);
     mBoundaryGrid.buildLists(mFluid.x, mBoundary.x, h, mBoundaryNeighbors);
 }
 
-void Simulation::computeDensityAndPressure() {
+StepContext Simulation::context() {
+    return StepContext{mFluid,   mBoundary, mFluidNeighbors,          mBoundaryNeighbors,
+                       mKernels, mMass,     mScene.fluid.restDensity, mTime,
+                       mBoundaryMoves};
+}
+
+void Simulation::computeDensities() {
     FluidParticles& f = mFluid;
     const float m = mMass, rho0 = mScene.fluid.restDensity;
-    mPressureTerm.resize(f.size());
-    forEachParticle(f.size(), [&](std::size_t i) {
-        const Vec3 xi = f.x[i];
-        float rho = 0.0f; // eq. (8), the particle itself included
-        const std::uint32_t* nb = mFluidNeighbors.data(i);
-        for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c)
-            rho += mKernels.poly6((xi - f.x[nb[c]]).squaredNorm());
-        rho *= m;
-        float rhoB = 0.0f; // boundary particles contribute psi_b W (Akinci et al. 2012)
-        const std::uint32_t* bn = mBoundaryNeighbors.data(i);
-        for (std::uint32_t c = 0, e = mBoundaryNeighbors.count(i); c < e; ++c)
-            rhoB += mBoundary.psi[bn[c]] * mKernels.poly6((xi - mBoundary.x[bn[c]]).squaredNorm());
-        rho += rhoB;
-        f.rho[i] = rho;
-        f.p[i] = mEos.pressure(rho); // eqs. (9), (10)
-        mPressureTerm[i] = f.p[i] / (rho * rho);
+    mKernels.visit([&](auto W, auto) {
+        forEachParticle(f.size(), [&](std::size_t i) {
+            const Vec3 xi = f.x[i];
+            float rho = 0.0f; // eq. (8), the particle itself included
+            const std::uint32_t* nb = mFluidNeighbors.data(i);
+            for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c)
+                rho += W((xi - f.x[nb[c]]).squaredNorm());
+            rho *= m;
+            float rhoB = 0.0f; // boundary particles contribute psi_b W (Akinci et al. 2012)
+            const std::uint32_t* bn = mBoundaryNeighbors.data(i);
+            for (std::uint32_t c = 0, e = mBoundaryNeighbors.count(i); c < e; ++c)
+                rhoB += mBoundary.psi[bn[c]] * W((xi - mBoundary.x[bn[c]]).squaredNorm());
+            rho += rhoB;
+            f.rho[i] = rho;
+        });
     });
     mStepMaxDensityError = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, f.size(), 4096), -1.0f,
@@ -298,81 +306,17 @@ void Simulation::computeDensityAndPressure() {
 void Simulation::updateDensities() {
     placeBoundary(mTime);
     findNeighbors();
-    computeDensityAndPressure();
+    computeDensities();
+    StepContext ctx = context();
+    mPressure->afterDensities(ctx);
 }
 
-void Simulation::computeAccelerations() {
+void Simulation::computeAccelerations(StepContext& ctx) {
     FluidParticles& f = mFluid;
     std::fill(f.a.begin(), f.a.end(), Vec3::Zero());
-    StepContext ctx{f,       mBoundary, mFluidNeighbors, mBoundaryNeighbors,
-                    mKernels, mMass,    mScene.fluid.restDensity, mTime};
     for (const ForcePtr& force : mForces) force->prepare(ctx);
     for (const ForcePtr& force : mForces) force->addAccelerations(ctx);
-
-    // Pressure, eq. (11): a_i = -m sum_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_spiky(r_ij),
-    // with the artificial viscosity Pi_ij of Becker and Teschner 2007 (their eq. 6, after
-    // Monaghan 1992) inside the same sum:
-    //   Pi_ij = -nu min(v_ij . r_ij, 0) / (|r_ij|^2 + 0.01 h^2), nu = 2 alpha h c_s / (rho_i + rho_j),
-    // and against boundary particles b (walls at rest, docs/physics.md "Boundaries") the same
-    // sum with the wall's pressure extrapolated hydrostatically from particle i, the per-pair
-    // form of Adami, Hu and Adams 2012 (eq. 27 with a resting wall), rho_b = rho_i, and the
-    // artificial viscosity of the wall-normal velocity only (walls stay free-slip):
-    //   a_i -= sum_b psi_b (p_i / rho_i^2 + p_b / rho_i^2 + Pi_ib) grad W_spiky(r_ib),
-    //   p_b = p_i + rho_i g . (x_b - x_i), negative p_b treated as fluid.negativePressure says.
-    const float m = mMass;
-    const float h = mKernels.h(), eps = 0.01f * h * h;
-    const float nuScale = 2.0f * mScene.fluid.artificialViscosity * h * mScene.fluid.speedOfSound;
-    const bool moving = mBoundaryMoves;
-    forEachParticle(f.size(), [&](std::size_t i) {
-        const Vec3 xi = f.x[i], vi = f.v[i];
-        const float pi = mPressureTerm[i], rhoi = f.rho[i];
-        Vec3 acc = Vec3::Zero();
-        const std::uint32_t* nb = mFluidNeighbors.data(i);
-        for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c) {
-            const std::uint32_t j = nb[c];
-            const Vec3 r = xi - f.x[j];
-            const float r2 = r.squaredNorm();
-            const float approach = std::min((vi - f.v[j]).dot(r), 0.0f);
-            const float visc = -nuScale * approach / ((rhoi + f.rho[j]) * (r2 + eps));
-            acc -= r * ((pi + mPressureTerm[j] + visc) * mKernels.spikyGradFactor(std::sqrt(r2)));
-        }
-        acc *= m;
-        const std::uint32_t* bn = mBoundaryNeighbors.data(i);
-        const std::uint32_t nbCount = mBoundaryNeighbors.count(i);
-        if (nbCount > 0) {
-            // Wall normal at i: the direction in which the boundary's kernel weight falls off.
-            Vec3 normal = Vec3::Zero();
-            for (std::uint32_t c = 0; c < nbCount; ++c) {
-                const Vec3 r = xi - mBoundary.x[bn[c]];
-                normal -= r * (mBoundary.psi[bn[c]] * mKernels.spikyGradFactor(r.norm()));
-            }
-            const float n2 = normal.squaredNorm();
-            const Vec3 vNormal = n2 > 0.0f ? Vec3(normal * (vi.dot(normal) / n2)) : Vec3::Zero();
-            const float invRho = 1.0f / rhoi, nuWall = nuScale / (2.0f * rhoi);
-            Vec3 wall = Vec3::Zero();
-            for (std::uint32_t c = 0; c < nbCount; ++c) {
-                const std::uint32_t b = bn[c];
-                const Vec3 r = xi - mBoundary.x[b];
-                const float r2 = r.squaredNorm();
-                float pb, approach;
-                if (moving) {
-                    // A moving wall (Adami et al. 2012, eq. 27): the pressure extrapolated
-                    // with g - a_b, the approach with the velocity relative to the wall.
-                    const Vec3 vb = mBoundary.v[b];
-                    pb = mEos.limitNegative(pi - (mScene.gravity - mBoundary.a[b]).dot(r) * invRho);
-                    approach = n2 > 0.0f ? (vi - vb).dot(normal) * normal.dot(r) / n2 : 0.0f;
-                } else {
-                    pb = mEos.limitNegative(pi - mScene.gravity.dot(r) * invRho);
-                    approach = vNormal.dot(r);
-                }
-                const float visc = -nuWall * std::min(approach, 0.0f) / (r2 + eps);
-                wall -= r * (mBoundary.psi[b] * (pi + pb + visc) *
-                             mKernels.spikyGradFactor(std::sqrt(r2)));
-            }
-            acc += wall;
-        }
-        f.a[i] += acc;
-    });
+    mPressure->addAccelerations(ctx);
     mMaxAcceleration = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, f.size(), 4096), 0.0f,
         [&](const tbb::blocked_range<std::size_t>& r, float acc) {
@@ -382,16 +326,6 @@ void Simulation::computeAccelerations() {
         },
         [](float a, float b) { return std::max(a, b); });
     mMaxAcceleration = std::sqrt(mMaxAcceleration);
-}
-
-void Simulation::integrate(double dt) {
-    // Symplectic Euler, eqs. (13) to (15).
-    FluidParticles& f = mFluid;
-    const float h = static_cast<float>(dt);
-    forEachParticle(f.size(), [&](std::size_t i) {
-        f.v[i] += f.a[i] * h;
-        f.x[i] += f.v[i] * h;
-    });
 }
 
 std::vector<geometry::SolidPtr> Simulation::obstaclesAt(double t) const {
@@ -467,13 +401,18 @@ void Simulation::resolveCollisions(double t) {
 }
 
 double Simulation::step(double remaining) {
-    computeAccelerations();
-    const FluidSettings& fl = mScene.fluid;
-    const double nu = std::max(fl.viscosity, fl.boundaryViscosity) / fl.restDensity;
-    double dt = stableTimeStep(mKernels.h(), fl.speedOfSound, mMaxAcceleration,
-                               mScene.time.timeStepScale, mScene.time.maxTimeStep, nu);
-    dt = clipToFrame(dt, remaining);
-    integrate(dt);
+    // The skeleton of every pressure solver (pressure/PressureSolver.h).
+    StepContext ctx = context();
+    computeAccelerations(ctx);
+    const double dt =
+        clipToFrame(mPressure->timeStep(ctx, mMaxAcceleration, mScene.time.maxTimeStep), remaining);
+    // Symplectic Euler, eqs. (13) to (15).
+    FluidParticles& f = mFluid;
+    const float h = static_cast<float>(dt);
+    forEachParticle(f.size(), [&](std::size_t i) {
+        f.v[i] += f.a[i] * h;
+        f.x[i] += f.v[i] * h;
+    });
     resolveCollisions(mTime + dt);
     const double before = mTime;
     mTime += dt;

@@ -1,11 +1,12 @@
 #pragma once
 /// @file Simulation.h
-/// Weakly compressible SPH (seed section 2) with boundary particles, advanced one display
-/// frame at a time in adaptive sub-steps. See docs/physics.md for the model and its choices.
+/// SPH with boundary particles (seed section 2), advanced one display frame at a time in
+/// adaptive sub-steps. step() is the skeleton every pressure solver shares
+/// (pressure/PressureSolver.h; today the weakly compressible one). See docs/physics.md for the
+/// model and its choices.
 /// Obstacles may move (Scene.h, Motion): their boundary particles are placed from their body
 /// frame at every sub-step's time and sorted again, so the state of a run is the fluid alone.
 
-#include "EquationOfState.h"
 #include "Flow.h"
 #include "Kernels.h"
 #include "NeighborGrid.h"
@@ -13,6 +14,7 @@
 #include "Scene.h"
 #include "SimulationState.h"
 #include "forces/Force.h"
+#include "pressure/PressureSolver.h"
 
 #include <geometry/RigidMotion.h>
 
@@ -81,20 +83,23 @@ public:
 
     /// Names of the active force models, in the order they are applied.
     std::vector<std::string> forceNames() const;
+    /// The pressure solver's name, e.g. "pressure/wcsph".
+    std::string pressureSolverName() const { return mPressure->name(); }
 
     /// Recomputes neighbours, densities and pressures for the current positions (what the
     /// next sub-step starts with). Exposed for tests and diagnostics.
     void updateDensities();
 
     /// Mass that makes a particle in an infinite cubic lattice of spacing d have density
-    /// rho0 under the poly6 kernel: m = rho0 / sum_j W(x_j).
+    /// rho0 under the density kernel: m = rho0 / sum_j W(x_j).
     static float latticeMass(float rho0, float spacing, const Kernels& kernels);
 
 private:
+    StepContext context();
     void findNeighbors();
-    void computeDensityAndPressure();
-    void computeAccelerations();
-    void integrate(double dt);
+    void computeDensities();
+    /// The non-pressure forces, then the pressure solver's accelerations; sets mMaxAcceleration.
+    void computeAccelerations(StepContext& ctx);
     /// Places the moving obstacles' boundary particles at time @a t (positions, velocities,
     /// accelerations) and sorts the boundary again; nothing when no obstacle moves.
     void placeBoundary(double t);
@@ -110,7 +115,6 @@ private:
 
     Scene mScene;
     Kernels mKernels;
-    TaitEquation mEos;
     float mMass;
     FluidParticles mFluid;
     BoundaryParticles mBoundary;
@@ -118,6 +122,7 @@ private:
     NeighborGrid mBoundaryGrid;
     NeighborLists mFluidNeighbors, mBoundaryNeighbors;
     std::vector<ForcePtr> mForces;
+    PressureSolverPtr mPressure;
     std::vector<geometry::SolidPtr> mObstacles; ///< the scene's obstacles' bodies, in its order
     std::vector<geometry::RigidMotion> mMotions; ///< of each obstacle
     ParticleFlow mFlow;            ///< sources, sinks and open faces
@@ -139,7 +144,7 @@ private:
         std::vector<std::uint32_t> order;
     } mPlaced;
     std::vector<std::uint32_t> mOrder;
-    std::vector<float> mPressureTerm; ///< p_i / rho_i^2
+    std::vector<float> mScratch; ///< for permuting the carried fields
     double mTime = 0.0;
     int mFrame = 0;
     float mStepMaxDensityError = 0.0f;

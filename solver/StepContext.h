@@ -20,6 +20,7 @@ struct StepContext {
     float mass;                            ///< fluid particle mass m, kg
     float restDensity;                     ///< rho0, kg/m^3
     double time;                           ///< simulated time at the start of the sub-step, s
+    bool boundaryMoves = false;            ///< whether boundary particles have velocities
 };
 
 /// Runs body(i) for every i in [0, n) in parallel. Each i is written by exactly one task and

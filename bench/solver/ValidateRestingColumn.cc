@@ -1,13 +1,16 @@
 /// validate_resting_column: the resting column of docs/validation.md (hydrostatics, near-wall
 /// density, residual motion); prints the numbers and a per-layer table. The scene and the
 /// measurement are solver/validation/RestingColumn.h (TestPhysics uses the same).
-///   validate_resting_column [FRAMES=90] [ARTIFICIAL_VISCOSITY=0.05] [zero]
-/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero).
+///   validate_resting_column [FRAMES=90] [ARTIFICIAL_VISCOSITY=0.05] [zero|hydrostatic]
+///                           [mueller2003|cubicSpline|wendlandC2]
+/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero); the last
+/// argument is kernel.type.
 #include "solver/validation/RestingColumn.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <exception>
 
 int main(int argc, char** argv) {
@@ -18,21 +21,32 @@ int main(int argc, char** argv) {
         if (argc > 2) s.fluid.artificialViscosity = static_cast<float>(std::atof(argv[2]));
         if (argc > 3 && std::strcmp(argv[3], "zero") == 0)
             s.fluid.initialPressure = InitialPressure::Zero;
-        if (frames < 31 || s.fluid.artificialViscosity < 0.0f) {
-            std::fprintf(stderr, "usage: validate_resting_column [FRAMES>30] [ALPHA>=0] [zero]\n");
+        bool kernelKnown = true;
+        if (argc > 4) {
+            const std::string k = argv[4];
+            kernelKnown = k == "mueller2003" || k == "cubicSpline" || k == "wendlandC2";
+            s.kernelType = k == "cubicSpline"  ? KernelType::CubicSpline
+                           : k == "wendlandC2" ? KernelType::WendlandC2
+                                               : KernelType::Mueller2003;
+        }
+        if (frames < 31 || s.fluid.artificialViscosity < 0.0f || !kernelKnown) {
+            std::fprintf(stderr, "usage: validate_resting_column [FRAMES>30] [ALPHA>=0] "
+                                 "[zero|hydrostatic] [mueller2003|cubicSpline|wendlandC2]\n");
             return 2;
         }
         Simulation sim(s);
         const validation::RestingColumnResult r = validation::measureRestingColumn(sim, frames, 30);
         const double d = s.particleSpacing, rhoG = s.fluid.restDensity * -s.gravity.y();
-        std::printf("%zu particles, c_s = %g m/s, artificial viscosity %g, initial pressure %s, "
-                    "%d frames (%d sub-steps), averages over the last 30\n",
-                    sim.fluid().size(), s.fluid.speedOfSound, s.fluid.artificialViscosity,
+        const char* kernels[] = {"mueller2003", "cubicSpline", "wendlandC2"};
+        std::printf("%zu particles, kernels %s, c_s = %g m/s, artificial viscosity %g, initial "
+                    "pressure %s, %d frames (%d sub-steps), averages over the last 30\n",
+                    sim.fluid().size(), kernels[static_cast<int>(s.kernelType)],
+                    s.fluid.speedOfSound, s.fluid.artificialViscosity,
                     s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic",
                     frames, r.substeps);
         std::printf("rms speed / sqrt(2 g H): %.4f\nmean compression: %.4f\n"
                     "pressure slope (layers 2-15) / (rho0 g): %.4f\n"
-                    "spiky gradient factor M_yy (interior, end): %.4f\n"
+                    "gradient factor M_yy (interior, end): %.4f\n"
                     "slope * M_yy: %.4f\nlowest 100 particles: %.3f d\ntop: %.3f d\n\n",
                     r.rmsSpeed / r.freeFallSpeed, r.meanCompression, r.slope, r.gradientFactor,
                     r.slope * r.gradientFactor, r.lowest, r.top);

@@ -41,7 +41,7 @@ inline double spikyGradientFactor(const Simulation& sim, const Box& region) {
         double m = 0.0;
         for (std::size_t j = 0; j < f.size(); ++j) {
             const Vec3 r = f.x[i] - f.x[j];
-            m -= sim.particleMass() / f.rho[j] * r.y() * r.y() * k.spikyGradFactor(r.norm());
+            m -= sim.particleMass() / f.rho[j] * r.y() * r.y() * k.gradFactor(r.norm());
         }
         sum += m;
         ++count;

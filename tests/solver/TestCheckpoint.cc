@@ -94,8 +94,9 @@ TEST(Checkpoint, FileRoundTripsExactly) {
     EXPECT_TRUE(sameBits(back.state.v, c.state.v));
     EXPECT_EQ(back.state.id, c.state.id);
     EXPECT_EQ(back.state.nextId, c.state.nextId);
-    // Size: 56-byte header, strings, 28 bytes a particle, 8-byte checksum.
-    EXPECT_EQ(fs::file_size(path), 56 + 5 + c.sceneJson.size() + 28 * c.state.x.size() + 8);
+    EXPECT_TRUE(back.state.fields.empty());
+    // Size: 56-byte header, strings, 28 bytes a particle, no carried fields, 8-byte checksum.
+    EXPECT_EQ(fs::file_size(path), 56 + 5 + c.sceneJson.size() + 28 * c.state.x.size() + 4 + 8);
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().filename(), "s.state"); // no temporary left
     fs::remove_all(dir);
@@ -127,7 +128,7 @@ TEST(Checkpoint, DamageIsReportedNamingTheFile) {
     expectError(magic, "not a sphvdb restart state");
     std::string version = bytes;
     version[8] = 9;
-    expectError(version, "format version 9, this build reads versions 1 to 2");
+    expectError(version, "format version 9, this build reads versions 1 to 3");
     std::string count = bytes;
     count[47] = 0x40; // an absurd particle count must not be allocated
     expectError(count, "do not add up");
@@ -203,27 +204,45 @@ std::uint64_t fnv1a(const std::string& bytes) {
 }
 } // namespace
 
-// The next id is stored (format 2, at byte 52); a format-1 state, from before sources and
-// sinks, still reads, with ids 0 .. N-1 and so the next id N.
-TEST(Checkpoint, NextIdIsStoredAndFormatOneStillReads) {
+namespace {
+/// @a bytes (a format-3 state without fields) as format @a format (1 or 2) would have them:
+/// no field count, the size and checksum made good.
+std::string asOlderFormat(std::string bytes, char format) {
+    bytes.erase(bytes.size() - 12, 4);
+    bytes[8] = format;
+    if (format == 1) std::memset(&bytes[52], 0, 4);
+    const std::uint64_t size = bytes.size();
+    std::memcpy(&bytes[16], &size, 8);
+    const std::uint64_t sum = fnv1a(bytes.substr(0, bytes.size() - 8));
+    std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
+    return bytes;
+}
+} // namespace
+
+// The next id is stored (at byte 52 since format 2); a format-1 state, from before sources and
+// sinks, still reads, with ids 0 .. N-1 and so the next id N; a format-2 state, from before
+// the carried fields, reads with none.
+TEST(Checkpoint, NextIdIsStoredAndOlderFormatsStillRead) {
     Simulation sim(smallScene());
     SimulationState st = sim.state();
     st.nextId = static_cast<std::uint32_t>(st.x.size()) + 77;
     const fs::path dir = sph::test::scratchDir("nextid");
     const std::string path = (dir / "s.state").string();
     writeCheckpoint(path, Checkpoint{st, checkpointSceneJson(sim.scene()), "v"});
-    std::string bytes = sph::test::slurp(path);
-    ASSERT_EQ(bytes[8], 2);
+    const std::string bytes = sph::test::slurp(path);
+    ASSERT_EQ(bytes[8], 3);
     std::uint32_t stored;
     std::memcpy(&stored, bytes.data() + 52, 4);
     EXPECT_EQ(stored, st.nextId);
     EXPECT_EQ(readCheckpoint(path).state.nextId, st.nextId);
 
-    bytes[8] = 1;
-    std::memset(&bytes[52], 0, 4);
-    const std::uint64_t sum = fnv1a(bytes.substr(0, bytes.size() - 8));
-    std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
-    writeBytes(path, bytes);
+    writeBytes(path, asOlderFormat(bytes, 2));
+    const Checkpoint two = readCheckpoint(path);
+    EXPECT_EQ(two.state.nextId, st.nextId);
+    EXPECT_TRUE(sameBits(two.state.x, st.x));
+    EXPECT_TRUE(two.state.fields.empty());
+
+    writeBytes(path, asOlderFormat(bytes, 1));
     const Checkpoint old = readCheckpoint(path);
     EXPECT_EQ(old.state.nextId, st.x.size());
     Simulation resumed(smallScene());
@@ -247,9 +266,54 @@ TEST(Checkpoint, KeysAddedSinceAreNotChanges) {
     old.erase("sources");
     old.erase("sinks");
     old["obstacles"][0].erase("boundary");
+    ASSERT_EQ(old["kernel"]["type"], "mueller2003");
+    old["kernel"].erase("type");
     EXPECT_EQ(describeSceneChanges(old.dump(1), now), "");
     // A real change in one of them is still one.
     s.obstacles[0].sampling = Shape::Sampling::Surface;
     EXPECT_NE(describeSceneChanges(old.dump(1), checkpointSceneJson(s)).find("/obstacles/0/boundary"),
               std::string::npos);
+}
+
+// Carried fields (ParticleFields.h) go to the file by name and come back bit for bit; a state
+// whose fields the scene's models do not use, or that lacks theirs, is refused on restore.
+TEST(Checkpoint, CarriedFieldsRoundTripByName) {
+    Simulation sim(smallScene());
+    SimulationState st = sim.state();
+    const std::size_t n = st.x.size();
+    NamedField a{"test.a", std::vector<float>(n)}, b{"test.b", std::vector<float>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+        a.values[i] = 0.5f * float(i) - 3.0f;
+        b.values[i] = std::ldexp(1.0f, int(i % 40) - 20);
+    }
+    st.fields = {a, b};
+    const fs::path dir = sph::test::scratchDir("fields");
+    const std::string path = (dir / "s.state").string();
+    const Checkpoint c{st, checkpointSceneJson(sim.scene()), "v"};
+    writeCheckpoint(path, c);
+    const Checkpoint back = readCheckpoint(path);
+    ASSERT_EQ(back.state.fields.size(), 2u);
+    EXPECT_EQ(back.state.fields[0], a);
+    EXPECT_EQ(back.state.fields[1], b);
+    EXPECT_EQ(fs::file_size(path), 56 + 1 + c.sceneJson.size() + 28 * n + 4 +
+                                       2 * (4 + 6 + 4 * n) + 8);
+    // The seed's solver carries no fields: these are not its.
+    try {
+        sim.restore(back.state);
+        ADD_FAILURE() << "a state with unknown fields was restored";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("'test.a'"), std::string::npos) << e.what();
+    }
+    // A field of the wrong length cannot be written; a damaged field length is found.
+    SimulationState bad = st;
+    bad.fields[1].values.pop_back();
+    EXPECT_THROW(writeCheckpoint(path, Checkpoint{bad, c.sceneJson, "v"}), CheckpointError);
+    std::string bytes = sph::test::slurp(path);
+    const std::size_t lengthAt = 56 + 1 + c.sceneJson.size() + 28 * n + 4;
+    bytes[lengthAt] = 100; // the first name's length, with the checksum made good
+    const std::uint64_t sum = fnv1a(bytes.substr(0, bytes.size() - 8));
+    std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
+    writeBytes(path, bytes);
+    EXPECT_NE(errorOf(path).find("corrupt restart state"), std::string::npos) << errorOf(path);
+    fs::remove_all(dir);
 }

@@ -197,3 +197,92 @@ TEST(Kernels, AdhesionSpline) {
         EXPECT_GT(k.adhesion(0.75f * h), k.adhesion(0.9f * h));
     }
 }
+
+// One typed test over every `kernel.type`: what density() and gradFactor() are for each.
+namespace {
+
+template <KernelType T> struct KernelCase {
+    static constexpr KernelType type = T;
+};
+
+template <typename C> class EveryKernel : public ::testing::Test {};
+using KernelCases = ::testing::Types<KernelCase<KernelType::Mueller2003>,
+                                     KernelCase<KernelType::CubicSpline>,
+                                     KernelCase<KernelType::WendlandC2>>;
+TYPED_TEST_SUITE(EveryKernel, KernelCases);
+
+} // namespace
+
+TYPED_TEST(EveryKernel, DensityKernelIsNormalised) {
+    for (float h : kRadii) {
+        const Kernels k(h, TypeParam::type);
+        EXPECT_EQ(k.type(), TypeParam::type);
+        const double total =
+            integrateBall([&](double r) { return k.density(float(r * r)); }, h);
+        EXPECT_NEAR(total, 1.0, 1e-3) << "h = " << h;
+        // Positive inside, largest at the centre.
+        for (double q : {0.1, 0.4, 0.6, 0.95}) {
+            const float r = float(q * h);
+            EXPECT_GT(k.density(r * r), 0.0f) << q;
+            EXPECT_LT(k.density(r * r), k.density(0.0f)) << q;
+        }
+    }
+}
+
+TYPED_TEST(EveryKernel, GradientMatchesFiniteDifferencesOfTheGradientKernel) {
+    // r gradFactor(r) = dW/dr of the kernel the gradient belongs to (spiky for mueller2003,
+    // which pairs poly6 densities with spiky gradients; the density kernel otherwise),
+    // against central differences in double of the float kernel, step 1e-3 h, away from the
+    // cubic spline's kink at h/2.
+    for (float h : kRadii) {
+        const Kernels k(h, TypeParam::type);
+        const double hd = h;
+        auto w = [&](double r) {
+            return TypeParam::type == KernelType::Mueller2003 ? double(k.spiky(float(r)))
+                                                              : double(k.density(float(r * r)));
+        };
+        const double e = 1e-3 * hd;
+        const double scale = std::abs(w(0.0) / hd); // |dW/dr| ~ W(0) / h
+        for (double q : {0.05, 0.2, 0.37, 0.45, 0.55, 0.71, 0.9, 0.98}) {
+            const double r = q * hd;
+            const double fd = (w(r + e) - w(r - e)) / (2 * e);
+            EXPECT_NEAR(k.gradFactor(float(r)) * r, fd, 2e-3 * scale)
+                << "h = " << h << ", r/h = " << q;
+            EXPECT_LT(k.gradFactor(float(r)), 0.0f) << q;
+        }
+    }
+}
+
+TYPED_TEST(EveryKernel, CompactSupport) {
+    for (float h : kRadii) {
+        const Kernels k(h, TypeParam::type);
+        for (float r : {h, std::nextafter(h, 2.0f * h), 1.5f * h, 10.0f * h}) {
+            EXPECT_EQ(k.density(r * r), 0.0f) << r;
+            EXPECT_EQ(k.gradFactor(r), 0.0f) << r;
+        }
+        const float in = 0.999f * h;
+        EXPECT_GT(k.density(in * in), 0.0f);
+        EXPECT_LT(k.gradFactor(in), 0.0f);
+        // Finite at r = 0 (0 for spiky, which has no direction there).
+        EXPECT_TRUE(std::isfinite(k.gradFactor(0.0f)));
+    }
+}
+
+TEST(Kernels, SplineAndWendlandClosedForms) {
+    // W(0): 8 / (pi h^3) for the cubic spline, 21 / (2 pi h^3) for Wendland C2; the cubic
+    // spline at h/2: 2 / (pi h^3) from both branches.
+    for (float h : kRadii) {
+        const double h3 = double(h) * h * h;
+        const Kernels cubic(h, KernelType::CubicSpline), wendland(h, KernelType::WendlandC2);
+        EXPECT_NEAR(cubic.density(0.0f) * h3, 8.0 / kPiD, 1e-5 * 8.0 / kPiD);
+        EXPECT_NEAR(wendland.density(0.0f) * h3, 21.0 / (2.0 * kPiD), 1e-5 * 21.0 / (2.0 * kPiD));
+        const float half = 0.5f * h;
+        EXPECT_NEAR(cubic.cubic(half) * h3, 2.0 / kPiD, 1e-5);
+        EXPECT_NEAR(cubic.cubic(std::nextafter(half, h)) * h3, 2.0 / kPiD, 1e-4);
+        // The default pair is the seed's.
+        const Kernels seed(h);
+        EXPECT_EQ(seed.type(), KernelType::Mueller2003);
+        EXPECT_EQ(seed.density(0.25f * h * h), seed.poly6(0.25f * h * h));
+        EXPECT_EQ(seed.gradFactor(0.5f * h), seed.spikyGradFactor(0.5f * h));
+    }
+}

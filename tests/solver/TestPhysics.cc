@@ -114,6 +114,33 @@ TEST(Physics, RestingColumnStaysAtRestWithHydrostaticPressure) {
     EXPECT_LT(r.slope, 1.15);
 }
 
+TEST(Physics, EveryKernelHoldsTheRestingColumn) {
+    // The resting column with the cubic spline and Wendland C2 (kernel.type) in WCSPH, 1 s:
+    // it stays in the box at the floor, compressed by its hydrostatic 0.5%, the pressure
+    // slope balancing gravity through the kernel's own gradient factor to 6%. Measured
+    // (validate_resting_column 60 0.05 hydrostatic <kernel>): rms speed 3.3% and 5.6% of
+    // sqrt(2 g H), slope * M_yy 0.947 and 0.976, lowest layer 0.51 d; docs/physics.md
+    // ("Kernels"). The residual motion is 2 to 4 times the seed pair's.
+    for (KernelType type : {KernelType::CubicSpline, KernelType::WendlandC2}) {
+        Scene s = validation::restingColumnScene();
+        s.kernelType = type;
+        Simulation sim(s);
+        const validation::RestingColumnResult r = validation::measureRestingColumn(sim, 60, 30);
+        const int t = static_cast<int>(type);
+        for (const Vec3& x : sim.fluid().x) {
+            EXPECT_TRUE((x.array() >= s.container.min.array()).all()) << t;
+            EXPECT_TRUE((x.array() <= s.container.max.array()).all()) << t;
+        }
+        EXPECT_LT(r.rmsSpeed, 0.07 * r.freeFallSpeed) << t;
+        EXPECT_LT(r.meanCompression, 0.01) << t;
+        EXPECT_NEAR(r.lowest, 0.5, 0.05) << t;
+        EXPECT_NEAR(r.slope * r.gradientFactor, 1.0, 0.06) << t;
+        EXPECT_GT(r.top, 20.0 - 1.0) << t;
+        EXPECT_LT(r.top, 20.0 + 0.5) << t;
+        for (int k = 1; k < 19; ++k) EXPECT_LT(r.layerPressure[k], r.layerPressure[k - 1]) << t;
+    }
+}
+
 TEST(Physics, ZeroGravityCubeBecomesRound) {
     Scene s;
     s.particleSpacing = 0.01f;

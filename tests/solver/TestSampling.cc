@@ -5,6 +5,7 @@
 // compression of supported fluid (fluid.initialPressure). The lattice tests use
 // initialPressure = zero, so that positions are exact lattice points.
 
+#include "solver/EquationOfState.h"
 #include "solver/Sampling.h"
 #include "solver/Simulation.h"
 

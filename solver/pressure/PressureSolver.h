@@ -1,0 +1,45 @@
+#pragma once
+/// @file PressureSolver.h
+/// The pressure stage of the step, pluggable. Simulation::step() is the skeleton that every
+/// solver shares (seed section 4.1, after Jet's onAdvanceTimeStep):
+///
+///   non-pressure forces          a = sum of the force models (forces/Force.h)
+///   addAccelerations()           the pressure accelerations (WCSPH: eq. 11)
+///   timeStep()                   the sub-step length, then clipped to land on the frame
+///   v += dt a, x += dt v         symplectic Euler (eqs. 13 to 15), collisions, sources, sinks
+///   neighbours, densities        (eq. 8), then afterDensities()
+///
+/// A solver keeps what must live across sub-steps in the fluid's field registry
+/// (ParticleFields.h), never in arrays of its own: the sort permutes it and the restart state
+/// writes it. Solvers are created from the scene in Registry.cc.
+
+#include "../StepContext.h"
+
+#include <memory>
+#include <string>
+
+namespace sph {
+
+struct Scene;
+
+class PressureSolver {
+public:
+    virtual ~PressureSolver() = default;
+    /// "pressure/<model>", e.g. "pressure/wcsph".
+    virtual std::string name() const = 0;
+    /// After the densities of new positions are known (also after construction and
+    /// restore): what the solver derives from them, e.g. each particle's pressure.
+    virtual void afterDensities(StepContext& ctx) = 0;
+    /// Adds the pressure accelerations to ctx.fluid.a.
+    virtual void addAccelerations(StepContext& ctx) = 0;
+    /// The sub-step length for the accelerations in ctx.fluid.a (the largest |a| is
+    /// @a maxAcceleration), at most @a maxDt.
+    virtual double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const = 0;
+};
+
+using PressureSolverPtr = std::unique_ptr<PressureSolver>;
+
+/// The scene's pressure solver; it may register fields in @a fluid.
+PressureSolverPtr makePressureSolver(const Scene& scene, FluidParticles& fluid);
+
+} // namespace sph
