@@ -95,11 +95,14 @@ namespace {
 /// Keys added to the scene format after states were first written, removed where they hold
 /// what their absence meant, so that a state of an older build compares equal to the same
 /// scene read now: no `sources` or `sinks`, an obstacle's `boundary` "lattice", no
-/// `kernel.type` but "mueller2003".
+/// `kernel.type` but "mueller2003", no `fluid.densityEquation` but "summation".
 void dropImplicitDefaults(nlohmann::json& j) {
     if (j.contains("kernel") && j["kernel"].is_object() &&
         j["kernel"].value("type", "") == "mueller2003")
         j["kernel"].erase("type");
+    if (j.contains("fluid") && j["fluid"].is_object() &&
+        j["fluid"].value("densityEquation", "") == "summation")
+        j["fluid"].erase("densityEquation");
     for (const char* key : {"sources", "sinks"})
         if (j.contains(key) && j[key].is_array() && j[key].empty())
             j.erase(key);

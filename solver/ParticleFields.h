@@ -24,12 +24,14 @@ struct NamedField {
 
 class ParticleFields {
 public:
-    /// Adds a float field named @a name, sized like the others (zeros); returns its handle.
+    /// Adds a float field named @a name, sized like the others; a particle that enters (or
+    /// exists when it is added) starts at @a initial. Returns its handle.
     /// @throw std::logic_error when the name is taken.
-    std::size_t add(const std::string& name) {
+    std::size_t add(const std::string& name, float initial = 0.0f) {
         for (const NamedField& f : mFields)
             if (f.name == name) throw std::logic_error("particle field '" + name + "' exists");
-        mFields.push_back({name, std::vector<float>(mSize, 0.0f)});
+        mFields.push_back({name, std::vector<float>(mSize, initial)});
+        mInitial.push_back(initial);
         return mFields.size() - 1;
     }
 
@@ -40,10 +42,10 @@ public:
     }
     const std::vector<NamedField>& all() const { return mFields; }
 
-    /// Every field gets @a n values; new ones are zero.
+    /// Every field gets @a n values; new ones take the field's initial value.
     void resize(std::size_t n) {
         mSize = n;
-        for (NamedField& f : mFields) f.values.resize(n, 0.0f);
+        for (std::size_t k = 0; k < mFields.size(); ++k) mFields[k].values.resize(n, mInitial[k]);
     }
     /// Element @a to takes element @a from's values (compaction, to <= from).
     void move(std::size_t from, std::size_t to) {
@@ -95,6 +97,7 @@ public:
 
 private:
     std::vector<NamedField> mFields;
+    std::vector<float> mInitial;
     std::size_t mSize = 0;
 };
 

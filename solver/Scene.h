@@ -129,6 +129,12 @@ enum class NegativePressure {
 };
 
 /// The pressure the fluid starts with.
+/// How the weakly compressible model finds each particle's density (strings in the scene file).
+enum class DensityEquation {
+    Summation,  ///< rho_i = sum_j m W_ij every sub-step (eq. 8, the seed's)
+    Continuity, ///< D rho_i / Dt = sum_j m v_ij . grad W_ij integrated, with delta-SPH diffusion
+};
+
 enum class InitialPressure {
     /// Hydrostatic where the fluid rests on something: in every lattice column along gravity,
     /// a run of fluid whose lower end touches the container or an obstacle is compressed
@@ -164,6 +170,10 @@ struct FluidSettings {
     /// (WCSPH): damps the acoustic noise that the poly6/spiky kernel pair would otherwise
     /// pump up; 0 = off. Dimensionless, typically 0.01 to 0.5.
     float artificialViscosity = 0.05f;
+    DensityEquation densityEquation = DensityEquation::Summation;
+    /// delta of the density diffusion (Molteni and Colagrossi 2009, with the hydrostatic
+    /// correction of Fourtakas et al. 2019) in the continuity equation; 0 = none.
+    float densityDiffusion = 0.1f;
 };
 
 /// An external force field, on top of gravity. Each acts as an acceleration (m/s^2).

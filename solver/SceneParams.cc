@@ -560,6 +560,21 @@ std::vector<Param> buildTable() {
                       "2007 use it with the Tait equation: damps the acoustic noise of weakly "
                       "compressible SPH; 0 is off, typical 0.01 to 0.5.",
                       [](S& s, int) -> float& { return s.fluid.artificialViscosity; }));
+    add(choice<DensityEquation>(
+        "fluid.densityEquation",
+        "How each particle's density is found: `summation` sums the kernel over the neighbours "
+        "every sub-step (the seed's eq. 8; the free surface is under-dense); `continuity` "
+        "integrates D rho / Dt = sum_j m v_ij . grad W_ij from the start (the free surface "
+        "stays at rest density), with the density diffusion `densityDiffusion`.",
+        {{"summation", DensityEquation::Summation}, {"continuity", DensityEquation::Continuity}},
+        [](S& s, int) -> DensityEquation& { return s.fluid.densityEquation; }));
+    t.back().discriminator = true;
+    add(number<float>("fluid.densityDiffusion", "", closed(0, 1),
+                      "delta of the delta-SPH density diffusion (Molteni and Colagrossi 2009) "
+                      "with the hydrostatic correction of Fourtakas et al. 2019; 0 is none, "
+                      "0.1 is usual.",
+                      [](S& s, int) -> float& { return s.fluid.densityDiffusion; })
+            .only({"continuity"}));
 
     add(array<FluidBlock>("fluidBlocks",
                           "The initial fluid: the union of these shapes, sampled on the lattice of "

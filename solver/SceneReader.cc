@@ -326,11 +326,15 @@ private:
         std::string variant;
         if (disc) {
             const auto it = j.find(disc->key());
-            if (it == j.end())
+            if (it == j.end() && disc->required)
                 fail(ptr, "missing required key " + quote(disc->key()) + " (one of " +
                               quotedList(disc->choices) + ")");
-            walkValue(*disc, *it, ptr + "/" + disc->key(), index);
-            variant = it->get<std::string>();
+            if (it != j.end()) {
+                walkValue(*disc, *it, ptr + "/" + disc->key(), index);
+                variant = it->get<std::string>();
+            } else {
+                variant = disc->get(Scene{}, index).get<std::string>(); // its default
+            }
         }
         for (auto it = j.begin(); it != j.end(); ++it) {
             const std::string& key = it.key();

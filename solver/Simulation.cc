@@ -276,7 +276,7 @@ StepContext Simulation::context() {
 
 void Simulation::computeDensities() {
     FluidParticles& f = mFluid;
-    const float m = mMass, rho0 = mScene.fluid.restDensity;
+    const float m = mMass;
     mKernels.visit([&](auto W, auto) {
         forEachParticle(f.size(), [&](std::size_t i) {
             const Vec3 xi = f.x[i];
@@ -293,14 +293,6 @@ void Simulation::computeDensities() {
             f.rho[i] = rho;
         });
     });
-    mStepMaxDensityError = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, f.size(), 4096), -1.0f,
-        [&](const tbb::blocked_range<std::size_t>& r, float acc) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) acc = std::max(acc, f.rho[i]);
-            return acc;
-        },
-        [](float a, float b) { return std::max(a, b); });
-    mStepMaxDensityError = mStepMaxDensityError / rho0 - 1.0f;
 }
 
 void Simulation::updateDensities() {
@@ -309,6 +301,15 @@ void Simulation::updateDensities() {
     computeDensities();
     StepContext ctx = context();
     mPressure->afterDensities(ctx);
+    const FluidParticles& f = mFluid;
+    mStepMaxDensityError = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, f.size(), 4096), -1.0f,
+        [&](const tbb::blocked_range<std::size_t>& r, float acc) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) acc = std::max(acc, f.rho[i]);
+            return acc;
+        },
+        [](float a, float b) { return std::max(a, b); });
+    mStepMaxDensityError = mStepMaxDensityError / mScene.fluid.restDensity - 1.0f;
 }
 
 void Simulation::computeAccelerations(StepContext& ctx) {
@@ -409,10 +410,9 @@ double Simulation::step(double remaining) {
     // Symplectic Euler, eqs. (13) to (15).
     FluidParticles& f = mFluid;
     const float h = static_cast<float>(dt);
-    forEachParticle(f.size(), [&](std::size_t i) {
-        f.v[i] += f.a[i] * h;
-        f.x[i] += f.v[i] * h;
-    });
+    forEachParticle(f.size(), [&](std::size_t i) { f.v[i] += f.a[i] * h; });
+    mPressure->advance(ctx, dt); // with the new velocities at the old positions
+    forEachParticle(f.size(), [&](std::size_t i) { f.x[i] += f.v[i] * h; });
     resolveCollisions(mTime + dt);
     const double before = mTime;
     mTime += dt;

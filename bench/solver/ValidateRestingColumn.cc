@@ -2,9 +2,9 @@
 /// density, residual motion); prints the numbers and a per-layer table. The scene and the
 /// measurement are solver/validation/RestingColumn.h (TestPhysics uses the same).
 ///   validate_resting_column [FRAMES=90] [ARTIFICIAL_VISCOSITY=0.05] [zero|hydrostatic]
-///                           [mueller2003|cubicSpline|wendlandC2]
-/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero); the last
-/// argument is kernel.type.
+///                           [mueller2003|cubicSpline|wendlandC2] [DELTA]
+/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero); then
+/// kernel.type; a DELTA >= 0 selects the continuity density with that density diffusion.
 #include "solver/validation/RestingColumn.h"
 
 #include <cstdio>
@@ -29,18 +29,27 @@ int main(int argc, char** argv) {
                            : k == "wendlandC2" ? KernelType::WendlandC2
                                                : KernelType::Mueller2003;
         }
-        if (frames < 31 || s.fluid.artificialViscosity < 0.0f || !kernelKnown) {
+        if (argc > 5) {
+            s.fluid.densityEquation = DensityEquation::Continuity;
+            s.fluid.densityDiffusion = static_cast<float>(std::atof(argv[5]));
+        }
+        if (frames < 31 || s.fluid.artificialViscosity < 0.0f || !kernelKnown ||
+            s.fluid.densityDiffusion < 0.0f) {
             std::fprintf(stderr, "usage: validate_resting_column [FRAMES>30] [ALPHA>=0] "
-                                 "[zero|hydrostatic] [mueller2003|cubicSpline|wendlandC2]\n");
+                                 "[zero|hydrostatic] [mueller2003|cubicSpline|wendlandC2] [DELTA]\n");
             return 2;
         }
         Simulation sim(s);
         const validation::RestingColumnResult r = validation::measureRestingColumn(sim, frames, 30);
         const double d = s.particleSpacing, rhoG = s.fluid.restDensity * -s.gravity.y();
         const char* kernels[] = {"mueller2003", "cubicSpline", "wendlandC2"};
-        std::printf("%zu particles, kernels %s, c_s = %g m/s, artificial viscosity %g, initial "
-                    "pressure %s, %d frames (%d sub-steps), averages over the last 30\n",
-                    sim.fluid().size(), kernels[static_cast<int>(s.kernelType)],
+        char density[64] = "summation density";
+        if (s.fluid.densityEquation == DensityEquation::Continuity)
+            std::snprintf(density, sizeof density, "continuity density, delta %g",
+                          s.fluid.densityDiffusion);
+        std::printf("%zu particles, kernels %s, %s, c_s = %g m/s, artificial viscosity %g, "
+                    "initial pressure %s, %d frames (%d sub-steps), averages over the last 30\n",
+                    sim.fluid().size(), kernels[static_cast<int>(s.kernelType)], density,
                     s.fluid.speedOfSound, s.fluid.artificialViscosity,
                     s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic",
                     frames, r.substeps);

@@ -6,7 +6,9 @@
 ///   non-pressure forces          a = sum of the force models (forces/Force.h)
 ///   addAccelerations()           the pressure accelerations (WCSPH: eq. 11)
 ///   timeStep()                   the sub-step length, then clipped to land on the frame
-///   v += dt a, x += dt v         symplectic Euler (eqs. 13 to 15), collisions, sources, sinks
+///   v += dt a                    symplectic Euler (eqs. 13 to 15) ...
+///   advance()                    the solver's own per-particle state over dt
+///   x += dt v                    ... then collisions, sources, sinks
 ///   neighbours, densities        (eq. 8), then afterDensities()
 ///
 /// A solver keeps what must live across sub-steps in the fluid's field registry
@@ -32,6 +34,9 @@ public:
     virtual void afterDensities(StepContext& ctx) = 0;
     /// Adds the pressure accelerations to ctx.fluid.a.
     virtual void addAccelerations(StepContext& ctx) = 0;
+    /// Advances what the solver carries (ctx.fluid.carried) over a sub-step of length @a dt,
+    /// called with the new velocities at the old positions (what moves the particles).
+    virtual void advance(StepContext& ctx, double dt) {}
     /// The sub-step length for the accelerations in ctx.fluid.a (the largest |a| is
     /// @a maxAcceleration), at most @a maxDt.
     virtual double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const = 0;

@@ -7,8 +7,8 @@
 
 namespace sph {
 
-PressureSolverPtr makePressureSolver(const Scene& scene, FluidParticles& /*fluid*/) {
-    return std::make_unique<Wcsph>(scene);
+PressureSolverPtr makePressureSolver(const Scene& scene, FluidParticles& fluid) {
+    return std::make_unique<Wcsph>(scene, fluid);
 }
 
 } // namespace sph

@@ -7,15 +7,33 @@
 
 namespace sph {
 
-Wcsph::Wcsph(const Scene& scene)
+Wcsph::Wcsph(const Scene& scene, FluidParticles& fluid)
     : mEos(scene.fluid), mGravity(scene.gravity), mSpeedOfSound(scene.fluid.speedOfSound),
       mArtificialViscosity(scene.fluid.artificialViscosity),
       mTimeStepScale(scene.time.timeStepScale),
       mKinematicViscosity(std::max(scene.fluid.viscosity, scene.fluid.boundaryViscosity) /
-                          scene.fluid.restDensity) {}
+                          scene.fluid.restDensity),
+      mContinuity(scene.fluid.densityEquation == DensityEquation::Continuity),
+      mRho0(scene.fluid.restDensity),
+      mDiffusion(scene.fluid.densityDiffusion * 0.5f * scene.supportRadius() *
+                 scene.fluid.speedOfSound) {
+    // Particles that enter (sources) start at rest density.
+    if (mContinuity) mDensityField = fluid.carried.add("wcsph.density", mRho0);
+}
 
 void Wcsph::afterDensities(StepContext& ctx) {
     FluidParticles& f = ctx.fluid;
+    if (mContinuity) {
+        // The carried density replaces the sum; the first time (a new run) it starts from the
+        // sum where that is above rest density (the hydrostatic start's compression) and at
+        // rest density where the kernel is cut off (the free surface, the fluid's edges).
+        std::vector<float>& rho = f.carried[mDensityField];
+        forEachParticle(f.size(), [&](std::size_t i) {
+            if (!mStarted) rho[i] = std::max(f.rho[i], mRho0);
+            f.rho[i] = rho[i];
+        });
+        mStarted = true;
+    }
     mPressureTerm.resize(f.size());
     forEachParticle(f.size(), [&](std::size_t i) {
         const float rho = f.rho[i];
@@ -94,6 +112,54 @@ void Wcsph::addAccelerations(StepContext& ctx) {
             f.a[i] += acc;
         });
     });
+}
+
+void Wcsph::densityRates(StepContext& ctx) {
+    // At the old positions and with the new velocities:
+    // D rho_i / Dt = sum_j m v_ij . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib + D_i with
+    // the diffusion of Molteni and Colagrossi 2009 (delta h_s c_s, h_s = h / 2 the smoothing
+    // length) between fluid particles, less the difference that hydrostatic pressure makes
+    // (Fourtakas et al. 2019, linearised: rho^H_ji = rho0 g . (x_j - x_i) / c_s^2):
+    //   D_i = -2 delta h_s c_s sum_j (m / rho_j) (rho_j - rho_i - rho^H_ji) (1/r) dW/dr.
+    FluidParticles& f = ctx.fluid;
+    const BoundaryParticles& bd = ctx.boundary;
+    const float m = ctx.mass;
+    const Vec3 gHydro = mGravity * (mRho0 / (mSpeedOfSound * mSpeedOfSound));
+    mDensityRate.resize(f.size());
+    ctx.kernels.visit([&](auto, auto gradFactor) {
+        forEachParticle(f.size(), [&](std::size_t i) {
+            const Vec3 xi = f.x[i], vi = f.v[i];
+            const float rhoi = f.rho[i];
+            float flow = 0.0f, diffusion = 0.0f;
+            const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
+            for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
+                const std::uint32_t j = nb[c];
+                const Vec3 r = xi - f.x[j];
+                const float gf = gradFactor(r.norm());
+                flow += (vi - f.v[j]).dot(r) * gf;
+                const float jump = f.rho[j] - rhoi + gHydro.dot(r); // rho^H_ji = -gHydro . r
+                diffusion += jump / f.rho[j] * gf;
+            }
+            float wall = 0.0f;
+            const std::uint32_t* bn = ctx.boundaryNeighbors.data(i);
+            for (std::uint32_t c = 0, e = ctx.boundaryNeighbors.count(i); c < e; ++c) {
+                const std::uint32_t b = bn[c];
+                const Vec3 r = xi - bd.x[b];
+                wall += bd.psi[b] * (vi - bd.v[b]).dot(r) * gradFactor(r.norm());
+            }
+            mDensityRate[i] = m * flow + wall - 2.0f * mDiffusion * m * diffusion;
+        });
+    });
+}
+
+void Wcsph::advance(StepContext& ctx, double dt) {
+    if (!mContinuity) return;
+    // The rates of the velocities that move the particles this sub-step (v + dt a): with
+    // the old ones density and positions drift apart and the column blows up in 0.05 s.
+    densityRates(ctx);
+    std::vector<float>& rho = ctx.fluid.carried[mDensityField];
+    const float h = static_cast<float>(dt);
+    forEachParticle(rho.size(), [&](std::size_t i) { rho[i] += h * mDensityRate[i]; });
 }
 
 double Wcsph::timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const {

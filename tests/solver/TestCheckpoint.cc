@@ -53,18 +53,36 @@ std::string errorOf(const fs::path& p) {
 
 } // namespace
 
-TEST(Checkpoint, RestoredSimulationContinuesBitIdentically) {
-    Simulation straight(smallScene());
+namespace {
+/// smallScene() with the continuity density, whose carried density the state must hold.
+Scene continuityScene() {
+    Scene s = smallScene();
+    s.fluid.densityEquation = DensityEquation::Continuity;
+    return s;
+}
+} // namespace
+
+class CheckpointContinues : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CheckpointContinues, RestoredSimulationContinuesBitIdentically) {
+    const Scene scene = GetParam() ? continuityScene() : smallScene();
+    Simulation straight(scene);
     for (int f = 0; f < 6; ++f) straight.advanceFrame();
 
-    Simulation first(smallScene());
+    Simulation first(scene);
     for (int f = 0; f < 3; ++f) first.advanceFrame();
     const fs::path dir = sph::test::scratchDir("continue");
     const std::string path = (dir / "s.state").string();
     writeCheckpoint(path, Checkpoint{first.state(), checkpointSceneJson(first.scene()), "test"});
 
-    Simulation resumed(smallScene());
-    resumed.restore(readCheckpoint(path).state);
+    const Checkpoint stored = readCheckpoint(path);
+    // The continuity density is the one carried field; the summation has none.
+    ASSERT_EQ(stored.state.fields.size(), GetParam() ? 1u : 0u);
+    if (GetParam()) {
+        EXPECT_EQ(stored.state.fields[0].name, "wcsph.density");
+    }
+    Simulation resumed(scene);
+    resumed.restore(stored.state);
     EXPECT_EQ(resumed.frame(), 3);
     EXPECT_EQ(resumed.time(), first.time());
     // The recomputed densities are those the first run ended its frame with.
@@ -76,7 +94,18 @@ TEST(Checkpoint, RestoredSimulationContinuesBitIdentically) {
     EXPECT_TRUE(sameBits(resumed.fluid().v, straight.fluid().v));
     EXPECT_EQ(resumed.fluid().rho, straight.fluid().rho);
     fs::remove_all(dir);
+    if (!GetParam()) return;
+    // Without its field, or restored into the summation scene, the state is refused.
+    SimulationState bare = stored.state;
+    bare.fields.clear();
+    EXPECT_THROW(Simulation(scene).restore(bare), std::invalid_argument);
+    EXPECT_THROW(Simulation(smallScene()).restore(stored.state), std::invalid_argument);
 }
+
+INSTANTIATE_TEST_SUITE_P(Density, CheckpointContinues, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                             return i.param ? "Continuity" : "Summation";
+                         });
 
 TEST(Checkpoint, FileRoundTripsExactly) {
     Simulation sim(smallScene());
@@ -268,6 +297,8 @@ TEST(Checkpoint, KeysAddedSinceAreNotChanges) {
     old["obstacles"][0].erase("boundary");
     ASSERT_EQ(old["kernel"]["type"], "mueller2003");
     old["kernel"].erase("type");
+    ASSERT_EQ(old["fluid"]["densityEquation"], "summation");
+    old["fluid"].erase("densityEquation");
     EXPECT_EQ(describeSceneChanges(old.dump(1), now), "");
     // A real change in one of them is still one.
     s.obstacles[0].sampling = Shape::Sampling::Surface;

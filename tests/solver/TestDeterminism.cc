@@ -54,9 +54,9 @@ struct State {
     int substeps = 0;
 };
 
-State runWith(int threads, int frames) {
+State runWith(int threads, int frames, const Scene& scene = damBreak()) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    Simulation sim(damBreak());
+    Simulation sim(scene);
     State out;
     for (int f = 0; f < frames; ++f) out.substeps += sim.advanceFrame().substeps;
     const FluidParticles& p = sim.fluid();
@@ -102,6 +102,20 @@ TEST(Determinism, OneAndTwoThreadsBitIdentical) {
     for (const Vec3& v : one.v) moved += v.norm() > 0.05f;
     EXPECT_GT(moved, one.v.size() / 2);
     expectIdentical(one, two);
+}
+
+// The continuity density (fluid.densityEquation) with its diffusion and the cubic spline:
+// the carried density is permuted with the particles and summed in the same order.
+TEST(Determinism, ContinuityDensityOneAndTwoThreadsBitIdentical) {
+    Scene s = damBreak();
+    s.fluid.densityEquation = DensityEquation::Continuity;
+    s.fluid.densityDiffusion = 0.1f;
+    s.kernelType = KernelType::CubicSpline;
+    const State one = runWith(1, 3, s);
+    expectIdentical(one, runWith(2, 3, s));
+    // Not the summation density: the two runs differ.
+    const State summed = runWith(2, 3);
+    EXPECT_NE(std::memcmp(one.rho.data(), summed.rho.data(), one.rho.size() * sizeof(float)), 0);
 }
 
 TEST(Determinism, RepeatedRunsBitIdentical) {

@@ -29,6 +29,11 @@ TEST(ParticleFields, FollowResizePermuteAndCompaction) {
     EXPECT_EQ(f.carried[a], (std::vector<float>{13, 12, 10}));
     EXPECT_EQ(f.carried[b], (std::vector<float>{23, 22, 20}));
     EXPECT_THROW(f.carried.add("a"), std::logic_error);
+    // A field with an initial value gives it to particles that exist and that enter.
+    const std::size_t c = f.carried.add("c", 1000.0f);
+    f.resize(4);
+    EXPECT_EQ(f.carried[c], (std::vector<float>{1000, 1000, 1000, 1000}));
+    EXPECT_EQ(f.carried[a][3], 0.0f);
 }
 
 TEST(ParticleFields, RestoreTakesExactlyTheRegisteredNames) {

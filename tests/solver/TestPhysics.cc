@@ -141,6 +141,57 @@ TEST(Physics, EveryKernelHoldsTheRestingColumn) {
     }
 }
 
+TEST(Physics, ContinuityDensityCalmsTheRestingColumn) {
+    // fluid.densityEquation = continuity with the delta-SPH diffusion (0.1): the free surface
+    // keeps rest density instead of the summation's kernel deficit, so the top layer no
+    // longer settles into the one below, and the diffusion damps the acoustic noise. Measured
+    // (validate_resting_column 60 0.05 hydrostatic mueller2003 0.1): rms speed 0.83% of
+    // sqrt(2 g H) (summation: 1.7%), top 19.97 d, slope * M_yy 1.006; after 90 frames 0.53%
+    // (summation 1.2%) and a top at 19.97 d (19.57 d).
+    Scene s = validation::restingColumnScene();
+    s.fluid.densityEquation = DensityEquation::Continuity;
+    s.fluid.densityDiffusion = 0.1f;
+    Simulation sim(s);
+    const validation::RestingColumnResult r = validation::measureRestingColumn(sim, 60, 30);
+    EXPECT_LT(r.rmsSpeed, 0.012 * r.freeFallSpeed);
+    EXPECT_LT(r.meanCompression, 0.01);
+    EXPECT_NEAR(r.lowest, 0.5, 0.05);
+    EXPECT_NEAR(r.slope * r.gradientFactor, 1.0, 0.02);
+    EXPECT_GT(r.top, 20.0 - 0.15);
+    EXPECT_LT(r.top, 20.0 + 0.15);
+    for (int k = 1; k < 19; ++k) EXPECT_LT(r.layerPressure[k], r.layerPressure[k - 1]) << k;
+    // Without the diffusion the continuity density is noisier (measured 3.3%).
+    s.fluid.densityDiffusion = 0.0f;
+    Simulation plain(s);
+    const validation::RestingColumnResult q = validation::measureRestingColumn(plain, 60, 30);
+    EXPECT_GT(q.rmsSpeed, 2.0 * r.rmsSpeed);
+}
+
+TEST(Physics, ContinuityDensityCalmsTheThinSlab) {
+    // docs/physics.md's thin slab: water 0.2 m deep between walls 4 particles apart
+    // (0.4 x 0.4 x 0.02 m, d = 0.005 m, c_s = 20 m/s). With the summed density the edges
+    // where the floor meets a side wall squeeze particles out at 1 to 4 m/s (measured 3.1 m/s
+    // at 0.08 s); with the continuity density and its diffusion the fastest particle stays
+    // below 0.1 m/s over 0.4 s (measured 0.015 to 0.094 m/s; sqrt(2 g H) = 2 m/s).
+    auto fastest = [](DensityEquation density) {
+        Scene s;
+        s.particleSpacing = 0.005f;
+        s.container = Box{Vec3(0, 0, 0), Vec3(0.4f, 0.4f, 0.02f)};
+        FluidBlock b;
+        b.shape.box = Box{Vec3(0, 0, 0), Vec3(0.4f, 0.2f, 0.02f)};
+        s.fluidBlocks.push_back(b);
+        s.fluid.speedOfSound = 20.0f;
+        s.fluid.densityEquation = density;
+        s.time.fps = 25.0;
+        Simulation sim(s);
+        float vmax = 0.0f;
+        for (int f = 0; f < 2; ++f) vmax = std::max(vmax, sim.advanceFrame().maxSpeed);
+        return vmax;
+    };
+    EXPECT_LT(fastest(DensityEquation::Continuity), 0.1f);
+    EXPECT_GT(fastest(DensityEquation::Summation), 1.0f);
+}
+
 TEST(Physics, ZeroGravityCubeBecomesRound) {
     Scene s;
     s.particleSpacing = 0.01f;

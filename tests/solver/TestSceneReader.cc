@@ -272,7 +272,8 @@ TEST(SceneReader, KeysWithSlashesAreEscapedInPointers) {
               "test.json: /fluid/a~1b~0c: unknown key \"a/b~c\" (valid keys: \"restDensity\", "
               "\"viscosity\", \"viscosityModel\", \"speedOfSound\", \"taitGamma\", "
               "\"negativePressure\", \"initialPressure\", \"negativePressureScale\", \"surfaceTension\", "
-              "\"adhesion\", \"boundaryViscosity\", \"artificialViscosity\")");
+              "\"adhesion\", \"boundaryViscosity\", \"artificialViscosity\", "
+              "\"densityEquation\", \"densityDiffusion\")");
 }
 
 TEST(SceneReader, OverrideNumberStringArrayNested) {
@@ -417,7 +418,7 @@ TEST(SceneReader, HostileInputFailsCleanly) {
               "\"restDensity\", \"viscosity\", \"viscosityModel\", \"speedOfSound\", "
               "\"taitGamma\", \"negativePressure\", \"initialPressure\", \"negativePressureScale\", "
               "\"surfaceTension\", \"adhesion\", \"boundaryViscosity\", "
-              "\"artificialViscosity\")");
+              "\"artificialViscosity\", \"densityEquation\", \"densityDiffusion\")");
     const Scene s = readSceneText(kMinimal, "t.json", {"name=\xff"});
     EXPECT_EQ(s.name, "\xff");
     EXPECT_NE(sceneToJsonText(s).find("\"name\": \"\xef\xbf\xbd\""), std::string::npos);
