@@ -4,7 +4,9 @@
 /// solver/validation/Wavemaker.h (the test TestPhysics.PistonWavemakerFollowsBiesel uses the
 /// same).
 ///   validate_wavemaker [PARTICLES_PER_DEPTH=10] [KH=1.5] [SPEED_OF_SOUND=0 (10 sqrt(g h))]
-///   [H_OVER_DEPTH=0.1] [SLAB_PARTICLES=4] [SERIES.csv]
+///   [H_OVER_DEPTH=0.1] [SLAB_PARTICLES=4] [SERIES.csv, - for none] [DELTA] [ALPHA=0.05]
+/// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
+/// ALPHA is fluid.artificialViscosity.
 #include "solver/validation/Wavemaker.h"
 
 #include <algorithm>
@@ -23,15 +25,29 @@ int main(int argc, char** argv) {
         const float cs = argc > 3 ? static_cast<float>(std::atof(argv[3])) : 0.0f;
         const double hOverDepth = argc > 4 ? std::atof(argv[4]) : 0.1;
         const int slab = argc > 5 ? std::atoi(argv[5]) : 4;
-        if (per < 4 || !(kh > 0.05) || cs < 0.0f || !(hOverDepth > 0.0) || slab < 1) {
+        const std::string series = argc > 6 ? argv[6] : "-";
+        const double delta = argc > 7 ? std::atof(argv[7]) : -1.0;
+        const double alpha = argc > 8 ? std::atof(argv[8]) : 0.05;
+        if (per < 4 || !(kh > 0.05) || cs < 0.0f || !(hOverDepth > 0.0) || slab < 1 ||
+            delta > 1.0 || !(alpha >= 0.0)) {
             std::fprintf(stderr, "usage: validate_wavemaker [PARTICLES_PER_DEPTH>=4] [KH>0.05] "
                                  "[SPEED_OF_SOUND>=0, 0 = 10 sqrt(g h)] [H_OVER_DEPTH>0] "
-                                 "[SLAB_PARTICLES>=1] [SERIES.csv]\n");
+                                 "[SLAB_PARTICLES>=1] [SERIES.csv|-] [DELTA in [0, 1]] "
+                                 "[ALPHA>=0]\n");
             return 2;
         }
         const auto start = std::chrono::steady_clock::now();
         validation::WavemakerSetup setup;
-        const Scene scene = validation::wavemakerScene(per, kh, cs, hOverDepth, slab, &setup);
+        Scene scene = validation::wavemakerScene(per, kh, cs, hOverDepth, slab, &setup);
+        if (delta >= 0.0) {
+            scene.fluid.densityEquation = DensityEquation::Continuity;
+            scene.fluid.densityDiffusion = static_cast<float>(delta);
+        }
+        scene.fluid.artificialViscosity = static_cast<float>(alpha);
+        std::printf("density: %s, artificial viscosity %g\n\n",
+                    delta >= 0.0 ? ("continuity, delta " + std::to_string(delta)).c_str()
+                                 : "summation",
+                    alpha);
         Simulation sim(scene);
         const validation::WavemakerResult r = validation::measureWavemaker(sim, setup);
         const double wall =
@@ -71,10 +87,10 @@ int main(int argc, char** argv) {
                     "extrapolated to the paddle %.2f mm (%+.1f%% of Biesel)\n",
                     r.k, r.measuredK, 100.0 * (r.measuredK / r.k - 1.0), r.decayRate,
                     1e3 * r.extrapolatedHeight, 100.0 * (r.extrapolatedHeight / r.bieselHeight - 1.0));
-        if (argc > 6) {
-            std::FILE* out = std::fopen(argv[6], "w");
+        if (series != "-") {
+            std::FILE* out = std::fopen(series.c_str(), "w");
             if (!out)
-                throw std::runtime_error(std::string(argv[6]) + ": cannot write");
+                throw std::runtime_error(series + ": cannot write");
             std::fprintf(out, "t");
             for (const validation::WaveGauge& g : r.gauges)
                 std::fprintf(out, ",eta_%gh", g.distance / setup.depth);

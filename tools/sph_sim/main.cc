@@ -20,6 +20,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,15 +38,28 @@ extern "C" void requestStop(int sig) {
     std::signal(sig, SIG_DFL);
 }
 
-sph::volume::ParticleView viewOf(const sph::FluidParticles& f) {
-    sph::volume::ParticleView v;
-    v.count = f.size();
-    v.positions = f.x.empty() ? nullptr : f.x.front().data();
-    v.velocities = f.v.empty() ? nullptr : f.v.front().data();
-    v.densities = f.rho.data();
-    v.ids = f.id.data();
-    return v;
-}
+/// What is written for one frame, taken from the simulation when the frame is complete, so
+/// that it can be written while the solver computes the next one.
+struct FrameJob {
+    sph::FrameStats stats;
+    std::vector<sph::Vec3> x, v;
+    std::vector<float> rho;
+    std::vector<std::uint32_t> id;
+    sph::volume::FrameMetadata meta;
+    sph::volume::WriteOptions options;
+    bool writeState = false;
+    sph::SimulationState state;
+
+    sph::volume::ParticleView view() const {
+        sph::volume::ParticleView p;
+        p.count = x.size();
+        p.positions = x.empty() ? nullptr : x.front().data();
+        p.velocities = v.empty() ? nullptr : v.front().data();
+        p.densities = rho.data();
+        p.ids = id.data();
+        return p;
+    }
+};
 
 } // namespace
 
@@ -252,33 +266,51 @@ int main(int argc, char** argv) {
         std::signal(SIGTERM, requestStop);
         long totalSteps = 0;
         double simSeconds = 0.0;
+        // Frames are written in a thread of their own while the solver computes the next
+        // frame, at most one frame behind. Per frame the order stays obstacle mesh, frame,
+        // statistics, then restart state, and frame after frame: a kill between them leaves a
+        // state that is older than the newest frame, and resuming rewrites that frame (and
+        // its obstacle mesh) identically. A write that fails stops the run at the next frame.
+        std::future<void> writing;
+        auto write = [&](const FrameJob& job) {
+            const sph::volume::FrameSummary written = sph::volume::writeFrame(
+                folder.framePath(job.stats.frame), job.view(), raster, job.meta, job.options);
+            stats.append(job.stats, job.x.size(), written.activeVoxels);
+            if (job.writeState) {
+                sph::writeCheckpoint(folder.statePath(job.stats.frame),
+                                     sph::Checkpoint{job.state, sceneJson, sph::kVersion});
+                folder.addState(job.stats.frame);
+                folder.pruneStates(job.stats.frame, 2);
+            }
+        };
+        auto waitForWriter = [&] {
+            if (writing.valid()) writing.get(); // rethrows what the writer threw
+        };
         for (int f = firstFrame; f <= scene.time.frames; ++f) {
             const sph::FrameStats s = sim.advanceFrame();
             totalSteps += s.substeps;
             simSeconds += s.wallSeconds;
-            sph::volume::FrameMetadata meta;
-            meta.frame = s.frame;
-            meta.time = s.time;
-            meta.fps = scene.time.fps;
-            meta.sceneName = scene.name;
-            // Obstacle mesh, frame, statistics, then restart state: a kill between them leaves
-            // a state that is older than the newest frame, and resuming rewrites that frame
-            // (and its obstacle mesh) identically.
-            writeOptions.collision =
-                obstacles.atFrame(s.frame, s.time, folder, !noCollision);
-            const sph::volume::FrameSummary written = sph::volume::writeFrame(
-                folder.framePath(s.frame), viewOf(sim.fluid()), raster, meta, writeOptions);
-            stats.append(s, sim.fluid().size(), written.activeVoxels);
+            auto job = std::make_shared<FrameJob>();
+            job->stats = s;
+            job->x = sim.fluid().x;
+            job->v = sim.fluid().v;
+            job->rho = sim.fluid().rho;
+            job->id = sim.fluid().id;
+            job->meta.frame = s.frame;
+            job->meta.time = s.time;
+            job->meta.fps = scene.time.fps;
+            job->meta.sceneName = scene.name;
             const bool stopping = gStopRequested != 0 && s.frame < scene.time.frames;
-            if (checkpointEvery > 0 && (s.frame % checkpointEvery == 0 ||
-                                        s.frame == scene.time.frames || stopping)) {
-                sph::writeCheckpoint(folder.statePath(s.frame),
-                                     sph::Checkpoint{sim.state(), sceneJson, sph::kVersion});
-                folder.addState(s.frame);
-                folder.pruneStates(s.frame, 2);
-            }
+            job->writeState = checkpointEvery > 0 && (s.frame % checkpointEvery == 0 ||
+                                                      s.frame == scene.time.frames || stopping);
+            if (job->writeState) job->state = sim.state();
+            waitForWriter();
+            job->options = writeOptions;
+            job->options.collision = obstacles.atFrame(s.frame, s.time, folder, !noCollision);
+            writing = std::async(std::launch::async, [job, &write] { write(*job); });
             bar.update(f, s.substeps, s.substeps * double(sim.fluid().size()) / s.wallSeconds);
             if (stopping) {
+                waitForWriter();
                 bar.finish();
                 if (checkpointEvery > 0)
                     std::fprintf(stderr, "sph_sim: interrupted after frame %d of %d; its frame and "
@@ -291,6 +323,7 @@ int main(int argc, char** argv) {
                 return 130;
             }
         }
+        waitForWriter();
         bar.finish();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
