@@ -339,6 +339,33 @@ TEST(Physics, PistonWavemakerFollowsBiesel) {
         EXPECT_NEAR(H / G.height, 1.0, 0.15);
 }
 
+TEST(Physics, PistonWavemakerWithTheContinuityDensity) {
+    // The same flume with fluid.densityEquation = continuity (delta 0.1): the wave is damped
+    // three times less along the flume (first harmonic's decay 0.61 /m, 1.92 /m with the
+    // summed density) and is 0.70 of Biesel at 3 h (0.41), its extrapolation to the paddle
+    // -3.9% of Biesel (validate_wavemaker 10 1.5 20 0.1 4 - 0.1; docs/validation.md). Still
+    // not the 10% criterion at the gauge.
+    validation::WavemakerSetup setup;
+    Scene scene = validation::wavemakerScene(10, 1.5, 20.0f, 0.1, 4, &setup);
+    scene.fluid.densityEquation = DensityEquation::Continuity;
+    scene.fluid.densityDiffusion = 0.1f;
+    Simulation sim(scene);
+    const double T = 2.0 * M_PI / setup.omega;
+    const double cg = validation::groupVelocity(setup.kh / setup.depth, setup.depth, 9.81);
+    const double x3 = validation::kWavemakerGauges[validation::kWavemakerMainGauge] * setup.depth;
+    const validation::WavemakerResult r =
+        validation::measureWavemaker(sim, setup, (2.0 * setup.length - x3) / cg - T);
+    const validation::WaveGauge& G = r.gauges[validation::kWavemakerMainGauge];
+    ASSERT_GE(G.heights.size(), 2u);
+    EXPECT_NEAR(G.period / r.period, 1.0, 0.02);
+    EXPECT_GT(G.height / r.bieselHeight, 0.62);
+    EXPECT_LT(G.height / r.bieselHeight, 0.80);
+    EXPECT_LT(r.decayRate, 1.0);
+    EXPECT_NEAR(r.extrapolatedHeight / r.bieselHeight, 1.0, 0.12);
+    for (double H : G.heights)
+        EXPECT_NEAR(H / G.height, 1.0, 0.15);
+}
+
 namespace {
 
 /// A pool in a glass turned on a lathe (tests/solver/Vessels.h) about the vertical axis
