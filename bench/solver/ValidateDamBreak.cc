@@ -3,8 +3,10 @@
 /// computation; prints Markdown tables for docs/validation.md. The scene and the measurement
 /// are solver/validation/DamBreak.h (the test TestPhysics.DamBreakFrontFollowsKoshizukaOka1996
 /// uses the same).
-///   validate_dam_break [PARTICLES_PER_COLUMN_WIDTH=20] [SPEED_OF_SOUND=30] [zero]
-/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero).
+///   validate_dam_break [PARTICLES_PER_COLUMN_WIDTH=20] [SPEED_OF_SOUND=30] [zero|hydrostatic]
+///                      [noslip|slip] [summation|continuity]
+/// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero); `continuity`
+/// is fluid.densityEquation with its default diffusion.
 #include "solver/validation/DamBreak.h"
 
 #include <chrono>
@@ -22,7 +24,8 @@ int main(int argc, char** argv) {
         const float cs = argc > 2 ? static_cast<float>(std::atof(argv[2])) : 30.0f;
         if (per < 2 || !(cs > 0.0f)) {
             std::fprintf(stderr, "usage: validate_dam_break [PARTICLES_PER_WIDTH>=2] "
-                                 "[SPEED_OF_SOUND>0] [zero|hydrostatic] [noslip]\n");
+                                 "[SPEED_OF_SOUND>0] [zero|hydrostatic] [noslip|slip] "
+                                 "[summation|continuity]\n");
             return 2;
         }
         Scene s = validation::damBreakScene(per, cs);
@@ -31,6 +34,8 @@ int main(int argc, char** argv) {
         // noslip: the walls drag with the fluid's own viscosity (fluid.boundaryViscosity).
         if (argc > 4 && std::strcmp(argv[4], "noslip") == 0)
             s.fluid.boundaryViscosity = s.fluid.viscosity;
+        if (argc > 5 && std::strcmp(argv[5], "continuity") == 0)
+            s.fluid.densityEquation = DensityEquation::Continuity;
         const std::string data = SPH_VALIDATION_DATA;
         const validation::FrontSeries ko =
             validation::readFrontCsv(data + "/koshizuka_oka_1996_front.csv");
@@ -41,10 +46,12 @@ int main(int argc, char** argv) {
         const auto start = std::chrono::steady_clock::now();
         Simulation sim(s);
         std::printf("%zu fluid particles (d = a/%d), c_s = %g m/s, viscosity %g Pa s, artificial "
-                    "viscosity %g, wall viscosity %g, initial pressure %s\n",
+                    "viscosity %g, wall viscosity %g, initial pressure %s, %s density\n",
                     sim.fluid().size(), per, cs, s.fluid.viscosity, s.fluid.artificialViscosity,
                     s.fluid.boundaryViscosity,
-                    s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic");
+                    s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic",
+                    s.fluid.densityEquation == DensityEquation::Continuity ? "continuity"
+                                                                           : "summation");
         // Up to the far wall (Z = 4): the last Koshizuka-Oka point lies past our front's reach.
         const validation::FrontSeries ours = validation::recordDamBreakFront(sim, 3.0);
         auto compare = [&](const char* title, const validation::FrontSeries& ref) {
