@@ -2,6 +2,7 @@
 # No OpenVDB here (its headers cost about a minute per translation unit).
 add_library(sph_solver
     Checkpoint.cc
+    Density.cc
     NeighborGrid.cc
     Sampling.cc
     Flow.cc

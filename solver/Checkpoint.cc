@@ -97,19 +97,18 @@ namespace {
 /// scene read now: no `sources` or `sinks`, an obstacle's `boundary` "lattice", no
 /// `kernel.type` but "mueller2003", no `fluid.densityEquation` but "summation".
 void dropImplicitDefaults(nlohmann::json& j) {
-    if (j.contains("kernel") && j["kernel"].is_object() &&
-        j["kernel"].value("type", "") == "mueller2003")
-        j["kernel"].erase("type");
-    if (j.contains("fluid") && j["fluid"].is_object() &&
-        j["fluid"].value("densityEquation", "") == "summation")
-        j["fluid"].erase("densityEquation");
+    // Erases object[key] where it holds @a value.
+    auto dropIf = [](nlohmann::json& object, const char* key, const char* value) {
+        if (object.is_object() && object.contains(key) && object[key] == value)
+            object.erase(key);
+    };
+    if (j.contains("kernel")) dropIf(j["kernel"], "type", "mueller2003");
+    if (j.contains("fluid")) dropIf(j["fluid"], "densityEquation", "summation");
     for (const char* key : {"sources", "sinks"})
         if (j.contains(key) && j[key].is_array() && j[key].empty())
             j.erase(key);
     if (j.contains("obstacles") && j["obstacles"].is_array())
-        for (nlohmann::json& o : j["obstacles"])
-            if (o.is_object() && o.contains("boundary") && o["boundary"] == "lattice")
-                o.erase("boundary");
+        for (nlohmann::json& o : j["obstacles"]) dropIf(o, "boundary", "lattice");
 }
 
 } // namespace

@@ -30,6 +30,16 @@ enum class KernelType {
     WendlandC2,  ///< the Wendland C2 kernel for both
 };
 
+/// The scene file's name of @a type.
+inline const char* kernelName(KernelType type) {
+    switch (type) {
+    case KernelType::Mueller2003: return "mueller2003";
+    case KernelType::CubicSpline: return "cubicSpline";
+    case KernelType::WendlandC2: return "wendlandC2";
+    }
+    return "?";
+}
+
 /// Precomputed constants for a support radius h.
 class Kernels {
 public:
@@ -48,22 +58,17 @@ public:
     KernelType type() const { return mType; }
 
     /// The kernel W of densities (eq. 8), taking r^2: poly6, the cubic spline or Wendland C2.
+    /// One call; loops over neighbours use visit().
     float density(float r2) const {
-        switch (mType) {
-        case KernelType::Mueller2003: return poly6(r2);
-        case KernelType::CubicSpline: return cubic(std::sqrt(r2));
-        case KernelType::WendlandC2: return wendland(std::sqrt(r2));
-        }
-        return 0.0f;
+        float w = 0.0f;
+        visit([&](auto W, auto) { w = W(r2); });
+        return w;
     }
     /// (1/r) dW/dr of gradients (pressure, eq. 11): spiky, the cubic spline or Wendland C2.
     float gradFactor(float r) const {
-        switch (mType) {
-        case KernelType::Mueller2003: return spikyGradFactor(r);
-        case KernelType::CubicSpline: return cubicGradFactor(r);
-        case KernelType::WendlandC2: return wendlandGradFactor(r);
-        }
-        return 0.0f;
+        float g = 0.0f;
+        visit([&](auto, auto G) { g = G(r); });
+        return g;
     }
 
     /// Calls f(W, gradFactor) with the density kernel of r^2 and the gradient factor of r

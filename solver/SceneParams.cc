@@ -477,9 +477,9 @@ std::vector<Param> buildTable() {
         "seed's pair), `cubicSpline` the cubic spline for both, `wendlandC2` the Wendland C2 "
         "kernel for both. Viscosity, surface tension and the frames' density grid keep their "
         "own kernels (docs/physics.md).",
-        {{"mueller2003", KernelType::Mueller2003},
-         {"cubicSpline", KernelType::CubicSpline},
-         {"wendlandC2", KernelType::WendlandC2}},
+        {{kernelName(KernelType::Mueller2003), KernelType::Mueller2003},
+         {kernelName(KernelType::CubicSpline), KernelType::CubicSpline},
+         {kernelName(KernelType::WendlandC2), KernelType::WendlandC2}},
         [](S& s, int) -> KernelType& { return s.kernelType; }));
 
     add(object("container", "The box that holds the fluid; its walls are boundary particles.")

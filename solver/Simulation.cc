@@ -274,33 +274,11 @@ StepContext Simulation::context() {
                        mBoundaryMoves};
 }
 
-void Simulation::computeDensities() {
-    FluidParticles& f = mFluid;
-    const float m = mMass;
-    mKernels.visit([&](auto W, auto) {
-        forEachParticle(f.size(), [&](std::size_t i) {
-            const Vec3 xi = f.x[i];
-            float rho = 0.0f; // eq. (8), the particle itself included
-            const std::uint32_t* nb = mFluidNeighbors.data(i);
-            for (std::uint32_t c = 0, e = mFluidNeighbors.count(i); c < e; ++c)
-                rho += W((xi - f.x[nb[c]]).squaredNorm());
-            rho *= m;
-            float rhoB = 0.0f; // boundary particles contribute psi_b W (Akinci et al. 2012)
-            const std::uint32_t* bn = mBoundaryNeighbors.data(i);
-            for (std::uint32_t c = 0, e = mBoundaryNeighbors.count(i); c < e; ++c)
-                rhoB += mBoundary.psi[bn[c]] * W((xi - mBoundary.x[bn[c]]).squaredNorm());
-            rho += rhoB;
-            f.rho[i] = rho;
-        });
-    });
-}
-
 void Simulation::updateDensities() {
     placeBoundary(mTime);
     findNeighbors();
-    computeDensities();
     StepContext ctx = context();
-    mPressure->afterDensities(ctx);
+    mPressure->findDensities(ctx);
     const FluidParticles& f = mFluid;
     mStepMaxDensityError = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, f.size(), 4096), -1.0f,

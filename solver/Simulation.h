@@ -97,7 +97,6 @@ public:
 private:
     StepContext context();
     void findNeighbors();
-    void computeDensities();
     /// The non-pressure forces, then the pressure solver's accelerations; sets mMaxAcceleration.
     void computeAccelerations(StepContext& ctx);
     /// Places the moving obstacles' boundary particles at time @a t (positions, velocities,

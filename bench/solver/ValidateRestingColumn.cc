@@ -21,14 +21,13 @@ int main(int argc, char** argv) {
         if (argc > 2) s.fluid.artificialViscosity = static_cast<float>(std::atof(argv[2]));
         if (argc > 3 && std::strcmp(argv[3], "zero") == 0)
             s.fluid.initialPressure = InitialPressure::Zero;
-        bool kernelKnown = true;
-        if (argc > 4) {
-            const std::string k = argv[4];
-            kernelKnown = k == "mueller2003" || k == "cubicSpline" || k == "wendlandC2";
-            s.kernelType = k == "cubicSpline"  ? KernelType::CubicSpline
-                           : k == "wendlandC2" ? KernelType::WendlandC2
-                                               : KernelType::Mueller2003;
-        }
+        bool kernelKnown = argc <= 4;
+        for (KernelType t : {KernelType::Mueller2003, KernelType::CubicSpline,
+                             KernelType::WendlandC2})
+            if (argc > 4 && std::strcmp(argv[4], kernelName(t)) == 0) {
+                s.kernelType = t;
+                kernelKnown = true;
+            }
         if (argc > 5) {
             s.fluid.densityEquation = DensityEquation::Continuity;
             s.fluid.densityDiffusion = static_cast<float>(std::atof(argv[5]));
@@ -42,14 +41,13 @@ int main(int argc, char** argv) {
         Simulation sim(s);
         const validation::RestingColumnResult r = validation::measureRestingColumn(sim, frames, 30);
         const double d = s.particleSpacing, rhoG = s.fluid.restDensity * -s.gravity.y();
-        const char* kernels[] = {"mueller2003", "cubicSpline", "wendlandC2"};
         char density[64] = "summation density";
         if (s.fluid.densityEquation == DensityEquation::Continuity)
             std::snprintf(density, sizeof density, "continuity density, delta %g",
                           s.fluid.densityDiffusion);
         std::printf("%zu particles, kernels %s, %s, c_s = %g m/s, artificial viscosity %g, "
                     "initial pressure %s, %d frames (%d sub-steps), averages over the last 30\n",
-                    sim.fluid().size(), kernels[static_cast<int>(s.kernelType)], density,
+                    sim.fluid().size(), kernelName(s.kernelType), density,
                     s.fluid.speedOfSound, s.fluid.artificialViscosity,
                     s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic",
                     frames, r.substeps);

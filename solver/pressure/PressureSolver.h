@@ -9,7 +9,7 @@
 ///   v += dt a                    symplectic Euler (eqs. 13 to 15) ...
 ///   advance()                    the solver's own per-particle state over dt
 ///   x += dt v                    ... then collisions, sources, sinks
-///   neighbours, densities        (eq. 8), then afterDensities()
+///   neighbours, findDensities()  each particle's density (eq. 8 or its own) and pressure
 ///
 /// A solver keeps what must live across sub-steps in the fluid's field registry
 /// (ParticleFields.h), never in arrays of its own: the sort permutes it and the restart state
@@ -29,9 +29,10 @@ public:
     virtual ~PressureSolver() = default;
     /// "pressure/<model>", e.g. "pressure/wcsph".
     virtual std::string name() const = 0;
-    /// After the densities of new positions are known (also after construction and
-    /// restore): what the solver derives from them, e.g. each particle's pressure.
-    virtual void afterDensities(StepContext& ctx) = 0;
+    /// After the neighbour search of new positions (also after construction and restore):
+    /// each particle's density into ctx.fluid.rho (by sumDensities() of Density.h, or as
+    /// the solver carries it) and what the solver derives from it, e.g. its pressure.
+    virtual void findDensities(StepContext& ctx) = 0;
     /// Adds the pressure accelerations to ctx.fluid.a.
     virtual void addAccelerations(StepContext& ctx) = 0;
     /// Advances what the solver carries (ctx.fluid.carried) over a sub-step of length @a dt,

@@ -1,5 +1,6 @@
 #include "Wcsph.h"
 
+#include "../Density.h"
 #include "../TimeStep.h"
 
 #include <algorithm>
@@ -21,18 +22,21 @@ Wcsph::Wcsph(const Scene& scene, FluidParticles& fluid)
     if (mContinuity) mDensityField = fluid.carried.add("wcsph.density", mRho0);
 }
 
-void Wcsph::afterDensities(StepContext& ctx) {
+void Wcsph::findDensities(StepContext& ctx) {
     FluidParticles& f = ctx.fluid;
-    if (mContinuity) {
-        // The carried density replaces the sum; the first time (a new run) it starts from the
-        // sum where that is above rest density (the hydrostatic start's compression) and at
-        // rest density where the kernel is cut off (the free surface, the fluid's edges).
+    if (!mContinuity) {
+        sumDensities(ctx);
+    } else if (!mStarted) {
+        // A new run starts the carried density from the sum where that is above rest density
+        // (the hydrostatic start's compression) and at rest density where the kernel is cut
+        // off (the free surface, the fluid's edges); later it is the carried value alone.
+        sumDensities(ctx);
         std::vector<float>& rho = f.carried[mDensityField];
-        forEachParticle(f.size(), [&](std::size_t i) {
-            if (!mStarted) rho[i] = std::max(f.rho[i], mRho0);
-            f.rho[i] = rho[i];
-        });
+        forEachParticle(f.size(),
+                        [&](std::size_t i) { rho[i] = f.rho[i] = std::max(f.rho[i], mRho0); });
         mStarted = true;
+    } else {
+        f.rho = f.carried[mDensityField];
     }
     mPressureTerm.resize(f.size());
     forEachParticle(f.size(), [&](std::size_t i) {

@@ -25,7 +25,7 @@ public:
     /// With the continuity equation, registers the field "wcsph.density" in @a fluid.
     Wcsph(const Scene& scene, FluidParticles& fluid);
     std::string name() const override { return "pressure/wcsph"; }
-    void afterDensities(StepContext& ctx) override;
+    void findDensities(StepContext& ctx) override;
     void addAccelerations(StepContext& ctx) override;
     void advance(StepContext& ctx, double dt) override;
     double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const override;

@@ -307,18 +307,31 @@ TEST(Physics, WavemakerTheoryClosedForms) {
     EXPECT_NEAR(validation::groupVelocity(0.01 / 0.2, 0.2, 9.81), std::sqrt(9.81 * 0.2), 1e-3);
 }
 
-TEST(Physics, PistonWavemakerFollowsBiesel) {
-    // The coarse case of docs/validation.md: h/d = 10, k h = 1.5 (T = 0.770 s), c_s = 20 m/s,
-    // a 4-particle slab, the stroke for H = 0.1 h by Biesel (14.4 mm); the flume 2.18 m long,
-    // 4,360 particles. Run to the end of the 3 h gauge's window (35 s in a Release build on 2
-    // shared cores).
+namespace {
+
+/// The coarse wavemaker case (h/d = 10, k h = 1.5, c_s = 20 m/s, a 4-particle slab), with
+/// @a change applied to its scene, run to the end of the 3 h gauge's window.
+validation::WavemakerResult runCoarseWavemaker(void (*change)(Scene&)) {
     validation::WavemakerSetup setup;
-    Simulation sim(validation::wavemakerScene(10, 1.5, 20.0f, 0.1, 4, &setup));
+    Scene scene = validation::wavemakerScene(10, 1.5, 20.0f, 0.1, 4, &setup);
+    if (change) change(scene);
+    Simulation sim(scene);
     const double T = 2.0 * M_PI / setup.omega;
     const double cg = validation::groupVelocity(setup.kh / setup.depth, setup.depth, 9.81);
     const double x3 = validation::kWavemakerGauges[validation::kWavemakerMainGauge] * setup.depth;
     const validation::WavemakerResult r =
         validation::measureWavemaker(sim, setup, (2.0 * setup.length - x3) / cg - T);
+    return r;
+}
+
+} // namespace
+
+TEST(Physics, PistonWavemakerFollowsBiesel) {
+    // The coarse case of docs/validation.md: h/d = 10, k h = 1.5 (T = 0.770 s), c_s = 20 m/s,
+    // a 4-particle slab, the stroke for H = 0.1 h by Biesel (14.4 mm); the flume 2.18 m long,
+    // 4,360 particles. Run to the end of the 3 h gauge's window (35 s in a Release build on 2
+    // shared cores).
+    const validation::WavemakerResult r = runCoarseWavemaker(nullptr);
     const validation::WaveGauge& G = r.gauges[validation::kWavemakerMainGauge];
     ASSERT_GE(G.heights.size(), 2u);
     // The paddle's period, measured -0.66% at the 3 h gauge.
@@ -345,16 +358,10 @@ TEST(Physics, PistonWavemakerWithTheContinuityDensity) {
     // summed density) and is 0.70 of Biesel at 3 h (0.41), its extrapolation to the paddle
     // -3.9% of Biesel (validate_wavemaker 10 1.5 20 0.1 4 - 0.1; docs/validation.md). Still
     // not the 10% criterion at the gauge.
-    validation::WavemakerSetup setup;
-    Scene scene = validation::wavemakerScene(10, 1.5, 20.0f, 0.1, 4, &setup);
-    scene.fluid.densityEquation = DensityEquation::Continuity;
-    scene.fluid.densityDiffusion = 0.1f;
-    Simulation sim(scene);
-    const double T = 2.0 * M_PI / setup.omega;
-    const double cg = validation::groupVelocity(setup.kh / setup.depth, setup.depth, 9.81);
-    const double x3 = validation::kWavemakerGauges[validation::kWavemakerMainGauge] * setup.depth;
-    const validation::WavemakerResult r =
-        validation::measureWavemaker(sim, setup, (2.0 * setup.length - x3) / cg - T);
+    const validation::WavemakerResult r = runCoarseWavemaker([](Scene& scene) {
+        scene.fluid.densityEquation = DensityEquation::Continuity;
+        scene.fluid.densityDiffusion = 0.1f;
+    });
     const validation::WaveGauge& G = r.gauges[validation::kWavemakerMainGauge];
     ASSERT_GE(G.heights.size(), 2u);
     EXPECT_NEAR(G.period / r.period, 1.0, 0.02);

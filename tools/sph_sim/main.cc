@@ -251,12 +251,11 @@ int main(int argc, char** argv) {
             std::snprintf(visc, sizeof visc, " (artificial viscosity %g)",
                           scene.fluid.artificialViscosity);
             pressure += visc;
-            const char* kernels[] = {"mueller2003", "cubicSpline", "wendlandC2"};
             std::fprintf(stderr, "sph_sim: %s: %zu fluid and %zu boundary particles, %d frames at %g fps -> %s\n"
                          "sph_sim: forces:%s, %s, kernels %s\n",
                          scenePath.c_str(), sim.fluid().size(), sim.boundary().size(),
                          scene.time.frames, scene.time.fps, outDir.c_str(), models.c_str(),
-                         pressure.c_str(), kernels[static_cast<int>(scene.kernelType)]);
+                         pressure.c_str(), sph::kernelName(scene.kernelType));
         }
         // The obstacles' mesh beside the frames (written again by a run from frame 1).
         sph::tools::ObstacleOutput obstacles(scene, raster.voxelSize);
