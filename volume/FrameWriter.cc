@@ -87,14 +87,19 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
         out.push_back(surface);
     }
 
-    if (options.points) {
+    FrameSummary summary;
+    if (!options.pointsPath.empty()) {
+        // Its own file, written before the frame: a frame on disk always has its points, and
+        // the frame stays readable by tools that know no PointDataGrid (Debian's pyopenvdb).
         auto points =
             pointsFromParticles(view, options.pointsCellInSpacings * settings.particleSpacing);
         describe(*points, settings, metadata, view.count);
-        out.push_back(points);
+        openvdb::MetaMap pointsMeta;
+        describe(pointsMeta, settings, metadata, view.count);
+        summary.pointsFileBytes = writeVdbAtomically(options.pointsPath, {points}, pointsMeta);
+        summary.hasPoints = true;
     }
 
-    FrameSummary summary;
     if (options.collision && options.collision->impl().grid) {
         // The tree and transform shared, the metadata copied: this frame's goes on the copy.
         openvdb::FloatGrid::Ptr collision =
@@ -107,7 +112,6 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
     summary.activeVoxels = grids.density->activeVoxelCount();
     summary.hasVelocity = bool(grids.vel);
     summary.hasSurface = options.surface;
-    summary.hasPoints = options.points;
     summary.fileBytes = writeVdbAtomically(path, out, fileMeta);
     return summary;
 }

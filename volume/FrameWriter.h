@@ -6,9 +6,11 @@
 /// File contents: a `density` grid (fog volume, rho / rho0); when the particles have
 /// velocities and WriteOptions::velocity is set, a `vel` grid (m/s) (see Rasterize.h); when
 /// WriteOptions::surface is set, a `surface` narrow-band level set of density = isoValue
-/// (see Surface.h); when WriteOptions::points is set, a `points` PointDataGrid with the
-/// particles' position, `v`, `density` and `id` (see Points.h); when WriteOptions::collision
-/// is set, a `collision` narrow-band level set of the obstacles (see Collision.h).
+/// (see Surface.h); when WriteOptions::collision is set, a `collision` narrow-band level set
+/// of the obstacles (see Collision.h). When WriteOptions::pointsPath is set, a `points`
+/// PointDataGrid with the particles' position, `v`, `density` and `id` (see Points.h) goes to
+/// a file of its own there: a reader that knows no PointDataGrid (Debian's pyopenvdb) cannot
+/// even list the grids of a file that holds one.
 /// Compression: Blosc (zip when OpenVDB lacks Blosc), plus active-mask compression.
 ///
 /// Metadata, on the file and on every grid (lowerCamel keys, OpenVDB's own `creator` key):
@@ -65,7 +67,9 @@ struct WriteOptions {
     bool velocity = true;          ///< write `vel` when the particles have velocities
     bool surface = true;           ///< write `surface`, the level set of density = isoValue
     float surfaceHalfWidth = 3.0f; ///< narrow-band half width of `surface`, voxels (>= 1)
-    bool points = true;            ///< write `points`, the particles as a PointDataGrid
+    /// Where to write `points`, the particles as a PointDataGrid, in a file of its own
+    /// (atomically, before the frame); empty: no points.
+    std::string pointsPath;
     /// Voxel size of `points` in particle spacings (about 8 points a voxel at 2).
     float pointsCellInSpacings = 2.0f;
     /// The obstacles' `collision` level set to write; none when null or empty.
@@ -76,14 +80,16 @@ struct WriteOptions {
 struct FrameSummary {
     std::uint64_t activeVoxels = 0; ///< active voxels of `density`
     std::uint64_t fileBytes = 0;    ///< size of the file written
+    std::uint64_t pointsFileBytes = 0; ///< size of the points file (0 without)
     bool hasVelocity = false;       ///< a `vel` grid was written
     bool hasSurface = false;        ///< a `surface` grid was written
-    bool hasPoints = false;         ///< a `points` grid was written
+    bool hasPoints = false;         ///< a points file was written
     bool hasCollision = false;      ///< a `collision` grid was written
 };
 
 /// Rasterises `view` and writes the grids to `path` (conventionally `<prefix>_NNNN.vdb`):
-/// first to `<path>.tmp.<pid>` in the same directory, then renamed over `path`.
+/// first to `<path>.tmp.<pid>` in the same directory, then renamed over `path`; the points
+/// file, if any, the same way before it (its folder must exist).
 /// @throw RasterError for bad particles or settings (nothing is written).
 /// @throw IoError naming `path` and the reason when the file cannot be written; the
 ///        temporary is removed and an existing file at `path` is left as it was.

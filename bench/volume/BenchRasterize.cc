@@ -193,13 +193,15 @@ void runFrames(const std::string& dir, int reps) {
         sph::volume::WriteOptions options;
     };
     std::vector<Variant> variants(4);
-    variants[0].name = "default (density, vel, surface, points)";
+    const std::string points = dir + "/bench_points.vdb";
+    variants[0].name = "density, vel, surface, points (own file)";
+    variants[0].options.pointsPath = points;
     variants[1].name = "density + vel only";
-    variants[1].options.surface = variants[1].options.points = false;
+    variants[1].options.surface = false;
     variants[2].name = "density + vel + surface";
-    variants[2].options.points = false;
-    variants[3].name = "default, half floats";
+    variants[3].name = "density, vel, surface, points, half floats";
     variants[3].options.half = true;
+    variants[3].options.pointsPath = points;
     std::printf("writeFrame, %zu particles, voxel 0.005, h 0.04:\n", view.count);
     for (const Variant& v : variants) {
         sph::volume::FrameSummary summary;
@@ -210,9 +212,10 @@ void runFrames(const std::string& dir, int reps) {
             },
             reps);
         std::printf("    %-42s wall %7.3f s  cpu %7.3f s  %7.1f MB\n", v.name, t.wall, t.cpu,
-                    double(summary.fileBytes) / 1e6);
+                    double(summary.fileBytes + summary.pointsFileBytes) / 1e6);
     }
     std::remove((dir + "/bench_frame.vdb").c_str());
+    std::remove(points.c_str());
 }
 
 /// Times surfaceFromDensity by fast sweeping against levelSetRebuild on the density of the

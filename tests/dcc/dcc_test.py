@@ -173,16 +173,31 @@ def pyopenvdbCheck(args):
     for grid in (density, vel, surface):
         checkMetadata(f"{path}: grid {grid.name}", grid.metadata, 1)
 
-    # pyopenvdb 10 cannot load PointDataGrids: read the grid list from the file itself.
-    _, grids = vdbheader.readGrids(path)
+    # Every grid of the frame lists and reads in pyopenvdb (a file holding a PointDataGrid
+    # would not even list: "Tree_ptdataidx32_5_4_3 is not a supported OpenVDB grid type").
+    listed = {g.name: type(g).__name__ for g in vdb.readAllGridMetadata(path)}
+    check(sorted(listed) == ["density", "surface", "vel"], f"{path}: grids {listed}")
+    for name in listed:
+        grid = vdb.read(path, name)
+        check(grid.activeVoxelCount() > 0, f"{path}: {name} read with no active voxels")
+    # The particles are their own file, DIR/points/<stem>_NNNN.vdb; pyopenvdb 10 cannot
+    # load PointDataGrids, so its grid list comes from the file itself.
+    pointsPath = os.path.join(os.path.dirname(path), "points", os.path.basename(path))
+    check(os.path.isfile(pointsPath), f"{pointsPath}: sph_sim did not write it")
+    _, grids = vdbheader.readGrids(pointsPath)
     types = {g["name"]: g["type"] for g in grids}
-    check(sorted(types) == ["density", "points", "surface", "vel"], f"{path}: grids {types}")
-    check(types["density"] == "Tree_float_5_4_3" and types["surface"] == "Tree_float_5_4_3"
-          and types["vel"] == "Tree_vec3s_5_4_3" and types["points"] == "Tree_ptdataidx32_5_4_3",
-          f"{path}: grid types {types}")
-    points = next(g for g in grids if g["name"] == "points")
-    checkMetadata(f"{path}: grid points", points["metadata"], 1)
-    print(f"dcc_test: pyopenvdb: {path}: grids {types}, metadata {fileMeta}")
+    check(types == {"points": "Tree_ptdataidx32_5_4_3"}, f"{pointsPath}: grids {types}")
+    checkMetadata(f"{pointsPath}: grid points", grids[0]["metadata"], 1)
+    # The example of docs/dcc.md runs on the frame and reads every grid.
+    example = os.path.join(SOURCE, "docs", "examples", "read_frame.py")
+    out = subprocess.run([sys.executable, example, path], capture_output=True, text=True)
+    check(out.returncode == 0, f"{example} {path}: exit {out.returncode}: {out.stderr}")
+    for name in ("density", "surface", "vel"):
+        check(any(line.startswith(name + ":") and "active voxels" in line
+                  for line in out.stdout.splitlines()),
+              f"{example}: no line for grid {name} in:\n{out.stdout}")
+    print(f"dcc_test: pyopenvdb: {path}: grids {listed}; {pointsPath}: {types}; "
+          f"metadata {fileMeta}")
 
 
 def leafBounds(grid):

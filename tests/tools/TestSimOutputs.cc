@@ -71,7 +71,7 @@ TEST(SimOutputs, ARunOverAnExistingRunIsRefusedUntouched) {
     const std::string frame2 = slurp(out / "small_0002.vdb");
     const SimRun r = runSim({scene.string(), "-o", out.string(), "-q"});
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.err.find("already holds frames 1-3, restart states 2-3, small.stats.jsonl of small"),
+    EXPECT_NE(r.err.find("already holds frames 1-3, points 1-3, restart states 2-3, small.stats.jsonl of small"),
               std::string::npos) << r.err;
     EXPECT_NE(r.err.find("--resume"), std::string::npos);
     EXPECT_NE(r.err.find("--overwrite"), std::string::npos);
@@ -90,9 +90,12 @@ TEST(SimOutputs, OverwriteStartsAgainWithoutLeftovers) {
     // A shorter run with --overwrite leaves no frame of the longer one behind.
     const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--overwrite", "--frames", "2"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_EQ(listFiles(out), (std::vector<std::string>{".small.lock", "small.stats.jsonl",
+    EXPECT_EQ(listFiles(out), (std::vector<std::string>{".small.lock", "points",
+                                                        "small.stats.jsonl",
                                                         "small_0001.state", "small_0001.vdb",
                                                         "small_0002.state", "small_0002.vdb"}));
+    EXPECT_EQ(listFiles(out / "points"),
+              (std::vector<std::string>{"small_0001.vdb", "small_0002.vdb"}));
     EXPECT_NE(runSim({scene.string(), "-o", out.string(), "--resume", "--overwrite"}).exitCode, 0);
 }
 

@@ -94,20 +94,32 @@ std::string ioErrorMessage(const std::function<void()>& f) {
 } // namespace
 
 TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata) {
-    const std::string path = file("frame_0007.vdb");
-    const FrameSummary summary = writeFrame(path, mView, mSettings, mMeta);
+    const std::string path = file("frame_0007.vdb"), pointsPath = file("points_0007.vdb");
+    WriteOptions options;
+    options.pointsPath = pointsPath;
+    const FrameSummary summary = writeFrame(path, mView, mSettings, mMeta, options);
     EXPECT_TRUE(summary.hasVelocity);
     EXPECT_TRUE(summary.hasSurface);
     EXPECT_TRUE(summary.hasPoints);
     EXPECT_EQ(fs::file_size(path), summary.fileBytes);
-    EXPECT_EQ(std::vector<std::string>{"frame_0007.vdb"}, entries());
+    EXPECT_EQ(fs::file_size(pointsPath), summary.pointsFileBytes);
+    EXPECT_EQ((std::vector<std::string>{"frame_0007.vdb", "points_0007.vdb"}), entries());
 
     openvdb::io::File in(path);
     in.open();
     const openvdb::MetaMap::Ptr fileMeta = in.getMetadata();
     openvdb::GridPtrVecPtr grids = in.getGrids();
     in.close();
-    ASSERT_EQ(4u, grids->size());
+    // The frame holds no PointDataGrid (readers without one, like Debian's pyopenvdb, could
+    // not open it); the points are a file of their own.
+    ASSERT_EQ(3u, grids->size());
+    EXPECT_FALSE(openvdb::findGridByName(*grids, "points"));
+    openvdb::io::File pointsIn(pointsPath);
+    pointsIn.open();
+    const openvdb::MetaMap::Ptr pointsFileMeta = pointsIn.getMetadata();
+    openvdb::GridPtrVecPtr pointGrids = pointsIn.getGrids();
+    pointsIn.close();
+    ASSERT_EQ(1u, pointGrids->size());
     auto density =
         openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids, "density"));
     auto vel = openvdb::gridPtrCast<openvdb::Vec3fGrid>(openvdb::findGridByName(*grids, "vel"));
@@ -116,7 +128,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata) {
     ASSERT_TRUE(density);
     ASSERT_TRUE(vel);
     ASSERT_TRUE(surface);
-    auto points = openvdb::findGridByName(*grids, "points");
+    auto points = openvdb::findGridByName(*pointGrids, "points");
     ASSERT_TRUE(points);
     EXPECT_TRUE(points->isType<openvdb::points::PointDataGrid>());
     EXPECT_NEAR(0.04, points->voxelSize().x(), 1e-6); // 2 particle spacings
@@ -140,7 +152,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata) {
     for (const openvdb::MetaMap* m :
          {fileMeta.get(), static_cast<openvdb::MetaMap*>(density.get()),
           static_cast<openvdb::MetaMap*>(vel.get()), static_cast<openvdb::MetaMap*>(surface.get()),
-          static_cast<openvdb::MetaMap*>(points.get())}) {
+          static_cast<openvdb::MetaMap*>(points.get()), pointsFileMeta.get()}) {
         EXPECT_EQ(7, m->metaValue<openvdb::Int32>("frame"));
         EXPECT_EQ(0.1, m->metaValue<double>("time"));
         EXPECT_EQ(60.0, m->metaValue<double>("fps"));
@@ -168,7 +180,6 @@ TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose) {
     const std::string full = file("full.vdb"), half = file("half.vdb");
     WriteOptions options;
     options.surface = false; // density and vel: half the float payload
-    options.points = false;
     writeFrame(full, mView, mSettings, mMeta, options);
     options.half = true;
     writeFrame(half, mView, mSettings, mMeta, options);
@@ -176,7 +187,6 @@ TEST_F(FrameWriterTest, HalfFloatsMakeTheFileSmallerAndStayClose) {
     // With the surface too it is still smaller.
     writeFrame(full, mView, mSettings, mMeta);
     options.surface = true;
-    options.points = true;
     writeFrame(half, mView, mSettings, mMeta, options);
     EXPECT_LT(fs::file_size(half), fs::file_size(full) * 9 / 10);
 
@@ -198,7 +208,6 @@ TEST_F(FrameWriterTest, VelocityGridOnlyWhenGivenAndWanted) {
     WriteOptions densityOnly;
     densityOnly.velocity = false;
     densityOnly.surface = false;
-    densityOnly.points = false;
     const FrameSummary summary = writeFrame(file("b.vdb"), mView, mSettings, mMeta, densityOnly);
     EXPECT_FALSE(summary.hasVelocity);
     EXPECT_FALSE(summary.hasSurface);
@@ -280,4 +289,17 @@ TEST_F(FrameWriterTest, NoParticlesGiveEmptyGridsAndAnEmptySurface) {
     in.close();
     EXPECT_EQ(openvdb::GRID_LEVEL_SET, surface->getGridClass());
     EXPECT_EQ(0u, surface->activeVoxelCount());
+}
+
+TEST_F(FrameWriterTest, PointsFileThatCannotBeWrittenLeavesNoFrame) {
+    // The points go first: when their file fails, the frame is not written either, so a frame
+    // on disk always has its points.
+    WriteOptions options;
+    options.pointsPath = file("no/such/dir/points_0001.vdb");
+    const std::string frame = file("frame_0001.vdb");
+    const std::string msg =
+        ioErrorMessage([&] { writeFrame(frame, mView, mSettings, mMeta, options); });
+    EXPECT_NE(std::string::npos, msg.find(options.pointsPath)) << msg;
+    EXPECT_FALSE(fs::exists(frame));
+    EXPECT_TRUE(entries().empty());
 }

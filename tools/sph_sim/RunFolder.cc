@@ -65,6 +65,7 @@ void RunFolder::scan() {
     mFrames.clear();
     mStates.clear();
     mObstacleFrames.clear();
+    mPointFrames.clear();
     mTemporaries.clear();
     mHasStats = false;
     mHasStillObstacles = false;
@@ -88,6 +89,20 @@ void RunFolder::scan() {
         if (name == obstacles + ".ply") mHasStillObstacles = true;
     }
     if (ec) throw std::runtime_error(mDir.string() + ": cannot list the folder: " + ec.message());
+    const fs::path points = mDir / "points";
+    if (fs::is_directory(points, ec)) {
+        for (const fs::directory_entry& e : fs::directory_iterator(points, ec)) {
+            const std::string name = e.path().filename().string();
+            if (const std::size_t t = name.rfind(".tmp."); t != std::string::npos) {
+                if (numberOf(name.substr(0, t), mStem, ".vdb") >= 0)
+                    mTemporaries.push_back(e.path());
+                continue;
+            }
+            if (const int f = numberOf(name, mStem, ".vdb"); f >= 0) mPointFrames.push_back(f);
+        }
+        if (ec) throw std::runtime_error(points.string() + ": cannot list the folder: " + ec.message());
+    }
+    std::sort(mPointFrames.begin(), mPointFrames.end());
     std::sort(mFrames.begin(), mFrames.end());
     std::sort(mStates.begin(), mStates.end());
     std::sort(mObstacleFrames.begin(), mObstacleFrames.end());
@@ -96,6 +111,13 @@ void RunFolder::scan() {
 std::string RunFolder::framePath(int frame) const { return numbered(mDir, mStem, frame, ".vdb"); }
 std::string RunFolder::statePath(int frame) const { return numbered(mDir, mStem, frame, ".state"); }
 std::string RunFolder::statsPath() const { return (mDir / (mStem + ".stats.jsonl")).string(); }
+std::string RunFolder::pointsPath(int frame) const {
+    const fs::path points = mDir / "points";
+    std::error_code ec;
+    fs::create_directories(points, ec);
+    if (ec) throw std::runtime_error(points.string() + ": cannot create the folder: " + ec.message());
+    return numbered(points, mStem, frame, ".vdb");
+}
 std::string RunFolder::obstaclesPath(int frame) const {
     if (frame <= 0) return (mDir / (mStem + "_obstacles.ply")).string();
     return numbered(mDir, mStem + "_obstacles", frame, ".ply");
@@ -104,6 +126,7 @@ std::string RunFolder::obstaclesPath(int frame) const {
 std::string RunFolder::describe() const {
     std::vector<std::string> parts;
     if (!mFrames.empty()) parts.push_back("frames " + ranges(mFrames));
+    if (!mPointFrames.empty()) parts.push_back("points " + ranges(mPointFrames));
     if (!mStates.empty()) parts.push_back("restart states " + ranges(mStates));
     if (mHasStats) parts.push_back(mStem + ".stats.jsonl");
     if (!mObstacleFrames.empty()) parts.push_back("obstacle meshes " + ranges(mObstacleFrames));
@@ -122,6 +145,7 @@ std::vector<int> RunFolder::missingFrames(int upTo) const {
 
 void RunFolder::removeOutputs() {
     for (int f : mFrames) removeFile(framePath(f));
+    for (int f : mPointFrames) removeFile(numbered(mDir / "points", mStem, f, ".vdb"));
     for (int s : mStates) removeFile(statePath(s));
     if (mHasStats) removeFile(statsPath());
     for (int o : mObstacleFrames) removeFile(obstaclesPath(o));
@@ -132,6 +156,8 @@ void RunFolder::removeOutputs() {
 void RunFolder::removeAfter(int frame) {
     for (int f : mFrames)
         if (f > frame) removeFile(framePath(f));
+    for (int f : mPointFrames)
+        if (f > frame) removeFile(numbered(mDir / "points", mStem, f, ".vdb"));
     for (int s : mStates)
         if (s > frame) removeFile(statePath(s));
     for (int o : mObstacleFrames)

@@ -3,6 +3,7 @@
 /// What one scene's run has left in an output folder (frames, restart states, statistics,
 /// temporaries of killed runs), and a lock so two sph_sim processes never write one run.
 ///   DIR/<stem>_0001.vdb ...     frames
+///   DIR/points/<stem>_0001.vdb ...  the particles of each frame (a PointDataGrid)
 ///   DIR/<stem>_0001.state ...   restart states (the newest two are kept)
 ///   DIR/<stem>.stats.jsonl      per-frame statistics
 ///   DIR/<stem>_obstacles.ply    the obstacles' surface, when none moves
@@ -23,11 +24,14 @@ public:
     std::string framePath(int frame) const;
     std::string statePath(int frame) const;
     std::string statsPath() const;
+    /// The particles' file of @a frame; creates DIR/points when missing.
+    std::string pointsPath(int frame) const;
     /// The obstacles' mesh of @a frame (moving obstacles), or of the whole run (frame 0).
     std::string obstaclesPath(int frame = 0) const;
 
     const std::vector<int>& frames() const { return mFrames; }  ///< ascending
     const std::vector<int>& states() const { return mStates; }  ///< ascending
+    const std::vector<int>& pointFrames() const { return mPointFrames; } ///< ascending
     bool hasStats() const { return mHasStats; }
     /// Frames with an obstacle mesh (ascending), and whether the still obstacles' one is there.
     const std::vector<int>& obstacleFrames() const { return mObstacleFrames; }
@@ -35,16 +39,17 @@ public:
     /// True when the folder holds no frame, state, statistics or obstacle mesh of this scene.
     bool empty() const {
         return mFrames.empty() && mStates.empty() && !mHasStats && mObstacleFrames.empty() &&
-               !mHasStillObstacles;
+               !mHasStillObstacles && mPointFrames.empty();
     }
     /// "frames 1-40, restart states 39-40, statistics" (what empty() looks at).
     std::string describe() const;
     /// Frame numbers in 1 .. @a upTo without a frame file.
     std::vector<int> missingFrames(int upTo) const;
 
-    /// Deletes this scene's frames, states, statistics and obstacle meshes (for --overwrite).
+    /// Deletes this scene's frames, points, states, statistics and obstacle meshes (for
+    /// --overwrite).
     void removeOutputs();
-    /// Deletes this scene's frames, states and obstacle meshes after @a frame (a resumed run
+    /// Deletes this scene's frames, points, states and obstacle meshes after @a frame (a resumed run
     /// rewrites them).
     void removeAfter(int frame);
     /// Deletes this scene's temporaries left by killed runs (*.tmp.<pid>); returns how many.
@@ -59,7 +64,7 @@ private:
     void scan();
     std::filesystem::path mDir;
     std::string mStem;
-    std::vector<int> mFrames, mStates, mObstacleFrames;
+    std::vector<int> mFrames, mStates, mObstacleFrames, mPointFrames;
     bool mHasStats = false, mHasStillObstacles = false;
     std::vector<std::filesystem::path> mTemporaries;
 };

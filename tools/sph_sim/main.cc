@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
     app.add_flag("--half", writeOptions.half, "Store float grids as 16-bit halves (smaller files)");
     app.add_flag("--no-surface", noSurface,
                  "Do not write the `surface` level set (the slowest grid to make)");
-    app.add_flag("--no-points", noPoints, "Do not write the `points` PointDataGrid");
+    app.add_flag("--no-points", noPoints,
+                 "Do not write the particles' `points` PointDataGrid (DIR/points/<stem>_NNNN.vdb)");
     app.add_flag("--no-vel", noVel, "Do not write the `vel` grid");
     bool noCollision = false;
     app.add_flag("--no-collision", noCollision,
@@ -120,7 +121,6 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     writeOptions.surface = !noSurface;
-    writeOptions.points = !noPoints;
     writeOptions.velocity = !noVel;
     if (printFormat) {
         std::fputs(sph::sceneFormatMarkdown().c_str(), stdout);
@@ -306,6 +306,7 @@ int main(int argc, char** argv) {
             waitForWriter();
             job->options = writeOptions;
             job->options.collision = obstacles.atFrame(s.frame, s.time, folder, !noCollision);
+            if (!noPoints) job->options.pointsPath = folder.pointsPath(s.frame);
             writing = std::async(std::launch::async, [job, &write] { write(*job); });
             bar.update(f, s.substeps, s.substeps * double(sim.fluid().size()) / s.wallSeconds);
             if (stopping) {
