@@ -76,6 +76,7 @@ endif()
 if(SPH_BUILD_TOOLS)
     find_package(CLI11 REQUIRED)
     add_subdirectory(tools)
+    add_subdirectory(blender) # the Blender add-on's installable zip
 endif()
 
 if(SPH_BUILD_TESTS)

@@ -19,3 +19,17 @@ endforeach()
 
 add_test(NAME dcc.cleanup COMMAND ${dcc_python} ${dcc_driver} cleanup --work ${dcc_work})
 set_tests_properties(dcc.cleanup PROPERTIES FIXTURES_CLEANUP dcc_frames LABELS dcc)
+
+# The Blender add-on, installed from its zip into a scratch user folder, end to end.
+if(TARGET sphvdb_blender_zip)
+    set(addon_work "${CMAKE_CURRENT_BINARY_DIR}/addon")
+    add_test(NAME dcc.blender_addon
+             COMMAND blender -b --factory-startup --python-exit-code 1
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/blender_addon.py --
+                     ${SPH_BLENDER_ADDON_ZIP} $<TARGET_FILE:sph_sim> ${addon_work}/run
+                     ${CMAKE_CURRENT_SOURCE_DIR}/addon_expected.json)
+    set_tests_properties(dcc.blender_addon PROPERTIES LABELS dcc TIMEOUT 300
+                         ENVIRONMENT "BLENDER_USER_SCRIPTS=${addon_work}/scripts"
+                         PASS_REGULAR_EXPRESSION "dcc_blender: OK"
+                         FAIL_REGULAR_EXPRESSION "dcc_blender: FAIL")
+endif()
