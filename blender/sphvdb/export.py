@@ -79,8 +79,11 @@ def axisAngle(rotation):
 
 def obstacleMotion(obj, scene, frames):
     """Keyframes of the object's rigid motion relative to its pose at the first frame, in
-    scene coordinates with the pivot at the origin; None when it does not move."""
+    scene coordinates with the pivot at the origin, one a frame over the scene's frame range
+    (or the bake's, if longer: a bake resumed with more frames keeps the same keys); None
+    when it does not move."""
     start = scene.frame_start
+    frames = max(frames, scene.frame_end - start)
     fps = scene.render.fps / scene.render.fps_base
     current = scene.frame_current
     poses = []
@@ -169,8 +172,7 @@ def sceneDict(context, folder):
             direction = (pose.to_3x3() @ Vector((0.0, 0.0, -1.0))).normalized()
             radius = max(obj.sphvdb.inflow_radius, 0.0)
             sources.append({"shape": "disc", "center": vec(center), "direction": vec(direction),
-                            "radius": round(radius, 6), "speed": obj.sphvdb.inflow_speed,
-                            "start": 0, "end": round(frames / fps, 6)})
+                            "radius": round(radius, 6), "speed": obj.sphvdb.inflow_speed})
         elif role == "OUTFLOW":
             slo, shi = worldBounds(obj)
             sinks.append({"shape": "box", "min": slo, "max": shi})

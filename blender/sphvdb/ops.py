@@ -177,9 +177,35 @@ class SPHVDB_OT_load(bpy.types.Operator):
         volume.sequence_mode = "CLIP"
         # Blender takes the grid named `vel` for motion blur; its velocities are m/s.
         volume.velocity_unit = "SECOND"
+        if not volume.materials:
+            volume.materials.append(waterMaterial())
+        # The domain box would hide the water: shown as its outline, not rendered.
+        for o in context.scene.objects:
+            if o.sphvdb.role == "DOMAIN":
+                o.display_type = "WIRE"
+                o.hide_render = True
         context.scene.sphvdb.status = f"loaded {len(paths)} frames as {obj.name!r}"
         self.report({"INFO"}, "sphvdb: " + context.scene.sphvdb.status)
         return {"FINISHED"}
+
+
+def waterMaterial():
+    """A Principled Volume reading the frames' `density` (rho / rho0, about 1 in the water),
+    dense enough that water a few centimetres deep looks solid, tinted blue."""
+    mat = bpy.data.materials.get("sphvdb_water")
+    if mat is not None:
+        return mat
+    mat = bpy.data.materials.new("sphvdb_water")
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    nodes.clear()
+    out = nodes.new("ShaderNodeOutputMaterial")
+    vol = nodes.new("ShaderNodeVolumePrincipled")
+    vol.inputs["Color"].default_value = (0.35, 0.6, 0.9, 1.0)
+    vol.inputs["Density"].default_value = 40.0
+    vol.inputs["Density Attribute"].default_value = "density"
+    mat.node_tree.links.new(vol.outputs["Volume"], out.inputs["Volume"])
+    return mat
 
 
 def removeLoaded(context):

@@ -40,6 +40,7 @@ scene = bpy.context.scene
 for obj in list(bpy.data.objects):
     bpy.data.objects.remove(obj, do_unlink=True)
 scene.frame_start = 1
+scene.frame_end = 11
 scene.render.fps = 30
 settings = scene.sphvdb
 settings.name = "addon_test"
@@ -112,12 +113,27 @@ hi = [max(v[i] for v in verts) for i in range(3)]
 check(all(math.isclose(a, b, abs_tol=1e-5) for a, b in zip(lo + hi, [0.05, 0.0, -0.55, 0.35, 0.4, -0.05])),
       f"Water.obj spans {lo}..{hi}")
 
-# Bake, load, check, free.
+# Bake 5 frames, then resume to 10 (as after a cancelled bake): the first frames stay as
+# they were, the rest are added.
+frames = os.path.join(cache, "frames")
+
+
+def baked():
+    return sorted(n for n in os.listdir(frames) if n.endswith(".vdb"))
+
+
+settings.frames = 5
 result = bpy.ops.sphvdb.bake(wait=True)
 check(result == {"FINISHED"}, f"bake: {result}: {settings.status}")
-frames = os.path.join(cache, "frames")
-names = sorted(n for n in os.listdir(frames) if n.endswith(".vdb"))
-check(names == [f"addon_test_{i:04d}.vdb" for i in range(1, 11)], f"baked {names}")
+check(baked() == [f"addon_test_{i:04d}.vdb" for i in range(1, 6)], f"baked {baked()}")
+with open(os.path.join(frames, "addon_test_0003.vdb"), "rb") as f:
+    third = f.read()
+settings.frames = 10
+result = bpy.ops.sphvdb.bake(wait=True, resume=True)
+check(result == {"FINISHED"}, f"resumed bake: {result}: {settings.status}")
+check(baked() == [f"addon_test_{i:04d}.vdb" for i in range(1, 11)], f"baked {baked()}")
+with open(os.path.join(frames, "addon_test_0003.vdb"), "rb") as f:
+    check(f.read() == third, "the resumed bake rewrote frame 3")
 check(bpy.ops.sphvdb.load() == {"FINISHED"}, "load failed")
 vol = bpy.data.objects["addon_test_fluid"]
 check(vol.type == "VOLUME" and vol.data.is_sequence and vol.data.frame_duration == 10,
@@ -139,6 +155,44 @@ inside = all(blo[i] > lim for i, lim in enumerate((-0.21, -0.21, -0.21))) and \
     all(bhi[i] < lim for i, lim in enumerate((1.21, 0.81, 1.01)))
 check(inside, f"volume bounds {blo}..{bhi} are not in the domain")
 check(bhi[2] > 0.6, f"volume bounds {blo}..{bhi}: not turned to z-up")
+# One Cycles frame: the water (the density attribute of the add-on's material) shows where
+# the fluid is and nowhere else. A camera looks down the Blender -y axis at the domain.
+check(domain.hide_render, "load did not hide the domain box from renders")
+paddle.hide_render = True
+bpy.ops.object.camera_add(location=(0.5, -2.0, 0.4), rotation=(math.pi / 2, 0.0, 0.0))
+scene.camera = bpy.context.active_object
+scene.camera.data.lens = 35
+scene.render.engine = "CYCLES"
+scene.cycles.device = "CPU"
+scene.cycles.samples = 4
+scene.cycles.use_denoising = False
+scene.render.resolution_x, scene.render.resolution_y = 80, 60
+scene.render.film_transparent = True
+scene.render.image_settings.file_format = "PNG"
+scene.render.image_settings.color_mode = "RGBA"
+scene.frame_set(2)
+image = os.path.join(work, "render.png")
+scene.render.filepath = image
+bpy.ops.render.render(write_still=True)
+img = bpy.data.images.load(image)
+w, h = img.size
+px = list(img.pixels)
+from bpy_extras.object_utils import world_to_camera_view
+from mathutils import Vector
+
+
+def alphaAt(world):
+    c = world_to_camera_view(scene, scene.camera, Vector(world))
+    x, y = min(w - 1, max(0, int(c.x * w))), min(h - 1, max(0, int(c.y * h)))
+    return px[4 * (y * w + x) + 3]
+
+
+water = alphaAt((0.2, 0.3, 0.15))   # inside the Water cube (x 0.05..0.35, z 0..0.4)
+empty = alphaAt((0.85, 0.3, 0.6))   # high on the far side: air
+print(f"render: alpha {water:.3f} in the water, {empty:.3f} in the air")
+check(water > 0.5, f"render: alpha {water} where the water is")
+check(empty < 0.05, f"render: alpha {empty} where there is no water")
+
 check(bpy.ops.sphvdb.free() == {"FINISHED"}, "free failed")
 check(not os.path.exists(frames), "free left the frames")
 check("addon_test_fluid" not in bpy.data.objects, "free left the volume object")
