@@ -22,7 +22,8 @@ ROLES = [
     ("DOMAIN", "Domain", "The container: the simulation box, its bounds"),
     ("FLUID", "Fluid", "The initial fluid: the inside of this mesh"),
     ("OBSTACLE", "Obstacle", "A solid the fluid flows around; its keyframed motion is used"),
-    ("INFLOW", "Inflow", "A disc nozzle at the object, pouring along its local -Z"),
+    ("INFLOW", "Inflow", "A disc nozzle at the object, pouring along its local Z axis (the "
+     "arrow of a Single Arrow empty)"),
     ("OUTFLOW", "Outflow", "Fluid entering this object's bounds leaves the simulation"),
 ]
 
@@ -169,7 +170,7 @@ def sceneDict(context, folder):
         elif role == "INFLOW":
             pose = firstFramePose(obj, scene)
             center = pose.to_translation()
-            direction = (pose.to_3x3() @ Vector((0.0, 0.0, -1.0))).normalized()
+            direction = (pose.to_3x3() @ Vector((0.0, 0.0, 1.0))).normalized()
             radius = max(obj.sphvdb.inflow_radius, 0.0)
             sources.append({"shape": "disc", "center": vec(center), "direction": vec(direction),
                             "radius": round(radius, 6), "speed": obj.sphvdb.inflow_speed})

@@ -179,9 +179,10 @@ class SPHVDB_OT_load(bpy.types.Operator):
         volume.velocity_unit = "SECOND"
         if not volume.materials:
             volume.materials.append(waterMaterial())
-        # The domain box would hide the water: shown as its outline, not rendered.
+        # The domain box and the initial fluid would hide the water: shown as outlines, not
+        # rendered (obstacles stay as they are).
         for o in context.scene.objects:
-            if o.sphvdb.role == "DOMAIN":
+            if o.sphvdb.role in ("DOMAIN", "FLUID"):
                 o.display_type = "WIRE"
                 o.hide_render = True
         context.scene.sphvdb.status = f"loaded {len(paths)} frames as {obj.name!r}"

@@ -33,3 +33,14 @@ if(TARGET sphvdb_blender_zip)
                          PASS_REGULAR_EXPRESSION "dcc_blender: OK"
                          FAIL_REGULAR_EXPRESSION "dcc_blender: FAIL")
 endif()
+
+# The add-on in Blender's interface (Xvfb): the screenshots of docs/blender.md.
+if(TARGET sphvdb_blender_zip)
+    add_test(NAME dcc.blender_screenshots
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender_screenshots.sh
+                     ${SPH_BLENDER_ADDON_ZIP} $<TARGET_FILE:sph_sim>
+                     ${CMAKE_CURRENT_BINARY_DIR}/screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots_work)
+    set_tests_properties(dcc.blender_screenshots PROPERTIES LABELS dcc TIMEOUT 300
+                         PASS_REGULAR_EXPRESSION "dcc_blender: OK"
+                         FAIL_REGULAR_EXPRESSION "dcc_blender: FAIL")
+endif()

@@ -70,7 +70,8 @@ paddle.keyframe_insert("location", frame=11)
 for fc in paddle.animation_data.action.fcurves:
     for k in fc.keyframe_points:
         k.interpolation = "LINEAR"
-bpy.ops.object.empty_add(location=(0.5, 0.3, 0.7))
+# A Single Arrow empty pours along its arrow (local +Z): turned over, it pours down.
+bpy.ops.object.empty_add(type="SINGLE_ARROW", location=(0.5, 0.3, 0.7), rotation=(math.pi, 0.0, 0.0))
 tap = bpy.context.active_object
 tap.name = "Tap"
 tap.sphvdb.role = "INFLOW"
@@ -157,7 +158,8 @@ check(inside, f"volume bounds {blo}..{bhi} are not in the domain")
 check(bhi[2] > 0.6, f"volume bounds {blo}..{bhi}: not turned to z-up")
 # One Cycles frame: the water (the density attribute of the add-on's material) shows where
 # the fluid is and nowhere else. A camera looks down the Blender -y axis at the domain.
-check(domain.hide_render, "load did not hide the domain box from renders")
+check(domain.hide_render and fluid.hide_render,
+      "load did not hide the domain box and the initial fluid from renders")
 paddle.hide_render = True
 bpy.ops.object.camera_add(location=(0.5, -2.0, 0.4), rotation=(math.pi / 2, 0.0, 0.0))
 scene.camera = bpy.context.active_object
