@@ -40,6 +40,10 @@ class SphvdbSceneSettings(bpy.types.PropertyGroup):
                                   description="Frames to simulate, from the scene's start")
     cache_dir: bpy.props.StringProperty(name="Cache", default="//sphvdb_cache", subtype="DIR_PATH",
                                         description="Folder of the scene file and the frames")
+    load_meshes: bpy.props.BoolProperty(
+        name="Meshes", default=False,
+        description="Load also sph_surface's meshes of the frames (made when missing) as an "
+                    "animated mesh")
     progress: bpy.props.FloatProperty(name="Progress", default=0.0, min=0.0, max=100.0,
                                       subtype="PERCENTAGE")
     status: bpy.props.StringProperty(name="Status", default="")
@@ -51,8 +55,14 @@ class SphvdbPreferences(bpy.types.AddonPreferences):
         name="sph_sim", subtype="FILE_PATH", default="",
         description="The sph_sim program (empty: $SPHVDB_SIM, then sph_sim on PATH)")
 
+    sph_surface: bpy.props.StringProperty(
+        name="sph_surface", subtype="FILE_PATH", default="",
+        description="The sph_surface program for Load's meshes (empty: $SPHVDB_SURFACE, beside "
+                    "sph_sim, then PATH)")
+
     def draw(self, context):
         self.layout.prop(self, "sph_sim")
+        self.layout.prop(self, "sph_surface")
 
 
 classes = (SphvdbObjectSettings, SphvdbSceneSettings, SphvdbPreferences) + ops.classes + ui.classes

@@ -29,6 +29,27 @@ def simProgram(context):
     return prefs.sph_sim or os.environ.get("SPHVDB_SIM") or shutil.which("sph_sim") or "sph_sim"
 
 
+def surfaceProgram(context):
+    """sph_surface: the preference, $SPHVDB_SURFACE, beside sph_sim (the build's
+    tools/sph_sim/sph_sim and tools/sph_surface/sph_surface, or one bin folder), PATH."""
+    prefs = context.preferences.addons[__package__].preferences
+    if prefs.sph_surface:
+        return prefs.sph_surface
+    if os.environ.get("SPHVDB_SURFACE"):
+        return os.environ["SPHVDB_SURFACE"]
+    sim = shutil.which(simProgram(context)) or simProgram(context)
+    here = os.path.dirname(os.path.abspath(sim))
+    for candidate in (os.path.join(here, "sph_surface"),
+                      os.path.join(os.path.dirname(here), "sph_surface", "sph_surface")):
+        if os.access(candidate, os.X_OK):
+            return candidate
+    return shutil.which("sph_surface") or "sph_surface"
+
+
+def meshesFolder(context):
+    return os.path.join(cacheFolder(context), "meshes")
+
+
 def framePaths(context):
     stem = context.scene.sphvdb.name
     return sorted(glob.glob(os.path.join(glob.escape(framesFolder(context)), stem + "_[0-9][0-9][0-9][0-9].vdb")))
@@ -186,18 +207,83 @@ class SPHVDB_OT_load(bpy.types.Operator):
                 o.display_type = "WIRE"
                 o.hide_render = True
         context.scene.sphvdb.status = f"loaded {len(paths)} frames as {obj.name!r}"
+        if context.scene.sphvdb.load_meshes:
+            meshes = loadMeshes(self, context, paths)
+            if meshes is None:
+                return {"CANCELLED"}
+            context.scene.sphvdb.status += f" and {meshes} meshes"
         self.report({"INFO"}, "sphvdb: " + context.scene.sphvdb.status)
         return {"FINISHED"}
 
 
-def waterMaterial():
+def loadMeshes(op, context, paths):
+    """sph_surface's meshes of the frames (made now if missing) as an animated mesh: one
+    object a frame in the collection <name>_meshes, each shown (viewport and render) only at
+    its own scene frame. Returns how many, or None after reporting an error."""
+    from mathutils import Matrix
+
+    settings = context.scene.sphvdb
+    folder = meshesFolder(context)
+    wanted = [os.path.join(folder, os.path.basename(p)[:-4] + ".ply") for p in paths]
+    if not all(os.path.isfile(m) and os.path.getmtime(m) >= os.path.getmtime(p)
+               for m, p in zip(wanted, paths)):
+        command = [surfaceProgram(context), *paths, "-o", folder, "--format", "ply"]
+        try:
+            done = subprocess.run(command, capture_output=True, text=True)
+        except OSError as e:
+            op.report({"ERROR"}, f"sphvdb: cannot start {command[0]}: {e} (set the sph_surface "
+                                 "path in the add-on's preferences)")
+            return None
+        if done.returncode != 0:
+            settings.status = "meshing failed: " + lastError(done.stderr)
+            op.report({"ERROR"}, lastError(done.stderr))
+            return None
+    collection = bpy.data.collections.new(settings.name + "_meshes")
+    collection["sphvdb_loaded"] = True
+    context.scene.collection.children.link(collection)
+    material = waterMaterial(surface=True)
+    zUp = Matrix.Rotation(math.pi / 2, 4, "X")
+    start = context.scene.frame_start
+    for n, path in enumerate(wanted, start=1):
+        bpy.ops.import_mesh.ply(filepath=path)
+        obj = context.active_object
+        obj["sphvdb_loaded"] = True
+        for owner in list(obj.users_collection):
+            owner.objects.unlink(obj)
+        collection.objects.link(obj)
+        # The mesh itself turned z-up (an object hidden by its animation keeps the transform
+        # the depsgraph last saw, docs/dcc.md).
+        obj.data.transform(zUp)
+        obj.data.materials.append(material)
+        frame = start + n
+        for f, hidden in ((frame - 1, True), (frame, False), (frame + 1, True)):
+            obj.hide_viewport = obj.hide_render = hidden
+            obj.keyframe_insert("hide_viewport", frame=f)
+            obj.keyframe_insert("hide_render", frame=f)
+    return len(wanted)
+
+
+def waterMaterial(surface=False):
     """A Principled Volume reading the frames' `density` (rho / rho0, about 1 in the water),
-    dense enough that water a few centimetres deep looks solid, tinted blue."""
-    mat = bpy.data.materials.get("sphvdb_water")
+    dense enough that water a few centimetres deep looks solid, tinted blue; or, for the
+    meshes, a glass-like Principled BSDF."""
+    name = "sphvdb_water_surface" if surface else "sphvdb_water"
+    mat = bpy.data.materials.get(name)
     if mat is not None:
         return mat
-    mat = bpy.data.materials.new("sphvdb_water")
+    mat = bpy.data.materials.new(name)
     mat.use_nodes = True
+    if surface:
+        nodes = mat.node_tree.nodes
+        nodes.clear()
+        out = nodes.new("ShaderNodeOutputMaterial")
+        bsdf = nodes.new("ShaderNodeBsdfPrincipled")
+        mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+        bsdf.inputs["Base Color"].default_value = (0.8, 0.9, 1.0, 1.0)
+        bsdf.inputs["Roughness"].default_value = 0.05
+        bsdf.inputs["Transmission"].default_value = 1.0
+        bsdf.inputs["IOR"].default_value = 1.33
+        return mat
     nodes = mat.node_tree.nodes
     nodes.clear()
     out = nodes.new("ShaderNodeOutputMaterial")
@@ -210,12 +296,17 @@ def waterMaterial():
 
 
 def removeLoaded(context):
+    for collection in list(bpy.data.collections):
+        if collection.get("sphvdb_loaded"):
+            bpy.data.collections.remove(collection)
     for obj in list(bpy.data.objects):
         if obj.get("sphvdb_loaded"):
             data = obj.data
             bpy.data.objects.remove(obj, do_unlink=True)
             if isinstance(data, bpy.types.Volume) and data.users == 0:
                 bpy.data.volumes.remove(data)
+            elif isinstance(data, bpy.types.Mesh) and data.users == 0:
+                bpy.data.meshes.remove(data)
 
 
 class SPHVDB_OT_free(bpy.types.Operator):
@@ -226,6 +317,7 @@ class SPHVDB_OT_free(bpy.types.Operator):
     def execute(self, context):
         removeLoaded(context)
         shutil.rmtree(framesFolder(context), ignore_errors=True)
+        shutil.rmtree(meshesFolder(context), ignore_errors=True)
         context.scene.sphvdb.progress = 0.0
         context.scene.sphvdb.status = "cache freed"
         return {"FINISHED"}

@@ -32,6 +32,7 @@ class SPHVDB_PT_physics(bpy.types.Panel):
         row.operator("sphvdb.bake", text="Resume").resume = True
         row = layout.row()
         row.operator("sphvdb.load")
+        row.prop(settings, "load_meshes")
         row.operator("sphvdb.free")
         layout.operator("sphvdb.export")
         if settings.progress > 0.0:

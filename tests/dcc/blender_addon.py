@@ -195,9 +195,23 @@ print(f"render: alpha {water:.3f} in the water, {empty:.3f} in the air")
 check(water > 0.5, f"render: alpha {water} where the water is")
 check(empty < 0.05, f"render: alpha {empty} where there is no water")
 
+# Load with the meshes: sph_surface meshes the frames, one object a frame shows at its frame.
+settings.load_meshes = True
+check(bpy.ops.sphvdb.load() == {"FINISHED"}, f"load with meshes: {settings.status}")
+meshes = bpy.data.collections["addon_test_meshes"].objects
+check(len(meshes) == 10, f"{len(meshes)} meshes loaded")
+scene.frame_set(4)
+shown = [o.name for o in meshes if not o.hide_render]
+check(shown == ["addon_test_0003"], f"meshes shown at scene frame 4: {shown}")
+m = next(o for o in meshes if o.name == "addon_test_0003")
+zs = [v.co.z for v in m.data.vertices]
+check(min(zs) > -0.05 and max(zs) < 0.8 and max(zs) > 0.25, f"mesh 3 spans z {min(zs)}..{max(zs)}")
 check(bpy.ops.sphvdb.free() == {"FINISHED"}, "free failed")
 check(not os.path.exists(frames), "free left the frames")
 check("addon_test_fluid" not in bpy.data.objects, "free left the volume object")
+check("addon_test_meshes" not in bpy.data.collections and not any(o.get("sphvdb_loaded") for o in bpy.data.objects),
+      "free left the meshes")
+check(not os.path.exists(os.path.join(cache, "meshes")), "free left the mesh files")
 
 # Broken setups: a report, nothing baked. An operator that reports an error raises
 # RuntimeError with the report when called from Python.
