@@ -108,7 +108,8 @@ class SPHVDB_OT_bake(bpy.types.Operator):
             return None
         command = [simProgram(context), scene, "-o", framesFolder(context), "-q",
                    "--resume" if self.resume else "--overwrite"]
-        settings.status = "baking: " + " ".join(command)
+        settings.status = "baking (Esc cancels)"
+        print("sphvdb: " + " ".join(command))
         settings.progress = 0.0
         try:
             return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -155,7 +156,9 @@ class SPHVDB_OT_bake(bpy.types.Operator):
             return {"CANCELLED"}
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
-        settings.progress = 100.0 * statsLines(context) / max(settings.frames, 1)
+        done = statsLines(context)
+        settings.progress = 100.0 * done / max(settings.frames, 1)
+        settings.status = f"baking: frame {done} of {settings.frames} (Esc cancels)"
         wm.progress_update(int(settings.progress))
         for area in context.screen.areas:
             area.tag_redraw()
@@ -216,6 +219,22 @@ class SPHVDB_OT_load(bpy.types.Operator):
         return {"FINISHED"}
 
 
+def importPly(path):
+    """Blender 4 replaced import_mesh.ply by wm.ply_import."""
+    if "ply_import" in dir(bpy.ops.wm):
+        bpy.ops.wm.ply_import(filepath=path)
+    else:
+        bpy.ops.import_mesh.ply(filepath=path)
+
+
+def setInput(node, names, value):
+    """The first of @a names that the node has (inputs were renamed in Blender 4)."""
+    for name in names:
+        if name in node.inputs:
+            node.inputs[name].default_value = value
+            return
+
+
 def loadMeshes(op, context, paths):
     """sph_surface's meshes of the frames (made now if missing) as an animated mesh: one
     object a frame in the collection <name>_meshes, each shown (viewport and render) only at
@@ -245,7 +264,7 @@ def loadMeshes(op, context, paths):
     zUp = Matrix.Rotation(math.pi / 2, 4, "X")
     start = context.scene.frame_start
     for n, path in enumerate(wanted, start=1):
-        bpy.ops.import_mesh.ply(filepath=path)
+        importPly(path)
         obj = context.active_object
         obj["sphvdb_loaded"] = True
         for owner in list(obj.users_collection):
@@ -279,10 +298,10 @@ def waterMaterial(surface=False):
         out = nodes.new("ShaderNodeOutputMaterial")
         bsdf = nodes.new("ShaderNodeBsdfPrincipled")
         mat.node_tree.links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
-        bsdf.inputs["Base Color"].default_value = (0.8, 0.9, 1.0, 1.0)
-        bsdf.inputs["Roughness"].default_value = 0.05
-        bsdf.inputs["Transmission"].default_value = 1.0
-        bsdf.inputs["IOR"].default_value = 1.33
+        setInput(bsdf, ["Base Color"], (0.8, 0.9, 1.0, 1.0))
+        setInput(bsdf, ["Roughness"], 0.05)
+        setInput(bsdf, ["Transmission", "Transmission Weight"], 1.0)
+        setInput(bsdf, ["IOR"], 1.33)
         return mat
     nodes = mat.node_tree.nodes
     nodes.clear()

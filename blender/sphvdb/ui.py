@@ -24,21 +24,21 @@ class SPHVDB_PT_physics(bpy.types.Panel):
         if role != "DOMAIN":
             return
         settings = context.scene.sphvdb
-        col = layout.column()
-        for name in ("name", "spacing", "viscosity", "surface_tension", "frames", "cache_dir"):
-            col.prop(settings, name)
+        if 0.0 < settings.progress < 100.0:
+            layout.prop(settings, "progress", slider=True)
+        if settings.status:
+            layout.label(text=settings.status)
         row = layout.row()
         row.operator("sphvdb.bake", text="Bake").resume = False
         row.operator("sphvdb.bake", text="Resume").resume = True
         row = layout.row()
         row.operator("sphvdb.load")
-        row.prop(settings, "load_meshes")
         row.operator("sphvdb.free")
+        layout.prop(settings, "load_meshes", text="Load the surface meshes too")
+        col = layout.column()
+        for name in ("name", "spacing", "viscosity", "surface_tension", "frames", "cache_dir"):
+            col.prop(settings, name)
         layout.operator("sphvdb.export")
-        if settings.progress > 0.0:
-            layout.prop(settings, "progress", slider=True)
-        if settings.status:
-            layout.label(text=settings.status)
 
 
 classes = (SPHVDB_PT_physics,)

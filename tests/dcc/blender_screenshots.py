@@ -120,9 +120,36 @@ def fluidShot():
 @step
 def inflowShot():
     shoot("blender_inflow.png")
-    select(domain)
-    if bpy.ops.sphvdb.bake(wait=True) != {"FINISHED"}:
-        fail("bake: " + bpy.context.scene.sphvdb.status)
+    show(domain)
+    # Bake as a user does: the modal operator, sph_sim in the background, the progress in
+    # the panel and the status bar while Blender keeps running these timers.
+    win = bpy.context.window_manager.windows[0]
+    with bpy.context.temp_override(window=win, screen=win.screen):
+        if bpy.ops.sphvdb.bake() != {"RUNNING_MODAL"}:
+            fail("the bake did not run in the background: " + bpy.context.scene.sphvdb.status)
+
+
+waited = {"ticks": 0, "shot": False}
+
+
+def baking():
+    """Repeats (by returning False) until the modal bake has finished."""
+    settings = bpy.context.scene.sphvdb
+    waited["ticks"] += 1
+    if waited["ticks"] > 240:
+        fail("the bake did not finish in 240 s: " + settings.status)
+    if settings.status.startswith("failed"):
+        fail("bake: " + settings.status)
+    if not waited["shot"] and 20.0 <= settings.progress <= 90.0:
+        shoot("blender_baking.png")
+        waited["shot"] = True
+    return settings.status.startswith("baked")
+
+
+@step
+def bakeDone():
+    if not waited["shot"]:
+        fail("no screenshot while baking (progress never between 20% and 90%)")
     if bpy.ops.sphvdb.load() != {"FINISHED"}:
         fail("load")
     scene = bpy.context.scene
@@ -148,6 +175,8 @@ def loadedShot():
 
 def runSteps():
     try:
+        if steps and steps[0] is bakeDone and not baking():
+            return 1.0
         steps.pop(0)()
     except Exception as e:  # noqa: BLE001 - any failure ends the test
         fail(f"{type(e).__name__}: {e}")
