@@ -36,6 +36,15 @@ class SphvdbSceneSettings(bpy.types.PropertyGroup):
                                        description="Dynamic viscosity, Pa s (water 0.001)")
     surface_tension: bpy.props.FloatProperty(name="Surface tension", default=0.0, min=0.0,
                                              description="Akinci 2013 coefficient; 0 is off")
+    density: bpy.props.EnumProperty(
+        name="Pressure", default="summation",
+        items=[("summation", "WCSPH, summed density",
+                "The seed's weakly compressible SPH: density summed over the neighbours"),
+               ("continuity", "WCSPH, continuity density",
+                "Density from the continuity equation with delta-SPH diffusion: calmer water "
+                "at rest (docs/physics.md)")],
+        description="The pressure solver's density (fluid.densityEquation); sphvdb's one "
+                    "pressure solver is WCSPH")
     frames: bpy.props.IntProperty(name="Frames", default=48, min=1,
                                   description="Frames to simulate, from the scene's start")
     cache_dir: bpy.props.StringProperty(name="Cache", default="//sphvdb_cache", subtype="DIR_PATH",

@@ -142,7 +142,7 @@ def sceneDict(context, folder):
         "description": f"Exported from Blender ({bpy.data.filepath or 'unsaved file'})",
         "particles": {"spacing": settings.spacing},
         "container": {"min": lo, "max": hi},
-        "fluid": {"viscosity": settings.viscosity},
+        "fluid": {"viscosity": settings.viscosity, "densityEquation": settings.density},
         "time": {"fps": round(fps, 6), "frames": frames},
         "fluidBlocks": [],
     }

@@ -105,6 +105,11 @@ def close(a, b, path="scene"):
 
 
 close(written, expected)
+settings.density = "continuity"
+check(bpy.ops.sphvdb.export() == {"FINISHED"}, "export failed")
+with open(os.path.join(cache, "addon_test.json")) as f:
+    check(json.load(f)["fluid"]["densityEquation"] == "continuity", "the density setting is not exported")
+settings.density = "summation"
 # The meshes are in scene coordinates: the water cube's corners are x 0.05..0.35,
 # y (Blender z) 0..0.4, z (-Blender y) -0.55..-0.05.
 with open(os.path.join(cache, "Water.obj")) as f:
