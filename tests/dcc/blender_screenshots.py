@@ -98,6 +98,7 @@ steps = []
 def step(f):
     steps.append(f)
     return f
+# A step returns False to be called again a second later (polling), anything else when done.
 
 
 @step
@@ -117,33 +118,77 @@ def fluidShot():
     show(tap)
 
 
+def modalBake(resume):
+    """Bake as a user does: the modal operator, sph_sim in the background, the progress in
+    the panel and the status bar while Blender keeps running these timers."""
+    win = bpy.context.window_manager.windows[0]
+    with bpy.context.temp_override(window=win, screen=win.screen):
+        if bpy.ops.sphvdb.bake(resume=resume) != {"RUNNING_MODAL"}:
+            fail("the bake did not run in the background: " + bpy.context.scene.sphvdb.status)
+
+
+def framesBaked():
+    folder = os.path.join(work, "cache", "frames")
+    return sorted(n for n in os.listdir(folder) if n.endswith(".vdb")) if os.path.isdir(folder) else []
+
+
+waited = {"ticks": 0, "shot": False, "cancelledAt": 0}
+
+
+def tick(what):
+    waited["ticks"] += 1
+    if waited["ticks"] > 300:
+        fail(f"{what} did not happen in 300 s: " + bpy.context.scene.sphvdb.status)
+    if bpy.context.scene.sphvdb.status.startswith("failed"):
+        fail("bake: " + bpy.context.scene.sphvdb.status)
+
+
 @step
 def inflowShot():
     shoot("blender_inflow.png")
     show(domain)
-    # Bake as a user does: the modal operator, sph_sim in the background, the progress in
-    # the panel and the status bar while Blender keeps running these timers.
-    win = bpy.context.window_manager.windows[0]
-    with bpy.context.temp_override(window=win, screen=win.screen):
-        if bpy.ops.sphvdb.bake() != {"RUNNING_MODAL"}:
-            fail("the bake did not run in the background: " + bpy.context.scene.sphvdb.status)
+    modalBake(resume=False)
+    return True
 
 
-waited = {"ticks": 0, "shot": False}
+@step
+def cancelOnceStarted():
+    """Esc (simulated: blender --enable-event-simulate) once a few frames are written."""
+    tick("the first frames")
+    if bpy.context.scene.sphvdb.progress < 10.0:
+        return False
+    bpy.context.window_manager.windows[0].event_simulate(type="ESC", value="PRESS")
+    return True
 
 
-def baking():
-    """Repeats (by returning False) until the modal bake has finished."""
+@step
+def cancelled():
+    tick("the cancel")
     settings = bpy.context.scene.sphvdb
-    waited["ticks"] += 1
-    if waited["ticks"] > 240:
-        fail("the bake did not finish in 240 s: " + settings.status)
-    if settings.status.startswith("failed"):
-        fail("bake: " + settings.status)
+    if not settings.status.startswith("cancelled"):
+        return False
+    n = len(framesBaked())
+    if not 0 < n < 24:
+        fail(f"cancelled with {n} frames baked")
+    waited["cancelledAt"] = n
+    modalBake(resume=True)
+    return True
+
+
+@step
+def resumed():
+    """Until the resumed bake has finished; a screenshot while it runs."""
+    tick("the resumed bake")
+    settings = bpy.context.scene.sphvdb
     if not waited["shot"] and 20.0 <= settings.progress <= 90.0:
         shoot("blender_baking.png")
         waited["shot"] = True
-    return settings.status.startswith("baked")
+    if not settings.status.startswith("baked"):
+        return False
+    if framesBaked() != [f"docs_tank_{i:04d}.vdb" for i in range(1, 25)]:
+        fail(f"after resuming: {framesBaked()}")
+    print(f"dcc_blender: cancelled after {waited['cancelledAt']} frames, resumed to 24", flush=True)
+    return True
 
 
 @step
@@ -175,9 +220,8 @@ def loadedShot():
 
 def runSteps():
     try:
-        if steps and steps[0] is bakeDone and not baking():
-            return 1.0
-        steps.pop(0)()
+        if steps[0]() is not False:
+            steps.pop(0)
     except Exception as e:  # noqa: BLE001 - any failure ends the test
         fail(f"{type(e).__name__}: {e}")
     return 1.0 if steps else None

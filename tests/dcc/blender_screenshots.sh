@@ -12,4 +12,4 @@ export BLENDER_USER_CONFIG=$work/config BLENDER_USER_SCRIPTS=$work/scripts
 blender -b --factory-startup --python-expr "import bpy; p = bpy.context.preferences; \
 p.view.show_splash = False; p.use_preferences_save = False; bpy.ops.wm.save_userpref()" >/dev/null
 exec timeout 280 xvfb-run -a -s "-screen 0 1280x800x24" \
-    blender -P "$here/blender_screenshots.py" -- "$zip" "$sim" "$out" "$work/run"
+    blender --enable-event-simulate -P "$here/blender_screenshots.py" -- "$zip" "$sim" "$out" "$work/run"
