@@ -36,11 +36,6 @@ def vec(v):
     return [round(float(c), 6) for c in v]
 
 
-def toScene(p):
-    """A Blender point -> scene coordinates."""
-    return vec((p[0], p[2], -p[1]))
-
-
 def worldBounds(obj):
     """The object's bounding box in scene coordinates (min, max)."""
     m = TO_SCENE @ obj.matrix_world
@@ -113,17 +108,24 @@ def obstacleMotion(obj, scene, frames):
             "rotations": rotations, "pivot": [0.0, 0.0, 0.0]}
 
 
-def firstFramePose(obj, scene):
+def sceneName(settings):
+    """The scene's name, the stem of the cache's files."""
+    return settings.name or "sphvdb"
+
+
+def sceneDict(context, folder):
+    """The scene file's contents for the Blender scene at its first frame (where the
+    simulation starts); mesh files go into @a folder."""
+    scene = context.scene
     current = scene.frame_current
+    scene.frame_set(scene.frame_start)
     try:
-        scene.frame_set(scene.frame_start)
-        return TO_SCENE @ obj.matrix_world.copy()
+        return sceneAtStart(context, folder)
     finally:
         scene.frame_set(current)
 
 
-def sceneDict(context, folder):
-    """The scene file's contents for the Blender scene; mesh files go into @a folder."""
+def sceneAtStart(context, folder):
     scene = context.scene
     settings = scene.sphvdb
     objects = [o for o in scene.objects if o.sphvdb.role != "NONE"]
@@ -138,7 +140,7 @@ def sceneDict(context, folder):
     fps = scene.render.fps / scene.render.fps_base
     frames = settings.frames
     out = {
-        "name": settings.name or "sphvdb",
+        "name": sceneName(settings),
         "description": f"Exported from Blender ({bpy.data.filepath or 'unsaved file'})",
         "particles": {"spacing": settings.spacing},
         "container": {"min": lo, "max": hi},
@@ -158,7 +160,7 @@ def sceneDict(context, folder):
                 raise SetupError(f"object {obj.name!r}: a {role.lower()} must be a mesh, "
                                  f"not {obj.type.lower()}")
             path = os.path.join(folder, f"{bpy.path.clean_name(obj.name)}.obj")
-            writeObj(obj, firstFramePose(obj, scene), path)
+            writeObj(obj, TO_SCENE @ obj.matrix_world, path)
             entry = {"shape": "mesh", "file": os.path.basename(path)}
             if role == "FLUID":
                 out["fluidBlocks"].append(entry)
@@ -168,7 +170,7 @@ def sceneDict(context, folder):
                     entry["motion"] = motion
                 obstacles.append(entry)
         elif role == "INFLOW":
-            pose = firstFramePose(obj, scene)
+            pose = TO_SCENE @ obj.matrix_world
             center = pose.to_translation()
             direction = (pose.to_3x3() @ Vector((0.0, 0.0, 1.0))).normalized()
             radius = max(obj.sphvdb.inflow_radius, 0.0)

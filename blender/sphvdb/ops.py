@@ -51,12 +51,12 @@ def meshesFolder(context):
 
 
 def framePaths(context):
-    stem = context.scene.sphvdb.name
+    stem = export.sceneName(context.scene.sphvdb)
     return sorted(glob.glob(os.path.join(glob.escape(framesFolder(context)), stem + "_[0-9][0-9][0-9][0-9].vdb")))
 
 
 def statsLines(context):
-    path = os.path.join(framesFolder(context), context.scene.sphvdb.name + ".stats.jsonl")
+    path = os.path.join(framesFolder(context), export.sceneName(context.scene.sphvdb) + ".stats.jsonl")
     try:
         with open(path) as f:
             return sum(1 for _ in f)
@@ -190,7 +190,7 @@ class SPHVDB_OT_load(bpy.types.Operator):
                                      use_sequence_detection=True, align="WORLD",
                                      location=(0.0, 0.0, 0.0))
         obj = context.active_object
-        obj.name = context.scene.sphvdb.name + "_fluid"
+        obj.name = export.sceneName(context.scene.sphvdb) + "_fluid"
         obj["sphvdb_loaded"] = True
         # The frames are y-up: +90 degrees about X puts them where the objects are.
         obj.rotation_euler = (math.pi / 2, 0.0, 0.0)
@@ -257,7 +257,7 @@ def loadMeshes(op, context, paths):
             settings.status = "meshing failed: " + lastError(done.stderr)
             op.report({"ERROR"}, lastError(done.stderr))
             return None
-    collection = bpy.data.collections.new(settings.name + "_meshes")
+    collection = bpy.data.collections.new(export.sceneName(settings) + "_meshes")
     collection["sphvdb_loaded"] = True
     context.scene.collection.children.link(collection)
     material = waterMaterial(surface=True)

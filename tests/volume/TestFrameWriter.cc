@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 #include <functional>
 #include <iterator>
 #include <random>
@@ -82,6 +83,15 @@ protected:
     FrameMetadata mMeta;
 };
 
+/// A VDB file's metadata and grids.
+std::pair<openvdb::MetaMap::Ptr, openvdb::GridPtrVecPtr> readFile(const std::string& path) {
+    openvdb::io::File in(path);
+    in.open();
+    auto result = std::make_pair(in.getMetadata(), in.getGrids());
+    in.close();
+    return result;
+}
+
 std::string ioErrorMessage(const std::function<void()>& f) {
     try {
         f();
@@ -105,20 +115,12 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata) {
     EXPECT_EQ(fs::file_size(pointsPath), summary.pointsFileBytes);
     EXPECT_EQ((std::vector<std::string>{"frame_0007.vdb", "points_0007.vdb"}), entries());
 
-    openvdb::io::File in(path);
-    in.open();
-    const openvdb::MetaMap::Ptr fileMeta = in.getMetadata();
-    openvdb::GridPtrVecPtr grids = in.getGrids();
-    in.close();
+    const auto [fileMeta, grids] = readFile(path);
     // The frame holds no PointDataGrid (readers without one, like Debian's pyopenvdb, could
     // not open it); the points are a file of their own.
     ASSERT_EQ(3u, grids->size());
     EXPECT_FALSE(openvdb::findGridByName(*grids, "points"));
-    openvdb::io::File pointsIn(pointsPath);
-    pointsIn.open();
-    const openvdb::MetaMap::Ptr pointsFileMeta = pointsIn.getMetadata();
-    openvdb::GridPtrVecPtr pointGrids = pointsIn.getGrids();
-    pointsIn.close();
+    const auto [pointsFileMeta, pointGrids] = readFile(pointsPath);
     ASSERT_EQ(1u, pointGrids->size());
     auto density =
         openvdb::gridPtrCast<openvdb::FloatGrid>(openvdb::findGridByName(*grids, "density"));

@@ -112,11 +112,13 @@ std::string RunFolder::framePath(int frame) const { return numbered(mDir, mStem,
 std::string RunFolder::statePath(int frame) const { return numbered(mDir, mStem, frame, ".state"); }
 std::string RunFolder::statsPath() const { return (mDir / (mStem + ".stats.jsonl")).string(); }
 std::string RunFolder::pointsPath(int frame) const {
+    return numbered(mDir / "points", mStem, frame, ".vdb");
+}
+void RunFolder::createPointsFolder() const {
     const fs::path points = mDir / "points";
     std::error_code ec;
     fs::create_directories(points, ec);
     if (ec) throw std::runtime_error(points.string() + ": cannot create the folder: " + ec.message());
-    return numbered(points, mStem, frame, ".vdb");
 }
 std::string RunFolder::obstaclesPath(int frame) const {
     if (frame <= 0) return (mDir / (mStem + "_obstacles.ply")).string();
@@ -145,7 +147,7 @@ std::vector<int> RunFolder::missingFrames(int upTo) const {
 
 void RunFolder::removeOutputs() {
     for (int f : mFrames) removeFile(framePath(f));
-    for (int f : mPointFrames) removeFile(numbered(mDir / "points", mStem, f, ".vdb"));
+    for (int f : mPointFrames) removeFile(pointsPath(f));
     for (int s : mStates) removeFile(statePath(s));
     if (mHasStats) removeFile(statsPath());
     for (int o : mObstacleFrames) removeFile(obstaclesPath(o));
@@ -157,7 +159,7 @@ void RunFolder::removeAfter(int frame) {
     for (int f : mFrames)
         if (f > frame) removeFile(framePath(f));
     for (int f : mPointFrames)
-        if (f > frame) removeFile(numbered(mDir / "points", mStem, f, ".vdb"));
+        if (f > frame) removeFile(pointsPath(f));
     for (int s : mStates)
         if (s > frame) removeFile(statePath(s));
     for (int o : mObstacleFrames)

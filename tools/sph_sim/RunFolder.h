@@ -24,19 +24,21 @@ public:
     std::string framePath(int frame) const;
     std::string statePath(int frame) const;
     std::string statsPath() const;
-    /// The particles' file of @a frame; creates DIR/points when missing.
+    /// The particles' file of @a frame, in DIR/points.
     std::string pointsPath(int frame) const;
+    /// Creates DIR/points when missing (once, before the first points file).
+    void createPointsFolder() const;
     /// The obstacles' mesh of @a frame (moving obstacles), or of the whole run (frame 0).
     std::string obstaclesPath(int frame = 0) const;
 
     const std::vector<int>& frames() const { return mFrames; }  ///< ascending
     const std::vector<int>& states() const { return mStates; }  ///< ascending
-    const std::vector<int>& pointFrames() const { return mPointFrames; } ///< ascending
     bool hasStats() const { return mHasStats; }
     /// Frames with an obstacle mesh (ascending), and whether the still obstacles' one is there.
     const std::vector<int>& obstacleFrames() const { return mObstacleFrames; }
     bool hasStillObstacles() const { return mHasStillObstacles; }
-    /// True when the folder holds no frame, state, statistics or obstacle mesh of this scene.
+    /// True when the folder holds no frame, points file, state, statistics or obstacle mesh
+    /// of this scene.
     bool empty() const {
         return mFrames.empty() && mStates.empty() && !mHasStats && mObstacleFrames.empty() &&
                !mHasStillObstacles && mPointFrames.empty();

@@ -260,6 +260,7 @@ int main(int argc, char** argv) {
         // The obstacles' mesh beside the frames (written again by a run from frame 1).
         sph::tools::ObstacleOutput obstacles(scene, raster.voxelSize);
         obstacles.writeStill(folder, firstFrame == 1);
+        if (!noPoints) folder.createPointsFolder();
         sph::tools::ProgressBar bar(scene.time.frames, !quiet, firstFrame - 1);
         std::signal(SIGINT, requestStop);
         std::signal(SIGTERM, requestStop);
