@@ -209,8 +209,17 @@ struct TimeSettings {
     float maxTimeStep = 1.0f / 240.0f;///< upper bound on a sub-step, s
 };
 
+/// The kernel the frames' density grid is rasterised with (sph::volume::SurfaceKernel).
+enum class SurfaceKernel { Isotropic, Anisotropic };
+
 struct OutputSettings {
     float voxelSize = 0.0f;           ///< m; 0 = half the particle spacing
+    SurfaceKernel surfaceKernel = SurfaceKernel::Isotropic;
+    /// The anisotropic kernel's neighbourhood radius in supports, centre smoothing and
+    /// largest axis ratio (sph::volume::AnisotropySettings; Yu and Turk's values).
+    float anisotropyRadius = 2.0f;
+    float anisotropySmoothing = 0.9f;
+    float anisotropyMaxStretch = 4.0f;
 };
 
 struct Scene {

@@ -747,6 +747,30 @@ std::vector<Param> buildTable() {
     add(number<float>("output.voxelSize", "m", atLeast(0),
                       "Voxel size of the density grid; 0 means half the particle spacing.",
                       [](S& s, int) -> float& { return s.output.voxelSize; }));
+    add(choice<SurfaceKernel>(
+        "output.surfaceKernel",
+        "Kernel of the frames' `density` and `surface` grids: `isotropic` is the SPH density "
+        "(poly6 spheres); `anisotropic` gives each particle an ellipsoid fitted to its "
+        "neighbours (Yu and Turk 2013), flat along the free surface, for smoother surfaces "
+        "(docs/surfacing.md).",
+        {{"isotropic", SurfaceKernel::Isotropic}, {"anisotropic", SurfaceKernel::Anisotropic}},
+        [](S& s, int) -> SurfaceKernel& { return s.output.surfaceKernel; }));
+    t.back().discriminator = true;
+    add(number<float>("output.anisotropyRadius", "", leftOpen(0, 4),
+                      "Radius of the neighbourhood that shapes each anisotropic kernel, in "
+                      "kernel supports h.",
+                      [](S& s, int) -> float& { return s.output.anisotropyRadius; })
+            .only({"anisotropic"}));
+    add(number<float>("output.anisotropySmoothing", "", closed(0, 1),
+                      "How far each anisotropic kernel's centre moves to the weighted mean of "
+                      "its neighbourhood (lambda of Yu and Turk): smoother, but the fluid "
+                      "shrinks (docs/surfacing.md).",
+                      [](S& s, int) -> float& { return s.output.anisotropySmoothing; })
+            .only({"anisotropic"}));
+    add(number<float>("output.anisotropyMaxStretch", "", atLeast(1),
+                      "Largest ratio of an anisotropic kernel's longest to its shortest axis.",
+                      [](S& s, int) -> float& { return s.output.anisotropyMaxStretch; })
+            .only({"anisotropic"}));
     return t;
 }
 

@@ -77,9 +77,14 @@ void smoothMesh(TriangleMesh& mesh, const SurfaceSettings& settings,
     taubinSmooth(mesh, smoothing);
 }
 
+openvdb::FloatGrid::Ptr frameGrid(const std::string& framePath, const SurfaceSettings& settings) {
+    return settings.gridSource ? settings.gridSource(framePath)
+                               : readFloatGrid(framePath, settings.gridName);
+}
+
 MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPath,
                          const SurfaceSettings& settings) {
-    const openvdb::FloatGrid::Ptr grid = readFloatGrid(framePath, settings.gridName);
+    const openvdb::FloatGrid::Ptr grid = frameGrid(framePath, settings);
     const float iso = settings.isoValue.value_or(defaultIsoValue(*grid));
     const auto start = std::chrono::steady_clock::now();
     TriangleMesh mesh;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <openvdb/openvdb.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -41,7 +42,13 @@ struct SurfaceSettings {
     /// Taubin smoothing after meshing (off: 0 iterations); its maxDisplacement is replaced
     /// by the grid's voxel size.
     SmoothingSettings smoothing;
+    /// Where a frame's grid comes from (a tool that re-rasterises the frame's particles);
+    /// unset: readFloatGrid(frame, gridName). It throws an Error naming the file.
+    std::function<openvdb::FloatGrid::Ptr(const std::string& framePath)> gridSource;
 };
+
+/// The grid of @a framePath as @a settings say (gridSource, or the named grid of the file).
+openvdb::FloatGrid::Ptr frameGrid(const std::string& framePath, const SurfaceSettings& settings);
 
 /// Smooths @a mesh as @a settings say (nothing with 0 iterations), no vertex moving more
 /// than a voxel of @a grid, the grid it was meshed from.

@@ -2,6 +2,8 @@
 # (FrameWriter.h, which tools include without pulling in OpenVDB).
 add_library(sph_volume
     VolumeUnit.cc # includes the .cc files below: the library is one translation unit
+    Anisotropy.cc
+    Anisotropy.h
     Collision.cc
     Collision.h
     Errors.h
@@ -21,6 +23,6 @@ add_library(sph::volume ALIAS sph_volume)
 target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sph_volume
     PUBLIC OpenVDB::openvdb TBB::tbb sph::geometry
-    PRIVATE sph::version sph::warnings)
-set_source_files_properties(Collision.cc FrameWriter.cc Points.cc Rasterize.cc Surface.cc
+    PRIVATE Eigen3::Eigen sph::version sph::warnings)
+set_source_files_properties(Anisotropy.cc Collision.cc FrameWriter.cc Points.cc Rasterize.cc Surface.cc
     VdbFile.cc PROPERTIES HEADER_FILE_ONLY ON)

@@ -27,6 +27,7 @@ void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata&
     m.insertMeta("particleSpacing", openvdb::FloatMetadata(s.particleSpacing));
     m.insertMeta("particleCount", openvdb::Int64Metadata(openvdb::Int64(particleCount)));
     m.insertMeta("isoValue", openvdb::FloatMetadata(f.isoValue));
+    m.insertMeta("surfaceKernel", openvdb::StringMetadata(surfaceKernelName(s.kernel)));
     m.insertMeta("lengthUnit", openvdb::StringMetadata("m"));
     m.insertMeta("timeUnit", openvdb::StringMetadata("s"));
     m.insertMeta(openvdb::GridBase::META_GRID_CREATOR, openvdb::StringMetadata(sph::kCreator));

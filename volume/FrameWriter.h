@@ -27,6 +27,7 @@
 /// | particleSpacing | float  | initial particle spacing d, m                    |
 /// | particleCount   | int64  | number of particles rasterised                   |
 /// | isoValue        | float  | suggested iso value of `density` for meshing     |
+/// | surfaceKernel   | string | "isotropic" or "anisotropic" (RasterSettings)    |
 /// | lengthUnit      | string | "m"                                              |
 /// | timeUnit        | string | "s"                                              |
 /// | creator         | string | sph::kCreator, e.g. "sphvdb 0.1.0"               |

@@ -18,6 +18,32 @@ struct ParticleView {
     const std::uint32_t* ids = nullptr; ///< count stable particle ids (may be null)
 };
 
+/// Which kernel shape the rasteriser gives each particle.
+enum class SurfaceKernel {
+    /// The SPH interpolation itself: a sphere of radius h around every particle.
+    Isotropic,
+    /// Yu and Turk 2013: each particle's kernel is an ellipsoid fitted to its neighbours
+    /// (flat along the free surface, a sphere in the bulk), centred on a smoothed position
+    /// (Anisotropy.h). Smoother surfaces; the grid is no longer the solver's density.
+    Anisotropic,
+};
+
+/// The knobs of the anisotropic kernel (Yu and Turk 2013, section 5; their names in brackets).
+struct AnisotropySettings {
+    /// Radius of the neighbourhood whose weighted covariance shapes a particle's kernel, in
+    /// kernel supports h (r_i = 2 h_i in the paper, h_i the isotropic kernel's support).
+    float radiusFactor = 2.0f;
+    /// How far a particle's kernel centre moves to the weighted mean of its neighbourhood
+    /// [lambda], in [0, 1]: 0 keeps the particle positions.
+    float smoothing = 0.9f;
+    /// The largest ratio of the kernel's longest to its shortest axis [k_r], >= 1.
+    float maxStretch = 4.0f;
+    /// Fewer neighbours than this (not counting the particle) and the kernel is a sphere of
+    /// isolatedScale h [N_epsilon, k_n]: a splash drop, whose covariance means nothing.
+    int minNeighbours = 25;
+    float isolatedScale = 0.5f; ///< in (0, 1]
+};
+
 /// How the particles are turned into grids: the solver's own kernel and constants, so the
 /// `density` grid is the SPH interpolation rho(x) / rho0 = sum_j m W_poly6(x - x_j, h) / rho0.
 struct RasterSettings {
@@ -29,7 +55,14 @@ struct RasterSettings {
     /// Voxels whose density rho/rho0 is at or below this stay inactive (and so do their `vel`
     /// voxels), so files stay small; 0 keeps every voxel within h of a particle. In [0, 1).
     float pruneBelow = 0.0f;
+    SurfaceKernel kernel = SurfaceKernel::Isotropic;
+    AnisotropySettings anisotropy; ///< used with SurfaceKernel::Anisotropic
 };
+
+/// "isotropic" or "anisotropic" (the scene key output.surfaceKernel and the frame metadata).
+inline const char* surfaceKernelName(SurfaceKernel k) {
+    return k == SurfaceKernel::Anisotropic ? "anisotropic" : "isotropic";
+}
 
 /// Written as file and grid metadata.
 struct FrameMetadata {

@@ -6,7 +6,9 @@
 
 #include <openvdb/points/PointConversion.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <cstdint>
 #include <sstream>
 #include <vector>
@@ -68,6 +70,82 @@ openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view
     pts::appendAttribute<std::int32_t>(tree, "id");
     pts::populateAttribute(tree, index->tree(), "id", pts::PointAttributeVector<std::int32_t>(ids));
     return grid;
+}
+
+ParticleView PointsFile::view() const {
+    ParticleView v;
+    v.count = ids.size();
+    v.positions = positions.data();
+    v.velocities = velocities.empty() ? nullptr : velocities.data();
+    v.ids = ids.data();
+    return v;
+}
+
+PointsFile readPointsFile(const std::string& path) {
+    namespace pts = openvdb::points;
+    initializeOpenVdb();
+    auto fail = [&path](const std::string& what) { throw IoError(path + ": " + what); };
+    pts::PointDataGrid::Ptr grid;
+    try {
+        openvdb::io::File file(path);
+        file.open(false);
+        if (!file.hasGrid("points"))
+            fail("no grid named points (not a points file of sph_sim)");
+        grid = openvdb::gridPtrCast<pts::PointDataGrid>(file.readGrid("points"));
+        file.close();
+    } catch (const openvdb::Exception& e) {
+        fail(std::string("cannot read the points: ") + e.what());
+    }
+    if (!grid)
+        fail("the grid named points is not a PointDataGrid");
+    std::vector<openvdb::Vec3f> x, v;
+    std::vector<std::int32_t> id;
+    bool hasV = false, hasId = false;
+    for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+        const auto& set = leaf->attributeSet();
+        const std::size_t pIndex = set.find("P");
+        if (pIndex == openvdb::points::AttributeSet::INVALID_POS)
+            fail("the points have no position attribute P");
+        const std::size_t vIndex = set.find("v"), idIndex = set.find("id");
+        hasV = vIndex != openvdb::points::AttributeSet::INVALID_POS;
+        hasId = idIndex != openvdb::points::AttributeSet::INVALID_POS;
+        pts::AttributeHandle<openvdb::Vec3f> pHandle(leaf->constAttributeArray(pIndex));
+        std::unique_ptr<pts::AttributeHandle<openvdb::Vec3f>> vHandle;
+        std::unique_ptr<pts::AttributeHandle<std::int32_t>> idHandle;
+        if (hasV)
+            vHandle = std::make_unique<pts::AttributeHandle<openvdb::Vec3f>>(
+                leaf->constAttributeArray(vIndex));
+        if (hasId)
+            idHandle = std::make_unique<pts::AttributeHandle<std::int32_t>>(
+                leaf->constAttributeArray(idIndex));
+        for (auto it = leaf->beginIndexOn(); it; ++it) {
+            const openvdb::Vec3d world =
+                grid->transform().indexToWorld(pHandle.get(*it) + it.getCoord().asVec3d());
+            x.emplace_back(float(world.x()), float(world.y()), float(world.z()));
+            if (hasV)
+                v.push_back(vHandle->get(*it));
+            id.push_back(hasId ? idHandle->get(*it) : std::int32_t(id.size()));
+        }
+    }
+    std::vector<std::size_t> order(x.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&id](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+    PointsFile out;
+    for (std::size_t k : order) {
+        for (int a = 0; a < 3; ++a) {
+            if (!std::isfinite(x[k][a])) {
+                std::ostringstream msg;
+                msg << "particle id " << id[k] << ": position is not finite";
+                fail(msg.str());
+            }
+            out.positions.push_back(x[k][a]);
+            if (hasV)
+                out.velocities.push_back(v[k][a]);
+        }
+        out.ids.push_back(std::uint32_t(id[k]));
+    }
+    return out;
 }
 
 } // namespace sph::volume

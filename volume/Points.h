@@ -9,6 +9,10 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointDataGrid.h>
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
 namespace sph::volume {
 
 /// A PointDataGrid named `points` holding every particle: position `P` (world space, m,
@@ -17,5 +21,18 @@ namespace sph::volume {
 /// `cellSize` is the grid's voxel size (m): points are bucketed into voxels of that size.
 /// @throw RasterError if cellSize is not finite and > 0, or a position is not finite.
 openvdb::points::PointDataGrid::Ptr pointsFromParticles(const ParticleView& view, float cellSize);
+
+/// The particles of a points file (WriteOptions::pointsPath), in the order of their ids.
+struct PointsFile {
+    std::vector<float> positions;    ///< 3 per particle, m
+    std::vector<float> velocities;   ///< 3 per particle, m/s (empty without `v`)
+    std::vector<std::uint32_t> ids;
+    ParticleView view() const;
+};
+
+/// Reads the `points` grid of @a path.
+/// @throw IoError naming @a path when it cannot be opened, is not a VDB file, has no
+///        PointDataGrid named `points`, or holds a position that is not finite.
+PointsFile readPointsFile(const std::string& path);
 
 } // namespace sph::volume

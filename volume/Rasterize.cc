@@ -13,6 +13,8 @@
 
 #include "volume/Rasterize.h"
 
+#include "volume/Anisotropy.h"
+
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
@@ -54,6 +56,10 @@ void validate(const RasterSettings& s) {
     check("supportRadius", s.supportRadius);
     check("particleMass", s.particleMass);
     check("restDensity", s.restDensity);
+    if (s.kernel != SurfaceKernel::Isotropic && s.kernel != SurfaceKernel::Anisotropic)
+        throw RasterError("raster settings: kernel is neither isotropic nor anisotropic");
+    if (s.kernel == SurfaceKernel::Anisotropic)
+        validate(s.anisotropy);
     if (!(s.pruneBelow >= 0.0f && s.pruneBelow < 1.0f)) {
         std::ostringstream msg;
         msg << "raster settings: pruneBelow = " << s.pruneBelow << " is not in [0, 1)";
@@ -191,6 +197,14 @@ struct Local {
     std::int16_t first[3], last[3];
 };
 
+/// An anisotropic particle's kernel (Anisotropy.h), in voxel units: the quadratic form
+/// q = r^T M r (h^2 / voxel^2 folded in, so the support is q < 1; xx, yy, zz, 2 xy, 2 xz,
+/// 2 yz) and the weight scale m W_poly6(0) / (rho0 a1 a2 a3 (1 - 0)^3).
+struct Ellipse {
+    float m[6];
+    float scale;
+};
+
 /// Particles sorted by (block key, index), with what the kernel needs gathered in that order.
 struct Bins {
     std::vector<std::uint64_t> keys;    ///< sorted unique block keys
@@ -198,6 +212,7 @@ struct Bins {
     std::vector<std::uint64_t> columns; ///< sorted unique (x, y) of the keys (key >> kKeyBits)
     std::vector<std::uint32_t> columnStart; ///< columns.size() + 1 offsets into keys
     std::vector<Local> local; ///< per sorted particle
+    std::vector<Ellipse> ellipse; ///< per sorted particle (anisotropic kernels only)
     /// 4 per sorted particle (velocity only): v_j / rho_j, 1 / rho_j.
     std::vector<float> vel;
 };
@@ -210,8 +225,9 @@ std::int64_t blockZ(std::uint64_t key) {
     return std::int64_t(key & kKeyMask);
 }
 
+/// @a ellipsoids: the anisotropic kernels, whose centres are view.positions (null: isotropic).
 Bins binParticles(const ParticleView& view, const RasterSettings& s, float reachVoxels,
-                  bool withVelocity) {
+                  bool withVelocity, const Ellipsoids* ellipsoids) {
     const std::size_t n = view.count;
     const double invVoxel = 1.0 / double(s.voxelSize);
     std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n);
@@ -253,6 +269,13 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, float reach
     bins.columnStart.push_back(std::uint32_t(bins.keys.size()));
 
     bins.local.resize(n);
+    if (ellipsoids)
+        bins.ellipse.resize(n);
+    const double hVoxels = double(s.supportRadius) / double(s.voxelSize);
+    // m W_poly6(0) / rho0, as in KernelConstants.
+    const double peak = 315.0 / (64.0 * openvdb::math::pi<double>() *
+                                 std::pow(double(s.supportRadius), 3.0)) *
+                        double(s.particleMass) / double(s.restDensity);
     if (withVelocity)
         bins.vel.resize(4 * n);
     const float invRho0 = 1.0f / s.restDensity;
@@ -263,9 +286,24 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, float reach
                 Local& l = bins.local[k];
                 for (int a = 0; a < 3; ++a) {
                     const float u = local[3 * i + a];
+                    // An ellipsoid reaches its extent along the axis, grown by the same
+                    // rounding margin as the isotropic reach.
+                    const float reach =
+                        ellipsoids ? float(double(ellipsoids->extent[3 * i + a]) * hVoxels *
+                                               (1.0 + 1e-5) + 1e-3)
+                                   : reachVoxels;
                     l.pos[a] = u;
-                    l.first[a] = std::int16_t(std::ceil(u - reachVoxels));
-                    l.last[a] = std::int16_t(std::floor(u + reachVoxels));
+                    l.first[a] = std::int16_t(std::ceil(u - reach));
+                    l.last[a] = std::int16_t(std::floor(u + reach));
+                }
+                if (ellipsoids) {
+                    const float* f = &ellipsoids->form[6 * i];
+                    const float* ax = &ellipsoids->axes[3 * i];
+                    const double toVoxel = 1.0 / (hVoxels * hVoxels);
+                    Ellipse& e = bins.ellipse[k];
+                    for (int c = 0; c < 6; ++c)
+                        e.m[c] = float(double(f[c]) * toVoxel * (c < 3 ? 1.0 : 2.0));
+                    e.scale = float(peak / (double(ax[0]) * double(ax[1]) * double(ax[2])));
                 }
                 if (withVelocity) {
                     const float invRho = view.densities ? 1.0f / view.densities[i] : invRho0;
@@ -393,7 +431,12 @@ public:
                 const int oz = kLeafDim * int(blockZ(mBins.keys[b]) - z);
                 const std::uint32_t end = mBins.start[b + 1];
                 for (std::uint32_t p = mBins.start[b]; p < end; ++p) {
-                    if (mVelocity)
+                    if (!mBins.ellipse.empty()) {
+                        if (mVelocity)
+                            splatEllipse<true>(p, nb.ox, nb.oy, oz);
+                        else
+                            splatEllipse<false>(p, nb.ox, nb.oy, oz);
+                    } else if (mVelocity)
                         splat<true>(p, nb.ox, nb.oy, oz);
                     else
                         splat<false>(p, nb.ox, nb.oy, oz);
@@ -513,6 +556,50 @@ private:
         }
     }
 
+    /// Adds sorted anisotropic particle p: weight scale (1 - q)^3 for q = r^T M r < 1, the
+    /// rows computed like splat's, with the cross terms of M.
+    template <bool Velocity> void splatEllipse(std::uint32_t p, int ox, int oy, int oz) {
+        const Local& l = mBins.local[p];
+        const Ellipse& e = mBins.ellipse[p];
+        const int i0 = std::max(0, l.first[0] + ox), i1 = std::min(kLeafDim - 1, l.last[0] + ox);
+        const int j0 = std::max(0, l.first[1] + oy), j1 = std::min(kLeafDim - 1, l.last[1] + oy);
+        const int k0 = std::max(0, l.first[2] + oz), k1 = std::min(kLeafDim - 1, l.last[2] + oz);
+        if (i0 > i1 || j0 > j1 || k0 > k1)
+            return;
+        const F16 dz = (kIotaZ - float(oz)) - l.pos[2];
+        // Per row pair: the part of q without x (t), and the coefficient of dx (u).
+        F16 t[kLeafDim / 2], u[kLeafDim / 2];
+        const int jp0 = j0 / 2, jp1 = j1 / 2;
+        for (int jp = jp0; jp <= jp1; ++jp) {
+            F16 dy;
+            for (int lane = 0; lane < 16; ++lane)
+                dy[lane] = float(2 * jp + lane / 8 - oy) - l.pos[1];
+            t[jp] = e.m[1] * dy * dy + e.m[2] * dz * dz + e.m[5] * dy * dz;
+            u[jp] = e.m[3] * dy + e.m[4] * dz;
+        }
+        const float* v = Velocity ? mBins.vel.data() + 4 * std::size_t(p) : nullptr;
+        for (int i = i0; i <= i1; ++i) {
+            const float dx = float(i - ox) - l.pos[0];
+            const float xx = 1.0f - e.m[0] * dx * dx;
+            for (int jp = jp0; jp <= jp1; ++jp) {
+                // Voxels outside the support, or outside [k0, k1] rows, add exactly +0.
+                const F16 q = maxZero(xx - t[jp] - dx * u[jp]);
+                const F16 w = e.scale * (q * q * q);
+                const int offset = (i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1));
+                float* dens = mDensity.data() + offset;
+                store16(dens, load16(dens) + w);
+                if (Velocity) {
+                    float* wsum = mWeight.data() + offset;
+                    store16(wsum, load16(wsum) + v[3] * w);
+                    for (int c = 0; c < 3; ++c) {
+                        float* m = mMomentum[c].data() + offset;
+                        store16(m, load16(m) + v[c] * w);
+                    }
+                }
+            }
+        }
+    }
+
     const Bins& mBins;
     const KernelConstants mK;
     const int mReach;
@@ -548,7 +635,17 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
         return grids;
 
     const KernelConstants constants(s);
-    const Bins bins = binParticles(view, s, constants.reachVoxels, withVelocity);
+    // Anisotropic kernels sit on their smoothed centres; no ellipsoid reaches beyond h, so
+    // the isotropic reach bounds the leaves they touch.
+    Ellipsoids ellipsoids;
+    ParticleView centred = view;
+    if (s.kernel == SurfaceKernel::Anisotropic) {
+        ellipsoids = computeEllipsoids(view, s.supportRadius, s.anisotropy);
+        centred.positions = ellipsoids.centres.data();
+    }
+    const Bins bins =
+        binParticles(centred, s, constants.reachVoxels, withVelocity,
+                     s.kernel == SurfaceKernel::Anisotropic ? &ellipsoids : nullptr);
     const int reach = constants.reachBlocks();
     const std::vector<std::uint64_t> leaves = candidateLeaves(bins.keys, reach);
 

@@ -12,7 +12,8 @@
 ///                                   against levelSetRebuild (the previous method), and how
 ///                                   far apart their distances are
 /// Options: --reps K (best of K runs; default 3, and 1 for cases of 500k particles or more),
-/// --no-ptls, --density-only (skip density + vel). Each case prints the load average (the machine
+/// --no-ptls, --density-only (skip density + vel), --anisotropic (also the anisotropic
+/// density, output.surfaceKernel, alternating with the isotropic one rep by rep). Each case prints the load average (the machine
 /// may be shared) before it runs.
 
 #include "volume/FrameWriter.h"
@@ -113,6 +114,8 @@ Timing measure(const std::function<void()>& f, int reps) {
 
 /// --density-only: skip the density + vel timing (for profiling).
 bool gDensityOnly = false;
+/// --anisotropic: time the anisotropic density too, alternating with the isotropic one.
+bool gAnisotropic = false;
 
 /// The 1-minute load average, or -1 if /proc/loadavg cannot be read.
 double loadAverage() {
@@ -142,9 +145,25 @@ void run(const Case& c, int reps, bool ptls) {
     s.restDensity = 1000.0f;
     s.particleMass = 1000.0f * c.spacing * c.spacing * c.spacing;
 
-    openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0;
-    const Timing tDensity = measure(
-        [&] { densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount(); }, reps);
+    openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0, anisoVoxels = 0;
+    Timing tDensity, tAniso;
+    sph::volume::RasterSettings anisotropic = s;
+    anisotropic.kernel = sph::volume::SurfaceKernel::Anisotropic;
+    for (int r = 0; r < reps; ++r) {
+        const Timing t = measure(
+            [&] { densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount(); }, 1);
+        tDensity.wall = std::min(tDensity.wall, t.wall);
+        tDensity.cpu = std::min(tDensity.cpu, t.cpu);
+        if (!gAnisotropic)
+            continue;
+        const Timing a = measure(
+            [&] {
+                anisoVoxels = sph::volume::rasterizeDensity(view, anisotropic)->activeVoxelCount();
+            },
+            1);
+        tAniso.wall = std::min(tAniso.wall, a.wall);
+        tAniso.cpu = std::min(tAniso.cpu, a.cpu);
+    }
     Timing tBoth;
     if (!gDensityOnly)
         tBoth = measure([&] { sph::volume::rasterize(view, s); }, reps);
@@ -154,6 +173,11 @@ void run(const Case& c, int reps, bool ptls) {
                 tDensity.wall, tDensity.cpu);
     if (!gDensityOnly)
         std::printf("    density+vel  wall %7.3f s  cpu %7.3f s\n", tBoth.wall, tBoth.cpu);
+    if (gAnisotropic)
+        std::printf("    anisotropic density  wall %7.3f s  cpu %7.3f s (%llu voxels)\n"
+                    "    anisotropic / isotropic density: wall %.2fx cpu %.2fx\n",
+                    tAniso.wall, tAniso.cpu, (unsigned long long)anisoVoxels,
+                    tAniso.wall / tDensity.wall, tAniso.cpu / tDensity.cpu);
     if (ptls) {
         const Timing tPtls = measure(
             [&] {
@@ -286,6 +310,8 @@ int main(int argc, char** argv) {
             gDensityOnly = true;
         else if (!std::strcmp(argv[i], "--surface"))
             surface = true;
+        else if (!std::strcmp(argv[i], "--anisotropic"))
+            gAnisotropic = true;
         else if (!std::strcmp(argv[i], "--no-ptls"))
             ptls = false;
         else if (!std::strcmp(argv[i], "--frame") && i + 1 < argc)

@@ -37,7 +37,7 @@ SOURCE = os.path.dirname(os.path.dirname(HERE))
 LEAF_DIM = 8  # OpenVDB leaf nodes are 8^3 voxels (Tree_*_5_4_3)
 METADATA_KEYS = ["frame", "time", "fps", "sceneName", "voxelSize", "supportRadius",
                  "particleMass", "restDensity", "particleSpacing", "particleCount", "isoValue",
-                 "lengthUnit", "timeUnit", "creator"]
+                 "surfaceKernel", "lengthUnit", "timeUnit", "creator"]
 
 
 def fail(message):
@@ -75,6 +75,24 @@ def setup(args):
              "-o", os.path.join(args.work, "meshes"), "--format", fmt])
     for path in framePaths(args.work):
         check(os.path.isfile(path), f"{path}: sph_sim did not write it")
+    # Anisotropic kernels: in sph_sim's frames, and by sph_surface from an isotropic frame's
+    # points; the two meshes must agree.
+    run([args.sim, os.path.join(args.scenes, "cube_to_sphere.json"), "-o", blob + "_aniso", "-q",
+         "--frames", "1", "--set", "particles.spacing=0.01",
+         "--set", "output.surfaceKernel=anisotropic"])
+    run([args.surface, os.path.join(blob + "_aniso", "cube_to_sphere_0001.vdb"),
+         "-o", os.path.join(args.work, "meshes_aniso_sim")])
+    run([args.surface, os.path.join(blob, "cube_to_sphere_0001.vdb"),
+         "-o", os.path.join(args.work, "meshes_aniso_surface"), "--kernel", "anisotropic"])
+    iso, fromSim, fromSurface = (
+        meshFileFacts(os.path.join(args.work, folder, "cube_to_sphere_0001.ply"))
+        for folder in ("meshes", "meshes_aniso_sim", "meshes_aniso_surface"))
+    for a in range(3):
+        for end in ("min", "max"):
+            check(abs(fromSim[end][a] - fromSurface[end][a]) < 1e-4,
+                  f"anisotropic meshes of sph_sim and sph_surface differ: {fromSim} {fromSurface}")
+    check(fromSim["vertices"] != iso["vertices"],
+          "the anisotropic mesh has as many vertices as the isotropic one")
     # Obstacles: a still sphere (one mesh) and a moving paddle (one mesh a frame).
     run([args.sim, os.path.join(args.scenes, "forces.json"), "-o", os.path.join(args.work, "still"),
          "-q", "--frames", "1", "--set", "particles.spacing=0.04", "--no-points"])
@@ -123,6 +141,7 @@ def checkMetadata(where, meta, frame):
           f"{where}: particleSpacing {meta['particleSpacing']}")
     check(meta["restDensity"] == 1000.0, f"{where}: restDensity {meta['restDensity']}")
     check(meta["isoValue"] == 0.5, f"{where}: isoValue {meta['isoValue']}")
+    check(meta["surfaceKernel"] == "isotropic", f"{where}: surfaceKernel {meta['surfaceKernel']}")
     check(meta["lengthUnit"] == "m" and meta["timeUnit"] == "s",
           f"{where}: units {meta['lengthUnit']!r} {meta['timeUnit']!r}")
     check(meta["creator"].startswith("sphvdb "), f"{where}: creator {meta['creator']!r}")
@@ -135,6 +154,9 @@ def pyopenvdbCheck(args):
     fileMeta = vdb.readMetadata(path)
     checkMetadata(f"{path}: file", fileMeta, 1)
     voxel = fileMeta["voxelSize"]
+    aniso = os.path.join(args.work, "blob_aniso", "cube_to_sphere_0001.vdb")
+    check(vdb.readMetadata(aniso)["surfaceKernel"] == "anisotropic",
+          f"{aniso}: surfaceKernel is not anisotropic")
 
     density = vdb.read(path, "density")
     check(isinstance(density, vdb.FloatGrid), f"{path}: density is {type(density).__name__}")

@@ -6,3 +6,4 @@
 #include "TestSurface.cc"
 #include "TestPoints.cc"
 #include "TestCollision.cc"
+#include "TestAnisotropy.cc"

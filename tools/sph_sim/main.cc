@@ -242,6 +242,12 @@ int main(int argc, char** argv) {
         raster.restDensity = scene.fluid.restDensity;
         raster.particleSpacing = scene.particleSpacing;
         raster.pruneBelow = prune;
+        raster.kernel = scene.output.surfaceKernel == sph::SurfaceKernel::Anisotropic
+                            ? sph::volume::SurfaceKernel::Anisotropic
+                            : sph::volume::SurfaceKernel::Isotropic;
+        raster.anisotropy.radiusFactor = scene.output.anisotropyRadius;
+        raster.anisotropy.smoothing = scene.output.anisotropySmoothing;
+        raster.anisotropy.maxStretch = scene.output.anisotropyMaxStretch;
 
         if (!quiet) {
             std::string models;

@@ -6,6 +6,9 @@
 #include <surfacing/VdbIO.h>
 
 #include <sph/Version.h>
+#include <volume/Errors.h>
+#include <volume/Points.h>
+#include <volume/Rasterize.h>
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -44,7 +47,51 @@ struct Options {
     float smoothMu = -0.53f;
     std::string frameRange;
     bool compare = false;
+    std::string kernel = "frame";
 };
+
+/// The frame's points file: DIR/points/<name> for the frame DIR/<name> (sph_sim's layout).
+std::string pointsPathOf(const std::string& frame) {
+    const std::filesystem::path f(frame);
+    return (f.parent_path() / "points" / f.filename()).string();
+}
+
+/// --kernel anisotropic: the frame's density again, from its points file, with the
+/// anisotropic kernel and the frame's own voxel size, support, mass and rest density.
+openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame) {
+    const openvdb::FloatGrid::Ptr density = surf::readFloatGrid(frame, "density");
+    sph::volume::RasterSettings s;
+    try {
+        s.voxelSize = density->metaValue<float>("voxelSize");
+        s.supportRadius = density->metaValue<float>("supportRadius");
+        s.particleMass = density->metaValue<float>("particleMass");
+        s.restDensity = density->metaValue<float>("restDensity");
+        s.particleSpacing = density->metaValue<float>("particleSpacing");
+    } catch (const openvdb::Exception& e) {
+        throw surf::FrameReadError(frame, std::string("--kernel anisotropic needs the metadata "
+                                                      "of a frame of sph_sim: ") + e.what());
+    }
+    s.pruneBelow = 1e-3f; // sph_sim's default --prune
+    s.kernel = sph::volume::SurfaceKernel::Anisotropic;
+    const std::string points = pointsPathOf(frame);
+    if (!std::filesystem::exists(points))
+        throw surf::FrameReadError(frame, "--kernel anisotropic needs the frame's particles, "
+                                          "and " + points + " does not exist (was the run made "
+                                          "with --no-points?)");
+    try {
+        const sph::volume::PointsFile particles = sph::volume::readPointsFile(points);
+        openvdb::FloatGrid::Ptr grid = sph::volume::rasterizeDensity(particles.view(), s);
+        for (auto it = density->beginMeta(); it != density->endMeta(); ++it)
+            if (!(*grid)[it->first])
+                grid->insertMeta(it->first, *it->second);
+        grid->insertMeta("surfaceKernel", openvdb::StringMetadata("anisotropic"));
+        return grid;
+    } catch (const sph::volume::IoError& e) {
+        throw surf::FrameReadError("", e.what());
+    } catch (const sph::volume::RasterError& e) {
+        throw surf::FrameReadError(points, e.what());
+    }
+}
 
 /// One frame's outcome.
 struct FrameOutcome {
@@ -103,7 +150,7 @@ FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
         if (!compare) {
             out.mesh = surf::surfaceFrame(frame, meshPath, settings);
         } else {
-            const auto grid = surf::readFloatGrid(frame, settings.gridName);
+            const auto grid = surf::frameGrid(frame, settings);
             const float iso = settings.isoValue.value_or(surf::defaultIsoValue(*grid));
             surf::TriangleMesh mc, vdb;
             try {
@@ -155,6 +202,8 @@ int run(const Options& opt) {
     settings.smoothing.iterations = opt.smooth;
     settings.smoothing.lambda = opt.smoothLambda;
     settings.smoothing.mu = opt.smoothMu;
+    if (opt.kernel == "anisotropic")
+        settings.gridSource = anisotropicGrid;
     if (opt.smooth > 0) {
         try { // once here, not per frame
             surf::checkSmoothing(settings.smoothing);
@@ -298,6 +347,12 @@ int main(int argc, char** argv) {
     app.add_option("--smooth-lambda", opt.smoothLambda, "the shrinking step, in (0, 1)")
         ->capture_default_str();
     app.add_option("--smooth-mu", opt.smoothMu, "the inflating step, below -lambda")
+        ->capture_default_str();
+    app.add_option("--kernel", opt.kernel,
+                   "frame: mesh the frame's grid as it is; anisotropic: rasterise the frame's "
+                   "density again from its particles (DIR/points/, as sph_sim writes them) with "
+                   "anisotropic kernels (Yu and Turk 2013, docs/surfacing.md)")
+        ->check(CLI::IsMember({"frame", "anisotropic"}))
         ->capture_default_str();
     app.add_flag("--compare", opt.compare,
                  "run both meshers on every frame; print a table and write DIR/compare.json "
