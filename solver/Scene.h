@@ -215,10 +215,11 @@ enum class SurfaceKernel { Isotropic, Anisotropic };
 struct OutputSettings {
     float voxelSize = 0.0f;           ///< m; 0 = half the particle spacing
     SurfaceKernel surfaceKernel = SurfaceKernel::Isotropic;
-    /// The anisotropic kernel's neighbourhood radius in supports, centre smoothing and
-    /// largest axis ratio (sph::volume::AnisotropySettings; Yu and Turk's values).
+    /// The anisotropic kernel's neighbourhood radius in supports, centre smoothing, the
+    /// inflating step after it and the largest axis ratio (sph::volume::AnisotropySettings; Yu and Turk's values).
     float anisotropyRadius = 2.0f;
     float anisotropySmoothing = 0.9f;
+    float anisotropyInflation = -0.95f;
     float anisotropyMaxStretch = 4.0f;
 };
 

@@ -767,6 +767,12 @@ std::vector<Param> buildTable() {
                       "shrinks (docs/surfacing.md).",
                       [](S& s, int) -> float& { return s.output.anisotropySmoothing; })
             .only({"anisotropic"}));
+    add(number<float>("output.anisotropyInflation", "", closed(-1, 0),
+                      "The inflating step after the smoothing (mu of Taubin 1995): each centre "
+                      "moves back by -mu times the offset of its neighbours' mean; 0 is Yu and "
+                      "Turk's smoothing alone (docs/surfacing.md).",
+                      [](S& s, int) -> float& { return s.output.anisotropyInflation; })
+            .only({"anisotropic"}));
     add(number<float>("output.anisotropyMaxStretch", "", atLeast(1),
                       "Largest ratio of an anisotropic kernel's longest to its shortest axis.",
                       [](S& s, int) -> float& { return s.output.anisotropyMaxStretch; })

@@ -7,7 +7,9 @@
 /// weights w_ij = 1 - (|x_i - x_j| / r)^3:
 ///   x_w = sum_j w_ij x_j / sum_j w_ij,
 ///   C   = sum_j w_ij (x_j - x_w)(x_j - x_w)^T / sum_j w_ij,
-/// the kernel centre is (1 - smoothing) x_i + smoothing x_w, and with the eigenvalues
+/// the kernel centre is first c_i = (1 - smoothing) x_i + smoothing x_w, then, when inflation
+/// mu < 0, c_i + mu (sum_j w_ij c_j / sum_j w_ij - c_i) (Taubin's inflating step, over the
+/// first centres with the same weights); and with the eigenvalues
 /// s1 >= s2 >= s3 of C and their unit eigenvectors e_k, the kernel's semi-axes are a_k h
 /// along e_k with a_k = max(s_k, s1 / maxStretch) / s1: the longest axis is h, so a particle
 /// inside the fluid (an isotropic neighbourhood) keeps the sphere of the isotropic kernel,

@@ -24,5 +24,7 @@ target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sph_volume
     PUBLIC OpenVDB::openvdb TBB::tbb sph::geometry
     PRIVATE Eigen3::Eigen sph::version sph::warnings)
+# errno is never read; without it GCC can vectorise sqrt (Anisotropy.cc). Results are unchanged.
+target_compile_options(sph_volume PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 set_source_files_properties(Anisotropy.cc Collision.cc FrameWriter.cc Points.cc Rasterize.cc Surface.cc
     VdbFile.cc PROPERTIES HEADER_FILE_ONLY ON)

@@ -6,7 +6,7 @@
 ///          vertices' distances from the centroid about their mean, in voxels; volume
 ///   sheet  a sheet two particles thick (a lattice): components and Euler characteristic
 ///          of the mesh (2 for one closed surface without holes), thickness
-///   measure_anisotropy [SPACING=0.01 [RADIUS_FACTOR SMOOTHING MAX_STRETCH]]
+///   measure_anisotropy [SPACING=0.01 [RADIUS_FACTOR SMOOTHING MAX_STRETCH [INFLATION]]]
 /// (the AnisotropySettings; their defaults otherwise).
 /// Both kernels mesh with our marching cubes at iso 0.5, voxel = spacing / 2.
 #include "solver/Simulation.h"
@@ -219,9 +219,11 @@ int main(int argc, char** argv) {
             gAnisotropy.smoothing = float(std::atof(argv[3]));
             gAnisotropy.maxStretch = float(std::atof(argv[4]));
         }
-        std::printf("anisotropy: radius factor %g, smoothing %g, max stretch %g, "
+        if (argc > 5)
+            gAnisotropy.inflation = float(std::atof(argv[5]));
+        std::printf("anisotropy: radius factor %g, smoothing %g, max stretch %g, inflation %g, "
                     "min neighbours %d\n", gAnisotropy.radiusFactor, gAnisotropy.smoothing,
-                    gAnisotropy.maxStretch, gAnisotropy.minNeighbours);
+                    gAnisotropy.maxStretch, gAnisotropy.inflation, gAnisotropy.minNeighbours);
         sheet(d);
         sphere(d);
         pool(d);

@@ -150,3 +150,54 @@ TEST(CorruptFrames, SphSurfaceMeshesTheGoodFramesAndNamesEveryBadOne) {
     for (const char* name : {"f_0001.ply", "f_0003.ply", "f_0006.ply"})
         EXPECT_GT(faces(out / name), 100u) << name;
 }
+
+TEST(CorruptFrames, SphSurfaceAnisotropicNeedsTheFramesPointsAndNamesThem) {
+    const fs::path dir = scratchDir("anisotropic_cli");
+    const fs::path frames = dir / "frames", out = dir / "meshes";
+    fs::create_directories(frames / "points");
+    // A frame with its points file, as sph_sim writes them.
+    std::vector<float> pos;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int k = 0; k < 8; ++k)
+                pos.insert(pos.end(), {0.02f * i, 0.02f * j, 0.02f * k});
+    sph::volume::ParticleView view;
+    view.count = pos.size() / 3;
+    view.positions = pos.data();
+    sph::volume::RasterSettings settings;
+    settings.voxelSize = 0.01f;
+    settings.supportRadius = 0.04f;
+    settings.particleMass = 0.008f;
+    settings.particleSpacing = 0.02f;
+    sph::volume::WriteOptions options;
+    options.pointsPath = (frames / "points" / "f_0001.vdb").string();
+    sph::volume::writeFrame((frames / "f_0001.vdb").string(), view, settings, {}, options);
+
+    const std::string args = "'" + (frames / "f_0001.vdb").string() + "' -o '" + out.string() + "'";
+    const auto iso = runSurface(args);
+    ASSERT_EQ(0, iso.exitCode) << iso.out;
+    const std::size_t isoFaces = faces(out / "f_0001.ply");
+    fs::remove(out / "f_0001.ply");
+    const auto aniso = runSurface(args + " --kernel anisotropic");
+    ASSERT_EQ(0, aniso.exitCode) << aniso.out;
+    // The flat faces of the block become flatter: another mesh, of about the same size.
+    const std::size_t anisoFaces = faces(out / "f_0001.ply");
+    EXPECT_NE(isoFaces, anisoFaces);
+    EXPECT_GT(anisoFaces, isoFaces / 2);
+    fs::remove(out / "f_0001.ply");
+
+    // A truncated points file: named, no mesh.
+    const std::string points = options.pointsPath;
+    const std::string bytes = sph::test::readBytes(points);
+    sph::test::writeBytes(points, bytes.substr(0, bytes.size() / 2));
+    const auto broken = runSurface(args + " --kernel anisotropic");
+    EXPECT_EQ(2, broken.exitCode) << broken.out;
+    EXPECT_NE(std::string::npos, broken.out.find(points + ": ")) << broken.out;
+    EXPECT_FALSE(fs::exists(out / "f_0001.ply"));
+    // No points file at all (a run with --no-points).
+    fs::remove(points);
+    const auto missing = runSurface(args + " --kernel anisotropic");
+    EXPECT_EQ(2, missing.exitCode) << missing.out;
+    EXPECT_NE(std::string::npos, missing.out.find(points + " does not exist")) << missing.out;
+    EXPECT_FALSE(fs::exists(out / "f_0001.ply"));
+}

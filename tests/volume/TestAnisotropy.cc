@@ -58,6 +58,7 @@ AnisotropySettings tight() {
     AnisotropySettings s;
     s.radiusFactor = 1.0f;
     s.minNeighbours = 8;
+    s.inflation = 0.0f; // Yu and Turk's single smoothing step
     return s;
 }
 
@@ -166,6 +167,27 @@ TEST(Anisotropy, AParticleWithFewNeighboursIsASmallSphere) {
     const double w = 1.0 - 0.25 * 0.25 * 0.25;
     EXPECT_NEAR(0.9 * 0.01 * w / (1 + w), e.centres[0], 1e-8);
     EXPECT_FLOAT_EQ(1.0f, e.centres[6]);
+}
+
+TEST(Anisotropy, TheInflatingStepMovesEachCentreBackFromItsNeighboursSmoothedCentres) {
+    const std::vector<float> p = {0, 0, 0, 0.01f, 0, 0};
+    AnisotropySettings s = tight();
+    s.inflation = -0.5f;
+    const Ellipsoids e = computeEllipsoids(viewOf(p), 0.04f, s);
+    const double w = 1.0 - 0.25 * 0.25 * 0.25;
+    const double c0 = 0.9 * 0.01 * w / (1 + w), c1 = 0.01 - c0;
+    EXPECT_NEAR(c0 - 0.5 * w * (c1 - c0) / (1 + w), e.centres[0], 1e-8);
+    EXPECT_NEAR(c1 - 0.5 * w * (c0 - c1) / (1 + w), e.centres[3], 1e-8);
+    // A face: the pair moves the surface particle inwards less than the smoothing alone.
+    const float d = 0.02f;
+    const std::vector<float> slab = block(5, 5, 3, d);
+    const std::size_t c = indexOf(2, 2, 2, 5, 3);
+    const Ellipsoids once = computeEllipsoids(viewOf(slab), 2 * d, tight());
+    AnisotropySettings pair = tight();
+    pair.inflation = -0.95f;
+    const Ellipsoids twice = computeEllipsoids(viewOf(slab), 2 * d, pair);
+    EXPECT_LT(once.centres[3 * c + 2], twice.centres[3 * c + 2]);
+    EXPECT_LT(twice.centres[3 * c + 2], 2 * d);
 }
 
 TEST(Anisotropy, OneParticleRasterisesToTheScaledKernelExactly) {
@@ -316,6 +338,9 @@ TEST(Anisotropy, BadSettingsAreNamed) {
     s = anisotropic(0.01f, 0.04f);
     s.anisotropy.maxStretch = 0.5f;
     EXPECT_EQ("anisotropy settings: maxStretch = 0.5 is not a finite number >= 1", message(s));
+    s = anisotropic(0.01f, 0.04f);
+    s.anisotropy.inflation = 0.5f;
+    EXPECT_EQ("anisotropy settings: inflation = 0.5 is not in [-1, 0]", message(s));
     s = anisotropic(0.01f, 0.04f);
     s.anisotropy.isolatedScale = 0.0f;
     EXPECT_EQ("anisotropy settings: isolatedScale = 0 is not in (0, 1]", message(s));

@@ -247,6 +247,7 @@ int main(int argc, char** argv) {
                             : sph::volume::SurfaceKernel::Isotropic;
         raster.anisotropy.radiusFactor = scene.output.anisotropyRadius;
         raster.anisotropy.smoothing = scene.output.anisotropySmoothing;
+        raster.anisotropy.inflation = scene.output.anisotropyInflation;
         raster.anisotropy.maxStretch = scene.output.anisotropyMaxStretch;
 
         if (!quiet) {
