@@ -23,7 +23,8 @@ add_library(sph::render ALIAS sph_renderer)
 target_include_directories(sph_renderer PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(sph_renderer
     PUBLIC PkgConfig::EPOXY Eigen3::Eigen
-    PRIVATE sph::geometry PNG::PNG TBB::tbb Threads::Threads sph::warnings)
+    PRIVATE sph::geometry PNG::PNG TBB::tbb Threads::Threads nlohmann_json::nlohmann_json
+            sph::warnings)
 
 # The interactive player: GLFW window, orbit camera, background mesh streaming; VDB frames are
 # meshed on load by sph::surfacing (the stage before this one).

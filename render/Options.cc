@@ -2,9 +2,12 @@
 
 #include "Errors.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 
 namespace sph {
 namespace render {
@@ -59,6 +62,52 @@ std::vector<float> parseNumbers(const std::string& text, const std::string& opti
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option) {
     const std::vector<float> v = parseNumbers(text, option, 3, 3);
     return Eigen::Vector3f(v[0], v[1], v[2]);
+}
+
+Bounds parseContainer(const std::string& text, const std::string& option) {
+    Bounds box;
+    const bool numbers = text.find(',') != std::string::npos;
+    if (numbers) {
+        const std::vector<float> v = parseNumbers(text, option, 6, 6);
+        box.min = Eigen::Vector3f(v[0], v[1], v[2]);
+        box.max = Eigen::Vector3f(v[3], v[4], v[5]);
+    } else {
+        std::ifstream file(text);
+        if (!file)
+            throw RenderError(option + ": " + text + ": cannot open the scene file");
+        nlohmann::json scene;
+        try {
+            file >> scene;
+        } catch (const nlohmann::json::exception& e) {
+            throw RenderError(option + ": " + text + ": not JSON: " + e.what());
+        }
+        auto corner = [&](const char* key) {
+            const std::string where = text + ": /container/" + key;
+            const nlohmann::json* c = scene.is_object() && scene.contains("container") &&
+                                              scene["container"].is_object() &&
+                                              scene["container"].contains(key)
+                                          ? &scene["container"][key]
+                                          : nullptr;
+            if (!c)
+                throw RenderError(option + ": " + where + ": missing");
+            if (!c->is_array() || c->size() != 3)
+                throw RenderError(option + ": " + where + ": not three numbers");
+            Eigen::Vector3f p;
+            for (int a = 0; a < 3; ++a) {
+                if (!(*c)[size_t(a)].is_number() ||
+                    !std::isfinite((*c)[size_t(a)].get<double>()))
+                    throw RenderError(option + ": " + where + ": not three finite numbers");
+                p[a] = (*c)[size_t(a)].get<float>();
+            }
+            return p;
+        };
+        box.min = corner("min");
+        box.max = corner("max");
+    }
+    if (!(box.min.array() < box.max.array()).all())
+        throw RenderError(option + ": '" + text + "': the container's min is not below its max "
+                                                  "on every axis");
+    return box;
 }
 
 } // namespace render

@@ -1,6 +1,8 @@
 #pragma once
 /// @file Options.h  Parsing of the option values sph_render and sph_view share.
 
+#include "Mesh.h"
+
 #include <Eigen/Core>
 
 #include <string>
@@ -20,6 +22,12 @@ std::vector<float> parseNumbers(const std::string& text, const std::string& opti
 
 /// Three numbers as a vector. @throw RenderError naming @a option.
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option);
+
+/// The container box: six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ, or the path of a scene file
+/// (JSON), whose `container.min` and `container.max` are read.
+/// @throw RenderError naming @a option, and the file and the JSON pointer of what is wrong
+///        (missing, not three finite numbers, min not below max, not JSON).
+Bounds parseContainer(const std::string& text, const std::string& option);
 
 } // namespace render
 } // namespace sph

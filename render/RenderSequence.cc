@@ -133,6 +133,8 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
                                                      " meshes could be loaded");
     }
 
+    result.bounds.add(options.container);
+
     std::error_code ec;
     fs::create_directories(options.outputFolder, ec);
     if (ec || !fs::is_directory(options.outputFolder)) {
@@ -145,6 +147,7 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     Framebuffer target(options.width, options.height, options.samples);
     Renderer renderer;
     renderer.setFloor(result.bounds);
+    renderer.setContainer(options.container);
     if (stillObstacles)
         renderer.setObstacles(*stillObstacles);
     result.camera =

@@ -36,6 +36,9 @@ struct SequenceRenderOptions {
     /// --obstacles: one mesh for every frame, a folder or a list of numbered obstacle meshes
     /// (ObstacleFiles::resolve()); empty: no obstacles.
     std::vector<std::string> obstacles;
+    /// The container (the scene's box) to outline, framed with the meshes and with the floor
+    /// at its bottom; empty: none.
+    Bounds container;
     int width = 1280;
     int height = 720;
     int samples = 4; ///< multisampling
@@ -59,7 +62,8 @@ struct SequenceRenderResult {
 /// Renders every mesh of options.inputFolder with one fixed camera into options.outputFolder
 /// (PNGs written atomically), and pipes the frames to ffmpeg when a video is asked for.
 /// Meshes that cannot be loaded are reported through @a log and skipped. With obstacles, each
-/// frame's obstacle mesh is drawn with it, and the camera and floor are framed on both.
+/// frame's obstacle mesh is drawn with it, and the camera and floor are framed on both (and on
+/// the container, when one is given).
 /// @throw SequenceError for a bad input folder or obstacles path, or when no mesh loads;
 ///        MeshError naming an obstacle mesh that is missing or cannot be loaded (before
 ///        anything is written); ImageError, GlError, VideoError for failures writing the

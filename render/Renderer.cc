@@ -74,7 +74,7 @@ Eigen::Vector3f defaultLightDirection(const Camera& camera) {
 Renderer::Renderer()
     : mProgram(std::make_unique<ShaderProgram>(kSurfaceVertexShader, kSurfaceFragmentShader)),
       mMesh(std::make_unique<Buffers>()), mObstacles(std::make_unique<Buffers>()),
-      mFloor(std::make_unique<Buffers>()) {
+      mFloor(std::make_unique<Buffers>()), mContainer(std::make_unique<Buffers>()) {
     checkGl("creating the renderer");
 }
 
@@ -113,6 +113,51 @@ void Renderer::setFloor(const Bounds& sceneBounds) {
     mFloorCell = decade * (ratio < 1.5f ? 1.0f : ratio < 3.5f ? 2.0f : ratio < 7.5f ? 5.0f : 10.0f);
     mHasFloor = true;
     checkGl("uploading the floor");
+}
+
+void Renderer::setContainer(const Bounds& box) {
+    std::vector<float> positions, normals;
+    std::vector<uint32_t> indices;
+    if (!box.empty()) {
+        const float t = 0.002f * (box.max - box.min).norm(); // half the beam's thickness
+        // One beam: a box from lo to hi, 6 faces of 4 vertices with their own normals.
+        auto beam = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+            for (int axis = 0; axis < 3; ++axis)
+                for (int side = 0; side < 2; ++side) {
+                    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+                    const uint32_t base = uint32_t(positions.size() / 3);
+                    for (int corner = 0; corner < 4; ++corner) {
+                        Eigen::Vector3f p;
+                        p[axis] = side ? hi[axis] : lo[axis];
+                        p[u] = (corner == 1 || corner == 2) ? hi[u] : lo[u];
+                        p[v] = (corner >= 2) ? hi[v] : lo[v];
+                        positions.insert(positions.end(), {p.x(), p.y(), p.z()});
+                        Eigen::Vector3f n = Eigen::Vector3f::Zero();
+                        n[axis] = side ? 1.0f : -1.0f;
+                        normals.insert(normals.end(), {n.x(), n.y(), n.z()});
+                    }
+                    indices.insert(indices.end(),
+                                   {base, base + 1, base + 2, base, base + 2, base + 3});
+                }
+        };
+        const Eigen::Vector3f c[2] = {box.min, box.max};
+        for (int axis = 0; axis < 3; ++axis) {
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            for (int a = 0; a < 2; ++a)
+                for (int b = 0; b < 2; ++b) {
+                    Eigen::Vector3f lo, hi;
+                    lo[axis] = box.min[axis] - t;
+                    hi[axis] = box.max[axis] + t;
+                    lo[u] = c[a][u] - t;
+                    hi[u] = c[a][u] + t;
+                    lo[v] = c[b][v] - t;
+                    hi[v] = c[b][v] + t;
+                    beam(lo, hi);
+                }
+        }
+    }
+    mContainer->upload(positions, normals, indices);
+    checkGl("uploading the container");
 }
 
 void Renderer::drawBuffers(const Buffers& buffers) const {
@@ -158,7 +203,11 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
     glUniform1i(mProgram->uniform("uChecker"), 0);
     if (settings.wireframe)
         glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-    // Obstacles first, opaque, so that see-through water blends over them.
+    // The container's outline and the obstacles first, opaque, so that see-through water
+    // blends over them.
+    glUniform3fv(mProgram->uniform("uColor"), 1, settings.containerColor.data());
+    glUniform1f(mProgram->uniform("uAlpha"), 1.0f);
+    drawBuffers(*mContainer);
     glUniform3fv(mProgram->uniform("uColor"), 1, settings.obstacleColor.data());
     glUniform1f(mProgram->uniform("uAlpha"), 1.0f);
     drawBuffers(*mObstacles);

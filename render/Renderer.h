@@ -20,6 +20,9 @@ struct RenderSettings {
     float alpha = 1.0f;                                           ///< 1 opaque, < 1 blended
     /// Colour of the obstacles (Renderer::setObstacles()), always opaque: a neutral grey.
     Eigen::Vector3f obstacleColor = Eigen::Vector3f::Constant(0.5f);
+    /// Colour of the container's outline (Renderer::setContainer()): light, on the dark
+    /// background.
+    Eigen::Vector3f containerColor = Eigen::Vector3f::Constant(0.85f);
     Eigen::Vector3f lightColor = Eigen::Vector3f::Ones();
     /// Direction towards the light in world space; unset: above and to the left of the camera.
     std::optional<Eigen::Vector3f> lightDirection;
@@ -50,6 +53,9 @@ public:
     void setObstacles(const Mesh& obstacles);
     /// Places the floor just under @a sceneBounds, reaching well beyond them in x and z.
     void setFloor(const Bounds& sceneBounds);
+    /// The container to outline: its 12 edges as square beams 0.4% of its diagonal thick
+    /// (an empty box, the default, draws none).
+    void setContainer(const Bounds& box);
     /// Clears the bound framebuffer and draws floor, obstacles and mesh into a width x height
     /// viewport.
     /// @throw GlError if OpenGL reports an error.
@@ -63,6 +69,7 @@ private:
     std::unique_ptr<Buffers> mMesh;
     std::unique_ptr<Buffers> mObstacles;
     std::unique_ptr<Buffers> mFloor;
+    std::unique_ptr<Buffers> mContainer;
     float mFloorCell = 0.1f;
     bool mHasFloor = false;
 };

@@ -24,6 +24,7 @@ if [[ -f "$out/frames/${stem}_obstacles_0001.ply" ]]; then
 elif [[ -f "$out/frames/${stem}_obstacles.ply" ]]; then
     obstacles=(--obstacles "$out/frames/${stem}_obstacles.ply")
 fi
+# The scene's container is drawn as an outline, and the camera framed on it.
 "$bin/sph_render/sph_render" "$out/meshes" -o "$out/renders" --video "$out/$stem.mp4" \
-    ${obstacles[@]+"${obstacles[@]}"}
+    --container "$scene" ${obstacles[@]+"${obstacles[@]}"}
 echo "quickstart: pictures in $out/renders, video $out/$stem.mp4"

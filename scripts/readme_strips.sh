@@ -96,7 +96,7 @@ for spec in "${specs[@]}"; do
     fi
     # All four meshes in one folder: sph_render frames one camera on all of them (and on their
     # obstacles).
-    "$render" "$dir/meshes" -o "$dir/renders" --size "$size" $look -q \
+    "$render" "$dir/meshes" -o "$dir/renders" --size "$size" $look -q --container "$scene" \
         ${obstacles[@]+"${obstacles[@]}"} >"$dir/render.log" 2>&1 \
         || die "$stem: sph_render failed: $(tail -n 3 "$dir/render.log")"
     labelled=()

@@ -219,7 +219,7 @@ struct OutputSettings {
     /// inflating step after it and the largest axis ratio (sph::volume::AnisotropySettings; Yu and Turk's values).
     float anisotropyRadius = 2.0f;
     float anisotropySmoothing = 0.9f;
-    float anisotropyInflation = -0.95f;
+    float anisotropyInflation = 0.0f;
     float anisotropyMaxStretch = 4.0f;
 };
 

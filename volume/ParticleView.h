@@ -38,10 +38,10 @@ struct AnisotropySettings {
     float smoothing = 0.9f;
     /// The inflating step that follows [Taubin 1995's mu], <= 0: each centre moves
     /// -inflation of the way back from the weighted mean of its neighbours' smoothed centres
-    /// (same weights). 0 is Yu and Turk's single step, which shrinks the fluid most; with
-    /// mu < -lambda the pair damps particle-scale noise and shrinks it less
-    /// (docs/surfacing.md).
-    float inflation = -0.95f;
+    /// (same weights). 0, the default, is Yu and Turk's single step, which shrinks the fluid
+    /// most; with mu < -lambda the pair damps particle-scale noise and shrinks it less, but
+    /// shows ridges along walls at coarse resolutions (docs/surfacing.md).
+    float inflation = 0.0f;
     /// The largest ratio of the kernel's longest to its shortest axis [k_r], >= 1.
     float maxStretch = 4.0f;
     /// Fewer neighbours than this (not counting the particle) and the kernel is a sphere of

@@ -2,6 +2,7 @@
 
 #include <render/Errors.h>
 #include <render/Image.h>
+#include <render/Options.h>
 #include <render/RenderSequence.h>
 
 #include <gtest/gtest.h>
@@ -324,4 +325,83 @@ TEST(RenderSequence, AMissingOrBrokenObstacleMeshIsAnErrorBeforeAnythingIsWritte
     fs::remove_all(input);
     fs::remove_all(obstacles);
     fs::remove_all(fs::path(output).parent_path());
+}
+
+namespace {
+
+const Eigen::Vector3f kContainerColour(0.15f, 0.6f, 0.3f); // G = 4 R = 2 B when lit
+
+/// How many pixels of the container's hue lie within @a radius pixels of @a at.
+size_t containerPixelsNear(const Image& image, const Eigen::Vector2f& at, float radius) {
+    size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const uint8_t* p = image.at(x, y);
+            if ((Eigen::Vector2f(x + 0.5f, y + 0.5f) - at).norm() <= radius && p[1] >= 12 &&
+                std::abs(4.0 * p[0] - p[1]) <= 6.0 && std::abs(2.0 * p[2] - p[1]) <= 4.0)
+                ++n;
+        }
+    return n;
+}
+
+} // namespace
+
+TEST(RenderSequence, TheContainerIsOutlinedAndFramed) {
+    const std::string input = makeSequence();
+    const std::string output = test::makeTempFolder("container");
+    SequenceRenderOptions options = obstacleOptions(input, output, {});
+    options.look.containerColor = kContainerColour;
+    options.container.add(Eigen::Vector3f(-1.0f, -0.5f, -1.0f));
+    options.container.add(Eigen::Vector3f(1.5f, 1.5f, 1.0f));
+    const SequenceRenderResult result = renderSequence(options);
+    ASSERT_EQ(3, result.rendered);
+    // The camera and floor are framed on the container, which holds every sphere.
+    EXPECT_TRUE(result.bounds.min.isApprox(options.container.min, 1e-6f));
+    EXPECT_TRUE(result.bounds.max.isApprox(options.container.max, 1e-6f));
+    const Image picture = readPng(output + "/dam_0005.png");
+    // Midpoints of edges in front of everything: the top front edge, the top left edge and
+    // the front right post.
+    for (const Eigen::Vector3f& edge :
+         {Eigen::Vector3f(0.25f, 1.5f, 1.0f), Eigen::Vector3f(-1.0f, 1.5f, 0.0f),
+          Eigen::Vector3f(1.5f, 0.5f, 1.0f)}) {
+        const Eigen::Vector2f at = result.camera.project(edge, 320, 240);
+        EXPECT_GT(containerPixelsNear(picture, at, 2.5f), 0u) << edge.transpose() << " at "
+                                                              << at.transpose();
+    }
+    // Nothing of that hue away from the edges: the middle of the front face is see-through.
+    const Eigen::Vector2f face = result.camera.project(Eigen::Vector3f(0.25f, 0.5f, 1.0f), 320, 240);
+    EXPECT_EQ(0u, containerPixelsNear(picture, face, 4.0f));
+    fs::remove_all(input);
+    fs::remove_all(output);
+}
+
+TEST(RenderSequence, TheContainerComesFromNumbersOrTheSceneFile) {
+    const Bounds numbers = parseContainer("0,0,0,1,2,3", "--container");
+    EXPECT_TRUE(numbers.max.isApprox(Eigen::Vector3f(1, 2, 3)));
+    const std::string folder = test::makeTempFolder("containerscene");
+    const std::string scene = folder + "/scene.json";
+    std::ofstream(scene) << R"({"container": {"min": [0, -1, 0], "max": [0.5, 1, 0.25]}})";
+    const Bounds fromFile = parseContainer(scene, "--container");
+    EXPECT_TRUE(fromFile.min.isApprox(Eigen::Vector3f(0, -1, 0)));
+    EXPECT_TRUE(fromFile.max.isApprox(Eigen::Vector3f(0.5f, 1, 0.25f)));
+    auto message = [](const std::string& text) -> std::string {
+        try {
+            parseContainer(text, "--container");
+        } catch (const RenderError& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    std::ofstream(scene) << R"({"container": {"min": [0, 0, 0], "max": [1, "a", 1]}})";
+    EXPECT_EQ("--container: " + scene + ": /container/max: not three finite numbers",
+              message(scene));
+    std::ofstream(scene) << R"({"container": {"max": [1, 1, 1]}})";
+    EXPECT_EQ("--container: " + scene + ": /container/min: missing", message(scene));
+    std::ofstream(scene) << "{";
+    EXPECT_EQ(0u, message(scene).rfind("--container: " + scene + ": not JSON: ", 0)) << message(scene);
+    EXPECT_EQ("--container: " + folder + "/none.json: cannot open the scene file",
+              message(folder + "/none.json"));
+    EXPECT_EQ("--container: '0,0,0,1,0,1': the container's min is not below its max on every axis",
+              message("0,0,0,1,0,1"));
+    fs::remove_all(folder);
 }

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
                  "sph_render"};
     app.set_version_flag("--version", std::string("sph_render ") + sph::kVersion);
     std::string input, output, size = "1280x720", camera, eye, target, video, color, background,
-                               obstacleColor;
+                               obstacleColor, container;
     std::vector<std::string> obstacles;
     double fps = 30.0;
     float alpha = 1.0f, fov = 40.0f;
@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
                    "for every frame (DIR/dam_obstacles.ply), or a folder or a list of numbered "
                    "ones (DIR/dam_obstacles_0007.ply goes with dam_0007.ply); every frame must "
                    "have its own");
+    app.add_option("--container", container,
+                   "The container to draw as an outline, framed with the meshes, the floor at "
+                   "its bottom: the scene file (its container.min and max) or "
+                   "MINX,MINY,MINZ,MAXX,MAXY,MAXZ");
     app.add_option("--obstacle-color", obstacleColor,
                    "R,G,B obstacle colour in [0,1] (default 0.5,0.5,0.5), opaque");
     app.add_option("--alpha", alpha, "Opacity of the surface, 1 opaque")
@@ -74,6 +78,8 @@ int main(int argc, char** argv) {
         SequenceRenderOptions options;
         options.inputFolder = input;
         options.obstacles = obstacles;
+        if (!container.empty())
+            options.container = parseContainer(container, "--container");
         options.outputFolder = output;
         std::tie(options.width, options.height) = parseSize(size, "--size");
         if (!camera.empty()) {
