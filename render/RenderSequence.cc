@@ -8,6 +8,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <future>
@@ -147,11 +149,20 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     Framebuffer target(options.width, options.height, options.samples);
     Renderer renderer;
     renderer.setFloor(result.bounds);
-    renderer.setContainer(options.container);
     if (stillObstacles)
         renderer.setObstacles(*stillObstacles);
     result.camera =
         sequenceCamera(result.bounds, float(options.width) / float(options.height), options.camera);
+    // Beams about a pixel wide at the target's distance, and never thinner than 0.2% of the
+    // container's diagonal.
+    if (!options.container.empty()) {
+        const float pixel = 2.0f * result.camera.distance *
+                            std::tan(0.5f * result.camera.fovY * 3.14159265f / 180.0f) /
+                            float(options.height);
+        renderer.setContainer(
+            options.container,
+            std::max(0.6f * pixel, 0.002f * (options.container.max - options.container.min).norm()));
+    }
     std::unique_ptr<VideoWriter> video;
     if (!options.videoPath.empty()) {
         video = std::make_unique<VideoWriter>(options.videoPath, options.width, options.height,

@@ -115,11 +115,11 @@ void Renderer::setFloor(const Bounds& sceneBounds) {
     checkGl("uploading the floor");
 }
 
-void Renderer::setContainer(const Bounds& box) {
+void Renderer::setContainer(const Bounds& box, float halfWidth) {
     std::vector<float> positions, normals;
     std::vector<uint32_t> indices;
     if (!box.empty()) {
-        const float t = 0.002f * (box.max - box.min).norm(); // half the beam's thickness
+        const float t = halfWidth;
         // One beam: a box from lo to hi, 6 faces of 4 vertices with their own normals.
         auto beam = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
             for (int axis = 0; axis < 3; ++axis)
@@ -201,6 +201,7 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
     }
 
     glUniform1i(mProgram->uniform("uChecker"), 0);
+    glUniform1i(mProgram->uniform("uWater"), 0);
     if (settings.wireframe)
         glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     // The container's outline and the obstacles first, opaque, so that see-through water
@@ -214,6 +215,7 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
 
     glUniform3fv(mProgram->uniform("uColor"), 1, settings.color.data());
     glUniform1f(mProgram->uniform("uAlpha"), settings.alpha);
+    glUniform1i(mProgram->uniform("uWater"), settings.water ? 1 : 0);
     if (settings.alpha < 1.0f) {
         // Without sorting: far faces first, then near ones, both blended over what is behind.
         glEnable(GL_BLEND);

@@ -30,6 +30,10 @@ struct RenderSettings {
     Eigen::Vector3f floorColor = Eigen::Vector3f(0.75f, 0.75f, 0.72f);
     Eigen::Vector3f background = Eigen::Vector3f(0.16f, 0.18f, 0.22f);
     bool wireframe = false; ///< mesh edges only
+    /// The fluid in the water look: Schlick's Fresnel reflection of a sky gradient over the
+    /// body colour, a sun glint, more opaque at grazing angles (the thesis's Phong when false;
+    /// the floor, obstacles and container stay Phong).
+    bool water = false;
 };
 
 /// The direction towards the light used when RenderSettings::lightDirection is unset:
@@ -53,9 +57,9 @@ public:
     void setObstacles(const Mesh& obstacles);
     /// Places the floor just under @a sceneBounds, reaching well beyond them in x and z.
     void setFloor(const Bounds& sceneBounds);
-    /// The container to outline: its 12 edges as square beams 0.4% of its diagonal thick
-    /// (an empty box, the default, draws none).
-    void setContainer(const Bounds& box);
+    /// The container to outline: its 12 edges as square beams @a halfWidth either side of
+    /// the edge (scene units; an empty box, the default, draws none).
+    void setContainer(const Bounds& box, float halfWidth);
     /// Clears the bound framebuffer and draws floor, obstacles and mesh into a width x height
     /// viewport.
     /// @throw GlError if OpenGL reports an error.

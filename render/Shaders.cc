@@ -32,7 +32,15 @@ uniform vec3 uColor;
 uniform float uAlpha;
 uniform int uChecker;         // 1 for the floor: two shades of uColor in squares of uCell
 uniform float uCell;
+uniform int uWater;           // 1: the water look (Fresnel reflection of a sky), else Phong
 out vec4 fragColor;
+// A clear sky: pale at the horizon, deeper blue overhead, a dim ground below.
+vec3 sky(vec3 d)
+{
+    if (d.y < 0.0)
+        return mix(vec3(0.42, 0.40, 0.37), vec3(0.25, 0.24, 0.22), min(-d.y * 4.0, 1.0));
+    return mix(vec3(0.80, 0.86, 0.92), vec3(0.22, 0.42, 0.78), sqrt(d.y));
+}
 void main()
 {
     vec3 color = uColor;
@@ -49,6 +57,19 @@ void main()
     float specular = 0.0;
     if (diffuse > 0.0) {
         specular = 0.5 * pow(max(dot(v, reflect(-l, n)), 0.0), 32.0);
+    }
+    if (uWater == 1) {
+        // Schlick's Fresnel term for water (F0 = 0.02): the sky reflected at grazing angles,
+        // the body colour (lit softly) where the surface faces the camera, a sharp sun glint;
+        // more opaque where more is reflected.
+        if (dot(n, v) < 0.0)
+            n = -n; // the far side of a see-through surface
+        float f = 0.02 + 0.98 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
+        vec3 body = color * (0.25 + 0.55 * diffuse) * uLightColor;
+        vec3 glint = vec3(1.5) * pow(max(dot(v, reflect(-l, n)), 0.0), 200.0);
+        vec3 c = mix(body, sky(reflect(-v, n)), f) + glint * uLightColor;
+        fragColor = vec4(min(c, vec3(1.0)), mix(uAlpha, 1.0, f));
+        return;
     }
     vec3 lit = (ambient + diffuse + specular) * uLightColor * color;
     fragColor = vec4(min(lit, vec3(1.0)), uAlpha);

@@ -349,7 +349,7 @@ def runOne(tools, work, sweep, value, threads):
 
     if sweep["kind"] == "dam":
         result["front"] = [damFront(mesh(i)) for i in DAM_FRONT_FRAMES]
-        renderFrame, camera = DAM_RENDER_FRAME, DAM_CAMERA
+        renderFrame, camera = DAM_RENDER_FRAME, DAM_CAMERA + ["--container", scene]
     else:
         series = [roundness(mesh(i))[0] for i in range(1, frames + 1)]
         result["roundSeries"] = series

@@ -392,3 +392,46 @@ TEST_F(OffscreenRender, ObstaclesAreOpaqueAndSeeThroughWaterBlendsOverThem) {
     EXPECT_EQ(0, alone.at(32, 32)[0]);
     EXPECT_NEAR(0.8 * 255.0, alone.at(32, 32)[2], 1.0);
 }
+
+TEST_F(OffscreenRender, WaterLookReflectsTheSkyAtGrazingAnglesByFresnel) {
+    // A grey sphere lit from above, seen from +z. At a point of the sphere with normal n (its
+    // position), seen along v: F = 0.02 + 0.98 (1 - n.v)^5 (Schlick, water), the colour is
+    // (1 - F) body + F sky(reflect(-v, n)), body = colour (0.25 + 0.55 n.l), the sky pale at
+    // the horizon (0.80, 0.86, 0.92) and (0.22, 0.42, 0.78) overhead, mixed by sqrt(y).
+    const Mesh sphere = test::makeSphere(Eigen::Vector3f::Zero(), 1.0f, 384, 192);
+    Camera camera;
+    camera.azimuth = 0.0f;
+    camera.elevation = 0.0f;
+    camera.distance = 5.0f;
+    RenderSettings look = plainLook();
+    const Eigen::Vector3f light(0, 1, 0);
+    look.lightDirection = light;
+    look.water = true;
+    const Image water = render(sphere, camera, look, 400, 400);
+    look.water = false;
+    const Image phong = render(sphere, camera, look, 400, 400);
+    auto expected = [&](const Eigen::Vector3f& n, int c) {
+        const Eigen::Vector3f v = (camera.eye() - n).normalized();
+        const double f = 0.02 + 0.98 * std::pow(1.0 - double(n.dot(v)), 5.0);
+        const Eigen::Vector3f r = -v + 2.0f * n.dot(v) * n;
+        const Eigen::Vector3f horizon(0.80f, 0.86f, 0.92f), zenith(0.22f, 0.42f, 0.78f);
+        const double sky = horizon[c] + (zenith[c] - horizon[c]) * std::sqrt(std::max(r.y(), 0.0f));
+        const double body = 0.5 * (0.25 + 0.55 * std::max(n.dot(light), 0.0f));
+        return ((1 - f) * body + f * sky) * 255.0;
+    };
+    auto at = [](float longitude, float latitude) {
+        return Eigen::Vector3f(-std::sin(longitude) * std::cos(latitude), std::sin(latitude),
+                               std::cos(longitude) * std::cos(latitude));
+    };
+    // Facing the camera (F about F0) and at 65 degrees around (F = 0.2), 15 degrees up.
+    const Eigen::Vector3f facing = at(0.05f, 0.26f), grazing = at(1.13f, 0.26f);
+    for (int c : {0, 2}) {
+        EXPECT_NEAR(expected(facing, c), meanAround(water, camera.project(facing, 400, 400), 0, c), 4.0);
+        EXPECT_NEAR(expected(grazing, c), meanAround(water, camera.project(grazing, 400, 400), 0, c), 5.0);
+    }
+    // Phong at the grazing point: (0.1 + n.l + its highlight) * 0.5, far darker.
+    const double grazingWater = meanAround(water, camera.project(grazing, 400, 400), 0, 2);
+    const double grazingPhong = meanAround(phong, camera.project(grazing, 400, 400), 0, 2);
+    EXPECT_GT(grazingWater, grazingPhong + 20.0);
+    EXPECT_GT(grazingWater, meanAround(water, camera.project(facing, 400, 400), 0, 2) + 20.0);
+}

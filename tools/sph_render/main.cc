@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
                  "sph_render"};
     app.set_version_flag("--version", std::string("sph_render ") + sph::kVersion);
     std::string input, output, size = "1280x720", camera, eye, target, video, color, background,
-                               obstacleColor, container;
+                               obstacleColor, container, look = "phong";
     std::vector<std::string> obstacles;
     double fps = 30.0;
     float alpha = 1.0f, fov = 40.0f;
@@ -67,6 +67,12 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(0.0f, 1.0f));
     app.add_option("--background", background, "R,G,B background colour in [0,1]");
+    auto* alphaOption = app.get_option("--alpha");
+    app.add_option("--look", look,
+                   "phong: the thesis's Phong shading; water: Fresnel reflection of a sky over "
+                   "the water's colour, see-through facing the camera (alpha 0.8 unless --alpha)")
+        ->check(CLI::IsMember({"phong", "water"}))
+        ->capture_default_str();
     app.add_flag("--no-floor", noFloor, "Leave out the checker floor");
     app.add_option("--samples", samples, "Multisampling (0 for none)")
         ->capture_default_str()
@@ -104,6 +110,9 @@ int main(int argc, char** argv) {
         if (!background.empty())
             options.look.background = parseVector3(background, "--background");
         options.look.alpha = alpha;
+        options.look.water = look == "water";
+        if (options.look.water && alphaOption->count() == 0)
+            options.look.alpha = 0.8f;
         options.look.floor = !noFloor;
         options.samples = samples;
         options.videoPath = video;
