@@ -192,20 +192,43 @@ Ellipsoids computeEllipsoids(const ParticleView& view, float supportRadius,
     }
     start.push_back(std::uint32_t(n));
 
-    // Calls f(k0, k1) for the sorted ranges [k0, k1) holding the candidates of particle i:
-    // the 5 x 5 columns of 5 cells around its cell (a column is contiguous in key order), in
-    // key order.
-    auto forRanges = [&](std::size_t i, auto&& f) {
+    // The sorted ranges [k0, k1) holding the candidates of the particles of cell c: the 5 x 5
+    // columns of 5 cells around it (a column is contiguous in key order), in key order.
+    struct Range {
+        std::uint32_t k0, k1;
+    };
+    auto cellRanges = [&](std::size_t c, Range* ranges) {
+        const std::array<std::int64_t, 3>& at = cell[order[start[c]].second];
+        int count = 0;
         for (int dx = -2; dx <= 2; ++dx)
             for (int dy = -2; dy <= 2; ++dy) {
-                const std::uint64_t lo = cellKey(cell[i][0] + dx, cell[i][1] + dy, cell[i][2] - 2);
-                const std::uint64_t hi = cellKey(cell[i][0] + dx, cell[i][1] + dy, cell[i][2] + 2);
+                const std::uint64_t lo = cellKey(at[0] + dx, at[1] + dy, at[2] - 2);
+                const std::uint64_t hi = cellKey(at[0] + dx, at[1] + dy, at[2] + 2);
                 const auto first = std::lower_bound(keys.begin(), keys.end(), lo);
                 if (first == keys.end() || *first > hi)
                     continue;
                 const auto last = std::upper_bound(first, keys.end(), hi);
-                f(start[std::size_t(first - keys.begin())], start[std::size_t(last - keys.begin())]);
+                ranges[count++] = {start[std::size_t(first - keys.begin())],
+                                   start[std::size_t(last - keys.begin())]};
             }
+        return count;
+    };
+    // Calls f(i, forRanges) for every particle i, cell by cell in parallel (the ranges found
+    // once a cell); forRanges(g) calls g(k0, k1) for each candidate range of i's cell.
+    auto forEachParticle = [&](auto&& f) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keys.size(), 16),
+                          [&](const tbb::blocked_range<std::size_t>& cells) {
+                              Range ranges[25];
+                              for (std::size_t c = cells.begin(); c < cells.end(); ++c) {
+                                  const int count = cellRanges(c, ranges);
+                                  auto forRanges = [&](auto&& g) {
+                                      for (int r = 0; r < count; ++r)
+                                          g(ranges[r].k0, ranges[r].k1);
+                                  };
+                                  for (std::uint32_t k = start[c]; k < start[c + 1]; ++k)
+                                      f(std::size_t(order[k].second), forRanges);
+                              }
+                          });
     };
     auto laneWeights = [&](const float* xi, std::uint32_t kb, std::uint32_t k1, float* w,
                            float (*d)[kLanes]) {
@@ -218,14 +241,14 @@ Ellipsoids computeEllipsoids(const ParticleView& view, float supportRadius,
     // shape.
     std::vector<float> first(3 * n);
     std::vector<std::size_t> isolated(n, 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& range) {
+    forEachParticle([&](std::size_t i, auto&& forRanges) {
         alignas(64) float acc[11][kLanes];
         alignas(64) float w[kLanes];
         alignas(64) float d[3][kLanes];
-        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+        {
             const float xi[3] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
             std::memset(acc, 0, sizeof acc);
-            forRanges(i, [&](std::uint32_t k0, std::uint32_t k1) {
+            forRanges([&](std::uint32_t k0, std::uint32_t k1) {
                 for (std::uint32_t kb = k0; kb < k1; kb += std::uint32_t(kLanes)) {
                     laneWeights(xi, kb, k1, w, d);
                     for (std::size_t l = 0; l < kLanes; ++l) {
@@ -279,15 +302,15 @@ Ellipsoids computeEllipsoids(const ParticleView& view, float supportRadius,
             for (std::size_t k = 0; k < n; ++k)
                 firstSorted[a][k] = first[3 * std::size_t(order[k].second) + std::size_t(a)];
         }
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& range) {
+        forEachParticle([&](std::size_t i, auto&& forRanges) {
             alignas(64) float acc[4][kLanes];
             alignas(64) float w[kLanes];
             alignas(64) float d[3][kLanes];
-            for (std::size_t i = range.begin(); i < range.end(); ++i) {
+            {
                 const float xi[3] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
                 const float* ci = &first[3 * i];
                 std::memset(acc, 0, sizeof acc);
-                forRanges(i, [&](std::uint32_t k0, std::uint32_t k1) {
+                forRanges([&](std::uint32_t k0, std::uint32_t k1) {
                     for (std::uint32_t kb = k0; kb < k1; kb += std::uint32_t(kLanes)) {
                         laneWeights(xi, kb, k1, w, d);
                         accumulateCentres(firstSorted[0].data() + kb, firstSorted[1].data() + kb,
