@@ -313,11 +313,15 @@ ViewerResult runViewer(const ViewerOptions& options) {
         // The camera follows the bounds seen so far until the user moves it.
         Bounds seen = stream.bounds();
         seen.add(still.bounds);
+        seen.add(options.container);
         if (obstacles && !seen.empty())
             seen.add(obstacles->bounds());
         if (!seen.empty() && (seen.min != floorBounds.min || seen.max != floorBounds.max)) {
             floorBounds = seen;
             renderer.setFloor(floorBounds);
+            // Beams 0.3% of the container's diagonal either side of its edges.
+            renderer.setContainer(options.container,
+                                  0.003f * (options.container.max - options.container.min).norm());
             if (!p.cameraMoved)
                 p.reframe = true;
             p.dirty = true;

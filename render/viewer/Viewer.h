@@ -21,6 +21,8 @@ struct ViewerOptions {
     /// --obstacles: one mesh for every frame, or a folder or list of numbered obstacle meshes
     /// matched to the frames by number (ObstacleFiles::resolve()); empty: none.
     std::vector<std::string> obstacles;
+    /// --container: the scene's box, outlined and framed with the meshes; empty: none.
+    Bounds container;
     bool preload = false; ///< load every mesh before playing (otherwise stream)
     double fps = 30.0;    ///< playback rate, sequence frames per second
     int width = 1280;     ///< window size in screen coordinates

@@ -389,3 +389,58 @@ TEST(SphView, DrawsTheObstaclesAndRejectsMissingOnes) {
     fs::remove_all(obstacles);
     fs::remove_all(good);
 }
+
+namespace {
+
+/// Pixels of the default container outline's neutral grey (lit 0.85 grey: r = g = b, not
+/// clipped white), which neither the blue drop, the floor nor the background has.
+size_t outlinePixels(const Image& image) {
+    size_t n = 0;
+    for (size_t i = 0; i < image.pixels.size(); i += 4) {
+        const uint8_t* p = &image.pixels[i];
+        if (p[0] == p[1] && p[1] == p[2] && p[0] >= 60 && p[0] <= 250)
+            ++n;
+    }
+    return n;
+}
+
+} // namespace
+
+TEST(SphRenderAndView, DrawTheContainerFromTheSceneOrNumbersAndNameABadOne) {
+    const std::string input = makeSequence(2);
+    const std::string scene = input + "/scene.json";
+    std::ofstream(scene) << R"({"container": {"min": [-1, 0, -1], "max": [1, 2, 1]}})";
+    const std::string output = input + "/renders";
+    const std::string common = " --size 160x120 --samples 0 -q";
+    const CommandResult plain = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + output + common);
+    ASSERT_EQ(0, plain.exitCode) << plain.out;
+    EXPECT_LT(outlinePixels(readPng(output + "/drop_0001.png")), 5u);
+    for (const std::string& box : {scene, std::string("-1,0,-1,1,2,1")}) {
+        const CommandResult r = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + output +
+                                    common + " --container " + box);
+        ASSERT_EQ(0, r.exitCode) << r.out;
+        EXPECT_GT(outlinePixels(readPng(output + "/drop_0001.png")), 150u) << box;
+    }
+    const std::string fresh = input + "/fresh";
+    std::ofstream(input + "/bad.json") << R"({"container": {"min": [0, 0, 0]}})";
+    const CommandResult bad = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + fresh +
+                                  " --container " + input + "/bad.json");
+    EXPECT_EQ(1, bad.exitCode);
+    EXPECT_EQ("sph_render: --container: " + input + "/bad.json: /container/max: missing\n", bad.out);
+    EXPECT_FALSE(fs::exists(fresh));
+
+    const Xvfb server;
+    ASSERT_FALSE(server.display().empty()) << "Xvfb did not start (package xvfb)";
+    const std::string shot = input + "/shot.png";
+    const CommandResult view = runView(server, input + " --preload --exit-after 2 --size 160x120 "
+                                                       "--samples 0 --container " + scene +
+                                                       " --screenshot " + shot);
+    ASSERT_EQ(0, view.exitCode) << view.out;
+    EXPECT_GT(outlinePixels(readPng(shot)), 150u);
+    const CommandResult viewBad = run("env -u DISPLAY " + quote(SPH_VIEW_EXE) + " " + input +
+                                      " --container 1,2,3 --exit-after 1");
+    EXPECT_EQ(1, viewBad.exitCode);
+    EXPECT_EQ("sph_view: --container: '1,2,3' needs 6 numbers separated by commas\n",
+              viewBad.out);
+    fs::remove_all(input);
+}

@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 16));
     bool noFloor = false;
     app.add_flag("--no-floor", noFloor, "Leave out the checker floor");
+    std::string container;
+    app.add_option("--container", container,
+                   "The container to draw as an outline, framed with the meshes: the scene file "
+                   "(its container.min and max) or MINX,MINY,MINZ,MAXX,MAXY,MAXZ");
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -95,6 +99,8 @@ int main(int argc, char** argv) {
         if (!obstacleColor.empty())
             options.look.obstacleColor = parseVector3(obstacleColor, "--obstacle-color");
         options.look.floor = !noFloor;
+        if (!container.empty())
+            options.container = parseContainer(container, "--container");
         // As sph_surface: 2 when some frames could not be loaded (each named on stderr).
         return runViewer(options).broken == 0 ? 0 : 2;
     } catch (const std::exception& e) {
