@@ -45,6 +45,13 @@ class SphvdbSceneSettings(bpy.types.PropertyGroup):
                 "at rest (docs/physics.md)")],
         description="The pressure solver's density (fluid.densityEquation); sphvdb's one "
                     "pressure solver is WCSPH")
+    surface: bpy.props.EnumProperty(
+        name="Surface", default="isotropic",
+        items=[("isotropic", "Isotropic", "The SPH density: a sphere around every particle"),
+               ("anisotropic", "Anisotropic",
+                "Ellipsoids fitted to each particle's neighbours (Yu and Turk 2013): smoother "
+                "surfaces, but the water shrinks by about a particle spacing (docs/surfacing.md)")],
+        description="Kernel of the cache's density and surface grids (output.surfaceKernel)")
     frames: bpy.props.IntProperty(name="Frames", default=48, min=1,
                                   description="Frames to simulate, from the scene's start")
     cache_dir: bpy.props.StringProperty(name="Cache", default="//sphvdb_cache", subtype="DIR_PATH",

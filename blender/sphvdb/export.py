@@ -146,6 +146,7 @@ def sceneAtStart(context, folder):
         "container": {"min": lo, "max": hi},
         "fluid": {"viscosity": settings.viscosity, "densityEquation": settings.density},
         "time": {"fps": round(fps, 6), "frames": frames},
+        "output": {"surfaceKernel": settings.surface},
         "fluidBlocks": [],
     }
     if settings.surface_tension > 0:

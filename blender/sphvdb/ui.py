@@ -36,8 +36,8 @@ class SPHVDB_PT_physics(bpy.types.Panel):
         row.operator("sphvdb.free")
         layout.prop(settings, "load_meshes", text="Load the surface meshes too")
         col = layout.column()
-        for name in ("name", "spacing", "viscosity", "surface_tension", "density", "frames",
-                     "cache_dir"):
+        for name in ("name", "spacing", "viscosity", "surface_tension", "density", "surface",
+                     "frames", "cache_dir"):
             col.prop(settings, name)
         layout.operator("sphvdb.export")
 

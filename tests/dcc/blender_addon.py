@@ -110,6 +110,12 @@ check(bpy.ops.sphvdb.export() == {"FINISHED"}, "export failed")
 with open(os.path.join(cache, "addon_test.json")) as f:
     check(json.load(f)["fluid"]["densityEquation"] == "continuity", "the density setting is not exported")
 settings.density = "summation"
+settings.surface = "anisotropic"
+check(bpy.ops.sphvdb.export() == {"FINISHED"}, "export failed")
+with open(os.path.join(cache, "addon_test.json")) as f:
+    check(json.load(f)["output"]["surfaceKernel"] == "anisotropic",
+          "the surface setting is not exported")
+settings.surface = "isotropic"
 # The meshes are in scene coordinates: the water cube's corners are x 0.05..0.35,
 # y (Blender z) 0..0.4, z (-Blender y) -0.55..-0.05.
 with open(os.path.join(cache, "Water.obj")) as f:
