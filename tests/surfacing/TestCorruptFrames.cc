@@ -184,6 +184,10 @@ TEST(CorruptFrames, SphSurfaceAnisotropicNeedsTheFramesPointsAndNamesThem) {
     const std::size_t anisoFaces = faces(out / "f_0001.ply");
     EXPECT_NE(isoFaces, anisoFaces);
     EXPECT_GT(anisoFaces, isoFaces / 2);
+    // The settings reach the kernels: without the smoothing, another mesh.
+    const std::string smoothed = sph::test::readBytes((out / "f_0001.ply").string());
+    ASSERT_EQ(0, runSurface(args + " --kernel anisotropic --anisotropy-smoothing 0").exitCode);
+    EXPECT_NE(smoothed, sph::test::readBytes((out / "f_0001.ply").string()));
     fs::remove(out / "f_0001.ply");
 
     // A truncated points file: named, no mesh.

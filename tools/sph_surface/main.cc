@@ -48,6 +48,7 @@ struct Options {
     std::string frameRange;
     bool compare = false;
     std::string kernel = "frame";
+    sph::volume::AnisotropySettings anisotropy;
 };
 
 /// The frame's points file: DIR/points/<name> for the frame DIR/<name> (sph_sim's layout).
@@ -58,7 +59,8 @@ std::string pointsPathOf(const std::string& frame) {
 
 /// --kernel anisotropic: the frame's density again, from its points file, with the
 /// anisotropic kernel and the frame's own voxel size, support, mass and rest density.
-openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame) {
+openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
+                                        const sph::volume::AnisotropySettings& anisotropy) {
     const openvdb::FloatGrid::Ptr density = surf::readFloatGrid(frame, "density");
     sph::volume::RasterSettings s;
     try {
@@ -73,6 +75,7 @@ openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame) {
     }
     s.pruneBelow = 1e-3f; // sph_sim's default --prune
     s.kernel = sph::volume::SurfaceKernel::Anisotropic;
+    s.anisotropy = anisotropy;
     const std::string points = pointsPathOf(frame);
     if (!std::filesystem::exists(points))
         throw surf::FrameReadError(frame, "--kernel anisotropic needs the frame's particles, "
@@ -203,7 +206,9 @@ int run(const Options& opt) {
     settings.smoothing.lambda = opt.smoothLambda;
     settings.smoothing.mu = opt.smoothMu;
     if (opt.kernel == "anisotropic")
-        settings.gridSource = anisotropicGrid;
+        settings.gridSource = [a = opt.anisotropy](const std::string& frame) {
+            return anisotropicGrid(frame, a);
+        };
     if (opt.smooth > 0) {
         try { // once here, not per frame
             surf::checkSmoothing(settings.smoothing);
@@ -353,6 +358,23 @@ int main(int argc, char** argv) {
                    "density again from its particles (DIR/points/, as sph_sim writes them) with "
                    "anisotropic kernels (Yu and Turk 2013, docs/surfacing.md)")
         ->check(CLI::IsMember({"frame", "anisotropic"}))
+        ->capture_default_str();
+    app.add_option("--anisotropy-radius", opt.anisotropy.radiusFactor,
+                   "--kernel anisotropic: neighbourhood radius, in kernel supports")
+        ->check(CLI::Range(0.01f, 4.0f))
+        ->capture_default_str();
+    app.add_option("--anisotropy-smoothing", opt.anisotropy.smoothing,
+                   "--kernel anisotropic: how far each kernel centre moves to its neighbourhood's "
+                   "mean (0 to 1; smoother, but the water shrinks)")
+        ->check(CLI::Range(0.0f, 1.0f))
+        ->capture_default_str();
+    app.add_option("--anisotropy-inflation", opt.anisotropy.inflation,
+                   "--kernel anisotropic: Taubin's inflating step on the centres (-1 to 0)")
+        ->check(CLI::Range(-1.0f, 0.0f))
+        ->capture_default_str();
+    app.add_option("--anisotropy-stretch", opt.anisotropy.maxStretch,
+                   "--kernel anisotropic: largest ratio of a kernel's longest to shortest axis")
+        ->check(CLI::Range(1.0f, 100.0f))
         ->capture_default_str();
     app.add_flag("--compare", opt.compare,
                  "run both meshers on every frame; print a table and write DIR/compare.json "
