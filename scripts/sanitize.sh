@@ -45,7 +45,7 @@ tsan_targets=(
 )
 
 # The tests that create an OpenGL context (EGL or GLFW under Xvfb).
-gl_tests='^([A-Za-z]+/)?(OffscreenRender|RenderSequence|SphRender|SphRenderOutputs|SphView|SphViewVdb|CorruptMeshes)\.'
+gl_tests='^([A-Za-z]+/)?(OffscreenRender|RenderSequence|SphRender|SphRenderOutputs|SphView|SphViewVdb|SphRenderAndView|CorruptMeshes)\.'
 
 # Each line with the seconds since the script started, so that CI shows what takes long.
 log() { echo "sanitize.sh: [${SECONDS} s] $*"; }
