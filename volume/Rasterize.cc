@@ -508,6 +508,21 @@ private:
         }
     }
 
+    /// Adds the weights @a w of a row pair (16 voxels from @a offset) to the density and, with
+    /// velocities, w / rho_j and w v_j / rho_j (@a v: the particle's 4 floats) to the sums.
+    template <bool Velocity> void add(int offset, const F16& w, const float* v) {
+        float* dens = mDensity.data() + offset;
+        store16(dens, load16(dens) + w);
+        if (Velocity) {
+            float* wsum = mWeight.data() + offset;
+            store16(wsum, load16(wsum) + v[3] * w);
+            for (int c = 0; c < 3; ++c) {
+                float* m = mMomentum[c].data() + offset;
+                store16(m, load16(m) + v[c] * w);
+            }
+        }
+    }
+
     /// Adds sorted particle p, whose block lies (ox, oy, oz) voxels from the leaf's origin.
     template <bool Velocity> void splat(std::uint32_t p, int ox, int oy, int oz) {
         const Local& l = mBins.local[p];
@@ -541,17 +556,7 @@ private:
                 // rows branch-free without changing any sum.
                 const F16 q = maxZero(a[i] - dyz[jp]);
                 const F16 w = q * q * q;
-                const int offset = (i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1));
-                float* dens = mDensity.data() + offset;
-                store16(dens, load16(dens) + w);
-                if (Velocity) {
-                    float* wsum = mWeight.data() + offset;
-                    store16(wsum, load16(wsum) + v[3] * w);
-                    for (int c = 0; c < 3; ++c) {
-                        float* m = mMomentum[c].data() + offset;
-                        store16(m, load16(m) + v[c] * w);
-                    }
-                }
+                add<Velocity>((i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1)), w, v);
             }
         }
     }
@@ -585,17 +590,7 @@ private:
                 // Voxels outside the support, or outside [k0, k1] rows, add exactly +0.
                 const F16 q = maxZero(xx - t[jp] - dx * u[jp]);
                 const F16 w = e.scale * (q * q * q);
-                const int offset = (i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1));
-                float* dens = mDensity.data() + offset;
-                store16(dens, load16(dens) + w);
-                if (Velocity) {
-                    float* wsum = mWeight.data() + offset;
-                    store16(wsum, load16(wsum) + v[3] * w);
-                    for (int c = 0; c < 3; ++c) {
-                        float* m = mMomentum[c].data() + offset;
-                        store16(m, load16(m) + v[c] * w);
-                    }
-                }
+                add<Velocity>((i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1)), w, v);
             }
         }
     }

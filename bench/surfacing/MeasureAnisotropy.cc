@@ -67,6 +67,15 @@ TriangleMesh mesh(const Particles& p, volume::SurfaceKernel kernel) {
     return surfacing::marchingCubes(*grid, surfacing::settingsFor(*grid, 0.5f));
 }
 
+/// The mean of @a v and the RMS of its deviations from it.
+std::pair<double, double> meanAndRms(const std::vector<double>& v) {
+    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+    double ss = 0;
+    for (double x : v)
+        ss += (x - mean) * (x - mean);
+    return {mean, std::sqrt(ss / double(v.size()))};
+}
+
 const char* name(volume::SurfaceKernel k) {
     return volume::surfaceKernelName(k);
 }
@@ -98,13 +107,10 @@ void pool(double d) {
                 q[2] < 0.15f && q[1] > 0.1f)
                 y.push_back(q[1]);
         }
-        const double mean = std::accumulate(y.begin(), y.end(), 0.0) / double(y.size());
-        double ss = 0;
-        for (double v : y)
-            ss += (v - mean) * (v - mean);
+        const double rms = meanAndRms(y).second;
         const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
-        std::printf("| %s | %zu | %.3f | %.3f | %.4f |\n", name(k), y.size(),
-                    std::sqrt(ss / double(y.size())) / voxel, (*hi - *lo) / voxel,
+        std::printf("| %s | %zu | %.3f | %.3f | %.4f |\n", name(k), y.size(), rms / voxel,
+                    (*hi - *lo) / voxel,
                     surfacing::enclosedVolume(m) * 1000.0);
     }
 }
@@ -140,12 +146,9 @@ void sphere(double d) {
         for (const auto& q : m.points)
             r.push_back(std::sqrt((q[0] - c[0]) * (q[0] - c[0]) + (q[1] - c[1]) * (q[1] - c[1]) +
                                   (q[2] - c[2]) * (q[2] - c[2])));
-        const double mean = std::accumulate(r.begin(), r.end(), 0.0) / double(r.size());
-        double ss = 0;
-        for (double v : r)
-            ss += (v - mean) * (v - mean);
+        const auto [mean, rms] = meanAndRms(r);
         std::printf("| %s | %zu | %.3f | %.4f | %.4f |\n", name(k), m.points.size(),
-                    mean / voxel, std::sqrt(ss / double(r.size())) / voxel,
+                    mean / voxel, rms / voxel,
                     surfacing::enclosedVolume(m) * 1000.0);
     }
 }

@@ -245,6 +245,16 @@ int main(int argc, char** argv) {
         raster.kernel = scene.output.surfaceKernel == sph::SurfaceKernel::Anisotropic
                             ? sph::volume::SurfaceKernel::Anisotropic
                             : sph::volume::SurfaceKernel::Isotropic;
+        // The scene table's defaults (solver/, which cannot see volume/) are the library's.
+        static_assert(sph::OutputSettings{}.anisotropyRadius ==
+                          sph::volume::AnisotropySettings{}.radiusFactor &&
+                      sph::OutputSettings{}.anisotropySmoothing ==
+                          sph::volume::AnisotropySettings{}.smoothing &&
+                      sph::OutputSettings{}.anisotropyInflation ==
+                          sph::volume::AnisotropySettings{}.inflation &&
+                      sph::OutputSettings{}.anisotropyMaxStretch ==
+                          sph::volume::AnisotropySettings{}.maxStretch,
+                      "output.anisotropy* defaults differ from volume::AnisotropySettings");
         raster.anisotropy.radiusFactor = scene.output.anisotropyRadius;
         raster.anisotropy.smoothing = scene.output.anisotropySmoothing;
         raster.anisotropy.inflation = scene.output.anisotropyInflation;
