@@ -64,11 +64,13 @@ target_include_directories(sph_version INTERFACE "${CMAKE_CURRENT_BINARY_DIR}/ge
 add_library(sph::version ALIAS sph_version)
 
 # Pipeline stages, each depending only on the ones before it:
-# geometry -> solver -> volume -> surfacing -> render (geometry: meshes, solids, motion).
+# geometry -> solver -> volume -> surfacing -> render (geometry: meshes, solids, motion);
+# whitewater (spray, foam, bubbles from the frames) needs none of them.
 add_subdirectory(geometry)
 add_subdirectory(solver)
 add_subdirectory(volume)
 add_subdirectory(surfacing)
+add_subdirectory(whitewater)
 if(SPH_BUILD_RENDER)
     add_subdirectory(render)
 endif()

@@ -4,6 +4,7 @@
 add_library(sph_geometry
     MeshFile.cc
     MeshSolid.cc
+    OptionText.cc
     PlyReader.cc
     PosedSolid.cc
     RigidMotion.cc
@@ -14,4 +15,4 @@ add_library(sph::geometry ALIAS sph_geometry)
 target_include_directories(sph_geometry PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(sph_geometry
     PUBLIC Eigen3::Eigen
-    PRIVATE assimp::assimp sph::warnings)
+    PRIVATE assimp::assimp nlohmann_json::nlohmann_json sph::warnings)

@@ -2,7 +2,8 @@
 
 #include "Errors.h"
 
-#include <nlohmann/json.hpp>
+#include <geometry/Errors.h>
+#include <geometry/OptionText.h>
 
 #include <cerrno>
 #include <cmath>
@@ -32,31 +33,11 @@ std::pair<int, int> parseSize(const std::string& text, const std::string& option
 
 std::vector<float> parseNumbers(const std::string& text, const std::string& option, size_t minCount,
                                 size_t maxCount) {
-    std::vector<float> values;
-    size_t begin = 0;
-    while (true) {
-        const size_t comma = text.find(',', begin);
-        const std::string part =
-            text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
-        char* end = nullptr;
-        errno = 0;
-        const float value = std::strtof(part.c_str(), &end);
-        if (part.empty() || *end != '\0' || errno != 0 || !std::isfinite(value)) {
-            throw RenderError(option + ": '" + text + "': '" + part + "' is not a number");
-        }
-        values.push_back(value);
-        if (comma == std::string::npos)
-            break;
-        begin = comma + 1;
+    try {
+        return geometry::parseNumbers(text, option, minCount, maxCount);
+    } catch (const geometry::GeometryError& e) {
+        throw RenderError(e.what());
     }
-    if (values.size() < minCount || values.size() > maxCount) {
-        const std::string count =
-            minCount == maxCount ? std::to_string(minCount)
-                                 : std::to_string(minCount) + " to " + std::to_string(maxCount);
-        throw RenderError(option + ": '" + text + "' needs " + count +
-                          " numbers separated by commas");
-    }
-    return values;
 }
 
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option) {
@@ -65,49 +46,15 @@ Eigen::Vector3f parseVector3(const std::string& text, const std::string& option)
 }
 
 Bounds parseContainer(const std::string& text, const std::string& option) {
-    Bounds box;
-    const bool numbers = text.find(',') != std::string::npos;
-    if (numbers) {
-        const std::vector<float> v = parseNumbers(text, option, 6, 6);
-        box.min = Eigen::Vector3f(v[0], v[1], v[2]);
-        box.max = Eigen::Vector3f(v[3], v[4], v[5]);
-    } else {
-        std::ifstream file(text);
-        if (!file)
-            throw RenderError(option + ": " + text + ": cannot open the scene file");
-        nlohmann::json scene;
-        try {
-            file >> scene;
-        } catch (const nlohmann::json::exception& e) {
-            throw RenderError(option + ": " + text + ": not JSON: " + e.what());
-        }
-        auto corner = [&](const char* key) {
-            const std::string where = text + ": /container/" + key;
-            const nlohmann::json* c = scene.is_object() && scene.contains("container") &&
-                                              scene["container"].is_object() &&
-                                              scene["container"].contains(key)
-                                          ? &scene["container"][key]
-                                          : nullptr;
-            if (!c)
-                throw RenderError(option + ": " + where + ": missing");
-            if (!c->is_array() || c->size() != 3)
-                throw RenderError(option + ": " + where + ": not three numbers");
-            Eigen::Vector3f p;
-            for (int a = 0; a < 3; ++a) {
-                if (!(*c)[size_t(a)].is_number() ||
-                    !std::isfinite((*c)[size_t(a)].get<double>()))
-                    throw RenderError(option + ": " + where + ": not three finite numbers");
-                p[a] = (*c)[size_t(a)].get<float>();
-            }
-            return p;
-        };
-        box.min = corner("min");
-        box.max = corner("max");
+    try {
+        const Box b = geometry::parseContainer(text, option);
+        Bounds box;
+        box.min = b.min;
+        box.max = b.max;
+        return box;
+    } catch (const geometry::GeometryError& e) {
+        throw RenderError(e.what());
     }
-    if (!(box.min.array() < box.max.array()).all())
-        throw RenderError(option + ": '" + text + "': the container's min is not below its max "
-                                                  "on every axis");
-    return box;
 }
 
 } // namespace render

@@ -86,12 +86,25 @@ PointsFile readPointsFile(const std::string& path) {
     initializeOpenVdb();
     auto fail = [&path](const std::string& what) { throw IoError(path + ": " + what); };
     pts::PointDataGrid::Ptr grid;
+    double time = 0.0, fps = 0.0;
+    float supportRadius = 0.0f, spacing = 0.0f;
     try {
         openvdb::io::File file(path);
         file.open(false);
         if (!file.hasGrid("points"))
             fail("no grid named points (not a points file of sph_sim)");
         grid = openvdb::gridPtrCast<pts::PointDataGrid>(file.readGrid("points"));
+        const openvdb::MetaMap::Ptr meta = file.getMetadata();
+        if (meta) {
+            if (auto t = meta->getMetadata<openvdb::DoubleMetadata>("time"))
+                time = t->value();
+            if (auto f = meta->getMetadata<openvdb::DoubleMetadata>("fps"))
+                fps = f->value();
+            if (auto h = meta->getMetadata<openvdb::FloatMetadata>("supportRadius"))
+                supportRadius = h->value();
+            if (auto d = meta->getMetadata<openvdb::FloatMetadata>("particleSpacing"))
+                spacing = d->value();
+        }
         file.close();
     } catch (const openvdb::Exception& e) {
         fail(std::string("cannot read the points: ") + e.what());
@@ -132,6 +145,10 @@ PointsFile readPointsFile(const std::string& path) {
     std::stable_sort(order.begin(), order.end(),
                      [&id](std::size_t a, std::size_t b) { return id[a] < id[b]; });
     PointsFile out;
+    out.time = time;
+    out.fps = fps;
+    out.supportRadius = supportRadius;
+    out.particleSpacing = spacing;
     for (std::size_t k : order) {
         for (int a = 0; a < 3; ++a) {
             if (!std::isfinite(x[k][a])) {

@@ -27,6 +27,10 @@ struct PointsFile {
     std::vector<float> positions;    ///< 3 per particle, m
     std::vector<float> velocities;   ///< 3 per particle, m/s (empty without `v`)
     std::vector<std::uint32_t> ids;
+    /// The file's metadata where present (0 otherwise): simulated time (s), frames per
+    /// second, kernel support h and particle spacing (m).
+    double time = 0.0, fps = 0.0;
+    float supportRadius = 0.0f, particleSpacing = 0.0f;
     ParticleView view() const;
 };
 
