@@ -127,7 +127,11 @@ private:
 
 } // namespace
 
-TriangleMesh readPly(const std::string& path) {
+namespace {
+
+/// readPly(), or with @a points the vertices whatever the faces and, into @a kinds (when not
+/// null), each vertex's `kind` property (0 without one).
+TriangleMesh readPlyFile(const std::string& path, bool points, std::vector<std::uint8_t>* kinds) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw MeshFileError(path, "cannot open the file");
@@ -241,13 +245,13 @@ TriangleMesh readPly(const std::string& path) {
         if (e.properties.empty())
             continue;
         const bool isVertex = e.name == "vertex", isFace = e.name == "face";
-        // Where each vertex property goes: 0-2 position, 3-5 normal, -1 nowhere.
+        // Where each vertex property goes: 0-2 position, 3-5 normal, 6 kind, -1 nowhere.
         std::vector<int> slot(e.properties.size(), -1);
         if (isVertex) {
-            const char* names[6] = {"x", "y", "z", "nx", "ny", "nz"};
-            bool found[6] = {};
+            const char* names[7] = {"x", "y", "z", "nx", "ny", "nz", "kind"};
+            bool found[7] = {};
             for (size_t k = 0; k < e.properties.size(); ++k) {
-                for (int n = 0; n < 6; ++n) {
+                for (int n = 0; n < (kinds ? 7 : 6); ++n) {
                     if (e.properties[k].name == names[n] && !e.properties[k].countSize) {
                         slot[k] = n;
                         found[n] = true;
@@ -263,7 +267,7 @@ TriangleMesh readPly(const std::string& path) {
         }
         std::vector<uint32_t> polygon;
         for (uint64_t r = 0; r < e.count; ++r) {
-            float values[6] = {0, 0, 0, 0, 0, 0};
+            float values[7] = {0, 0, 0, 0, 0, 0, 0};
             for (size_t k = 0; k < e.properties.size(); ++k) {
                 const Property& p = e.properties[k];
                 const auto what = [&] { return e.name + " " + std::to_string(r) + " " + p.name; };
@@ -309,12 +313,25 @@ TriangleMesh readPly(const std::string& path) {
                 mesh.vertices.emplace_back(values[0], values[1], values[2]);
                 if (haveNormals)
                     mesh.normals.emplace_back(values[3], values[4], values[5]);
+                if (kinds)
+                    kinds->push_back(std::uint8_t(std::clamp(values[6], 0.0f, 255.0f)));
             }
         }
     }
-    if (mesh.triangles.empty())
+    if (mesh.triangles.empty() && !points)
         return TriangleMesh();
     return mesh;
+}
+
+} // namespace
+
+TriangleMesh readPly(const std::string& path) { return readPlyFile(path, false, nullptr); }
+
+PointCloud readPlyPoints(const std::string& path) {
+    PointCloud cloud;
+    TriangleMesh m = readPlyFile(path, true, &cloud.kinds);
+    cloud.positions = std::move(m.vertices);
+    return cloud;
 }
 
 } // namespace sph::geometry

@@ -9,7 +9,9 @@
 
 #include "TriangleMesh.h"
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sph::geometry {
 
@@ -20,5 +22,15 @@ namespace sph::geometry {
 /// @throw MeshFileError naming the file and what is wrong: not a PLY, a malformed header, a body
 ///        shorter than the header says, a face naming a missing vertex, a non-finite coordinate.
 TriangleMesh readPly(const std::string& path);
+
+/// The vertices of a PLY point cloud (faces, if any, ignored), with each vertex's `kind`
+/// property where it has one (sph_whitewater's files: 0 spray, 1 foam, 2 bubble).
+struct PointCloud {
+    std::vector<Vec3> positions;
+    std::vector<std::uint8_t> kinds; ///< one per position; 0 when the file has no `kind`
+};
+
+/// @throw MeshFileError as readPly().
+PointCloud readPlyPoints(const std::string& path);
 
 } // namespace sph::geometry

@@ -6,6 +6,9 @@
 #include "Sequence.h"
 #include "VideoWriter.h"
 
+#include <geometry/Errors.h>
+#include <geometry/PlyReader.h>
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -84,6 +87,20 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
             obstaclePaths.push_back(obstacleFiles.pathFor(frame));
             if (obstacleIndex.emplace(obstaclePaths.back(), distinctObstacles.size()).second)
                 distinctObstacles.push_back(obstaclePaths.back());
+        }
+    }
+
+    // Each frame's whitewater, every file found before anything is loaded or written.
+    std::vector<std::string> whitewaterPaths;
+    if (!options.whitewater.empty()) {
+        if (!fs::is_directory(options.whitewater))
+            throw SequenceError(options.whitewater, "--whitewater: not a folder");
+        for (const FrameFile& frame : frames) {
+            whitewaterPaths.push_back((fs::path(options.whitewater) / (frame.stem + ".ply")).string());
+            if (!fs::exists(whitewaterPaths.back()))
+                throw MeshError(whitewaterPaths.back(),
+                                "no whitewater point cloud for " + frame.path +
+                                    " (sph_whitewater writes one a frame)");
         }
     }
 
@@ -174,13 +191,29 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     struct FrameMeshes {
         Loaded fluid;
         std::unique_ptr<Mesh> obstacles; // null: the ones uploaded already
+        std::vector<float> whitewater;   // 3 floats a particle
+        std::vector<uint8_t> kinds;
     };
+    const float whitewaterRadius = options.whitewaterRadius > 0.0f
+                                       ? options.whitewaterRadius
+                                       : 0.006f * result.bounds.radius();
     const auto load = [&](size_t k) {
         FrameMeshes meshes;
         meshes.fluid = tryLoad(frames[good[k]].path);
         if (!obstaclePaths.empty() && !stillObstacles &&
             (k == 0 || obstaclePaths[good[k]] != obstaclePaths[good[k - 1]])) {
             meshes.obstacles = std::make_unique<Mesh>(loadObstacleMesh(obstaclePaths[good[k]]));
+        }
+        if (!whitewaterPaths.empty()) {
+            try {
+                geometry::PointCloud cloud = geometry::readPlyPoints(whitewaterPaths[good[k]]);
+                meshes.whitewater.reserve(3 * cloud.positions.size());
+                for (const auto& p : cloud.positions)
+                    meshes.whitewater.insert(meshes.whitewater.end(), {p.x(), p.y(), p.z()});
+                meshes.kinds = std::move(cloud.kinds);
+            } catch (const geometry::MeshFileError& e) {
+                throw MeshError(e.file(), e.problem());
+            }
         }
         return meshes;
     };
@@ -199,6 +232,10 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
             continue;
         }
         renderer.setMesh(*loaded.fluid.mesh);
+        if (!whitewaterPaths.empty()) {
+            renderer.setWhitewater(loaded.whitewater, loaded.kinds, whitewaterRadius);
+            result.whitewaterParticles += loaded.kinds.size();
+        }
         target.bind();
         renderer.draw(result.camera, options.width, options.height, options.look);
         const Image image = target.read();

@@ -39,6 +39,11 @@ struct SequenceRenderOptions {
     /// The container (the scene's box) to outline, framed with the meshes and with the floor
     /// at its bottom; empty: none.
     Bounds container;
+    /// --whitewater: the folder of sph_whitewater's point clouds, DIR/<mesh stem>.ply for each
+    /// fluid mesh, drawn as discs of whitewaterRadius (scene units; 0: 0.6% of the scene's
+    /// half diagonal); empty: none.
+    std::string whitewater;
+    float whitewaterRadius = 0.0f;
     int width = 1280;
     int height = 720;
     int samples = 4; ///< multisampling
@@ -57,6 +62,7 @@ struct SequenceRenderResult {
     std::string glDescription;        ///< GL renderer and version
     /// The obstacle mesh drawn in each picture, in the order rendered (empty without obstacles).
     std::vector<std::string> obstacleFiles;
+    size_t whitewaterParticles = 0; ///< drawn, summed over the pictures
 };
 
 /// Renders every mesh of options.inputFolder with one fixed camera into options.outputFolder
@@ -66,7 +72,8 @@ struct SequenceRenderResult {
 /// the container, when one is given).
 /// @throw SequenceError for a bad input folder or obstacles path, or when no mesh loads;
 ///        MeshError naming an obstacle mesh that is missing or cannot be loaded (before
-///        anything is written); ImageError, GlError, VideoError for failures writing the
+///        anything is written), or a whitewater point cloud that is missing or cannot be
+///        read; ImageError, GlError, VideoError for failures writing the
 ///        results.
 SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
                                     const std::function<void(const std::string&)>& log = {});

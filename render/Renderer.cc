@@ -74,11 +74,44 @@ Eigen::Vector3f defaultLightDirection(const Camera& camera) {
 Renderer::Renderer()
     : mProgram(std::make_unique<ShaderProgram>(kSurfaceVertexShader, kSurfaceFragmentShader)),
       mMesh(std::make_unique<Buffers>()), mObstacles(std::make_unique<Buffers>()),
-      mFloor(std::make_unique<Buffers>()), mContainer(std::make_unique<Buffers>()) {
+      mFloor(std::make_unique<Buffers>()), mContainer(std::make_unique<Buffers>()),
+      mPointProgram(std::make_unique<ShaderProgram>(kPointVertexShader, kPointFragmentShader)) {
+    glGenVertexArrays(1, &mPointVao);
+    glGenBuffers(1, &mPointVbo);
     checkGl("creating the renderer");
 }
 
-Renderer::~Renderer() = default;
+Renderer::~Renderer() {
+    glDeleteBuffers(1, &mPointVbo);
+    glDeleteVertexArrays(1, &mPointVao);
+}
+
+void Renderer::setWhitewater(const std::vector<float>& positions,
+                             const std::vector<uint8_t>& kinds, float radius) {
+    const size_t n = positions.size() / 3;
+    if (kinds.size() != n)
+        throw GlError("whitewater: one kind a particle is needed");
+    // Interleaved x, y, z, kind as floats.
+    std::vector<float> data(4 * n);
+    for (size_t i = 0; i < n; ++i) {
+        for (int a = 0; a < 3; ++a)
+            data[4 * i + size_t(a)] = positions[3 * i + size_t(a)];
+        data[4 * i + 3] = float(kinds[i]);
+    }
+    glBindVertexArray(mPointVao);
+    glBindBuffer(GL_ARRAY_BUFFER, mPointVbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)),
+                 data.empty() ? nullptr : data.data(), GL_DYNAMIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                          reinterpret_cast<const void*>(3 * sizeof(float)));
+    glBindVertexArray(0);
+    mPointCount = GLsizei(n);
+    mPointRadius = radius;
+    checkGl("uploading the whitewater");
+}
 
 void Renderer::setMesh(const Mesh& mesh) {
     mMesh->upload(mesh.positions, mesh.normals, mesh.indices);
@@ -212,6 +245,28 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderSet
     glUniform3fv(mProgram->uniform("uColor"), 1, settings.obstacleColor.data());
     glUniform1f(mProgram->uniform("uAlpha"), 1.0f);
     drawBuffers(*mObstacles);
+
+    if (mPointCount > 0 && mPointRadius > 0.0f) {
+        // Whitewater, opaque, before the (maybe see-through) water.
+        mPointProgram->use();
+        glEnable(GL_PROGRAM_POINT_SIZE);
+        glUniformMatrix4fv(mPointProgram->uniform("uViewProjection"), 1, GL_FALSE,
+                           viewProjection.data());
+        glUniform1f(mPointProgram->uniform("uRadius"), mPointRadius);
+        const float fovY = camera.fovY * 3.14159265f / 180.0f;
+        glUniform1f(mPointProgram->uniform("uPixelScale"),
+                    float(height) / (2.0f * std::tan(0.5f * fovY)));
+        const Eigen::Vector3f lightView = (camera.view().block<3, 3>(0, 0) * light).normalized();
+        glUniform3fv(mPointProgram->uniform("uLightView"), 1, lightView.data());
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        glBindVertexArray(mPointVao);
+        glDrawArrays(GL_POINTS, 0, mPointCount);
+        glBindVertexArray(0);
+        glDisable(GL_PROGRAM_POINT_SIZE);
+        mProgram->use();
+        if (settings.wireframe)
+            glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    }
 
     glUniform3fv(mProgram->uniform("uColor"), 1, settings.color.data());
     glUniform1f(mProgram->uniform("uAlpha"), settings.alpha);

@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace sph {
 namespace render {
@@ -60,6 +62,11 @@ public:
     /// The container to outline: its 12 edges as square beams @a halfWidth either side of
     /// the edge (scene units; an empty box, the default, draws none).
     void setContainer(const Bounds& box, float halfWidth);
+    /// Uploads whitewater particles (3 floats each) and their kinds (0 spray, 1 foam, 2
+    /// bubble), drawn as lit discs of @a radius (scene units) before the fluid, so that
+    /// see-through water shows the bubbles inside it; none by default.
+    void setWhitewater(const std::vector<float>& positions, const std::vector<uint8_t>& kinds,
+                       float radius);
     /// Clears the bound framebuffer and draws floor, obstacles and mesh into a width x height
     /// viewport.
     /// @throw GlError if OpenGL reports an error.
@@ -74,6 +81,10 @@ private:
     std::unique_ptr<Buffers> mObstacles;
     std::unique_ptr<Buffers> mFloor;
     std::unique_ptr<Buffers> mContainer;
+    std::unique_ptr<ShaderProgram> mPointProgram;
+    GLuint mPointVao = 0, mPointVbo = 0;
+    GLsizei mPointCount = 0;
+    float mPointRadius = 0.0f;
     float mFloorCell = 0.1f;
     bool mHasFloor = false;
 };

@@ -76,6 +76,39 @@ void main()
 }
 )glsl";
 
+const char* const kPointVertexShader = R"glsl(#version 330 core
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in float aKind;
+uniform mat4 uViewProjection;
+uniform float uRadius;     // world units
+uniform float uPixelScale; // viewport height / (2 tan(fovY / 2))
+flat out float vKind;
+void main()
+{
+    vKind = aKind;
+    gl_Position = uViewProjection * vec4(aPosition, 1.0);
+    gl_PointSize = max(2.0 * uRadius * uPixelScale / max(gl_Position.w, 1e-6), 1.5);
+}
+)glsl";
+
+const char* const kPointFragmentShader = R"glsl(#version 330 core
+flat in float vKind;
+uniform vec3 uLightView; // towards the light, in camera space, unit length
+out vec4 fragColor;
+void main()
+{
+    vec2 p = gl_PointCoord * 2.0 - 1.0;
+    float r2 = dot(p, p);
+    if (r2 > 1.0)
+        discard;
+    // A sphere's normal in camera space (y up on the screen), lit softly.
+    vec3 n = vec3(p.x, -p.y, sqrt(1.0 - r2));
+    vec3 color = vKind > 1.5 ? vec3(0.78, 0.88, 1.0) : vec3(0.96, 0.97, 1.0);
+    float light = 0.55 + 0.45 * max(dot(n, uLightView), 0.0);
+    fragColor = vec4(color * light, 1.0);
+}
+)glsl";
+
 namespace {
 
 GLuint compileStage(GLenum type, const char* source) {

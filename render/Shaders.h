@@ -15,6 +15,12 @@ extern const char* const kSurfaceVertexShader;
 /// with exponent 32, all times light and object colour) with an alpha, and a checker floor.
 extern const char* const kSurfaceFragmentShader;
 
+/// Point sprites for whitewater: each point a lit disc of uRadius world units (gl_PointSize
+/// from the projection, GL_PROGRAM_POINT_SIZE), white for spray and foam, pale blue for
+/// bubbles (attribute 1, the kind: 0 spray, 1 foam, 2 bubble).
+extern const char* const kPointVertexShader;
+extern const char* const kPointFragmentShader;
+
 /// A linked vertex + fragment program. Move-only; deletes the program with it.
 class ShaderProgram {
 public:

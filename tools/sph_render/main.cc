@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
                  "sph_render"};
     app.set_version_flag("--version", std::string("sph_render ") + sph::kVersion);
     std::string input, output, size = "1280x720", camera, eye, target, video, color, background,
-                               obstacleColor, container, look = "phong";
+                               obstacleColor, container, look = "phong", whitewater;
+    float whitewaterSize = 0.0f;
     std::vector<std::string> obstacles;
     double fps = 30.0;
     float alpha = 1.0f, fov = 40.0f;
@@ -61,6 +62,13 @@ int main(int argc, char** argv) {
                    "The container to draw as an outline, framed with the meshes, the floor at "
                    "its bottom: the scene file (its container.min and max) or "
                    "MINX,MINY,MINZ,MAXX,MAXY,MAXZ");
+    app.add_option("--whitewater", whitewater,
+                   "The folder of sph_whitewater's point clouds (DIR/dam_0007.ply goes with "
+                   "dam_0007.ply), drawn as white discs (bubbles pale blue) with the water");
+    app.add_option("--whitewater-size", whitewaterSize,
+                   "Radius of a whitewater disc, scene units (default: 0.6% of the scene's half "
+                   "diagonal)")
+        ->check(CLI::PositiveNumber);
     app.add_option("--obstacle-color", obstacleColor,
                    "R,G,B obstacle colour in [0,1] (default 0.5,0.5,0.5), opaque");
     app.add_option("--alpha", alpha, "Opacity of the surface, 1 opaque")
@@ -84,6 +92,8 @@ int main(int argc, char** argv) {
         SequenceRenderOptions options;
         options.inputFolder = input;
         options.obstacles = obstacles;
+        options.whitewater = whitewater;
+        options.whitewaterRadius = whitewaterSize;
         if (!container.empty())
             options.container = parseContainer(container, "--container");
         options.outputFolder = output;
@@ -129,6 +139,9 @@ int main(int argc, char** argv) {
                         output.c_str(), options.width, options.height, seconds,
                         result.glDescription.c_str(), video.empty() ? "" : ", video ",
                         video.c_str());
+            if (!whitewater.empty())
+                std::printf("sph_render: %zu whitewater particles drawn from %s\n",
+                            result.whitewaterParticles, whitewater.c_str());
             if (!result.obstacleFiles.empty()) {
                 const std::set<std::string> distinct(result.obstacleFiles.begin(),
                                                      result.obstacleFiles.end());
