@@ -23,6 +23,10 @@ struct ViewerOptions {
     std::vector<std::string> obstacles;
     /// --container: the scene's box, outlined and framed with the meshes; empty: none.
     Bounds container;
+    /// --whitewater: sph_whitewater's folder, DIR/<frame stem>.ply for each frame, drawn as
+    /// discs of whitewaterRadius (0: 0.6% of the scene's half diagonal); empty: none.
+    std::string whitewater;
+    float whitewaterRadius = 0.0f;
     bool preload = false; ///< load every mesh before playing (otherwise stream)
     double fps = 30.0;    ///< playback rate, sequence frames per second
     int width = 1280;     ///< window size in screen coordinates
@@ -42,7 +46,8 @@ extern const char* const kViewerControls;
 /// Broken meshes and VDB frames are reported on stderr and skipped; obstacle meshes are drawn
 /// with their frames, and one that is missing or cannot be loaded is an error.
 /// @throw SequenceError for a bad folder or file list, or when no frame loads; MeshError or
-///        RenderError naming an obstacle mesh that is missing or does not load; GlError when
+///        RenderError naming an obstacle mesh or whitewater point cloud that is missing or
+///        does not load; GlError when
 ///        no window or OpenGL 3.3 core context can be made; ImageError if the screenshot cannot
 ///        be written.
 /// What a run of the viewer did.

@@ -88,6 +88,13 @@ int main(int argc, char** argv) {
     app.add_option("--container", container,
                    "The container to draw as an outline, framed with the meshes: the scene file "
                    "(its container.min and max) or MINX,MINY,MINZ,MAXX,MAXY,MAXZ");
+    app.add_option("--whitewater", options.whitewater,
+                   "The folder of sph_whitewater's point clouds (DIR/dam_0007.ply goes with "
+                   "frame dam_0007), drawn as white discs (bubbles pale blue)");
+    app.add_option("--whitewater-size", options.whitewaterRadius,
+                   "Radius of a whitewater disc, scene units (default: 0.6% of the scene's half "
+                   "diagonal)")
+        ->check(CLI::PositiveNumber);
     CLI11_PARSE(app, argc, argv);
 
     try {
