@@ -8,10 +8,10 @@ set(dcc_python /usr/bin/python3)
 add_test(NAME dcc.setup
          COMMAND ${dcc_python} ${dcc_driver} setup --work ${dcc_work}
                  --sim $<TARGET_FILE:sph_sim> --surface $<TARGET_FILE:sph_surface>
-                 --scenes ${PROJECT_SOURCE_DIR}/scenes)
+                 --scenes ${PROJECT_SOURCE_DIR}/scenes --whitewater $<TARGET_FILE:sph_whitewater>)
 set_tests_properties(dcc.setup PROPERTIES FIXTURES_SETUP dcc_frames LABELS dcc TIMEOUT 120)
 
-foreach(check pyopenvdb blender_volume blender_mesh blender_obstacles)
+foreach(check pyopenvdb blender_volume blender_mesh blender_obstacles blender_whitewater)
     add_test(NAME dcc.${check} COMMAND ${dcc_python} ${dcc_driver} ${check} --work ${dcc_work})
     set_tests_properties(dcc.${check} PROPERTIES FIXTURES_REQUIRED dcc_frames LABELS dcc
                          TIMEOUT 180)

@@ -3,16 +3,18 @@
 see them. Run with /usr/bin/python3 (Debian's python3-openvdb only works there).
 
     dcc_test.py setup          --work DIR --sim SPH_SIM --surface SPH_SURFACE --scenes DIR
+                               --whitewater SPH_WHITEWATER
     dcc_test.py pyopenvdb      --work DIR
     dcc_test.py blender_volume --work DIR     (SPH_DCC_IMAGE_OUT=x.png also saves the render)
     dcc_test.py blender_mesh   --work DIR
     dcc_test.py blender_obstacles --work DIR
+    dcc_test.py blender_whitewater --work DIR
     dcc_test.py cleanup        --work DIR
 
 `setup` makes a 4-frame dam break (coarse, 10 fps so the frames differ) with every grid, a
 1-frame cube_to_sphere meshed by sph_surface as OBJ and PLY, a 1-frame forces (its still sphere
 obstacle, forces_obstacles.ply) and a 3-frame wave_tank (its moving paddle,
-wave_tank_obstacles_0001.ply ...). Missing Blender or pyopenvdb is a failure, not a skip:
+wave_tank_obstacles_0001.ply ...), and sph_whitewater's point clouds of the dam break. Missing Blender or pyopenvdb is a failure, not a skip:
 scripts/install-deps.sh installs both."""
 
 import argparse
@@ -104,6 +106,21 @@ def setup(args):
     for frame in range(1, TANK_FRAMES + 1):
         for path in tankPaths(args.work, frame):
             check(os.path.isfile(path), f"{path}: sph_sim did not write it")
+    # Whitewater of the dam break's frames (generous rates: 4 coarse frames).
+    run([args.whitewater, frames, "-o", whitewaterFolder(args.work), "--container",
+         os.path.join(args.scenes, "dam_break.json"), "--trapped-air-rate", "3000",
+         "--wave-crest-rate", "3000"])
+    for path in whitewaterPaths(args.work):
+        check(os.path.isfile(path), f"{path}: sph_whitewater did not write it")
+
+
+def whitewaterFolder(work):
+    return os.path.join(work, "whitewater")
+
+
+def whitewaterPaths(work):
+    return [os.path.join(whitewaterFolder(work), f"dam_break_{i:04d}.ply")
+            for i in range(1, FRAMES + 1)]
 
 
 def stillObstaclesPath(work):
@@ -318,6 +335,39 @@ def blenderObstacles(args):
     runBlender("blender_obstacles.py", [expectedPath])
 
 
+def blenderWhitewater(args):
+    clouds = []
+    for frame, path in enumerate(whitewaterPaths(args.work), start=1):
+        facts = pointCloudFacts(path)
+        facts.update(frame=frame, path=path)
+        clouds.append(facts)
+    expected = {"folder": whitewaterFolder(args.work), "stem": "dam_break", "radius": 0.003,
+                "clouds": clouds, "docs": os.path.join(SOURCE, "docs", "dcc.md")}
+    expectedPath = os.path.join(args.work, "whitewater_expected.json")
+    with open(expectedPath, "w") as f:
+        json.dump(expected, f, indent=1)
+    runBlender("blender_whitewater.py", [expectedPath])
+
+
+def pointCloudFacts(path):
+    """Vertex count and bounds of sph_whitewater's binary PLY (x y z vx vy vz float, kind
+    uchar, id uint)."""
+    import struct
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode()
+    count = int(header.split("element vertex ")[1].split()[0])
+    check("format binary_little_endian" in header, f"{path}: not little-endian binary")
+    check(len(data) - end == 29 * count, f"{path}: {len(data) - end} body bytes for {count}")
+    lo, hi = [math.inf] * 3, [-math.inf] * 3
+    for k in range(count):
+        p = struct.unpack_from("<3f", data, end + 29 * k)
+        for a in range(3):
+            lo[a], hi[a] = min(lo[a], p[a]), max(hi[a], p[a])
+    return {"vertices": count, "min": lo, "max": hi}
+
+
 def runBlender(script, scriptArgs):
     blender = shutil.which("blender")
     check(blender is not None, "`blender` is not on PATH; install Debian's blender "
@@ -341,14 +391,17 @@ def cleanup(args):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("step", choices=["setup", "pyopenvdb", "blender_volume",
-                                         "blender_mesh", "blender_obstacles", "cleanup"])
+                                         "blender_mesh", "blender_obstacles",
+                                         "blender_whitewater", "cleanup"])
     parser.add_argument("--work", required=True)
     parser.add_argument("--sim")
     parser.add_argument("--surface")
     parser.add_argument("--scenes")
+    parser.add_argument("--whitewater")
     args = parser.parse_args()
     if args.step == "setup":
-        check(args.sim and args.surface and args.scenes, "setup needs --sim --surface --scenes")
+        check(args.sim and args.surface and args.scenes and args.whitewater,
+              "setup needs --sim --surface --scenes --whitewater")
         setup(args)
     elif args.step == "pyopenvdb":
         pyopenvdbCheck(args)
@@ -358,6 +411,8 @@ def main():
         blenderMesh(args)
     elif args.step == "blender_obstacles":
         blenderObstacles(args)
+    elif args.step == "blender_whitewater":
+        blenderWhitewater(args)
     else:
         cleanup(args)
     print(f"dcc_test: {args.step}: OK")
