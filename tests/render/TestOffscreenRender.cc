@@ -3,6 +3,7 @@
 
 #include "TestMeshes.h"
 
+#include <render/Errors.h>
 #include <render/Offscreen.h>
 #include <render/Renderer.h>
 
@@ -434,4 +435,41 @@ TEST_F(OffscreenRender, WaterLookReflectsTheSkyAtGrazingAnglesByFresnel) {
     const double grazingPhong = meanAround(phong, camera.project(grazing, 400, 400), 0, 2);
     EXPECT_GT(grazingWater, grazingPhong + 20.0);
     EXPECT_GT(grazingWater, meanAround(water, camera.project(facing, 400, 400), 0, 2) + 20.0);
+}
+
+TEST_F(OffscreenRender, WhitewaterIsDrawnAsLitDiscsOfItsRadiusBehindWhatIsInFront) {
+    // Spray at (-1, 0, 0) and a bubble at (1, 0, 0), radius 0.1, seen from 5 along +z with a
+    // 40 degree field of view: discs of 0.1 x 400 / (2 tan 20 deg) / 5 = 11 pixels radius,
+    // lit from the camera: white spray (0.96, 0.97, 1), pale blue bubble (0.78, 0.88, 1).
+    Camera camera;
+    camera.azimuth = 0.0f;
+    camera.elevation = 0.0f;
+    camera.distance = 5.0f;
+    camera.target = Eigen::Vector3f::Zero();
+    RenderSettings look = plainLook();
+    look.lightDirection = Eigen::Vector3f(0, 0, 1);
+    sRenderer->setWhitewater({-1, 0, 0, 1, 0, 0}, {0, 2}, 0.1f);
+    const Image image = render(Mesh(), camera, look, 400, 400);
+    const Eigen::Vector2f spray = camera.project(Eigen::Vector3f(-1, 0, 0), 400, 400);
+    const Eigen::Vector2f bubble = camera.project(Eigen::Vector3f(1, 0, 0), 400, 400);
+    EXPECT_NEAR(0.96 * 255, meanAround(image, spray, 1, 0), 4.0);
+    EXPECT_NEAR(1.00 * 255, meanAround(image, spray, 1, 2), 4.0);
+    EXPECT_NEAR(0.78 * 255, meanAround(image, bubble, 1, 0), 4.0);
+    EXPECT_NEAR(1.00 * 255, meanAround(image, bubble, 1, 2), 4.0);
+    // The disc's width along its row.
+    const double want = 2.0 * 0.1 * 400.0 / (2.0 * std::tan(20.0 * 3.14159265358979 / 180.0)) / 5.0;
+    int lit = 0;
+    for (int x = 0; x < 400; ++x)
+        lit += image.at(x, int(std::lround(spray.y())))[0] > 40;
+    EXPECT_NEAR(want, double(lit) / 2.0, 2.0) << "both discs on one row";
+    // An opaque quad between them and the camera hides them; without particles, nothing.
+    sRenderer->setWhitewater({-1, 0, 0, 1, 0, 0}, {0, 2}, 0.1f);
+    const Image hidden = render(test::makeQuad(10.0f, 1.0f), camera, look, 400, 400);
+    sRenderer->setWhitewater({}, {}, 0.1f);
+    const Image quad = render(test::makeQuad(10.0f, 1.0f), camera, look, 400, 400);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(meanAround(quad, spray, 1, c), meanAround(hidden, spray, 1, c)) << c;
+    const Image none = render(Mesh(), camera, look, 400, 400);
+    EXPECT_EQ(0, none.at(int(spray.x()), int(spray.y()))[0]);
+    EXPECT_THROW(sRenderer->setWhitewater({0, 0, 0}, {}, 0.1f), GlError);
 }

@@ -444,3 +444,78 @@ TEST(SphRenderAndView, DrawTheContainerFromTheSceneOrNumbersAndNameABadOne) {
               viewBad.out);
     fs::remove_all(input);
 }
+
+namespace {
+
+/// sph_whitewater's point cloud format (x y z vx vy vz float, kind uchar, id uint) at @a path.
+void writeCloud(const std::string& path, const std::vector<Eigen::Vector3f>& points,
+                uint8_t kind) {
+    std::ofstream out(path, std::ios::binary);
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex " << points.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nproperty float vx\n"
+           "property float vy\nproperty float vz\nproperty uchar kind\nproperty uint id\n"
+           "end_header\n";
+    uint32_t id = 0;
+    for (const Eigen::Vector3f& p : points) {
+        const float row[6] = {p.x(), p.y(), p.z(), 0, 0, 0};
+        out.write(reinterpret_cast<const char*>(row), sizeof row);
+        out.put(char(kind));
+        out.write(reinterpret_cast<const char*>(&id), 4);
+        ++id;
+    }
+}
+
+/// Near-white pixels (the spray's colour), which the blue drop, grey floor and dark background
+/// do not have.
+size_t whitePixels(const Image& image) {
+    size_t n = 0;
+    for (size_t i = 0; i < image.pixels.size(); i += 4) {
+        const uint8_t* p = &image.pixels[i];
+        if (p[0] > 200 && p[1] > 200 && p[2] > 200 && std::abs(int(p[0]) - int(p[2])) < 30)
+            ++n;
+    }
+    return n;
+}
+
+} // namespace
+
+TEST(SphRenderAndView, DrawWhitewaterAndNameAMissingCloud) {
+    const std::string input = makeSequence(2);
+    const std::string white = input + "/white";
+    fs::create_directories(white);
+    // A ring of spray in front of the drop (its centre at y 0.5, radius 0.4).
+    std::vector<Eigen::Vector3f> ring;
+    for (int k = 0; k < 40; ++k)
+        ring.emplace_back(0.6f * std::cos(0.157f * k), 0.5f + 0.3f * std::sin(0.157f * k), 0.5f);
+    writeCloud(white + "/drop_0001.ply", ring, 0);
+    writeCloud(white + "/drop_0002.ply", {}, 0);
+    const std::string output = input + "/renders";
+    const std::string common = " --size 160x120 --samples 0 --look phong";
+    const CommandResult r = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + output + common +
+                                " --whitewater " + white + " --whitewater-size 0.03");
+    ASSERT_EQ(0, r.exitCode) << r.out;
+    EXPECT_NE(std::string::npos, r.out.find("40 whitewater particles drawn")) << r.out;
+    EXPECT_GT(whitePixels(readPng(output + "/drop_0001.png")), 40u);
+    EXPECT_EQ(0u, whitePixels(readPng(output + "/drop_0002.png")));
+
+    const Xvfb server;
+    ASSERT_FALSE(server.display().empty()) << "Xvfb did not start (package xvfb)";
+    const std::string shot = input + "/shot.png";
+    const CommandResult view = runView(server, input + "/drop_0001.ply --preload --exit-after 1 "
+                                                       "--size 160x120 --samples 0 --whitewater " +
+                                                       white + " --whitewater-size 0.03 "
+                                                       "--screenshot " + shot);
+    ASSERT_EQ(0, view.exitCode) << view.out;
+    EXPECT_GT(whitePixels(readPng(shot)), 40u);
+
+    // Frame 2's cloud missing: named before anything is written.
+    fs::remove(white + "/drop_0002.ply");
+    const std::string fresh = input + "/fresh";
+    const CommandResult bad = run(quote(SPH_RENDER_EXE) + " " + input + " -o " + fresh + common +
+                                  " --whitewater " + white);
+    EXPECT_EQ(1, bad.exitCode);
+    EXPECT_NE(std::string::npos, bad.out.find(white + "/drop_0002.ply: no whitewater point cloud"))
+        << bad.out;
+    EXPECT_FALSE(fs::exists(fresh));
+    fs::remove_all(input);
+}
