@@ -3,91 +3,25 @@
 // are FrameReadError (the file) and SettingsError (the grid does not suit the mesher); any
 // other exception, a crash, a hang or a sanitizer report is a finding. The mesh must index
 // only its own vertices and have one finite point and normal per vertex.
+#include "FuzzChunkGuard.h"
+#include "FuzzSupport.h"
+
 #include <surfacing/Errors.h>
 #include <surfacing/MarchingCubes.h>
-#include <surfacing/OpenVdbChunkGuard.h>
 #include <surfacing/Surfacer.h>
 #include <surfacing/VdbIO.h>
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <exception>
-#include <fstream>
-#include <new>
 #include <string>
-
-#include <unistd.h>
-
-namespace {
-
-[[noreturn]] void finding(const std::string& what) {
-    std::fprintf(stderr, "fuzz_vdb: %s\n", what.c_str());
-    std::abort();
-}
-
-/// The input goes through a real file, as in sph_surface: one per process, in TMPDIR.
-const std::string& inputPath() {
-    static const std::string path = [] {
-        const char* dir = std::getenv("TMPDIR");
-        return std::string(dir && *dir ? dir : "/tmp") + "/fuzz_vdb_" +
-               std::to_string(::getpid()) + ".vdb";
-    }();
-    return path;
-}
-
-struct RemoveAtExit {
-    ~RemoveAtExit() { std::remove(inputPath().c_str()); }
-} gRemoveAtExit;
-
-} // namespace
-
-// OpenVDB allocates a compressed chunk's buffer from the size stored before it
-// (io::bloscFromStream, io::unzipFromStream: new char[size]) before reading it. In a normal
-// build an absurd size throws std::bad_alloc, which readFloatGrid reports as a FrameReadError;
-// under ASan operator new aborts instead ("allocator is out of memory"). These replacements
-// restore the normal behaviour for sizes over 1 GB (no frame chunk is near that: a chunk is
-// one node's values) and leave every other allocation to ASan's malloc.
-namespace {
-constexpr std::size_t kHugeAllocation = std::size_t(1) << 30;
-void* allocate(std::size_t size) {
-    if (size > kHugeAllocation)
-        throw std::bad_alloc();
-    if (void* p = std::malloc(size ? size : 1))
-        return p;
-    throw std::bad_alloc();
-}
-} // namespace
-void* operator new(std::size_t size) { return allocate(size); }
-void* operator new[](std::size_t size) { return allocate(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-// The variants not replaced (nothrow, aligned) still come from ASan's operator new; freeing
-// them here is right, but ASan would call it a mismatch.
-extern "C" const char* __asan_default_options() { return "alloc_dealloc_mismatch=0"; }
-
-// The target must run the chunk readers our tools run (surfacing/OpenVdbChunkGuard.cc).
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-#if OPENVDB_LIBRARY_MAJOR_VERSION_NUMBER == 10
-    if (!sph::surfacing::openVdbChunkGuardInstalled())
-        finding("the checked OpenVDB chunk readers are not the ones libopenvdb calls");
-#endif
-    return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     namespace surf = sph::surfacing;
-    {
-        std::ofstream f(inputPath(), std::ios::binary | std::ios::trunc);
-        f.write(reinterpret_cast<const char*>(data), std::streamsize(size));
-        if (!f)
-            finding("cannot write " + inputPath());
-    }
+    using sph::fuzz::finding;
+    const std::string& inputPath = sph::fuzz::writeInput(data, size, "fuzz_vdb");
     try {
-        const openvdb::FloatGrid::Ptr grid = surf::readFloatGrid(inputPath(), "density");
+        const openvdb::FloatGrid::Ptr grid = surf::readFloatGrid(inputPath, "density");
         const float iso = surf::defaultIsoValue(*grid);
         const surf::TriangleMesh mesh = surf::marchingCubes(*grid, surf::settingsFor(*grid, iso));
         if (mesh.normals.size() != mesh.points.size())
@@ -107,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             }
         }
     } catch (const surf::FrameReadError& e) {
-        if (e.file() != inputPath())
+        if (e.file() != inputPath)
             finding(std::string("FrameReadError not naming the file: ") + e.what());
     } catch (const surf::SettingsError&) {
     } catch (const std::exception& e) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates fuzz/corpus/vdb/: small real frame files (216 particles, 20-45 KB each) written by
+# Regenerates fuzz/corpus/vdb/ (and points/): small real frame files (216 particles, 20-45 KB each) written by
 # sph_sim from fuzz/seeds/tiny_dam.json, one for each kind of frame file sph_sim writes.
 # Usage: fuzz/make_vdb_seeds.sh [SPH_SIM (default build/tools/sph_sim/sph_sim)]
 set -euo pipefail
@@ -22,4 +22,10 @@ run density 6 --set output.voxelSize=0.03 --no-surface --no-points --no-vel
 run half 1 --half --set output.voxelSize=0.03 --no-surface --no-points --no-vel
 run points 1 --set output.voxelSize=0.06 --no-surface --no-vel
 run vel_points 1 --set output.voxelSize=0.06 --no-surface
-ls -l "$out"
+# fuzz/corpus/points/: the points files of two of those runs (fuzz_points).
+points=$root/fuzz/corpus/points
+mkdir -p "$points"
+rm -f "$points"/*.vdb
+cp "$work/vel_points1/points/tiny_dam_0001.vdb" "$points/vel_points_0001.vdb"
+cp "$work/points1/points/tiny_dam_0001.vdb" "$points/points_0001.vdb"
+ls -l "$out" "$points"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in ${SPH_FUZZ_BUILD:-build-fuzz}
 # and runs each for a bounded time on a copy of its seed corpus (fuzz/corpus/<target>/).
-# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [TARGET ...]   (targets: scene vdb)
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [TARGET ...]   (targets: scene vdb points;
+# points only when named: it has an open finding, docs/robustness.md)
 # Exits non-zero on any crash, hang (-timeout), leak, out-of-memory or sanitizer report; the
 # input that caused it is kept in the work folder (printed) as crash-*, timeout-*, leak-* or
 # oom-*. Reproduce one with: build-fuzz/fuzz/fuzz_<target> FILE

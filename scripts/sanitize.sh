@@ -40,7 +40,7 @@ supp=$root/tests/sanitizers
 tsan_targets=(
     test_solver_neighborgrid test_solver_forces test_solver_timestep test_solver_conservation
     test_solver_determinism test_solver_movingobstacles test_solver_flow
-    test_volume
+    test_volume test_whitewater
     sph_surfacing_tests TestRender TestRenderTools
 )
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numeric>
 #include <cstdint>
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
@@ -106,39 +107,75 @@ PointsFile readPointsFile(const std::string& path) {
                 spacing = d->value();
         }
         file.close();
-    } catch (const openvdb::Exception& e) {
+    } catch (const IoError&) {
+        throw;
+    } catch (const std::exception& e) { // openvdb::Exception, or a corrupt size's bad_alloc
         fail(std::string("cannot read the points: ") + e.what());
     }
     if (!grid)
         fail("the grid named points is not a PointDataGrid");
     std::vector<openvdb::Vec3f> x, v;
     std::vector<std::int32_t> id;
-    bool hasV = false, hasId = false;
-    for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
-        const auto& set = leaf->attributeSet();
-        const std::size_t pIndex = set.find("P");
-        if (pIndex == openvdb::points::AttributeSet::INVALID_POS)
-            fail("the points have no position attribute P");
-        const std::size_t vIndex = set.find("v"), idIndex = set.find("id");
-        hasV = vIndex != openvdb::points::AttributeSet::INVALID_POS;
-        hasId = idIndex != openvdb::points::AttributeSet::INVALID_POS;
-        pts::AttributeHandle<openvdb::Vec3f> pHandle(leaf->constAttributeArray(pIndex));
-        std::unique_ptr<pts::AttributeHandle<openvdb::Vec3f>> vHandle;
-        std::unique_ptr<pts::AttributeHandle<std::int32_t>> idHandle;
-        if (hasV)
-            vHandle = std::make_unique<pts::AttributeHandle<openvdb::Vec3f>>(
-                leaf->constAttributeArray(vIndex));
-        if (hasId)
-            idHandle = std::make_unique<pts::AttributeHandle<std::int32_t>>(
-                leaf->constAttributeArray(idIndex));
-        for (auto it = leaf->beginIndexOn(); it; ++it) {
-            const openvdb::Vec3d world =
-                grid->transform().indexToWorld(pHandle.get(*it) + it.getCoord().asVec3d());
-            x.emplace_back(float(world.x()), float(world.y()), float(world.z()));
+    bool hasV = false, hasId = false, first = true;
+    try {
+        // A corrupt count (or uniform arrays) could make a small file expand to billions of
+        // points; no encoding of positions sph_sim or a DCC tool writes takes under a byte a
+        // point.
+        openvdb::Index64 total = 0;
+        for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf)
+            total += leaf->pointCount();
+        std::error_code ec;
+        const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+        if (!ec && total > bytes)
+            fail("the file claims " + std::to_string(total) + " points in " +
+                 std::to_string(bytes) + " bytes (corrupt: a point takes a byte at least)");
+        for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+            const auto& set = leaf->attributeSet();
+            const std::size_t pIndex = set.find("P");
+            if (pIndex == openvdb::points::AttributeSet::INVALID_POS)
+                fail("the points have no position attribute P");
+            const std::size_t vIndex = set.find("v"), idIndex = set.find("id");
+            const bool leafV = vIndex != openvdb::points::AttributeSet::INVALID_POS;
+            const bool leafId = idIndex != openvdb::points::AttributeSet::INVALID_POS;
+            if (!first && (leafV != hasV || leafId != hasId))
+                fail("the leaves do not all have the same attributes (v, id)");
+            hasV = leafV;
+            hasId = leafId;
+            first = false;
+            // The offsets must not decrease, and every array must hold the leaf's points.
+            openvdb::Index32 previous = 0;
+            for (openvdb::Index i = 0; i < pts::PointDataGrid::TreeType::LeafNodeType::SIZE; ++i) {
+                const openvdb::Index32 end = leaf->getValue(i);
+                if (end < previous)
+                    fail("a leaf's point offsets decrease");
+                previous = end;
+            }
+            const openvdb::Index64 count = leaf->pointCount();
+            pts::AttributeHandle<openvdb::Vec3f> pHandle(leaf->constAttributeArray(pIndex));
+            std::unique_ptr<pts::AttributeHandle<openvdb::Vec3f>> vHandle;
+            std::unique_ptr<pts::AttributeHandle<std::int32_t>> idHandle;
             if (hasV)
-                v.push_back(vHandle->get(*it));
-            id.push_back(hasId ? idHandle->get(*it) : std::int32_t(id.size()));
+                vHandle = std::make_unique<pts::AttributeHandle<openvdb::Vec3f>>(
+                    leaf->constAttributeArray(vIndex));
+            if (hasId)
+                idHandle = std::make_unique<pts::AttributeHandle<std::int32_t>>(
+                    leaf->constAttributeArray(idIndex));
+            auto holds = [count](const auto& h) { return h.isUniform() || h.size() >= count; };
+            if (!holds(pHandle) || (vHandle && !holds(*vHandle)) || (idHandle && !holds(*idHandle)))
+                fail("a leaf's attribute arrays are shorter than its points");
+            for (auto it = leaf->beginIndexOn(); it; ++it) {
+                const openvdb::Vec3d world =
+                    grid->transform().indexToWorld(pHandle.get(*it) + it.getCoord().asVec3d());
+                x.emplace_back(float(world.x()), float(world.y()), float(world.z()));
+                if (hasV)
+                    v.push_back(vHandle->get(*it));
+                id.push_back(hasId ? idHandle->get(*it) : std::int32_t(id.size()));
+            }
         }
+    } catch (const IoError&) {
+        throw;
+    } catch (const std::exception& e) { // a wrong attribute type, a corrupt size
+        fail(std::string("cannot read the points: ") + e.what());
     }
     std::vector<std::size_t> order(x.size());
     std::iota(order.begin(), order.end(), std::size_t(0));

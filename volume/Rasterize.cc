@@ -367,13 +367,24 @@ struct KernelConstants {
 };
 
 F16 maxZero(F16 q) {
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__clang__)
+    return F16(_mm512_max_ps(__m512(q), _mm512_set1_ps(0.0f)));
+#elif defined(__AVX512F__)
     // The intrinsic _mm512_max_ps, spelt out: GCC 12's passes an undefined vector it warns on.
     const __m512 zero = _mm512_set1_ps(0.0f);
     return F16(__builtin_ia32_maxps512_mask(__m512(q), zero, zero, __mmask16(0xffff),
                                             _MM_FROUND_CUR_DIRECTION));
 #else
     return q > 0.0f ? q : F16{};
+#endif
+}
+
+/// Lanes 0..7 all v[A], lanes 8..15 all v[B] (GCC's and clang's builtins differ).
+template <int A, int B> F16 rowPair(F16 v) {
+#if defined(__clang__)
+    return __builtin_shufflevector(v, v, A, A, A, A, A, A, A, A, B, B, B, B, B, B, B, B);
+#else
+    return __builtin_shuffle(v, I16{A, A, A, A, A, A, A, A, B, B, B, B, B, B, B, B});
 #endif
 }
 
@@ -543,10 +554,10 @@ private:
         const F16 dz2 = dz * dz * mK.cubeOverH2;
         // Rows j = 2 jp, 2 jp + 1 side by side: lanes 0..7 and 8..15.
         F16 dyz[kLeafDim / 2];
-        dyz[0] = __builtin_shuffle(dy2, I16{0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1}) + dz2;
-        dyz[1] = __builtin_shuffle(dy2, I16{2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3}) + dz2;
-        dyz[2] = __builtin_shuffle(dy2, I16{4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5}) + dz2;
-        dyz[3] = __builtin_shuffle(dy2, I16{6, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 7, 7, 7, 7, 7}) + dz2;
+        dyz[0] = rowPair<0, 1>(dy2) + dz2;
+        dyz[1] = rowPair<2, 3>(dy2) + dz2;
+        dyz[2] = rowPair<4, 5>(dy2) + dz2;
+        dyz[3] = rowPair<6, 7>(dy2) + dz2;
         const float* v = Velocity ? mBins.vel.data() + 4 * std::size_t(p) : nullptr;
         for (int i = i0; i <= i1; ++i) {
             // All four row pairs of an x slab: a loop over [j0, j1] only would do less
