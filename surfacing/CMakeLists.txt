@@ -18,7 +18,7 @@ add_library(sph::surfacing ALIAS sph_surfacing)
 target_include_directories(sph_surfacing PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(sph_surfacing
     PUBLIC OpenVDB::openvdb TBB::tbb nlohmann_json::nlohmann_json
-    PRIVATE assimp::assimp sph::warnings)
+    PRIVATE sph::volume assimp::assimp sph::warnings) # volume: checkVdbStructure
 
 # OpenVDB 10.0.1 copies a chunk "stored uncompressed" into a node's buffer without comparing the
 # chunk's size from the file with the buffer's (a heap overflow on a corrupt frame, found by

@@ -18,6 +18,8 @@ add_library(sph_volume
     Surface.h
     VdbFile.cc
     VdbFile.h
+    VdbStructure.cc
+    VdbStructure.h
 )
 add_library(sph::volume ALIAS sph_volume)
 target_include_directories(sph_volume PUBLIC "${PROJECT_SOURCE_DIR}")
@@ -27,4 +29,4 @@ target_link_libraries(sph_volume
 # errno is never read; without it GCC can vectorise sqrt (Anisotropy.cc). Results are unchanged.
 target_compile_options(sph_volume PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 set_source_files_properties(Anisotropy.cc Collision.cc FrameWriter.cc Points.cc Rasterize.cc Surface.cc
-    VdbFile.cc PROPERTIES HEADER_FILE_ONLY ON)
+    VdbFile.cc VdbStructure.cc PROPERTIES HEADER_FILE_ONLY ON)

@@ -3,6 +3,7 @@
 #include "volume/Points.h"
 
 #include "volume/Rasterize.h"
+#include "volume/VdbStructure.h"
 
 #include <openvdb/points/PointConversion.h>
 
@@ -11,6 +12,7 @@
 #include <numeric>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -86,6 +88,24 @@ PointsFile readPointsFile(const std::string& path) {
     namespace pts = openvdb::points;
     initializeOpenVdb();
     auto fail = [&path](const std::string& what) { throw IoError(path + ": " + what); };
+    // The structure first: OpenVDB trusts the counts and lengths in it.
+    {
+        std::error_code ec;
+        const std::uintmax_t size = std::filesystem::file_size(path, ec);
+        if (ec)
+            fail("cannot read the file: " + ec.message());
+        std::ifstream is(path, std::ios::in | std::ios::binary);
+        if (!is)
+            fail("cannot open the file");
+        is.exceptions(std::ios::failbit | std::ios::badbit);
+        try {
+            checkVdbStructure(is, size, "points");
+        } catch (const VdbStructureError& e) {
+            fail(std::string("not a readable VDB file: ") + e.what());
+        } catch (const std::ios_base::failure& e) {
+            fail(std::string("cannot read the file: ") + e.what());
+        }
+    }
     pts::PointDataGrid::Ptr grid;
     double time = 0.0, fps = 0.0;
     float supportRadius = 0.0f, spacing = 0.0f;

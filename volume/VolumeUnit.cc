@@ -9,3 +9,4 @@
 #include "Rasterize.cc"
 #include "Surface.cc"
 #include "VdbFile.cc"
+#include "VdbStructure.cc"
