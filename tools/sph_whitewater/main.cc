@@ -2,6 +2,7 @@
 // particles, one PLY point cloud a frame and whitewater.jsonl. See docs/surfacing.md.
 #include <geometry/Errors.h>
 #include <geometry/OptionText.h>
+#include <sph/Version.h>
 #include <surfacing/Errors.h>
 #include <surfacing/FrameNames.h>
 #include <volume/Errors.h>
@@ -52,7 +53,8 @@ void writeAtomically(const std::string& path, const std::string& text) {
 
 int main(int argc, char** argv) {
     CLI::App app{"sph_whitewater: spray, foam and bubbles from a run's frames (Ihmsen et al. "
-                 "2012), one PLY point cloud a frame"};
+                 "2012), one PLY point cloud a frame", "sph_whitewater"};
+    app.set_version_flag("--version", std::string("sph_whitewater ") + sph::kVersion);
     std::vector<std::string> args;
     std::string outDir;
     int threads = 0;
