@@ -80,72 +80,131 @@ PROBES = [
     {"scene": CUBE, "frames": CUBE_FRAMES,
      "sets": CUBE_BASE + ["fluid.surfaceTension.coefficient=128"]},
 ]
-PROBE_NOTES = (
-    "**What they show.** Two of the five are unstable without any message (`sph_sim` "
-    "exits 0): at 1000 Pa s single particles are flung out at up to 12.6 m/s (8.8 m/s "
-    "already in the second frame, when free fall has reached 0.33 m/s), and at 10000 Pa s at "
-    "up to 153 m/s with the density error at 37%. The force criterion of the time step does "
-    "react (271 and 2748 sub-steps per frame instead of 43) but it is not a viscous "
-    "criterion: explicit viscosity with this kernel needs about dt <= h^2 / (15 nu), "
-    "nu = mu / rho0 (15 / h^2 is the integral of Mueller's viscosity Laplacian over the "
-    "support), that is 5.7e-5 s at 1000 Pa s and 5.7e-6 s at 10000 Pa s, while the longest "
-    "sub-step of the last frame was 1.4e-4 s and 3.3e-5 s (2.5 and 5.8 times longer; "
-    "`maxTimeStep` of frame 24 in stats.jsonl of the same commands). At 100 Pa s (the "
-    "sweep above) the bound is "
-    "5.7e-4 s against the 3.9e-4 s taken, and that run is smooth. A speed of sound of 3 m/s, "
-    "about the free-fall speed, stays bounded, with density errors up to 57%. Strong "
-    "surface tension on the cube (32 and 128, with the scene's 10 m/s speed of sound) "
-    "drives the mean density error to 10% and 27% and keeps the drop in violent motion: "
-    "particles at 8 and 13 m/s in a 0.1 m drop, 2.5 J of kinetic energy at the end for 128 "
-    "against 0.19 J for 32.")
+# What each sweep shows: sentences written after reading the measured tables, with every number
+# in them taken from this run's results (so that a re-run cannot leave a stale figure behind).
+def pc(x, digits=2):
+    """A fraction as a percentage with @a digits significant figures."""
+    return f"{100 * x:.{digits}g}%"
 
-# What each sweep shows, written after reading the measured tables below (the solver is
-# deterministic, so the same numbers come back on every run; only the wall times vary).
-NOTES = {
-    "viscosity": (
-        "**What it shows.** The Mueller viscosity has to be made enormous before it shows: from "
-        "0.01 to 10 Pa s the front at 0.2 s moves back by only 5% (0.406 to 0.385 m); at "
-        "100 Pa s (10^5 times water) the surge is slowed to about half the speed (1.02 against "
-        "1.84 m/s between 0.1 and 0.2 s) and at 0.4 s it is still a ramp instead of running up "
-        "the far wall. At the scene's 0.01 Pa s and this resolution the flow is governed by "
-        "the artificial viscosity (alpha = 0.05) and the kernel's smoothing, not by mu. "
-        "Viscosity also softens the impact: the largest density error drops from 7.2% to "
-        "1.2%. All three runs take the same 43 sub-steps per frame: the time step has no "
-        "viscous criterion, and even 100 Pa s ran without any sign of instability."),
-    "surface_tension": (
-        "**What it shows.** A stronger Akinci coefficient rounds the cube faster: within "
-        "1.05 R after 0.083, 0.037 and 0.021 s for 0.5, 2 and 8, about halving per fourfold "
-        "coefficient, as the capillary time sqrt(rho L^3 / sigma) would have it. It does not "
-        "settle there: with 2 the drop overshoots into an egg (1.11 R at 0.1 s), and "
-        "with 8 the cohesion compresses the drop against this scene's low speed of sound "
-        "(10 m/s): the mean density error grows from 0.23% to 3.4% and the largest to 27%. "
-        "The sub-steps stay at 6 per 1/240 s frame for all three: the force criterion of the "
-        "time step never becomes the smaller one, even at coefficient 8."),
-    "speed_of_sound": (
-        "**What it shows.** The speed of sound is the price of incompressibility: the mean "
-        "density error falls about with 1/c_s^2 (0.78%, 0.087%, 0.021%), the largest one "
-        "(impact peaks) about with 1/c_s (24%, 7.2%, 3.6%), while the sub-steps grow with c_s "
-        "(15, 43, 86 per frame) and the solver's time with them. The flow itself barely "
-        "changes: the front at 0.2 s is 0.410, 0.406 and 0.401 m. At 10 m/s, only about twice "
-        "the fastest particle, the fluid visibly breathes (24% density error at the impact) "
-        "but nothing blows up."),
-    "spacing": (
-        "**What it shows.** Finer particles run a little faster and further: the front at "
-        "0.2 s moves from 2.78 a to 2.93 a between 2,000 and 16,000 particles, so the coarse "
-        "sweeps on this page are not converged in the front position (`validation.md` "
-        "compares the front with Koshizuka and Oka's experiment). The sub-steps grow as 1/d "
-        "(43, 61, 86: the step is 0.4 h / c_s) and the particle count as 1/d^3, so the "
-        "solver's work grows as 1/d^4 (16 times from the first to the last row). The largest "
-        "density error is not lower at finer spacing (7.2%, 9.8%, 9.6%); the mean is "
-        "(0.087% to 0.079%)."),
-    "time_step_scale": (
-        "**What it shows.** Smaller sub-steps buy nothing here: halving the step doubles the "
-        "sub-steps (43, 86, 172) and the solver time, while the front (0.406 / 0.405 m at "
-        "0.2 s) and the mean density error (0.087% / 0.086%) stay the same. The largest "
-        "density error even rises (7.2%, 8.8%, 9.4%): it is a single particle at an impact, "
-        "not an integration error. At scale 1 the step is set by 0.4 h / c_s in every "
-        "frame; the errors that remain come from the speed of sound and the resolution."),
-}
+
+def frontAt02(r):
+    return r["front"][1]
+
+
+def surge(r):
+    t0, t1 = (f / FPS for f in DAM_FRONT_FRAMES)
+    return (r["front"][1] - r["front"][0]) / (t1 - t0)
+
+
+def listed(values, fmt_):
+    return ", ".join(fmt_(v) for v in values)
+
+
+def viscosityNote(rs):
+    lo, mid, hi = rs
+    steps = [r["substeps"] for r in rs]
+    text = ("**What it shows.** The Mueller viscosity has to be made enormous before it shows: "
+            f"from {lo['value']} to {mid['value']} Pa s the front at 0.2 s moves back by "
+            f"{pc((frontAt02(lo) - frontAt02(mid)) / frontAt02(lo))} ({frontAt02(lo):.3f} to "
+            f"{frontAt02(mid):.3f} m); at {hi['value']} Pa s the surge is slowed to "
+            f"{surge(hi) / surge(lo):.2f} of its speed ({surge(hi):.2f} against "
+            f"{surge(lo):.2f} m/s between 0.1 and 0.2 s). At the scene's {lo['value']} Pa s and "
+            "this resolution the flow is governed by the artificial viscosity (alpha = 0.05) "
+            "and the kernel's smoothing, not by mu. Viscosity also softens the impact: the "
+            f"largest density error goes {listed([r['maxDensityError'] for r in rs], pc)}. "
+            f"Sub-steps per frame: {listed(steps, lambda v: f'{v:.0f}')}")
+    if steps[-1] > steps[0]:
+        text += (f"; at {hi['value']} Pa s the viscous limit of the time step, "
+                 "0.125 (h/2)^2 / nu (solver/TimeStep.h), is the one that binds.")
+    else:
+        text += "; the viscous limit of the time step does not bind in this range."
+    return text
+
+
+def surfaceTensionNote(rs):
+    times = [r["roundTime"] for r in rs]
+    if any(t is None for t in times):
+        return ""
+    return ("**What it shows.** A stronger Akinci coefficient rounds the cube faster: within "
+            f"{ROUND_RATIO} R after {listed(times, lambda t: f'{t:.3f}')} s for "
+            f"{listed([r['value'] for r in rs], str)}, as the capillary time "
+            "sqrt(rho L^3 / sigma) would have it (halving per fourfold coefficient). It does not "
+            "settle there; the drop keeps oscillating (the r_max/R columns). The cohesion "
+            "compresses the drop against this scene's low speed of sound (10 m/s): the mean "
+            f"density error goes {listed([r['meanDensityError'] for r in rs], pc)} and the "
+            f"largest {listed([r['maxDensityError'] for r in rs], pc)}. Sub-steps per 1/240 s "
+            f"frame: {listed([r['substeps'] for r in rs], lambda v: f'{v:.0f}')}.")
+
+
+def speedOfSoundNote(rs):
+    return ("**What it shows.** The speed of sound is the price of incompressibility: the mean "
+            f"density error falls ({listed([r['meanDensityError'] for r in rs], pc)} for c_s = "
+            f"{listed([r['value'] for r in rs], str)} m/s, about as 1/c_s^2), the largest one, "
+            f"impact peaks, less ({listed([r['maxDensityError'] for r in rs], pc)}), while the "
+            f"sub-steps grow with c_s ({listed([r['substeps'] for r in rs], lambda v: f'{v:.0f}')}"
+            " per frame) and the solver's time with them. The flow itself barely changes: the "
+            f"front at 0.2 s is {listed([frontAt02(r) for r in rs], lambda v: f'{v:.3f}')} m.")
+
+
+def spacingNote(rs):
+    first, last = rs[0], rs[-1]
+    return ("**What it shows.** Finer particles run a little faster and further: the front at "
+            f"0.2 s moves from {frontAt02(first) / DAM_WIDTH:.2f} a to "
+            f"{frontAt02(last) / DAM_WIDTH:.2f} a between {first['particles']:,} and "
+            f"{last['particles']:,} particles, so the coarse sweeps on this page are not "
+            "converged in the front position (`validation.md` compares the front with Koshizuka "
+            "and Oka's experiment). The sub-steps grow as 1/d "
+            f"({listed([r['substeps'] for r in rs], lambda v: f'{v:.0f}')}: the step is "
+            "0.4 h / c_s) and the particle count as 1/d^3, so the solver's work grows as 1/d^4. "
+            f"The largest density error: {listed([r['maxDensityError'] for r in rs], pc)}; the "
+            f"mean: {listed([r['meanDensityError'] for r in rs], pc)}.")
+
+
+def timeStepNote(rs):
+    return ("**What it shows.** Smaller sub-steps buy little here: halving the step doubles the "
+            f"sub-steps ({listed([r['substeps'] for r in rs], lambda v: f'{v:.0f}')}) and the "
+            "solver time, while the front at 0.2 s "
+            f"({listed([frontAt02(r) for r in rs], lambda v: f'{v:.3f}')} m) and the mean "
+            f"density error ({listed([r['meanDensityError'] for r in rs], pc)}) barely move. "
+            f"The largest density error ({listed([r['maxDensityError'] for r in rs], pc)}) is a "
+            "single particle at an impact, not an integration error; at scale 1 the step is "
+            "set by 0.4 h / c_s in every frame, so what remains comes from the speed of sound "
+            "and the resolution.")
+
+
+NOTES = {"viscosity": viscosityNote, "surface_tension": surfaceTensionNote,
+         "speed_of_sound": speedOfSoundNote, "spacing": spacingNote,
+         "time_step_scale": timeStepNote}
+
+
+def probeNotes(probes):
+    """One sentence a probe, from its statistics and, for a stopped run, sph_sim's reason."""
+    parts = []
+    for p in probes:
+        name = f"`{p['label']}`"
+        if p["rc"] != 0:
+            reason = p.get("error", "")
+            why = ("the speed-of-sound check stopped it (particles outran c_s)"
+                   if "faster than the speed of sound" in reason else f"it failed ({reason})")
+            done = (f" in frame {p['frames'] + 1}, after {p['frames']} complete frames"
+                    if "frames" in p else " in its first frame")
+            parts.append(f"{name}: {why}{done}, with a clear message and exit status "
+                         f"{reason.split(':')[0].replace('exit ', '') if reason else '?'}")
+        else:
+            parts.append(f"{name}: all {p['frames']} frames, largest density error "
+                         f"{pc(p['maxDensityError'])}, fastest particle {p['maxSpeed']:.2f} m/s, "
+                         f"{p['substeps']:.0f} sub-steps per frame (smallest "
+                         f"{p['minTimeStep']:.2g} s)")
+    text = ("**What they show.** " + "; ".join(parts) + ". No run goes on with particles "
+            "faster than the speed of sound: each stays below it or stops, with the message, at "
+            "the frame where the weakly compressible model no longer holds, its last good frame "
+            "kept.")
+    wild = [p for p in probes if p["rc"] == 0 and p.get("maxDensityError", 0) > 0.1]
+    if wild:
+        text += (" Below that limit a run can still end with density errors far beyond what the "
+                 "model is meant for (" + ", ".join(f"{pc(p['maxDensityError'])} with "
+                                                    f"`{p['label']}`" for p in wild) + ").")
+    return text
 
 
 class SweepError(Exception):
@@ -562,16 +621,16 @@ def writeDoc(res):
             lines += [f"![{sweep['key']} sweep](images/{res['images'][sweep['key']]})", ""]
         lines += [sweepTable(sweep, results), ""]
         lines += ["Commands:", "", "```sh"] + [r["command"] for r in results] + ["```", ""]
-        if NOTES.get(sweep["key"]):
-            lines += [NOTES[sweep["key"]], ""]
+        note = NOTES[sweep["key"]](results) if all("error" not in r for r in results) else ""
+        if note:
+            lines += [note, ""]
     if res.get("probes"):
         lines += ["## Beyond the sweeps: extreme values", "",
                   "Single runs far outside the useful range, with the same base settings as the "
                   "sweeps above (statistics only, no pictures):", "",
                   probeTable(res["probes"]), "", "Commands:", "", "```sh"]
         lines += [p["command"] for p in res["probes"]] + ["```", ""]
-        if PROBE_NOTES:
-            lines += [PROBE_NOTES, ""]
+        lines += [probeNotes(res["probes"]), ""]
     tmp = DOC + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(lines).rstrip() + "\n")
