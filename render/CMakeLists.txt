@@ -16,6 +16,7 @@ add_library(sph_renderer
     Renderer.cc
     RenderSequence.cc
     Sequence.cc
+    Whitewater.cc
     Shaders.cc
     VideoWriter.cc
 )
@@ -38,7 +39,7 @@ if(glfw3_FOUND)
     add_library(sph::viewer ALIAS sph_viewer)
     target_link_libraries(sph_viewer
         PUBLIC sph::render
-        PRIVATE sph::surfacing sph::geometry glfw Threads::Threads sph::warnings)
+        PRIVATE sph::surfacing glfw Threads::Threads sph::warnings)
 else()
     message(WARNING "GLFW 3.3 not found: sph_view is not built (install libglfw3-dev)")
 endif()

@@ -5,9 +5,7 @@
 #include "Offscreen.h"
 #include "Sequence.h"
 #include "VideoWriter.h"
-
-#include <geometry/Errors.h>
-#include <geometry/PlyReader.h>
+#include "Whitewater.h"
 
 #include <tbb/parallel_for.h>
 
@@ -91,18 +89,9 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     }
 
     // Each frame's whitewater, every file found before anything is loaded or written.
-    std::vector<std::string> whitewaterPaths;
-    if (!options.whitewater.empty()) {
-        if (!fs::is_directory(options.whitewater))
-            throw SequenceError(options.whitewater, "--whitewater: not a folder");
-        for (const FrameFile& frame : frames) {
-            whitewaterPaths.push_back((fs::path(options.whitewater) / (frame.stem + ".ply")).string());
-            if (!fs::exists(whitewaterPaths.back()))
-                throw MeshError(whitewaterPaths.back(),
-                                "no whitewater point cloud for " + frame.path +
-                                    " (sph_whitewater writes one a frame)");
-        }
-    }
+    const std::vector<std::string> clouds =
+        options.whitewater.empty() ? std::vector<std::string>()
+                                   : whitewaterPaths(options.whitewater, frames);
 
     // Pass 1: bounds of the whole sequence, obstacles included, for one camera and one floor
     // for every frame. A fluid mesh that does not load is skipped, an obstacle mesh is fatal.
@@ -191,12 +180,9 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     struct FrameMeshes {
         Loaded fluid;
         std::unique_ptr<Mesh> obstacles; // null: the ones uploaded already
-        std::vector<float> whitewater;   // 3 floats a particle
-        std::vector<uint8_t> kinds;
+        WhitewaterCloud whitewater;
     };
-    const float whitewaterRadius = options.whitewaterRadius > 0.0f
-                                       ? options.whitewaterRadius
-                                       : 0.006f * result.bounds.radius();
+    const float radius = whitewaterRadius(options.whitewaterRadius, result.bounds);
     const auto load = [&](size_t k) {
         FrameMeshes meshes;
         meshes.fluid = tryLoad(frames[good[k]].path);
@@ -204,17 +190,8 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
             (k == 0 || obstaclePaths[good[k]] != obstaclePaths[good[k - 1]])) {
             meshes.obstacles = std::make_unique<Mesh>(loadObstacleMesh(obstaclePaths[good[k]]));
         }
-        if (!whitewaterPaths.empty()) {
-            try {
-                geometry::PointCloud cloud = geometry::readPlyPoints(whitewaterPaths[good[k]]);
-                meshes.whitewater.reserve(3 * cloud.positions.size());
-                for (const auto& p : cloud.positions)
-                    meshes.whitewater.insert(meshes.whitewater.end(), {p.x(), p.y(), p.z()});
-                meshes.kinds = std::move(cloud.kinds);
-            } catch (const geometry::MeshFileError& e) {
-                throw MeshError(e.file(), e.problem());
-            }
-        }
+        if (!clouds.empty())
+            meshes.whitewater = loadWhitewater(clouds[good[k]]);
         return meshes;
     };
     std::future<FrameMeshes> next = std::async(std::launch::async, load, size_t(0));
@@ -232,9 +209,9 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
             continue;
         }
         renderer.setMesh(*loaded.fluid.mesh);
-        if (!whitewaterPaths.empty()) {
-            renderer.setWhitewater(loaded.whitewater, loaded.kinds, whitewaterRadius);
-            result.whitewaterParticles += loaded.kinds.size();
+        if (!clouds.empty()) {
+            renderer.setWhitewater(loaded.whitewater.positions, loaded.whitewater.kinds, radius);
+            result.whitewaterParticles += loaded.whitewater.kinds.size();
         }
         target.bind();
         renderer.draw(result.camera, options.width, options.height, options.look);

@@ -9,6 +9,11 @@
 
 namespace sph::surfacing {
 
+std::string pointsPathFor(const std::string& framePath) {
+    const std::filesystem::path f(framePath);
+    return (f.parent_path() / "points" / f.filename()).string();
+}
+
 std::string meshPathFor(const std::string& framePath, const std::string& outDir,
                         MeshFormat format) {
     const std::filesystem::path stem = std::filesystem::path(framePath).stem();

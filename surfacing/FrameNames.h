@@ -13,6 +13,9 @@ namespace sph::surfacing {
 /// `frames/dam_0007.vdb` + `meshes` + PLY -> `meshes/dam_0007.ply` (the input's stem).
 std::string meshPathFor(const std::string& framePath, const std::string& outDir, MeshFormat format);
 
+/// The particles of a frame of sph_sim: `DIR/points/<name>` for the frame `DIR/<name>`.
+std::string pointsPathFor(const std::string& framePath);
+
 /// The frame number in a file name: the last run of digits in its stem
 /// (`dam_0007.vdb` -> 7, `frame12_v2.vdb` -> 2); none if the stem has no digit.
 std::optional<long> frameNumber(const std::string& framePath);

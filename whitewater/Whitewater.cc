@@ -164,9 +164,10 @@ float clampPotential(float value, const Clamp& c) {
     return (std::min(value, c.hi) - std::min(value, c.lo)) / (c.hi - c.lo);
 }
 
-Potentials potentials(const Fluid& f, const Settings& s) {
-    validate(s);
-    checkFluid(f);
+namespace {
+
+/// potentials() over @a cells, the grid of @a f (checked already).
+Potentials potentialsIn(const Fluid& f, const Cells& cells, const Settings& s) {
     const std::size_t n = f.count;
     Potentials out;
     out.trappedAir.assign(n, 0.0f);
@@ -175,7 +176,6 @@ Potentials potentials(const Fluid& f, const Settings& s) {
     if (n == 0)
         return out;
     const double h = s.supportRadius;
-    const Cells cells(f, h);
     // Surface normals: minus the weighted mean offset of the neighbours, where it is long.
     std::vector<float> normal(3 * n, 0.0f);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
@@ -228,6 +228,14 @@ Potentials potentials(const Fluid& f, const Settings& s) {
         }
     });
     return out;
+}
+
+} // namespace
+
+Potentials potentials(const Fluid& f, const Settings& s) {
+    validate(s);
+    checkFluid(f);
+    return potentialsIn(f, Cells(f, s.supportRadius), s);
 }
 
 } // namespace sph::whitewater
@@ -338,7 +346,7 @@ StepCounts Simulator::advance(const Fluid& fluid, double dt, std::uint64_t step)
     p.life.resize(kept);
 
     // 4. Emit from this frame's potentials.
-    const Potentials pot = potentials(fluid, mS);
+    const Potentials pot = potentialsIn(fluid, cells, mS);
     const std::size_t n = fluid.count;
     std::vector<std::uint32_t> emitted(n + 1, 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512),

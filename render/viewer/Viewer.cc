@@ -5,9 +5,7 @@
 #include "render/Errors.h"
 #include "render/Image.h"
 #include "render/Obstacles.h"
-
-#include <geometry/Errors.h>
-#include <geometry/PlyReader.h>
+#include "render/Whitewater.h"
 #include "render/Offscreen.h"
 #include "render/Sequence.h"
 
@@ -195,34 +193,14 @@ ViewerResult runViewer(const ViewerOptions& options) {
     };
 
     // Each frame's whitewater, all read before a window opens (a few thousand points a frame).
-    std::vector<geometry::PointCloud> whitewater;
-    if (!options.whitewater.empty()) {
-        if (!std::filesystem::is_directory(options.whitewater, ec))
-            throw SequenceError(options.whitewater, "--whitewater: not a folder");
-        for (size_t i = 0; i < frameCount; ++i) {
-            const std::string path =
-                (std::filesystem::path(options.whitewater) / (frames[i].stem + ".ply")).string();
-            if (!std::filesystem::exists(path, ec))
-                throw MeshError(path, "no whitewater point cloud for " + frames[i].path +
-                                          " (sph_whitewater writes one a frame)");
-            try {
-                whitewater.push_back(geometry::readPlyPoints(path));
-            } catch (const geometry::MeshFileError& e) {
-                throw MeshError(e.file(), e.problem());
-            }
-        }
-    }
+    std::vector<WhitewaterCloud> whitewater;
+    if (!options.whitewater.empty())
+        for (const std::string& path : whitewaterPaths(options.whitewater, frames))
+            whitewater.push_back(loadWhitewater(path));
     const auto uploadWhitewater = [&](Renderer& r, size_t index, const Bounds& scene) {
-        if (whitewater.empty())
-            return;
-        std::vector<float> xyz;
-        xyz.reserve(3 * whitewater[index].positions.size());
-        for (const auto& q : whitewater[index].positions)
-            xyz.insert(xyz.end(), {q.x(), q.y(), q.z()});
-        const float radius = options.whitewaterRadius > 0.0f
-                                 ? options.whitewaterRadius
-                                 : 0.006f * (scene.empty() ? 1.0f : scene.radius());
-        r.setWhitewater(xyz, whitewater[index].kinds, radius);
+        if (!whitewater.empty())
+            r.setWhitewater(whitewater[index].positions, whitewater[index].kinds,
+                            whitewaterRadius(options.whitewaterRadius, scene));
     };
 
     const VdbMeshing vdb = options.vdb;

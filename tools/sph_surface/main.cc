@@ -51,11 +51,6 @@ struct Options {
     sph::volume::AnisotropySettings anisotropy;
 };
 
-/// The frame's points file: DIR/points/<name> for the frame DIR/<name> (sph_sim's layout).
-std::string pointsPathOf(const std::string& frame) {
-    const std::filesystem::path f(frame);
-    return (f.parent_path() / "points" / f.filename()).string();
-}
 
 /// --kernel anisotropic: the frame's density again, from its points file, with the
 /// anisotropic kernel and the frame's own voxel size, support, mass and rest density.
@@ -76,7 +71,7 @@ openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
     s.pruneBelow = 1e-3f; // sph_sim's default --prune
     s.kernel = sph::volume::SurfaceKernel::Anisotropic;
     s.anisotropy = anisotropy;
-    const std::string points = pointsPathOf(frame);
+    const std::string points = sph::surfacing::pointsPathFor(frame);
     if (!std::filesystem::exists(points))
         throw surf::FrameReadError(frame, "--kernel anisotropic needs the frame's particles, "
                                           "and " + points + " does not exist (was the run made "

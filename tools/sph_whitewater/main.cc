@@ -31,11 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The frame's points file: DIR/points/<name> for the frame DIR/<name> (sph_sim's layout).
-std::string pointsPathOf(const std::string& frame) {
-    const fs::path f(frame);
-    return (f.parent_path() / "points" / f.filename()).string();
-}
 
 void writeAtomically(const std::string& path, const std::string& text) {
     const std::string tmp = path + ".tmp." + std::to_string(::getpid());
@@ -122,7 +117,7 @@ int main(int argc, char** argv) {
         double prevTime = 0.0;
         std::size_t written = 0;
         for (std::size_t f = 0; f < frames.size(); ++f) {
-            const std::string points = pointsPathOf(frames[f]);
+            const std::string points = sph::surfacing::pointsPathFor(frames[f]);
             if (!fs::exists(points))
                 throw sph::volume::IoError(frames[f] + ": its points file " + points +
                                            " does not exist (was the run made with --no-points?)");
