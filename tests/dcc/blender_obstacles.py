@@ -12,6 +12,9 @@ import os
 import sys
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from docs_block import runDocsBlock  # noqa: E402
 from mathutils import Matrix, Vector
 
 
@@ -41,16 +44,8 @@ volume = volumes[0]
 volume.rotation_euler = (math.radians(90), 0.0, 0.0)
 
 # The obstacles, with the script of the docs.
-with open(expected["docs"]) as f:
-    docs = f.read()
-marker = "<!-- tests/dcc/blender_obstacles.py runs the next block"
-check(marker in docs, f"{expected['docs']}: no block marked for this test")
-block = docs[docs.index(marker):]
-block = block[block.index("```python\n") + len("```python\n"):]
-block = block[:block.index("```")]
-first, rest = block.split("\n", 1)
-check(first.startswith("folder, stem = "), f"the docs' script starts with {first!r}")
-exec(f"folder, stem = {folder!r}, {stem!r}\n" + rest, {"__name__": "docs_script"})
+runDocsBlock(expected["docs"], "blender_obstacles.py", f"folder, stem = {folder!r}, {stem!r}",
+             check)
 
 collection = bpy.data.collections.get(stem + "_obstacles")
 check(collection is not None, f"the docs' script made no collection {stem}_obstacles")

@@ -11,6 +11,9 @@ import os
 import sys
 
 import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from docs_block import runDocsBlock  # noqa: E402
 from mathutils import Vector
 
 
@@ -28,17 +31,8 @@ clouds = expected["clouds"]  # one per frame: frame, path, vertices, min, max
 for obj in list(bpy.data.objects):
     bpy.data.objects.remove(obj)
 
-with open(expected["docs"]) as f:
-    docs = f.read()
-marker = "<!-- tests/dcc/blender_whitewater.py runs the next block"
-check(marker in docs, f"{expected['docs']}: no block marked for this test")
-block = docs[docs.index(marker):]
-block = block[block.index("```python\n") + len("```python\n"):]
-block = block[:block.index("```")]
-first, rest = block.split("\n", 1)
-check(first.startswith("folder, stem, radius = "), f"the docs' script starts with {first!r}")
-exec(f"folder, stem, radius = {folder!r}, {stem!r}, {radius!r}\n" + rest,
-     {"__name__": "docs_script"})
+runDocsBlock(expected["docs"], "blender_whitewater.py",
+             f"folder, stem, radius = {folder!r}, {stem!r}, {radius!r}", check)
 
 collection = bpy.data.collections.get(stem + "_whitewater")
 check(collection is not None, f"the docs' script made no collection {stem}_whitewater")
