@@ -13,6 +13,7 @@ add_library(sph_solver
     forces/SurfaceTension.cc
     forces/Viscosity.cc
     pressure/Registry.cc
+    pressure/Dfsph.cc
     pressure/Wcsph.cc
 )
 add_library(sph::solver ALIAS sph_solver)

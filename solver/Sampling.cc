@@ -162,7 +162,9 @@ std::vector<Vec3> sampleFluid(const Scene& scene) {
         out.push_back(cmin + d * Vec3(i + 0.5f, j + 0.5f, k + 0.5f));
         cells.push_back({i, j, k});
     }
-    if (scene.fluid.initialPressure == InitialPressure::Hydrostatic)
+    // An incompressible solver starts from the uncompressed lattice and its own pressures.
+    if (scene.fluid.initialPressure == InitialPressure::Hydrostatic &&
+        scene.pressure.solver == PressureSolverKind::Wcsph)
         compressHydrostatically(scene, cells, out);
     return out;
 }

@@ -202,6 +202,22 @@ struct ForceField {
     Box region;
 };
 
+/// The pressure solver (strings in the scene file).
+enum class PressureSolverKind {
+    Wcsph, ///< weakly compressible, the seed's (pressure/Wcsph.h)
+    Dfsph, ///< divergence-free SPH of Bender and Koschier 2017 (pressure/Dfsph.h)
+};
+
+struct PressureSettings {
+    PressureSolverKind solver = PressureSolverKind::Wcsph;
+    float maxDensityError = 0.01f;     ///< DFSPH: mean compression left, percent
+    float maxDivergenceError = 0.1f;   ///< DFSPH: mean compression rate x dt left, percent
+    int minIterations = 2;             ///< DFSPH: of the constant-density solve
+    int maxIterations = 100;           ///< DFSPH: of the constant-density solve
+    int maxDivergenceIterations = 100; ///< DFSPH; 0 turns the divergence solve off
+    float cflNumber = 0.4f;            ///< DFSPH: largest displacement per sub-step, spacings
+};
+
 struct TimeSettings {
     double fps = 60.0;                ///< frames per simulated second
     int frames = 120;                 ///< number of frames to write
@@ -241,6 +257,7 @@ struct Scene {
     std::vector<Sink> sinks;          ///< outflows
     std::vector<ForceField> forces;
     FluidSettings fluid;
+    PressureSettings pressure;
     TimeSettings time;
     OutputSettings output;
     /// What the reader noticed but accepted (an open or inside-out mesh), one line each,

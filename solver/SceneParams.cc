@@ -576,6 +576,47 @@ std::vector<Param> buildTable() {
                       [](S& s, int) -> float& { return s.fluid.densityDiffusion; })
             .only({"continuity"}));
 
+    add(object("pressure", "The pressure solver and its settings."));
+    add(choice<PressureSolverKind>(
+        "pressure.solver",
+        "`wcsph`: weakly compressible SPH, pressure from the Tait equation of state (the "
+        "seed's; the sub-step is bound by the speed of sound); `dfsph`: divergence-free SPH "
+        "(Bender and Koschier 2017), two pressure solves per sub-step and a sub-step bound by "
+        "the flow speed (`cflNumber`). docs/physics.md compares them.",
+        {{"wcsph", PressureSolverKind::Wcsph}, {"dfsph", PressureSolverKind::Dfsph}},
+        [](S& s, int) -> PressureSolverKind& { return s.pressure.solver; }));
+    t.back().discriminator = true;
+    add(number<float>("pressure.maxDensityError", "%", above(0),
+                      "DFSPH: the constant-density solve iterates until the mean compression "
+                      "left over all particles is at most this.",
+                      [](S& s, int) -> float& { return s.pressure.maxDensityError; })
+            .only({"dfsph"}));
+    add(number<float>("pressure.maxDivergenceError", "%", above(0),
+                      "DFSPH: the divergence solve iterates until the mean compression rate "
+                      "left, times a sub-step, is at most this (particles with full "
+                      "neighbourhoods).",
+                      [](S& s, int) -> float& { return s.pressure.maxDivergenceError; })
+            .only({"dfsph"}));
+    add(integer("pressure.minIterations", "", closed(0, 1e4),
+                "DFSPH: fewest iterations of the constant-density solve.",
+                [](S& s, int) -> int& { return s.pressure.minIterations; })
+            .only({"dfsph"}));
+    add(integer("pressure.maxIterations", "", closed(1, 1e4),
+                "DFSPH: most iterations of the constant-density solve (statistics count the "
+                "solves that stop here).",
+                [](S& s, int) -> int& { return s.pressure.maxIterations; })
+            .only({"dfsph"}));
+    add(integer("pressure.maxDivergenceIterations", "", closed(0, 1e4),
+                "DFSPH: most iterations of the divergence solve; 0 turns it off.",
+                [](S& s, int) -> int& { return s.pressure.maxDivergenceIterations; })
+            .only({"dfsph"}));
+    add(number<float>("pressure.cflNumber", "", leftOpen(0, 1),
+                      "DFSPH: the sub-step is the longest in which no particle moves more than "
+                      "this many particle spacings (v dt + a dt^2), and at most "
+                      "`time.maxTimeStep`.",
+                      [](S& s, int) -> float& { return s.pressure.cflNumber; })
+            .only({"dfsph"}));
+
     add(array<FluidBlock>("fluidBlocks",
                           "The initial fluid: the union of these shapes, sampled on the lattice of "
                           "the particle spacing, outside obstacles. Needs at least one element "
@@ -849,6 +890,7 @@ const std::vector<std::string>& sceneChecks() {
         "key time within the run) the obstacle's bounds stay within the container grown by its "
         "wall layers and one spacing.",
         "Every force has `start` < `end`, and every vortex a non-zero `axis`.",
+        "`pressure.minIterations` is at most `pressure.maxIterations`.",
         "The scene has at least one fluid block or source.",
         "Every source has exactly one of `speed` and `flowRate`, `start` < `end`, a non-zero "
         "`direction` (and a rectangle a `widthDirection` not along it), every point of its "

@@ -585,6 +585,12 @@ private:
                 normalise(f.axis, ptr + "/axis", "vortex axis");
         }
 
+        if (mScene.pressure.minIterations > mScene.pressure.maxIterations)
+            fail("/pressure/minIterations",
+                 "must be at most pressure.maxIterations (" +
+                     std::to_string(mScene.pressure.maxIterations) + "), got " +
+                     std::to_string(mScene.pressure.minIterations));
+
         if (mScene.fluidBlocks.empty() && mScene.sources.empty())
             fail(root.contains("fluidBlocks") ? "/fluidBlocks" : "",
                  root.contains("fluidBlocks")

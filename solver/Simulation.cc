@@ -382,6 +382,7 @@ void Simulation::resolveCollisions(double t) {
 double Simulation::step(double remaining) {
     // The skeleton of every pressure solver (pressure/PressureSolver.h).
     StepContext ctx = context();
+    mPressure->beginStep(ctx);
     computeAccelerations(ctx);
     const double dt =
         clipToFrame(mPressure->timeStep(ctx, mMaxAcceleration, mScene.time.maxTimeStep), remaining);
@@ -405,7 +406,10 @@ void Simulation::checkStability(const char* where) {
     // Each check names the frame, the time, how many particles fail it and a remedy.
     const std::string at = "frame " + std::to_string(mFrame + 1) + ", t = " +
                            std::to_string(mTime) + " s: ";
-    const std::string hint = "; try a smaller time.timeStepScale or a higher fluid.speedOfSound";
+    const std::string hint =
+        mScene.pressure.solver == PressureSolverKind::Dfsph
+            ? "; try a smaller pressure.cflNumber or pressure.maxDensityError"
+            : "; try a smaller time.timeStepScale or a higher fluid.speedOfSound";
     const ParticleHealth health =
         surveyParticles(mFluid, mScene.fluid.speedOfSound, 2.0f * mScene.fluid.restDensity);
     const std::size_t bad = health.nonFinite;
@@ -447,6 +451,7 @@ FrameStats Simulation::advanceFrame() {
     s.minTimeStep = 1e30;
     mEmitted = mRemoved = 0;
     mFrameEnd = target;
+    const SolverCounters counted = mPressure->counters();
     while (target - mTime > 1e-9 * target) {
         const double dt = step(target - mTime);
         ++s.substeps;
@@ -483,6 +488,11 @@ FrameStats Simulation::advanceFrame() {
     s.meanDensityError = mFluid.size() ? static_cast<float>(err / mFluid.size()) : 0.0f;
     s.emitted = mEmitted;
     s.removed = mRemoved;
+    const SolverCounters now = mPressure->counters();
+    s.pressureSolves = now.pressureSolves - counted.pressureSolves;
+    s.pressureIterations = now.pressureIterations - counted.pressureIterations;
+    s.divergenceIterations = now.divergenceIterations - counted.divergenceIterations;
+    s.unconvergedSolves = now.unconverged - counted.unconverged;
     if (s.substeps == 0) s.minTimeStep = 0.0;
     s.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return s;

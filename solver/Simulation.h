@@ -42,6 +42,10 @@ struct FrameStats {
     float maxSpeed = 0.0f;         ///< m/s
     std::size_t emitted = 0;       ///< particles the sources added during the frame
     std::size_t removed = 0;       ///< particles sinks and open faces took during the frame
+    /// Iterative pressure solvers (DFSPH): solves and iterations during the frame, and the
+    /// solves that stopped at their iteration limit; all 0 for WCSPH.
+    std::uint64_t pressureSolves = 0, pressureIterations = 0, divergenceIterations = 0;
+    std::uint64_t unconvergedSolves = 0;
     double wallSeconds = 0.0;
 };
 

@@ -3,6 +3,7 @@
 /// The pressure stage of the step, pluggable. Simulation::step() is the skeleton that every
 /// solver shares (seed section 4.1, after Jet's onAdvanceTimeStep):
 ///
+///   beginStep()                  the solver's own velocity correction (DFSPH: divergence)
 ///   non-pressure forces          a = sum of the force models (forces/Force.h)
 ///   addAccelerations()           the pressure accelerations (WCSPH: eq. 11)
 ///   timeStep()                   the sub-step length, then clipped to land on the frame
@@ -17,12 +18,20 @@
 
 #include "../StepContext.h"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
 namespace sph {
 
 struct Scene;
+
+/// What an iterative solver has done since it was created (statistics; zero for WCSPH).
+struct SolverCounters {
+    std::uint64_t pressureSolves = 0, pressureIterations = 0;
+    std::uint64_t divergenceSolves = 0, divergenceIterations = 0;
+    std::uint64_t unconverged = 0; ///< solves that stopped at their iteration limit
+};
 
 class PressureSolver {
 public:
@@ -33,6 +42,9 @@ public:
     /// each particle's density into ctx.fluid.rho (by sumDensities() of Density.h, or as
     /// the solver carries it) and what the solver derives from it, e.g. its pressure.
     virtual void findDensities(StepContext& ctx) = 0;
+    /// At the start of a sub-step, at the positions of the last findDensities() and before
+    /// the non-pressure forces: may correct ctx.fluid.v (DFSPH's divergence solve).
+    virtual void beginStep(StepContext& ctx) {}
     /// Adds the pressure accelerations to ctx.fluid.a.
     virtual void addAccelerations(StepContext& ctx) = 0;
     /// Advances what the solver carries (ctx.fluid.carried) over a sub-step of length @a dt,
@@ -41,6 +53,8 @@ public:
     /// The sub-step length for the accelerations in ctx.fluid.a (the largest |a| is
     /// @a maxAcceleration), at most @a maxDt.
     virtual double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const = 0;
+    /// Iterations and solves so far.
+    virtual SolverCounters counters() const { return {}; }
 };
 
 using PressureSolverPtr = std::unique_ptr<PressureSolver>;

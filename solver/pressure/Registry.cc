@@ -1,6 +1,7 @@
 /// @file Registry.cc
-/// The one place that maps a scene to its pressure solver. Today there is one, the seed's
-/// weakly compressible model; an incompressible one (DFSPH, issue 13) plugs in here.
+/// The one place that maps a scene to its pressure solver (`pressure.solver`): the seed's
+/// weakly compressible model or divergence-free SPH.
+#include "Dfsph.h"
 #include "Wcsph.h"
 
 #include "../Scene.h"
@@ -8,6 +9,10 @@
 namespace sph {
 
 PressureSolverPtr makePressureSolver(const Scene& scene, FluidParticles& fluid) {
+    switch (scene.pressure.solver) {
+    case PressureSolverKind::Dfsph: return std::make_unique<Dfsph>(scene, fluid);
+    case PressureSolverKind::Wcsph: break;
+    }
     return std::make_unique<Wcsph>(scene, fluid);
 }
 

@@ -121,3 +121,16 @@ TEST(Determinism, ContinuityDensityOneAndTwoThreadsBitIdentical) {
 TEST(Determinism, RepeatedRunsBitIdentical) {
     expectIdentical(runWith(2, 2), runWith(2, 2));
 }
+
+// DFSPH (pressure.solver): its solves sum in fixed blocks and its warm starts are carried
+// fields, so 1 and 2 threads give the same bits with every model of damBreak() on.
+TEST(Determinism, DfsphOneAndTwoThreadsBitIdentical) {
+    Scene s = damBreak();
+    s.pressure.solver = PressureSolverKind::Dfsph;
+    s.kernelType = KernelType::CubicSpline;
+    const State one = runWith(1, 3, s);
+    ASSERT_EQ(one.x.size(), 1728u);
+    expectIdentical(one, runWith(2, 3, s));
+    // Not the weakly compressible run: fewer sub-steps.
+    EXPECT_LT(one.substeps, runWith(2, 3).substeps);
+}

@@ -35,7 +35,12 @@ void StatsLog::append(const FrameStats& s, std::size_t particles, std::uint64_t 
          << ",\"meanDensityError\":" << s.meanDensityError
          << ",\"kineticEnergy\":" << s.kineticEnergy << ",\"maxSpeed\":" << s.maxSpeed
          << ",\"particles\":" << particles << ",\"emitted\":" << s.emitted
-         << ",\"removed\":" << s.removed << ",\"activeVoxels\":" << activeVoxels
+         << ",\"removed\":" << s.removed << ",\"activeVoxels\":" << activeVoxels;
+    if (s.pressureSolves > 0)
+        line << ",\"pressureIterations\":" << s.pressureIterations
+             << ",\"divergenceIterations\":" << s.divergenceIterations
+             << ",\"unconvergedSolves\":" << s.unconvergedSolves;
+    line
          << ",\"wallSeconds\":" << s.wallSeconds << "}";
     mLines.push_back(line.str());
 

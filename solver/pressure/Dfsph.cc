@@ -1,0 +1,384 @@
+#include "Dfsph.h"
+
+#include "../Density.h"
+#include "../Scene.h"
+
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+namespace sph {
+namespace {
+
+/// Jacobi relaxation: the DFSPH factor is the diagonal of the operator, and a full step
+/// overshoots where neighbourhoods overlap.
+constexpr float kRelaxation = 0.5f;
+/// The share of the last sub-step's values a solve starts from, where the particle is
+/// compressed (or compressing) before the solve.
+constexpr float kWarmStart = 0.5f;
+/// Fewer neighbours (fluid and boundary, itself not counted) than this and a particle's
+/// divergence does not count towards the divergence solve's error: at a free surface the
+/// velocity field of an incomplete neighbourhood is not meant to be divergence-free.
+constexpr std::uint32_t kFullNeighbourhood = 20;
+/// A diagonal below this share of a full neighbourhood's is an isolated particle: no value.
+constexpr float kTinyDiagonal = 1e-6f;
+/// Rounds of the active set (each with its conjugate gradients) before projected Jacobi.
+constexpr int kActiveSetRounds = 3;
+
+/// Sums of per-particle values in fixed blocks, added in block order: the same bits for any
+/// number of threads.
+double deterministicSum(const std::vector<float>& values, std::size_t n) {
+    constexpr std::size_t kBlock = 4096;
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    std::vector<double> partial(blocks, 0.0);
+    forEachParticle(blocks, [&](std::size_t b) {
+        double s = 0.0;
+        for (std::size_t i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) s += values[i];
+        partial[b] = s;
+    });
+    double total = 0.0;
+    for (double s : partial) total += s;
+    return total;
+}
+
+} // namespace
+
+Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
+    : mRho0(scene.fluid.restDensity), mSpacing(scene.particleSpacing),
+      mCfl(scene.pressure.cflNumber), mMaxDensityError(scene.pressure.maxDensityError / 100.0f),
+      mMaxDivergenceError(scene.pressure.maxDivergenceError / 100.0f),
+      mMinIterations(scene.pressure.minIterations), mMaxIterations(scene.pressure.maxIterations),
+      mMaxDivergenceIterations(scene.pressure.maxDivergenceIterations),
+      mMaxDt(scene.time.maxTimeStep), mGravity(scene.gravity),
+      mKinematicViscosity(std::max(scene.fluid.viscosity, scene.fluid.boundaryViscosity) /
+                          scene.fluid.restDensity) {
+    mPressureField = fluid.carried.add("dfsph.pressure", 0.0f);
+    mDivergenceField = fluid.carried.add("dfsph.divergence", 0.0f);
+    // The diagonal of a particle inside the initial lattice, the scale of kTinyDiagonal.
+    const Kernels k(scene.supportRadius(), scene.kernelType);
+    const float d = scene.particleSpacing, volume = d * d * d;
+    const int reach = static_cast<int>(std::ceil(k.h() / d));
+    double squares = 0.0;
+    for (int z = -reach; z <= reach; ++z)
+        for (int y = -reach; y <= reach; ++y)
+            for (int x = -reach; x <= reach; ++x) {
+                const Vec3 r = Vec3(x, y, z) * d;
+                squares += (r * (volume * k.gradFactor(r.norm()))).squaredNorm();
+            }
+    mDiagonalScale = static_cast<float>(squares);
+}
+
+void Dfsph::findDensities(StepContext& ctx) {
+    sumDensities(ctx);
+    FluidParticles& f = ctx.fluid;
+    const BoundaryParticles& bd = ctx.boundary;
+    const std::size_t n = f.size();
+    const float volume = ctx.mass / mRho0, invRho0 = 1.0f / mRho0;
+    mFluidBegin.resize(n + 1);
+    mBoundaryBegin.resize(n + 1);
+    mFluidBegin[0] = mBoundaryBegin[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        mFluidBegin[i + 1] = mFluidBegin[i] + ctx.fluidNeighbors.count(i);
+        mBoundaryBegin[i + 1] = mBoundaryBegin[i] + ctx.boundaryNeighbors.count(i);
+    }
+    mFluidGrad.resize(mFluidBegin[n]);
+    mBoundaryGrad.resize(mBoundaryBegin[n]);
+    mWallPush.resize(n);
+    mWallHydro.resize(n);
+    mDiagonal.resize(n);
+    mFull.resize(n);
+    const std::vector<float>& pi = f.carried[mPressureField];
+    const bool moving = ctx.boundaryMoves;
+    ctx.kernels.visit([&](auto, auto gradFactor) {
+        forEachParticle(n, [&](std::size_t i) {
+            const Vec3 xi = f.x[i];
+            Vec3 sum = Vec3::Zero();
+            float squares = 0.0f;
+            const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
+            Vec3* g = mFluidGrad.data() + mFluidBegin[i];
+            for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
+                const Vec3 r = xi - f.x[nb[c]];
+                g[c] = r * (volume * gradFactor(r.norm()));
+                sum += g[c];
+                squares += g[c].squaredNorm();
+            }
+            // Walls mirror the fluid (Adami et al. 2012): a wall particle's pressure is the
+            // particle's own plus the hydrostatic difference, pi_b = pi_i + (g - a_b) .
+            // (x_b - x_i), where that is positive with the last solve's pi_i; there the pair
+            // counts twice (the particle and its mirror image) in the pressure force and in
+            // the compression, so the operator stays symmetric, and the hydrostatic part is
+            // a known acceleration, -sum_b V_b (g - a_b) . (x_b - x_i) grad W_ib. Elsewhere
+            // the wall particle has no pressure and counts once (Akinci et al. 2012).
+            // The stored per-pair gradient carries the pair's factor.
+            Vec3 push = Vec3::Zero(), hydro = Vec3::Zero();
+            const std::uint32_t* bn = ctx.boundaryNeighbors.data(i);
+            Vec3* gb = mBoundaryGrad.data() + mBoundaryBegin[i];
+            for (std::uint32_t c = 0, e = ctx.boundaryNeighbors.count(i); c < e; ++c) {
+                const std::uint32_t b = bn[c];
+                const Vec3 r = xi - bd.x[b];
+                const Vec3 grad = r * (bd.psi[b] * invRho0 * gradFactor(r.norm()));
+                const Vec3 load = moving ? Vec3(mGravity - bd.a[b]) : mGravity;
+                const float dp = -load.dot(r); // (g - a_b) . (x_b - x_i)
+                if (pi[i] + dp > 0.0f) {
+                    gb[c] = 2.0f * grad;
+                    hydro -= grad * dp;
+                } else {
+                    gb[c] = grad;
+                }
+                push += gb[c];
+            }
+            mWallPush[i] = push;
+            mWallHydro[i] = hydro;
+            mDiagonal[i] = (sum + push).squaredNorm() + squares;
+            mFull[i] = ctx.fluidNeighbors.count(i) - 1 + ctx.boundaryNeighbors.count(i) >=
+                       kFullNeighbourhood;
+            // p = pi rho^2 / rho0 with the last solve's pi (for the frames and statistics).
+            f.p[i] = pi[i] * f.rho[i] * f.rho[i] * invRho0;
+        });
+    });
+}
+
+void Dfsph::densityRates(const StepContext& ctx) {
+    // D rho~_i / Dt = sum_j V (v_i - v_j) . grad W_ij + sum_b V_b (v_i - v_b) . grad W_ib,
+    // each wall pair with its factor.
+    const FluidParticles& f = ctx.fluid;
+    const BoundaryParticles& bd = ctx.boundary;
+    const std::size_t n = f.size();
+    mSource.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        const Vec3 vi = f.v[i];
+        float rate = 0.0f;
+        const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
+        const Vec3* g = mFluidGrad.data() + mFluidBegin[i];
+        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c)
+            rate += (vi - f.v[nb[c]]).dot(g[c]);
+        if (ctx.boundaryMoves) {
+            const std::uint32_t* bn = ctx.boundaryNeighbors.data(i);
+            const Vec3* gb = mBoundaryGrad.data() + mBoundaryBegin[i];
+            for (std::uint32_t c = 0, e = ctx.boundaryNeighbors.count(i); c < e; ++c)
+                rate += (vi - bd.v[bn[c]]).dot(gb[c]);
+        } else {
+            rate += vi.dot(mWallPush[i]);
+        }
+        mSource[i] = rate;
+    });
+}
+
+void Dfsph::moves(const StepContext& ctx, const std::vector<float>& y) {
+    // What values y do: m_i = -sum_j (y_i + y_j) V grad W_ij - y_i sum_b k_b V_b grad W_ib,
+    // the symmetric pressure gradient, against the walls with the pairs' factors k_b.
+    const std::size_t n = ctx.fluid.size();
+    mMove.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        const float yi = y[i];
+        Vec3 m = -yi * mWallPush[i];
+        const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
+        const Vec3* g = mFluidGrad.data() + mFluidBegin[i];
+        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c)
+            m -= (yi + y[nb[c]]) * g[c];
+        mMove[i] = m;
+    });
+}
+
+void Dfsph::apply(const StepContext& ctx, const std::vector<float>& y, std::vector<float>& out) {
+    // (A y)_i = sum_j V (m_i - m_j) . grad W_ij + m_i . sum_b k_b V_b grad W_ib, the density
+    // change (or its rate) that the moves m of y make. A = -G^T G with G the moves: symmetric
+    // and negative semi-definite, its diagonal -mDiagonal.
+    moves(ctx, y);
+    const std::size_t n = ctx.fluid.size();
+    out.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        const Vec3 mi = mMove[i];
+        float change = mi.dot(mWallPush[i]);
+        const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
+        const Vec3* g = mFluidGrad.data() + mFluidBegin[i];
+        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c)
+            change += (mi - mMove[nb[c]]).dot(g[c]);
+        out[i] = change;
+    });
+}
+
+double Dfsph::compressionError(std::size_t n, bool fullOnly) {
+    // The mean compression (or compression rate) left, as Bender and Koschier measure it.
+    forEachParticle(n, [&](std::size_t i) {
+        mError[i] = (!fullOnly || mFull[i]) ? std::max(mResidual[i], 0.0f) : 0.0f;
+    });
+    return n ? deterministicSum(mError, n) / static_cast<double>(n) : 0.0;
+}
+
+void Dfsph::residual(const StepContext& ctx) {
+    apply(ctx, mValue, mResidual);
+    forEachParticle(mResidual.size(), [&](std::size_t i) { mResidual[i] += mSource[i]; });
+}
+
+int Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
+                 bool fullOnly) {
+    // y >= 0 with r(y) = s + A y <= 0 and y r = 0 (a linear complementarity problem).
+    // 1. Conjugate gradients, preconditioned by the diagonal, on a primal-dual active set:
+    //    the particles that a full Jacobi step would leave a positive value push, A y = -s
+    //    there, y = 0 elsewhere (so the under-dense particles of a free surface do not);
+    //    up to kActiveSetRounds sets. They take the pressure's smooth part (its hydrostatic
+    //    slope), which a Jacobi iteration corrects only a little per sweep.
+    // 2. Projected Jacobi (Bender and Koschier's iteration, relaxed) for what is left:
+    //    values that came out negative are zero, particles still compressed get one.
+    // Each iteration of either is one application of A (two passes over the neighbours).
+    const std::size_t n = ctx.fluid.size();
+    const float tiny = kTinyDiagonal * mDiagonalScale;
+    std::vector<float>& y = mValue;
+    std::vector<float>& r = mResidual;
+    mError.resize(n);
+    mActive.resize(n);
+    mDirection.resize(n);
+    mPreconditioned.resize(n);
+    auto dot = [&](const std::vector<float>& a, const std::vector<float>& b) {
+        forEachParticle(n, [&](std::size_t i) { mError[i] = mActive[i] ? a[i] * b[i] : 0.0f; });
+        return deterministicSum(mError, n);
+    };
+    int iterations = 0;
+    residual(ctx);
+    const int cgLimit = maxIterations / 2;
+    for (int round = 0; round < kActiveSetRounds && iterations < cgLimit; ++round) {
+        if (compressionError(n, fullOnly) <= tolerance && iterations >= minIterations) break;
+        std::atomic<std::size_t> changed{0};
+        forEachParticle(n, [&](std::size_t i) {
+            const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
+            if (round == 0 || active != static_cast<bool>(mActive[i]))
+                changed.fetch_add(1, std::memory_order_relaxed);
+            mActive[i] = active;
+            if (!active) y[i] = 0.0f;
+        });
+        if (changed.load() == 0) break;
+        residual(ctx);
+        forEachParticle(n, [&](std::size_t i) {
+            mPreconditioned[i] = mActive[i] ? r[i] / mDiagonal[i] : 0.0f;
+            mDirection[i] = mPreconditioned[i];
+        });
+        // M = -A on the set, M y = s: r = s + A y is its residual.
+        double rz = dot(r, mPreconditioned);
+        while (iterations < cgLimit && rz > 0.0) {
+            apply(ctx, mDirection, mProduct); // A p; M p = -A p
+            const double pMp = -dot(mDirection, mProduct);
+            if (!(pMp > 0.0)) break;
+            const float alpha = static_cast<float>(rz / pMp);
+            forEachParticle(n, [&](std::size_t i) {
+                if (!mActive[i]) return;
+                y[i] += alpha * mDirection[i];
+                r[i] += alpha * mProduct[i];
+                mPreconditioned[i] = r[i] / mDiagonal[i];
+            });
+            ++iterations;
+            forEachParticle(n, [&](std::size_t i) {
+                mError[i] = mActive[i] && (!fullOnly || mFull[i]) ? std::abs(r[i]) : 0.0f;
+            });
+            if (deterministicSum(mError, n) <= 0.5 * tolerance * static_cast<double>(n)) break;
+            const double rzNew = dot(r, mPreconditioned);
+            const float beta = static_cast<float>(rzNew / rz);
+            rz = rzNew;
+            forEachParticle(n, [&](std::size_t i) {
+                mDirection[i] = mActive[i] ? mPreconditioned[i] + beta * mDirection[i] : 0.0f;
+            });
+        }
+        forEachParticle(n, [&](std::size_t i) { y[i] = std::max(y[i], 0.0f); });
+        residual(ctx);
+    }
+    while ((compressionError(n, fullOnly) > tolerance || iterations < minIterations) &&
+           iterations < maxIterations) {
+        forEachParticle(n, [&](std::size_t i) {
+            if (mDiagonal[i] > tiny)
+                y[i] = std::max(y[i] + kRelaxation * r[i] / mDiagonal[i], 0.0f);
+        });
+        ++iterations;
+        residual(ctx);
+    }
+    mLastConverged = compressionError(n, fullOnly) <= tolerance;
+    moves(ctx, y);
+    return iterations;
+}
+
+void Dfsph::beginStep(StepContext& ctx) {
+    if (mMaxDivergenceIterations <= 0) return;
+    // The divergence solve: D rho~ / Dt + A psi = 0 where compressing, psi >= 0, with the
+    // error tolerance eta_v / dt of a sub-step at the current speeds.
+    FluidParticles& f = ctx.fluid;
+    const std::size_t n = f.size();
+    densityRates(ctx);
+    std::vector<float>& stored = f.carried[mDivergenceField];
+    mValue.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        mValue[i] = mSource[i] > 0.0f ? kWarmStart * stored[i] : 0.0f;
+    });
+    const double dtRef = std::min(cflStep(ctx, 0.0f), mMaxDt);
+    const int it = solve(ctx, static_cast<float>(mMaxDivergenceError / dtRef), 1,
+                         mMaxDivergenceIterations, true);
+    mCounters.divergenceIterations += static_cast<std::uint64_t>(it);
+    mCounters.divergenceSolves += 1;
+    mCounters.unconverged += mLastConverged ? 0 : 1;
+    forEachParticle(n, [&](std::size_t i) {
+        f.v[i] += mMove[i];
+        stored[i] = mValue[i];
+    });
+}
+
+void Dfsph::advance(StepContext& ctx, double dt) {
+    // The constant-density solve: rho~*_i - 1 + A q = 0 where compressed, q = dt^2 pi >= 0,
+    // with rho~* = rho~ + dt D rho~ / Dt the density that the velocities after the
+    // non-pressure forces (and the walls' hydrostatic push) would give.
+    FluidParticles& f = ctx.fluid;
+    const std::size_t n = f.size();
+    const float h = static_cast<float>(dt), h2 = h * h, invRho0 = 1.0f / mRho0;
+    forEachParticle(n, [&](std::size_t i) { f.v[i] += h * mWallHydro[i]; });
+    densityRates(ctx);
+    std::vector<float>& pi = f.carried[mPressureField];
+    mValue.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        mSource[i] = f.rho[i] * invRho0 + h * mSource[i] - 1.0f;
+        mValue[i] = mSource[i] > 0.0f ? kWarmStart * h2 * pi[i] : 0.0f;
+    });
+    const int it = solve(ctx, mMaxDensityError, mMinIterations, mMaxIterations, false);
+    mCounters.pressureIterations += static_cast<std::uint64_t>(it);
+    mCounters.pressureSolves += 1;
+    mCounters.unconverged += mLastConverged ? 0 : 1;
+    const float invH = 1.0f / h, invH2 = 1.0f / h2;
+    forEachParticle(n, [&](std::size_t i) {
+        f.v[i] += mMove[i] * invH;
+        pi[i] = mValue[i] * invH2;
+        f.p[i] = pi[i] * f.rho[i] * f.rho[i] * invRho0;
+    });
+}
+
+double Dfsph::cflStep(const StepContext& ctx, float maxAcceleration) const {
+    // The largest displacement of a sub-step, v dt + a dt^2, is at most mCfl spacings.
+    const FluidParticles& f = ctx.fluid;
+    auto fastest = [](const std::vector<Vec3>& v) {
+        return tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, v.size(), 4096), 0.0f,
+            [&](const tbb::blocked_range<std::size_t>& r, float acc) {
+                for (std::size_t i = r.begin(); i != r.end(); ++i)
+                    acc = std::max(acc, v[i].squaredNorm());
+                return acc;
+            },
+            [](float a, float b) { return std::max(a, b); });
+    };
+    float v2 = fastest(f.v);
+    if (ctx.boundaryMoves) v2 = std::max(v2, fastest(ctx.boundary.v));
+    const double v = std::sqrt(static_cast<double>(v2)), a = maxAcceleration;
+    const double reach = static_cast<double>(mCfl) * mSpacing;
+    if (v <= 0.0 && a <= 0.0) return std::numeric_limits<double>::infinity();
+    // The positive root of a dt^2 + v dt = reach, in the form without cancellation.
+    return 2.0 * reach / (v + std::sqrt(v * v + 4.0 * a * reach));
+}
+
+double Dfsph::timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const {
+    double dt = cflStep(ctx, maxAcceleration);
+    // Explicit viscosity's own bound (as for WCSPH, TimeStep.h).
+    if (mKinematicViscosity > 0.0) {
+        const double h = ctx.kernels.h();
+        dt = std::min(dt, 0.125 * 0.25 * h * h / mKinematicViscosity);
+    }
+    return std::min(dt, maxDt);
+}
+
+} // namespace sph

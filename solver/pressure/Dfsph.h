@@ -1,0 +1,99 @@
+#pragma once
+/// @file Dfsph.h
+/// Divergence-free SPH (Bender and Koschier 2015, 2017): two pressure solves per sub-step
+/// instead of an equation of state, so the sub-step is bound by the flow speed (a CFL
+/// condition), not by the speed of sound.
+///
+/// - The divergence solve (beginStep, at the positions of the last neighbour search and
+///   before the non-pressure forces) makes the velocity field divergence-free where a
+///   particle has a full neighbourhood: D rho / Dt = 0.
+/// - The constant-density solve (advance, with the velocities after the non-pressure forces)
+///   makes the density the new positions will have equal to rest density wherever the fluid
+///   would be compressed.
+///
+/// Both solve the same symmetric operator for non-negative pressures (a free surface pulls
+/// nothing): conjugate gradients on an active set, then Bender and Koschier's projected
+/// Jacobi iteration, from a warm start of the previous sub-step's values (kept in the field
+/// registry, so the sort permutes them and the restart state holds them). Boundary particles
+/// (walls, obstacles) mirror the fluid's pressure with its hydrostatic difference (Adami et
+/// al. 2012) where that is positive and push with none elsewhere; Akinci et al.'s
+/// single-sided wall term seeds the lattice's odd-even pressure mode that lets a resting
+/// pool fall (docs/physics.md, "DFSPH", says what was measured).
+/// @see J. Bender, D. Koschier, "Divergence-free smoothed particle hydrodynamics", SCA 2015;
+///      "Divergence-free SPH for incompressible and viscous fluids", IEEE TVCG 23(3), 2017.
+/// @see N. Akinci et al., "Versatile rigid-fluid coupling for incompressible SPH", ACM TOG
+///      31(4), 2012.
+/// @see S. Adami, X. Y. Hu, N. A. Adams, "A generalized wall boundary condition for smoothed
+///      particle hydrodynamics", J. Comput. Phys. 231, 2012.
+/// @see M. Hintermueller, K. Ito, K. Kunisch, "The primal-dual active set strategy as a
+///      semismooth Newton method", SIAM J. Optim. 13, 2002.
+
+#include "PressureSolver.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+struct PressureSettings;
+
+class Dfsph : public PressureSolver {
+public:
+    /// Registers "dfsph.pressure" (pi = p rho0 / rho^2 of the last constant-density solve,
+    /// m^2/s^2) and "dfsph.divergence" (the last divergence solve's potential, m^2/s).
+    Dfsph(const Scene& scene, FluidParticles& fluid);
+    std::string name() const override { return "pressure/dfsph"; }
+    void findDensities(StepContext& ctx) override;
+    void beginStep(StepContext& ctx) override;
+    void addAccelerations(StepContext&) override {}
+    void advance(StepContext& ctx, double dt) override;
+    double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const override;
+    SolverCounters counters() const override { return mCounters; }
+
+private:
+    float mRho0, mSpacing, mCfl, mMaxDensityError, mMaxDivergenceError;
+    int mMinIterations, mMaxIterations, mMaxDivergenceIterations; ///< 0: no divergence solve
+    double mMaxDt;            ///< time.maxTimeStep, s
+    Vec3 mGravity;
+    double mKinematicViscosity;
+    float mDiagonalScale = 1; ///< mDiagonal of a particle inside the initial lattice
+    bool mLastConverged = true;
+    std::size_t mPressureField = 0, mDivergenceField = 0;
+    SolverCounters mCounters;
+
+    // Of the last neighbour search (findDensities), in its particle order:
+    std::vector<std::size_t> mFluidBegin, mBoundaryBegin; ///< offsets into the pair arrays
+    std::vector<Vec3> mFluidGrad;    ///< V_j grad W(x_i - x_j) per fluid pair, m^-1
+    /// k_b (psi_b / rho0) grad W(x_i - x_b) per boundary pair, k_b = 2 where the wall
+    /// mirrors the particle's pressure, else 1
+    std::vector<Vec3> mBoundaryGrad;
+    std::vector<Vec3> mWallPush;     ///< sum over i's boundary pairs of mBoundaryGrad
+    std::vector<Vec3> mWallHydro;    ///< the mirrored walls' hydrostatic acceleration, m/s^2
+    std::vector<float> mDiagonal;    ///< |sum_j G_ij + mWallPush_i|^2 + sum_j |G_ij|^2
+    std::vector<std::uint8_t> mFull; ///< a full neighbourhood (the divergence error counts)
+    // Scratch of the solves:
+    std::vector<float> mSource, mResidual, mError, mValue, mDirection, mPreconditioned, mProduct;
+    std::vector<std::uint8_t> mActive;
+    std::vector<Vec3> mMove;
+
+    /// D rho~_i / Dt (rho~ = rho / rho0) of the current velocities into mSource.
+    void densityRates(const StepContext& ctx);
+    /// Solves for mValue >= 0 such that mSource_i + (A mValue)_i <= 0 with equality where
+    /// mValue_i > 0; mMove is then the moves of mValue. Returns the iterations taken;
+    /// @a tolerance bounds the mean compression left over the particles that count (all, or
+    /// those with full neighbourhoods), averaged over all.
+    int solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
+              bool fullOnly);
+    /// mMove of values @a y.
+    void moves(const StepContext& ctx, const std::vector<float>& y);
+    /// @a out = A y (and mMove of y).
+    void apply(const StepContext& ctx, const std::vector<float>& y, std::vector<float>& out);
+    /// mResidual = mSource + A mValue.
+    void residual(const StepContext& ctx);
+    /// The mean of max(mResidual, 0) over the particles that count, divided by all.
+    double compressionError(std::size_t n, bool fullOnly);
+    /// The sub-step of the CFL condition: the largest displacement in it is mCfl spacings.
+    double cflStep(const StepContext& ctx, float maxAcceleration) const;
+};
+
+} // namespace sph
