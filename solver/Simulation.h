@@ -89,6 +89,8 @@ public:
     std::vector<std::string> forceNames() const;
     /// The pressure solver's name, e.g. "pressure/wcsph".
     std::string pressureSolverName() const { return mPressure->name(); }
+    /// The pressure solver's iterations and solves so far.
+    SolverCounters pressureCounters() const { return mPressure->counters(); }
 
     /// Recomputes neighbours, densities and pressures for the current positions (what the
     /// next sub-step starts with). Exposed for tests and diagnostics.

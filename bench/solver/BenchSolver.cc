@@ -2,6 +2,9 @@
 /// SPlisHSPlasH reference geometry: a cube of water of edge `--cube` metres in a
 /// 4 x 3 x 1.5 box scaled to it), with and without surface tension.
 ///   bench_solver [--spacing D] [--cube L] [--steps N] [--simulate SECONDS] [--surface-tension G]
+///                [--solver wcsph|dfsph] [--kernel mueller2003|cubicSpline|wendlandC2]
+///                [--max-density-error PERCENT]
+/// DFSPH runs with time.maxTimeStep 0.005 s (SPlisHSPlasH's DamBreakModel's largest step).
 /// Prints one JSON line per run. See docs/performance.md.
 #include "BenchScene.h"
 
@@ -17,22 +20,40 @@
 #include <string>
 
 int main(int argc, char** argv) {
-    double spacing = 0.025, cube = 1.0, simulate = 0.0, gamma = 0.0;
+    double spacing = 0.025, cube = 1.0, simulate = 0.0, gamma = 0.0, maxDensityError = 0.0;
     int steps = 50, threads = 0;
+    std::string solver = "wcsph", kernel = "mueller2003";
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
         const double v = std::atof(argv[i + 1]);
+        if (a == "--solver") { solver = argv[i + 1]; continue; }
+        if (a == "--kernel") { kernel = argv[i + 1]; continue; }
         if (a == "--spacing") spacing = v;
         else if (a == "--cube") cube = v;
         else if (a == "--steps") steps = static_cast<int>(v);
         else if (a == "--simulate") simulate = v;
         else if (a == "--surface-tension") gamma = v;
         else if (a == "--threads") threads = static_cast<int>(v);
+        else if (a == "--max-density-error") maxDensityError = v;
         else { std::fprintf(stderr, "bench_solver: unknown option %s\n", argv[i]); return 2; }
     }
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               threads > 0 ? threads : tbb::info::default_concurrency());
     sph::Scene s = sph::bench::damBreak(spacing, static_cast<float>(cube));
+    if (solver == "dfsph") {
+        s.pressure.solver = sph::PressureSolverKind::Dfsph;
+        s.time.maxTimeStep = 0.005f; // SPlisHSPlasH's cflMaxTimeStepSize in its DamBreakModel
+        if (maxDensityError > 0) s.pressure.maxDensityError = static_cast<float>(maxDensityError);
+    }
+    else if (solver != "wcsph") { std::fprintf(stderr, "bench_solver: unknown solver %s\n", solver.c_str()); return 2; }
+    bool kernelKnown = false;
+    for (sph::KernelType t : {sph::KernelType::Mueller2003, sph::KernelType::CubicSpline,
+                              sph::KernelType::WendlandC2})
+        if (kernel == sph::kernelName(t)) {
+            s.kernelType = t;
+            kernelKnown = true;
+        }
+    if (!kernelKnown) { std::fprintf(stderr, "bench_solver: unknown kernel %s\n", kernel.c_str()); return 2; }
     if (gamma > 0) {
         s.fluid.surfaceTensionModel = sph::SurfaceTensionModel::Akinci2013;
         s.fluid.surfaceTension = static_cast<float>(gamma);
@@ -49,7 +70,13 @@ int main(int argc, char** argv) {
         ++taken;
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    std::printf("{\"fluidParticles\":%zu,\"boundaryParticles\":%zu,\"spacing\":%g,"
+    const sph::SolverCounters c = sim.pressureCounters();
+    std::printf("{\"solver\":\"%s\",\"kernel\":\"%s\",\"pressureIterations\":%.3g,"
+                "\"divergenceIterations\":%.3g,",
+                solver.c_str(), kernel.c_str(),
+                c.pressureSolves ? double(c.pressureIterations) / c.pressureSolves : 0.0,
+                c.divergenceSolves ? double(c.divergenceIterations) / c.divergenceSolves : 0.0);
+    std::printf("\"fluidParticles\":%zu,\"boundaryParticles\":%zu,\"spacing\":%g,"
                 "\"surfaceTension\":%g,\"threads\":%d,\"steps\":%ld,\"simulatedSeconds\":%.6g,"
                 "\"wallSeconds\":%.4g,\"setupSeconds\":%.3g,\"particleStepsPerSecond\":%.4g,"
                 "\"wallPerSimulatedSecond\":%.4g,\"meanTimeStep\":%.4g}\n",

@@ -84,7 +84,7 @@ void Dfsph::findDensities(StepContext& ctx) {
         mFluidBegin[i + 1] = mFluidBegin[i] + ctx.fluidNeighbors.count(i);
         mBoundaryBegin[i + 1] = mBoundaryBegin[i] + ctx.boundaryNeighbors.count(i);
     }
-    mFluidGrad.resize(mFluidBegin[n]);
+    mFluidFactor.resize(mFluidBegin[n]);
     mBoundaryGrad.resize(mBoundaryBegin[n]);
     mWallPush.resize(n);
     mWallHydro.resize(n);
@@ -98,12 +98,13 @@ void Dfsph::findDensities(StepContext& ctx) {
             Vec3 sum = Vec3::Zero();
             float squares = 0.0f;
             const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
-            Vec3* g = mFluidGrad.data() + mFluidBegin[i];
+            float* w = mFluidFactor.data() + mFluidBegin[i];
             for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
                 const Vec3 r = xi - f.x[nb[c]];
-                g[c] = r * (volume * gradFactor(r.norm()));
-                sum += g[c];
-                squares += g[c].squaredNorm();
+                w[c] = volume * gradFactor(r.norm());
+                const Vec3 g = r * w[c];
+                sum += g;
+                squares += g.squaredNorm();
             }
             // Walls mirror the fluid (Adami et al. 2012): a wall particle's pressure is the
             // particle's own plus the hydrostatic difference, pi_b = pi_i + (g - a_b) .
@@ -149,12 +150,14 @@ void Dfsph::densityRates(const StepContext& ctx) {
     const std::size_t n = f.size();
     mSource.resize(n);
     forEachParticle(n, [&](std::size_t i) {
-        const Vec3 vi = f.v[i];
+        const Vec3 xi = f.x[i], vi = f.v[i];
         float rate = 0.0f;
         const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
-        const Vec3* g = mFluidGrad.data() + mFluidBegin[i];
-        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c)
-            rate += (vi - f.v[nb[c]]).dot(g[c]);
+        const float* w = mFluidFactor.data() + mFluidBegin[i];
+        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
+            const std::uint32_t j = nb[c];
+            rate += (vi - f.v[j]).dot(xi - f.x[j]) * w[c];
+        }
         if (ctx.boundaryMoves) {
             const std::uint32_t* bn = ctx.boundaryNeighbors.data(i);
             const Vec3* gb = mBoundaryGrad.data() + mBoundaryBegin[i];
@@ -171,14 +174,18 @@ void Dfsph::moves(const StepContext& ctx, const std::vector<float>& y) {
     // What values y do: m_i = -sum_j (y_i + y_j) V grad W_ij - y_i sum_b k_b V_b grad W_ib,
     // the symmetric pressure gradient, against the walls with the pairs' factors k_b.
     const std::size_t n = ctx.fluid.size();
+    const std::vector<Vec3>& x = ctx.fluid.x;
     mMove.resize(n);
     forEachParticle(n, [&](std::size_t i) {
         const float yi = y[i];
+        const Vec3 xi = x[i];
         Vec3 m = -yi * mWallPush[i];
         const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
-        const Vec3* g = mFluidGrad.data() + mFluidBegin[i];
-        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c)
-            m -= (yi + y[nb[c]]) * g[c];
+        const float* w = mFluidFactor.data() + mFluidBegin[i];
+        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
+            const std::uint32_t j = nb[c];
+            m -= (xi - x[j]) * ((yi + y[j]) * w[c]);
+        }
         mMove[i] = m;
     });
 }
@@ -190,13 +197,16 @@ void Dfsph::apply(const StepContext& ctx, const std::vector<float>& y, std::vect
     moves(ctx, y);
     const std::size_t n = ctx.fluid.size();
     out.resize(n);
+    const std::vector<Vec3>& x = ctx.fluid.x;
     forEachParticle(n, [&](std::size_t i) {
-        const Vec3 mi = mMove[i];
+        const Vec3 mi = mMove[i], xi = x[i];
         float change = mi.dot(mWallPush[i]);
         const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
-        const Vec3* g = mFluidGrad.data() + mFluidBegin[i];
-        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c)
-            change += (mi - mMove[nb[c]]).dot(g[c]);
+        const float* w = mFluidFactor.data() + mFluidBegin[i];
+        for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
+            const std::uint32_t j = nb[c];
+            change += (mi - mMove[j]).dot(xi - x[j]) * w[c];
+        }
         out[i] = change;
     });
 }
@@ -242,16 +252,19 @@ int Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int
     const int cgLimit = maxIterations / 2;
     for (int round = 0; round < kActiveSetRounds && iterations < cgLimit; ++round) {
         if (compressionError(n, fullOnly) <= tolerance && iterations >= minIterations) break;
-        std::atomic<std::size_t> changed{0};
+        std::atomic<std::size_t> changed{0}, zeroed{0};
         forEachParticle(n, [&](std::size_t i) {
             const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
             if (round == 0 || active != static_cast<bool>(mActive[i]))
                 changed.fetch_add(1, std::memory_order_relaxed);
             mActive[i] = active;
-            if (!active) y[i] = 0.0f;
+            if (!active && y[i] != 0.0f) {
+                y[i] = 0.0f;
+                zeroed.fetch_add(1, std::memory_order_relaxed);
+            }
         });
         if (changed.load() == 0) break;
-        residual(ctx);
+        if (zeroed.load() > 0) residual(ctx); // else r is still that of y
         forEachParticle(n, [&](std::size_t i) {
             mPreconditioned[i] = mActive[i] ? r[i] / mDiagonal[i] : 0.0f;
             mDirection[i] = mPreconditioned[i];
@@ -281,6 +294,8 @@ int Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int
                 mDirection[i] = mActive[i] ? mPreconditioned[i] + beta * mDirection[i] : 0.0f;
             });
         }
+        // The conjugate gradients kept r on the set only; off it (and where values are
+        // clamped) it changed too.
         forEachParticle(n, [&](std::size_t i) { y[i] = std::max(y[i], 0.0f); });
         residual(ctx);
     }
@@ -294,7 +309,7 @@ int Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int
         residual(ctx);
     }
     mLastConverged = compressionError(n, fullOnly) <= tolerance;
-    moves(ctx, y);
+    // mMove is that of y: the last residual() computed it.
     return iterations;
 }
 

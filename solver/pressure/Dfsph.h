@@ -63,13 +63,15 @@ private:
 
     // Of the last neighbour search (findDensities), in its particle order:
     std::vector<std::size_t> mFluidBegin, mBoundaryBegin; ///< offsets into the pair arrays
-    std::vector<Vec3> mFluidGrad;    ///< V_j grad W(x_i - x_j) per fluid pair, m^-1
+    /// V (1/r) dW/dr per fluid pair: V grad W_ij = (x_i - x_j) times it (recomputing x_i - x_j
+    /// streams a third of the memory of stored gradients)
+    std::vector<float> mFluidFactor;
     /// k_b (psi_b / rho0) grad W(x_i - x_b) per boundary pair, k_b = 2 where the wall
     /// mirrors the particle's pressure, else 1
     std::vector<Vec3> mBoundaryGrad;
     std::vector<Vec3> mWallPush;     ///< sum over i's boundary pairs of mBoundaryGrad
     std::vector<Vec3> mWallHydro;    ///< the mirrored walls' hydrostatic acceleration, m/s^2
-    std::vector<float> mDiagonal;    ///< |sum_j G_ij + mWallPush_i|^2 + sum_j |G_ij|^2
+    std::vector<float> mDiagonal;    ///< |sum_j G_ij + mWallPush_i|^2 + sum_j |G_ij|^2, G = V grad W
     std::vector<std::uint8_t> mFull; ///< a full neighbourhood (the divergence error counts)
     // Scratch of the solves:
     std::vector<float> mSource, mResidual, mError, mValue, mDirection, mPreconditioned, mProduct;
