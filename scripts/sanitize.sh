@@ -33,7 +33,8 @@ supp=$root/tests/sanitizers
 # test_solver_physics is not among them: its validation runs (sloshing, dam break, resting
 # column: 132, 75 and more seconds each under TSan) go through the same parallel loops as
 # test_solver_determinism, test_solver_conservation and test_solver_forces, which TSan runs;
-# the release stage runs it. Nor is test_sph_sim_cli: it checks processes and files (kill -9 and --resume,
+# the release stage runs it. Nor is test_solver_dfsph: its solver's parallel loops and block
+# sums are those of test_solver_determinism's DFSPH run. Nor is test_sph_sim_cli: it checks processes and files (kill -9 and --resume,
 # full disks, locks), and the threads inside sph_sim are the solver's and the rasteriser's
 # loops that the solver and volume tests run under TSan; under TSan its runs took 380 of the
 # stage's 560 test-seconds (docs/robustness.md). Release and asan run it.

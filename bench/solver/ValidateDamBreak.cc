@@ -4,9 +4,10 @@
 /// are solver/validation/DamBreak.h (the test TestPhysics.DamBreakFrontFollowsKoshizukaOka1996
 /// uses the same).
 ///   validate_dam_break [PARTICLES_PER_COLUMN_WIDTH=20] [SPEED_OF_SOUND=30] [zero|hydrostatic]
-///                      [noslip|slip] [summation|continuity]
+///                      [noslip|slip] [summation|continuity] [wcsph|dfsph]
 /// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero); `continuity`
-/// is fluid.densityEquation with its default diffusion.
+/// is fluid.densityEquation with its default diffusion; `dfsph` is pressure.solver (with the
+/// cubic spline kernel, its recommended one; SPEED_OF_SOUND then only bounds the stability check).
 #include "solver/validation/DamBreak.h"
 
 #include <chrono>
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
         if (per < 2 || !(cs > 0.0f)) {
             std::fprintf(stderr, "usage: validate_dam_break [PARTICLES_PER_WIDTH>=2] "
                                  "[SPEED_OF_SOUND>0] [zero|hydrostatic] [noslip|slip] "
-                                 "[summation|continuity]\n");
+                                 "[summation|continuity] [wcsph|dfsph]\n");
             return 2;
         }
         Scene s = validation::damBreakScene(per, cs);
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
             s.fluid.boundaryViscosity = s.fluid.viscosity;
         if (argc > 5 && std::strcmp(argv[5], "continuity") == 0)
             s.fluid.densityEquation = DensityEquation::Continuity;
+        if (argc > 6 && std::strcmp(argv[6], "dfsph") == 0) {
+            s.pressure.solver = PressureSolverKind::Dfsph;
+            s.kernelType = KernelType::CubicSpline;
+        }
         const std::string data = SPH_VALIDATION_DATA;
         const validation::FrontSeries ko =
             validation::readFrontCsv(data + "/koshizuka_oka_1996_front.csv");
@@ -52,6 +57,8 @@ int main(int argc, char** argv) {
                     s.fluid.initialPressure == InitialPressure::Zero ? "zero" : "hydrostatic",
                     s.fluid.densityEquation == DensityEquation::Continuity ? "continuity"
                                                                            : "summation");
+        std::printf("pressure solver %s, kernels %s\n", sim.pressureSolverName().c_str(),
+                    kernelName(s.kernelType));
         // Up to the far wall (Z = 4): the last Koshizuka-Oka point lies past our front's reach.
         const validation::FrontSeries ours = validation::recordDamBreakFront(sim, 3.0);
         auto compare = [&](const char* title, const validation::FrontSeries& ref) {

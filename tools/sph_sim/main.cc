@@ -64,7 +64,7 @@ struct FrameJob {
 } // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"sph_sim: weakly compressible SPH with surface tension; writes one sparse "
+    CLI::App app{"sph_sim: SPH (weakly compressible or divergence-free) with surface tension; writes one sparse "
                  "OpenVDB file per frame (DIR/<scene stem>_0001.vdb, ...) and "
                  "DIR/<stem>.stats.jsonl"};
     std::string scenePath, outDir = "frames";
