@@ -5,8 +5,10 @@
 /// same).
 ///   validate_wavemaker [PARTICLES_PER_DEPTH=10] [KH=1.5] [SPEED_OF_SOUND=0 (10 sqrt(g h))]
 ///   [H_OVER_DEPTH=0.1] [SLAB_PARTICLES=4] [SERIES.csv, - for none] [DELTA] [ALPHA=0.05]
+///   [wcsph|dfsph] [VISCOSITY=0.01 Pa s]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
-/// ALPHA is fluid.artificialViscosity.
+/// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
+/// speed of sound then only bounds the stability check).
 #include "solver/validation/Wavemaker.h"
 
 #include <algorithm>
@@ -33,7 +35,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "usage: validate_wavemaker [PARTICLES_PER_DEPTH>=4] [KH>0.05] "
                                  "[SPEED_OF_SOUND>=0, 0 = 10 sqrt(g h)] [H_OVER_DEPTH>0] "
                                  "[SLAB_PARTICLES>=1] [SERIES.csv|-] [DELTA in [0, 1]] "
-                                 "[ALPHA>=0]\n");
+                                 "[ALPHA>=0] [wcsph|dfsph] [VISCOSITY]\n");
             return 2;
         }
         const auto start = std::chrono::steady_clock::now();
@@ -44,6 +46,11 @@ int main(int argc, char** argv) {
             scene.fluid.densityDiffusion = static_cast<float>(delta);
         }
         scene.fluid.artificialViscosity = static_cast<float>(alpha);
+        if (argc > 10) scene.fluid.viscosity = static_cast<float>(std::atof(argv[10]));
+        if (argc > 9 && std::string(argv[9]) == "dfsph") {
+            scene.pressure.solver = PressureSolverKind::Dfsph;
+            scene.kernelType = KernelType::CubicSpline;
+        }
         std::printf("density: %s, artificial viscosity %g\n\n",
                     delta >= 0.0 ? ("continuity, delta " + std::to_string(delta)).c_str()
                                  : "summation",
