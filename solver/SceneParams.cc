@@ -890,6 +890,9 @@ const std::vector<std::string>& sceneChecks() {
         "key time within the run) the obstacle's bounds stay within the container grown by its "
         "wall layers and one spacing.",
         "Every force has `start` < `end`, and every vortex a non-zero `axis`.",
+        "With `pressure.solver` `dfsph`, `fluid.densityEquation` is not `continuity` (the "
+        "weakly compressible solver's; `artificialViscosity`, `taitGamma`, `negativePressure` "
+        "and `negativePressureScale` are accepted with a warning: they have no effect), and "
         "`pressure.minIterations` is at most `pressure.maxIterations`.",
         "The scene has at least one fluid block or source.",
         "Every source has exactly one of `speed` and `flowRate`, `start` < `end`, a non-zero "

@@ -585,6 +585,19 @@ private:
                 normalise(f.axis, ptr + "/axis", "vortex axis");
         }
 
+        if (mScene.pressure.solver == PressureSolverKind::Dfsph && root.contains("fluid")) {
+            const Json& fluid = root["fluid"];
+            if (mScene.fluid.densityEquation == DensityEquation::Continuity)
+                fail("/fluid/densityEquation",
+                     "\"continuity\" is a density of the weakly compressible solver; "
+                     "pressure.solver \"dfsph\" sums the density");
+            for (const char* key : {"artificialViscosity", "taitGamma", "negativePressure",
+                                    "negativePressureScale"})
+                if (fluid.contains(key))
+                    mScene.warnings.push_back(mFile + ": /fluid/" + key +
+                                              ": has no effect with pressure.solver \"dfsph\" "
+                                              "(a setting of the weakly compressible solver)");
+        }
         if (mScene.pressure.minIterations > mScene.pressure.maxIterations)
             fail("/pressure/minIterations",
                  "must be at most pressure.maxIterations (" +
