@@ -215,3 +215,35 @@ TEST(SimResume, CtrlCStopsAfterTheFrameWithItsStateAndResumes) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     expectSameFrames(out, 1, kFrames);
 }
+
+// DFSPH through the tool (pressure.solver set on the command line), with everything that
+// changes during a run (an oscillating obstacle, a source, a sink, an open face): the run
+// reports its solver's iterations in the summary and in stats.jsonl, and a run stopped after
+// frame 4 and resumed gives the frames of an uninterrupted one.
+TEST(SimResume, DfsphWithMovingObstacleAndFlowResumesBitIdentically) {
+    const fs::path dir = scratchDir("dfsph");
+    const fs::path scene = writeFlowScene(dir, "flow", 8);
+    const std::vector<std::string> dfsph = {"--set", "pressure.solver=dfsph", "--set",
+                                            "kernel.type=cubicSpline", "--no-surface", "-q"};
+    auto args = [&](const fs::path& out, std::vector<std::string> more) {
+        std::vector<std::string> a = {scene.string(), "-o", out.string()};
+        a.insert(a.end(), dfsph.begin(), dfsph.end());
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    const SimRun straight = runSim(args(dir / "straight", {"--threads", "2"}));
+    ASSERT_EQ(straight.exitCode, 0) << straight.err;
+    EXPECT_NE(straight.out.find("pressure and"), std::string::npos) << straight.out;
+    const std::string stats = slurp(dir / "straight" / "flow.stats.jsonl");
+    EXPECT_NE(stats.find("\"pressureIterations\":"), std::string::npos);
+    EXPECT_NE(stats.find("\"unconvergedSolves\":0"), std::string::npos);
+    ASSERT_EQ(runSim(args(dir / "resumed", {"--frames", "4", "--threads", "1"})).exitCode, 0);
+    const SimRun resumed = runSim(args(dir / "resumed", {"--resume", "--threads", "1"}));
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+    for (int f = 1; f <= 8; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "flow_%04d.vdb", f);
+        EXPECT_EQ(compareVdbFiles(dir / "straight" / name, dir / "resumed" / name), "")
+            << "frame " << f;
+    }
+}

@@ -346,10 +346,20 @@ int main(int argc, char** argv) {
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double simulated = sim.time() - (firstFrame - 1) / scene.time.fps;
-        std::printf("sph_sim: %d frames (%.3f s simulated) in %s: %ld sub-steps, %.2fM fluid "
+        // An iterative pressure solver says how hard it worked.
+        const sph::SolverCounters solver = sim.pressureCounters();
+        char iterations[128] = "";
+        if (solver.pressureSolves > 0)
+            std::snprintf(iterations, sizeof iterations,
+                          " (%.1f pressure and %.1f divergence iterations each)",
+                          double(solver.pressureIterations) / solver.pressureSolves,
+                          solver.divergenceSolves
+                              ? double(solver.divergenceIterations) / solver.divergenceSolves
+                              : 0.0);
+        std::printf("sph_sim: %d frames (%.3f s simulated) in %s: %ld sub-steps%s, %.2fM fluid "
                     "particle-steps/s, %.1f wall s per simulated s; frames in %s\n",
                     scene.time.frames - firstFrame + 1, simulated,
-                    sph::tools::ProgressBar::formatSeconds(wall).c_str(), totalSteps,
+                    sph::tools::ProgressBar::formatSeconds(wall).c_str(), totalSteps, iterations,
                     totalSteps * double(sim.fluid().size()) / simSeconds * 1e-6,
                     wall / simulated, outDir.c_str());
     } catch (const sph::SimulationError& e) {
