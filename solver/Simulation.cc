@@ -408,7 +408,8 @@ void Simulation::checkStability(const char* where) {
                            std::to_string(mTime) + " s: ";
     const std::string hint =
         mScene.pressure.solver == PressureSolverKind::Dfsph
-            ? "; try a smaller pressure.cflNumber or pressure.maxDensityError"
+            ? "; try a smaller time.maxTimeStep, a larger pressure.maxIterations (deep water at "
+              "a fine spacing, docs/physics.md \"DFSPH\") or a smaller pressure.cflNumber"
             : "; try a smaller time.timeStepScale or a higher fluid.speedOfSound";
     const ParticleHealth health =
         surveyParticles(mFluid, mScene.fluid.speedOfSound, 2.0f * mScene.fluid.restDensity);
