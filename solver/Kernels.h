@@ -18,6 +18,7 @@
 ///      fluids", ACM TOG 32(6), 2013.
 
 #include <cmath>
+#include <string>
 
 namespace sph {
 
@@ -38,6 +39,17 @@ inline const char* kernelName(KernelType type) {
     case KernelType::WendlandC2: return "wendlandC2";
     }
     return "?";
+}
+
+/// The type whose scene-file name is @a name into @a type; false (and @a type unchanged) for
+/// a name that is none.
+inline bool kernelNamed(const std::string& name, KernelType& type) {
+    for (KernelType t : {KernelType::Mueller2003, KernelType::CubicSpline, KernelType::WendlandC2})
+        if (name == kernelName(t)) {
+            type = t;
+            return true;
+        }
+    return false;
 }
 
 /// Precomputed constants for a support radius h.

@@ -46,14 +46,7 @@ int main(int argc, char** argv) {
         if (maxDensityError > 0) s.pressure.maxDensityError = static_cast<float>(maxDensityError);
     }
     else if (solver != "wcsph") { std::fprintf(stderr, "bench_solver: unknown solver %s\n", solver.c_str()); return 2; }
-    bool kernelKnown = false;
-    for (sph::KernelType t : {sph::KernelType::Mueller2003, sph::KernelType::CubicSpline,
-                              sph::KernelType::WendlandC2})
-        if (kernel == sph::kernelName(t)) {
-            s.kernelType = t;
-            kernelKnown = true;
-        }
-    if (!kernelKnown) { std::fprintf(stderr, "bench_solver: unknown kernel %s\n", kernel.c_str()); return 2; }
+    if (!sph::kernelNamed(kernel, s.kernelType)) { std::fprintf(stderr, "bench_solver: unknown kernel %s\n", kernel.c_str()); return 2; }
     if (gamma > 0) {
         s.fluid.surfaceTensionModel = sph::SurfaceTensionModel::Akinci2013;
         s.fluid.surfaceTension = static_cast<float>(gamma);
@@ -73,9 +66,8 @@ int main(int argc, char** argv) {
     const sph::SolverCounters c = sim.pressureCounters();
     std::printf("{\"solver\":\"%s\",\"kernel\":\"%s\",\"pressureIterations\":%.3g,"
                 "\"divergenceIterations\":%.3g,",
-                solver.c_str(), kernel.c_str(),
-                c.pressureSolves ? double(c.pressureIterations) / c.pressureSolves : 0.0,
-                c.divergenceSolves ? double(c.divergenceIterations) / c.divergenceSolves : 0.0);
+                solver.c_str(), kernel.c_str(), c.meanPressureIterations(),
+                c.meanDivergenceIterations());
     std::printf("\"fluidParticles\":%zu,\"boundaryParticles\":%zu,\"spacing\":%g,"
                 "\"surfaceTension\":%g,\"threads\":%d,\"steps\":%ld,\"simulatedSeconds\":%.6g,"
                 "\"wallSeconds\":%.4g,\"setupSeconds\":%.3g,\"particleStepsPerSecond\":%.4g,"

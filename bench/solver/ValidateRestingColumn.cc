@@ -21,13 +21,7 @@ int main(int argc, char** argv) {
         if (argc > 2) s.fluid.artificialViscosity = static_cast<float>(std::atof(argv[2]));
         if (argc > 3 && std::strcmp(argv[3], "zero") == 0)
             s.fluid.initialPressure = InitialPressure::Zero;
-        bool kernelKnown = argc <= 4;
-        for (KernelType t : {KernelType::Mueller2003, KernelType::CubicSpline,
-                             KernelType::WendlandC2})
-            if (argc > 4 && std::strcmp(argv[4], kernelName(t)) == 0) {
-                s.kernelType = t;
-                kernelKnown = true;
-            }
+        const bool kernelKnown = argc <= 4 || kernelNamed(argv[4], s.kernelType);
         if (argc > 5) {
             s.fluid.densityEquation = DensityEquation::Continuity;
             s.fluid.densityDiffusion = static_cast<float>(std::atof(argv[5]));

@@ -224,8 +224,8 @@ void Dfsph::residual(const StepContext& ctx) {
     forEachParticle(mResidual.size(), [&](std::size_t i) { mResidual[i] += mSource[i]; });
 }
 
-int Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
-                 bool fullOnly) {
+void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
+                  bool fullOnly, std::uint64_t& solves, std::uint64_t& iterationCount) {
     // y >= 0 with r(y) = s + A y <= 0 and y r = 0 (a linear complementarity problem).
     // 1. Conjugate gradients, preconditioned by the diagonal, on a primal-dual active set:
     //    the particles that a full Jacobi step would leave a positive value push, A y = -s
@@ -299,18 +299,20 @@ int Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int
         forEachParticle(n, [&](std::size_t i) { y[i] = std::max(y[i], 0.0f); });
         residual(ctx);
     }
-    while ((compressionError(n, fullOnly) > tolerance || iterations < minIterations) &&
-           iterations < maxIterations) {
+    double error = compressionError(n, fullOnly);
+    while ((error > tolerance || iterations < minIterations) && iterations < maxIterations) {
         forEachParticle(n, [&](std::size_t i) {
             if (mDiagonal[i] > tiny)
                 y[i] = std::max(y[i] + kRelaxation * r[i] / mDiagonal[i], 0.0f);
         });
         ++iterations;
         residual(ctx);
+        error = compressionError(n, fullOnly);
     }
-    mLastConverged = compressionError(n, fullOnly) <= tolerance;
     // mMove is that of y: the last residual() computed it.
-    return iterations;
+    solves += 1;
+    iterationCount += static_cast<std::uint64_t>(iterations);
+    mCounters.unconverged += error > tolerance ? 1 : 0;
 }
 
 void Dfsph::beginStep(StepContext& ctx) {
@@ -326,11 +328,8 @@ void Dfsph::beginStep(StepContext& ctx) {
         mValue[i] = mSource[i] > 0.0f ? kWarmStart * stored[i] : 0.0f;
     });
     const double dtRef = std::min(cflStep(ctx, 0.0f), mMaxDt);
-    const int it = solve(ctx, static_cast<float>(mMaxDivergenceError / dtRef), 1,
-                         mMaxDivergenceIterations, true);
-    mCounters.divergenceIterations += static_cast<std::uint64_t>(it);
-    mCounters.divergenceSolves += 1;
-    mCounters.unconverged += mLastConverged ? 0 : 1;
+    solve(ctx, static_cast<float>(mMaxDivergenceError / dtRef), 1, mMaxDivergenceIterations, true,
+          mCounters.divergenceSolves, mCounters.divergenceIterations);
     forEachParticle(n, [&](std::size_t i) {
         f.v[i] += mMove[i];
         stored[i] = mValue[i];
@@ -352,10 +351,8 @@ void Dfsph::advance(StepContext& ctx, double dt) {
         mSource[i] = f.rho[i] * invRho0 + h * mSource[i] - 1.0f;
         mValue[i] = mSource[i] > 0.0f ? kWarmStart * h2 * pi[i] : 0.0f;
     });
-    const int it = solve(ctx, mMaxDensityError, mMinIterations, mMaxIterations, false);
-    mCounters.pressureIterations += static_cast<std::uint64_t>(it);
-    mCounters.pressureSolves += 1;
-    mCounters.unconverged += mLastConverged ? 0 : 1;
+    solve(ctx, mMaxDensityError, mMinIterations, mMaxIterations, false, mCounters.pressureSolves,
+          mCounters.pressureIterations);
     const float invH = 1.0f / h, invH2 = 1.0f / h2;
     forEachParticle(n, [&](std::size_t i) {
         f.v[i] += mMove[i] * invH;

@@ -57,7 +57,6 @@ private:
     Vec3 mGravity;
     double mKinematicViscosity;
     float mDiagonalScale = 1; ///< mDiagonal of a particle inside the initial lattice
-    bool mLastConverged = true;
     std::size_t mPressureField = 0, mDivergenceField = 0;
     SolverCounters mCounters;
 
@@ -81,11 +80,12 @@ private:
     /// D rho~_i / Dt (rho~ = rho / rho0) of the current velocities into mSource.
     void densityRates(const StepContext& ctx);
     /// Solves for mValue >= 0 such that mSource_i + (A mValue)_i <= 0 with equality where
-    /// mValue_i > 0; mMove is then the moves of mValue. Returns the iterations taken;
-    /// @a tolerance bounds the mean compression left over the particles that count (all, or
-    /// those with full neighbourhoods), averaged over all.
-    int solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
-              bool fullOnly);
+    /// mValue_i > 0; mMove is then the moves of mValue. @a tolerance bounds the mean
+    /// compression left over the particles that count (all, or those with full
+    /// neighbourhoods), averaged over all. Counts the solve into @a solves, its iterations
+    /// into @a iterations, and into mCounters.unconverged when it stops short of tolerance.
+    void solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
+               bool fullOnly, std::uint64_t& solves, std::uint64_t& iterations);
     /// mMove of values @a y.
     void moves(const StepContext& ctx, const std::vector<float>& y);
     /// @a out = A y (and mMove of y).

@@ -31,6 +31,13 @@ struct SolverCounters {
     std::uint64_t pressureSolves = 0, pressureIterations = 0;
     std::uint64_t divergenceSolves = 0, divergenceIterations = 0;
     std::uint64_t unconverged = 0; ///< solves that stopped at their iteration limit
+
+    double meanPressureIterations() const {
+        return pressureSolves ? double(pressureIterations) / pressureSolves : 0.0;
+    }
+    double meanDivergenceIterations() const {
+        return divergenceSolves ? double(divergenceIterations) / divergenceSolves : 0.0;
+    }
 };
 
 class PressureSolver {

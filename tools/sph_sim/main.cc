@@ -352,10 +352,7 @@ int main(int argc, char** argv) {
         if (solver.pressureSolves > 0)
             std::snprintf(iterations, sizeof iterations,
                           " (%.1f pressure and %.1f divergence iterations each)",
-                          double(solver.pressureIterations) / solver.pressureSolves,
-                          solver.divergenceSolves
-                              ? double(solver.divergenceIterations) / solver.divergenceSolves
-                              : 0.0);
+                          solver.meanPressureIterations(), solver.meanDivergenceIterations());
         std::printf("sph_sim: %d frames (%.3f s simulated) in %s: %ld sub-steps%s, %.2fM fluid "
                     "particle-steps/s, %.1f wall s per simulated s; frames in %s\n",
                     scene.time.frames - firstFrame + 1, simulated,
