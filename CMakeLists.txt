@@ -15,6 +15,7 @@ option(SPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SPH_BUILD_RENDER "Build the OpenGL viewer and renderer" ON)
 option(SPH_NATIVE "Optimise for this machine's processor (-march=native)" ON)
 option(SPH_BUILD_FUZZ "Only the libraries, instrumented, and fuzz/ (clang; scripts/fuzz.sh)" OFF)
+option(SPH_MPI "Run the tools on mpirun's processes when Open MPI is found (docs/parallel.md)" ON)
 if(SPH_BUILD_FUZZ)
     if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
         message(FATAL_ERROR "SPH_BUILD_FUZZ needs clang (CXX=clang++)")
@@ -55,6 +56,16 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenVDB REQUIRED)
 find_package(assimp REQUIRED)
+# MPI is optional: without it the tools are the one-process programs (cluster/Processes.h).
+set(SPH_WITH_MPI OFF)
+if(SPH_MPI AND NOT SPH_BUILD_FUZZ)
+    set(MPI_CXX_SKIP_MPICXX ON) # the C API only, not the deprecated C++ bindings
+    find_package(MPI COMPONENTS CXX)
+    if(MPI_CXX_FOUND)
+        set(SPH_WITH_MPI ON)
+    endif()
+endif()
+message(STATUS "sphvdb: MPI ${SPH_WITH_MPI}")
 # FindOpenVDB.cmake sets BUILD_SHARED_LIBS ON; our libraries are static.
 set(BUILD_SHARED_LIBS OFF)
 
@@ -65,7 +76,9 @@ add_library(sph::version ALIAS sph_version)
 
 # Pipeline stages, each depending only on the ones before it:
 # geometry -> solver -> volume -> surfacing -> render (geometry: meshes, solids, motion);
+# cluster (the processes of a run under mpirun) is used by the tools alone, for now;
 # whitewater (spray, foam, bubbles from the frames) needs none of them.
+add_subdirectory(cluster)
 add_subdirectory(geometry)
 add_subdirectory(solver)
 add_subdirectory(volume)

@@ -133,7 +133,8 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
             good.push_back(i);
         } else {
             result.skipped.push_back(errors[i]);
-            say("skipping " + errors[i]);
+            if (options.shareIndex == 0) // every share finds the same ones: the first says
+                say("skipping " + errors[i]);
         }
     }
     if (good.empty()) {
@@ -169,6 +170,16 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
             options.container,
             std::max(0.6f * pixel, 0.002f * (options.container.max - options.container.min).norm()));
     }
+    if (options.shareCount < 1 || options.shareIndex < 0 ||
+        options.shareIndex >= options.shareCount)
+        throw RenderError("share " + std::to_string(options.shareIndex) + " of " +
+                          std::to_string(options.shareCount) + " does not exist");
+    if (options.shareCount > 1 && !options.videoPath.empty())
+        throw RenderError("a video needs every picture: make it with encodeVideo() once "
+                          "every share is drawn");
+    std::vector<size_t> mine; // this share's meshes, positions in good
+    for (size_t k = size_t(options.shareIndex); k < good.size(); k += size_t(options.shareCount))
+        mine.push_back(k);
     std::unique_ptr<VideoWriter> video;
     if (!options.videoPath.empty()) {
         video = std::make_unique<VideoWriter>(options.videoPath, options.width, options.height,
@@ -183,22 +194,26 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
         WhitewaterCloud whitewater;
     };
     const float radius = whitewaterRadius(options.whitewaterRadius, result.bounds);
-    const auto load = [&](size_t k) {
+    const auto load = [&](size_t m) {
+        const size_t k = mine[m];
         FrameMeshes meshes;
         meshes.fluid = tryLoad(frames[good[k]].path);
         if (!obstaclePaths.empty() && !stillObstacles &&
-            (k == 0 || obstaclePaths[good[k]] != obstaclePaths[good[k - 1]])) {
+            (m == 0 || obstaclePaths[good[k]] != obstaclePaths[good[mine[m - 1]]])) {
             meshes.obstacles = std::make_unique<Mesh>(loadObstacleMesh(obstaclePaths[good[k]]));
         }
         if (!clouds.empty())
             meshes.whitewater = loadWhitewater(clouds[good[k]]);
         return meshes;
     };
-    std::future<FrameMeshes> next = std::async(std::launch::async, load, size_t(0));
-    for (size_t k = 0; k < good.size(); ++k) {
+    std::future<FrameMeshes> next;
+    if (!mine.empty())
+        next = std::async(std::launch::async, load, size_t(0));
+    for (size_t m = 0; m < mine.size(); ++m) {
+        const size_t k = mine[m];
         FrameMeshes loaded = next.get(); // an obstacle mesh that no longer loads throws here
-        if (k + 1 < good.size()) {
-            next = std::async(std::launch::async, load, k + 1);
+        if (m + 1 < mine.size()) {
+            next = std::async(std::launch::async, load, m + 1);
         }
         const FrameFile& frame = frames[good[k]];
         if (loaded.obstacles)
@@ -216,7 +231,9 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
         target.bind();
         renderer.draw(result.camera, options.width, options.height, options.look);
         const Image image = target.read();
-        writePng(picturePath(options.outputFolder, frame), image);
+        const std::string picture = picturePath(options.outputFolder, frame);
+        writePng(picture, image);
+        result.pictures.emplace_back(good[k], picture);
         if (video)
             video->addFrame(image);
         ++result.rendered;
@@ -226,6 +243,20 @@ SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
     if (video)
         video->finish();
     return result;
+}
+
+void encodeVideo(const std::vector<std::string>& pictures, const std::string& videoPath,
+                 double fps) {
+    if (pictures.empty())
+        throw VideoError(videoPath, "no pictures to encode");
+    std::unique_ptr<VideoWriter> video;
+    for (const std::string& path : pictures) {
+        const Image image = readPng(path);
+        if (!video) // the size of the first; addFrame() refuses another
+            video = std::make_unique<VideoWriter>(videoPath, image.width, image.height, fps);
+        video->addFrame(image);
+    }
+    video->finish();
 }
 
 } // namespace render

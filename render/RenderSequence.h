@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sph {
@@ -51,6 +52,12 @@ struct SequenceRenderOptions {
     RenderSettings look;
     std::string videoPath; ///< empty: no video
     double fps = 30.0;     ///< video frame rate
+    /// One share of the work among several processes (mpirun): this one draws the k-th
+    /// loadable mesh for k % shareCount == shareIndex, with the camera and floor every share
+    /// frames alike on the whole sequence, so that the pictures do not depend on the sharing.
+    /// A video needs every picture: with shares, make it afterwards with encodeVideo().
+    int shareCount = 1;
+    int shareIndex = 0;
 };
 
 /// What happened.
@@ -63,6 +70,8 @@ struct SequenceRenderResult {
     /// The obstacle mesh drawn in each picture, in the order rendered (empty without obstacles).
     std::vector<std::string> obstacleFiles;
     size_t whitewaterParticles = 0; ///< drawn, summed over the pictures
+    /// Each picture written: its mesh's position in the sequence, and its path.
+    std::vector<std::pair<size_t, std::string>> pictures;
 };
 
 /// Renders every mesh of options.inputFolder with one fixed camera into options.outputFolder
@@ -77,6 +86,13 @@ struct SequenceRenderResult {
 ///        results.
 SequenceRenderResult renderSequence(const SequenceRenderOptions& options,
                                     const std::function<void(const std::string&)>& log = {});
+
+/// Encodes the PNGs @a pictures, in that order, into the MP4 @a videoPath at @a fps (what
+/// renderSequence does with options.videoPath, for pictures drawn by several processes).
+/// @throw ImageError for a picture that cannot be read; VideoError for one of another size
+///        than the first, or when ffmpeg fails.
+void encodeVideo(const std::vector<std::string>& pictures, const std::string& videoPath,
+                 double fps);
 
 } // namespace render
 } // namespace sph

@@ -15,6 +15,8 @@ packages=(
     nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
     # rendering (headless EGL through Mesa, GLFW window under Xvfb, PNG, video)
     libglfw3-dev libegl-dev libgl-dev libgl1-mesa-dri libepoxy-dev libpng-dev ffmpeg xvfb xauth
+    # the tools on several processes (mpirun; docs/parallel.md); the build works without it
+    openmpi-bin libopenmpi-dev
 )
 for option in "$@"; do
     case "$option" in

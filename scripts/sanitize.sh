@@ -66,8 +66,10 @@ as_root() {
 configure() {
     local build=$1 sanitizers=$2
     shift 2
+    # Without MPI: Open MPI's own allocations would be reported, and the mpi tests check
+    # processes and files, which the release stage runs.
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSPH_SANITIZE="$sanitizers" \
-        -DSPH_BUILD_BENCH=OFF "$@" >"$build/sanitize-configure.log" 2>&1 ||
+        -DSPH_BUILD_BENCH=OFF -DSPH_MPI=OFF "$@" >"$build/sanitize-configure.log" 2>&1 ||
         {
             cat "$build/sanitize-configure.log" >&2
             exit 1

@@ -4,16 +4,72 @@
 #include <render/Errors.h>
 #include <render/Options.h>
 #include <render/RenderSequence.h>
+#include <cluster/Processes.h>
 #include <sph/Version.h>
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <set>
 #include <string>
 #include <vector>
+
+namespace {
+
+/// Every process's pictures, skipped meshes, whitewater and obstacles, on the first process
+/// in the sequence's order (the others get theirs back unchanged).
+sph::render::SequenceRenderResult gatherResults(const sph::cluster::Processes& processes,
+                                                const sph::render::SequenceRenderResult& mine) {
+    // One line a record, tab-separated: "p INDEX PATH", "s MESSAGE", "o PATH", "w COUNT",
+    // "r COUNT" (the paths and messages hold no newline: they come from file names and our
+    // own messages, which are one line).
+    std::ostringstream text;
+    for (const auto& [index, path] : mine.pictures)
+        text << "p\t" << index << "\t" << path << "\n";
+    for (const std::string& message : mine.skipped)
+        text << "s\t" << message << "\n";
+    for (const std::string& path : mine.obstacleFiles)
+        text << "o\t" << path << "\n";
+    text << "w\t" << mine.whitewaterParticles << "\n";
+    const std::vector<std::string> parts = processes.gather(text.str());
+    if (!processes.first())
+        return mine;
+    sph::render::SequenceRenderResult all = mine;
+    all.pictures.clear();
+    all.skipped.clear();
+    all.obstacleFiles.clear();
+    all.whitewaterParticles = 0;
+    std::set<std::string> skipped; // a mesh none could load is skipped by every process
+    for (const std::string& part : parts) {
+        std::istringstream lines(part);
+        std::string line;
+        while (std::getline(lines, line)) {
+            const std::string body = line.substr(2);
+            if (line[0] == 'p') {
+                const size_t tab = body.find('\t');
+                all.pictures.emplace_back(std::stoul(body.substr(0, tab)), body.substr(tab + 1));
+            } else if (line[0] == 's') {
+                if (skipped.insert(body).second)
+                    all.skipped.push_back(body);
+            } else if (line[0] == 'o') {
+                all.obstacleFiles.push_back(body);
+            } else if (line[0] == 'w') {
+                all.whitewaterParticles += std::stoul(body);
+            }
+        }
+    }
+    std::sort(all.pictures.begin(), all.pictures.end());
+    all.rendered = static_cast<int>(all.pictures.size());
+    std::sort(all.obstacleFiles.begin(), all.obstacleFiles.end());
+    return all;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     using namespace sph::render;
@@ -86,8 +142,21 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(0, 16));
     app.add_flag("-q,--quiet", quiet, "Print only errors");
-    CLI11_PARSE(app, argc, argv);
+    std::optional<sph::cluster::Processes> processes;
+    try {
+        processes.emplace(argc, argv);
+    } catch (const std::exception& e) {
+        std::cerr << "sph_render: " << e.what() << "\n";
+        return 1;
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // Every process parses the same arguments: the first one speaks for all.
+        return processes->first() ? app.exit(e) : e.get_exit_code();
+    }
 
+    bool shared = false; // whether the pictures are being shared out (see sph_surface)
     try {
         SequenceRenderOptions options;
         options.inputFolder = input;
@@ -128,10 +197,38 @@ int main(int argc, char** argv) {
         options.videoPath = video;
         options.fps = fps;
 
+        // Under mpirun each process draws a share of the pictures; the first one makes the
+        // video from all of them once every process is done.
+        options.shareCount = processes->size();
+        options.shareIndex = processes->rank();
+        if (processes->distributed())
+            options.videoPath.clear();
+
         const auto begin = std::chrono::steady_clock::now();
-        const SequenceRenderResult result = renderSequence(options, [](const std::string& message) {
+        shared = processes->distributed();
+        SequenceRenderResult result = renderSequence(options, [](const std::string& message) {
             std::cerr << "sph_render: " << message << "\n";
         });
+        if (processes->distributed()) {
+            result = gatherResults(*processes, result);
+            if (!processes->first())
+                return processes->max(result.skipped.empty() ? 0 : 2);
+            int status = result.skipped.empty() ? 0 : 2;
+            if (!video.empty()) {
+                std::vector<std::string> pictures;
+                for (const auto& picture : result.pictures)
+                    pictures.push_back(picture.second);
+                try {
+                    encodeVideo(pictures, video, fps);
+                } catch (const std::exception& e) {
+                    std::cerr << "sph_render: " << e.what() << std::endl;
+                    status = 1;
+                }
+            }
+            status = processes->max(status); // every process ends with the run's status
+            if (status == 1)
+                return 1;
+        }
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
         if (!quiet) {
@@ -158,7 +255,12 @@ int main(int argc, char** argv) {
         // As sph_surface: 2 when some frames could not be done (each named above).
         return result.skipped.empty() ? 0 : 2;
     } catch (const std::exception& e) {
-        std::cerr << "sph_render: " << e.what() << std::endl;
+        // Before the sharing every process meets the same error: the first one reports it.
+        // After it, the failure is this process's own, and the others must not wait for it.
+        if (processes->first() || shared)
+            std::cerr << "sph_render: " << e.what() << std::endl;
+        if (shared)
+            processes->abort(1);
         return 1;
     }
 }

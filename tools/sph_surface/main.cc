@@ -5,6 +5,7 @@
 #include <surfacing/Surfacer.h>
 #include <surfacing/VdbIO.h>
 
+#include <cluster/Processes.h>
 #include <sph/Version.h>
 #include <volume/Errors.h>
 #include <volume/Points.h>
@@ -14,6 +15,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -102,7 +104,8 @@ struct FrameOutcome {
 /// Redraws a one-line bar on stderr when it is a terminal; silent otherwise.
 class Progress {
 public:
-    explicit Progress(std::size_t total) : mTotal(total), mEnabled(::isatty(STDERR_FILENO) != 0) {
+    Progress(std::size_t total, bool allowed)
+        : mTotal(total), mEnabled(allowed && ::isatty(STDERR_FILENO) != 0) {
         draw();
     }
     void advance() {
@@ -170,27 +173,55 @@ FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
     return out;
 }
 
-void printComparison(const std::vector<std::string>& frames, const std::vector<std::size_t>& sel,
-                     const std::vector<FrameOutcome>& outcomes) {
+/// The --compare table, from the entries of compare.json (each process's frames, gathered).
+void printComparison(const nlohmann::json& entries) {
     std::printf("%-24s %9s %9s %8s %10s %10s %3s | %9s %8s %10s %10s %3s | %9s %9s\n", "frame",
                 "voxels", "mc tris", "mc s", "mc volume", "mc area", "wt", "vdb tris", "vdb s",
                 "vdb volume", "vdb area", "wt", "mean dist", "max dist");
-    for (std::size_t n = 0; n < sel.size(); ++n) {
-        const FrameOutcome& o = outcomes[n];
-        if (!o.comparison)
-            continue;
-        const surf::Comparison& c = *o.comparison;
-        const std::string name = std::filesystem::path(frames[sel[n]]).filename().string();
+    for (const nlohmann::json& c : entries) {
+        const std::string name =
+            std::filesystem::path(c["frame"].get<std::string>()).filename().string();
+        const nlohmann::json &mc = c["mc"], &vdb = c["vdb"];
         std::printf("%-24s %9zu %9zu %8.4f %10.5g %10.5g %3s | %9zu %8.4f %10.5g %10.5g %3s | "
                     "%9.3g %9.3g\n",
-                    name.c_str(), c.activeVoxels, c.mc.triangles, c.mc.seconds, c.mc.volume,
-                    c.mc.area, c.mc.edges.watertight() ? "yes" : "no", c.vdb.triangles,
-                    c.vdb.seconds, c.vdb.volume, c.vdb.area,
-                    c.vdb.edges.watertight() ? "yes" : "no", c.distance.mean, c.distance.max);
+                    name.c_str(), c["activeVoxels"].get<std::size_t>(),
+                    mc["triangles"].get<std::size_t>(), mc["seconds"].get<double>(),
+                    mc["volume"].get<double>(), mc["area"].get<double>(),
+                    mc["watertight"].get<bool>() ? "yes" : "no",
+                    vdb["triangles"].get<std::size_t>(), vdb["seconds"].get<double>(),
+                    vdb["volume"].get<double>(), vdb["area"].get<double>(),
+                    vdb["watertight"].get<bool>() ? "yes" : "no",
+                    c["distance"]["mean"].get<double>(), c["distance"]["max"].get<double>());
     }
 }
 
-int run(const Options& opt) {
+/// Writes the comparison document atomically to DIR/compare.json; false (said) on failure.
+bool writeComparison(const nlohmann::json& doc, const std::string& outDir) {
+    std::error_code ec;
+    const std::filesystem::path jsonPath = std::filesystem::path(outDir) / "compare.json";
+    const std::filesystem::path tmp = jsonPath.string() + ".tmp" + std::to_string(::getpid());
+    {
+        std::ofstream f(tmp);
+        f << doc.dump(2) << "\n";
+        if (!f) {
+            std::cerr << tmp.string() << ": cannot write the comparison\n";
+            std::filesystem::remove(tmp, ec);
+            return false;
+        }
+    }
+    std::filesystem::rename(tmp, jsonPath, ec);
+    if (ec) {
+        std::cerr << jsonPath.string() << ": cannot write the comparison: " << ec.message()
+                  << "\n";
+        std::filesystem::remove(tmp, ec);
+        return false;
+    }
+    std::printf("comparison written to %s\n", jsonPath.string().c_str());
+    return true;
+}
+
+/// Sets @a sharing once the frames are shared out among the processes.
+int run(const Options& opt, const sph::cluster::Processes& processes, bool& sharing) {
     surf::SurfaceSettings settings;
     settings.gridName = opt.gridName;
     settings.isoValue = opt.iso;
@@ -218,10 +249,12 @@ int run(const Options& opt) {
     if (!opt.frameRange.empty())
         range = surf::parseFrameRange(opt.frameRange);
 
+    // Under mpirun, the processes on one machine share its cores unless --threads says.
+    const int threadCount = opt.threads > 0 ? opt.threads : processes.defaultThreads();
     std::unique_ptr<tbb::global_control> threads;
-    if (opt.threads > 0) {
+    if (threadCount > 0) {
         threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, std::size_t(opt.threads));
+            tbb::global_control::max_allowed_parallelism, std::size_t(threadCount));
     }
 
     const std::vector<std::string> frames = surf::expandFrameArguments(opt.frames);
@@ -251,60 +284,75 @@ int run(const Options& opt) {
         }
     }
 
+    // Under mpirun each process meshes every size-th frame of the selection from its rank on.
+    std::vector<std::size_t> mine;
+    for (std::size_t n = std::size_t(processes.rank()); n < selected.size();
+         n += std::size_t(processes.size()))
+        mine.push_back(n);
+
+    sharing = true;
     const auto start = std::chrono::steady_clock::now();
-    std::vector<FrameOutcome> outcomes(selected.size());
-    Progress progress(selected.size());
+    std::vector<FrameOutcome> outcomes(mine.size());
+    Progress progress(processes.distributed() ? 0 : mine.size(), !processes.distributed());
     // Frames are independent: one task each (each mesher is itself parallel).
-    tbb::parallel_for(std::size_t(0), selected.size(), [&](std::size_t n) {
-        outcomes[n] = processFrame(frames[selected[n]], meshPaths[n], settings, opt.compare);
-        if (!outcomes[n].ok)
-            progress.message(outcomes[n].error);
+    tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t k) {
+        const std::size_t n = mine[k];
+        outcomes[k] = processFrame(frames[selected[n]], meshPaths[n], settings, opt.compare);
+        if (!outcomes[k].ok)
+            progress.message(outcomes[k].error);
         progress.advance();
     });
     progress.finish();
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-    std::size_t failed = 0, triangles = 0;
-    for (const FrameOutcome& o : outcomes) {
+    std::uint64_t failed = 0, triangles = 0;
+    nlohmann::json comparisons = nlohmann::json::array();
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+        const FrameOutcome& o = outcomes[k];
         if (!o.ok)
             ++failed;
         triangles += o.mesh.triangles;
+        if (o.comparison) {
+            nlohmann::json entry = surf::toJson(*o.comparison);
+            entry["frame"] = frames[selected[mine[k]]];
+            entry["selection"] = mine[k];
+            comparisons.push_back(entry);
+        }
     }
+    failed = processes.sum(failed);
+    triangles = processes.sum(triangles);
+    const std::vector<std::string> parts = processes.gather(comparisons.dump());
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!processes.first())
+        return failed ? 2 : 0;
 
     if (opt.compare) {
-        printComparison(frames, selected, outcomes);
+        // In the selection's order, whichever process meshed each frame.
+        std::vector<nlohmann::json> entries;
+        for (const std::string& part : parts)
+            for (nlohmann::json& entry : nlohmann::json::parse(part))
+                entries.push_back(std::move(entry));
+        std::sort(entries.begin(), entries.end(), [](const nlohmann::json& a,
+                                                     const nlohmann::json& b) {
+            return a["selection"].get<std::size_t>() < b["selection"].get<std::size_t>();
+        });
         nlohmann::json doc = nlohmann::json::array();
-        for (std::size_t n = 0; n < selected.size(); ++n) {
-            if (!outcomes[n].comparison)
-                continue;
-            nlohmann::json entry = surf::toJson(*outcomes[n].comparison);
-            entry["frame"] = frames[selected[n]];
-            doc.push_back(entry);
+        for (nlohmann::json& entry : entries) {
+            entry.erase("selection");
+            doc.push_back(std::move(entry));
         }
-        const std::filesystem::path jsonPath = std::filesystem::path(opt.outDir) / "compare.json";
-        const std::filesystem::path tmp = jsonPath.string() + ".tmp" + std::to_string(::getpid());
-        {
-            std::ofstream f(tmp);
-            f << doc.dump(2) << "\n";
-            if (!f) {
-                std::cerr << tmp.string() << ": cannot write the comparison\n";
-                std::filesystem::remove(tmp, ec);
-                return 1;
-            }
-        }
-        std::filesystem::rename(tmp, jsonPath, ec);
-        if (ec) {
-            std::cerr << jsonPath.string() << ": cannot write the comparison: " << ec.message()
-                      << "\n";
+        printComparison(doc);
+        if (!writeComparison(doc, opt.outDir))
             return 1;
-        }
-        std::printf("comparison written to %s\n", jsonPath.string().c_str());
     }
 
-    std::printf("sph_surface: %zu frames (%zu failed), %zu triangles, %.2f s, mesher %s, %s\n",
-                selected.size(), failed, triangles, seconds, opt.mesher.c_str(),
-                opt.format.c_str());
+    std::printf("sph_surface: %zu frames (%llu failed), %llu triangles, %.2f s, mesher %s, %s%s\n",
+                selected.size(), static_cast<unsigned long long>(failed),
+                static_cast<unsigned long long>(triangles), seconds, opt.mesher.c_str(),
+                opt.format.c_str(),
+                processes.distributed()
+                    ? (", " + std::to_string(processes.size()) + " processes").c_str()
+                    : "");
     return failed ? 2 : 0;
 }
 
@@ -374,15 +422,33 @@ int main(int argc, char** argv) {
     app.add_flag("--compare", opt.compare,
                  "run both meshers on every frame; print a table and write DIR/compare.json "
                  "(the mesh written is still the --mesher one)");
-    CLI11_PARSE(app, argc, argv);
-
+    std::optional<sph::cluster::Processes> processes;
     try {
-        return run(opt);
-    } catch (const surf::Error& e) {
-        std::cerr << "sph_surface: " << e.what() << "\n";
-        return 1;
+        processes.emplace(argc, argv);
     } catch (const std::exception& e) {
         std::cerr << "sph_surface: " << e.what() << "\n";
+        return 1;
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // Every process parses the same arguments: the first one speaks for all.
+        if (processes->first())
+            return app.exit(e);
+        return e.get_exit_code();
+    }
+
+    // Until the frames are shared out every process meets the same errors (the same arguments,
+    // the same files): the first one reports them. After that a failure is one process's own,
+    // and stops them all (none may wait for it in a collective call).
+    bool sharing = false;
+    try {
+        return run(opt, *processes, sharing);
+    } catch (const std::exception& e) {
+        if (processes->first() || sharing)
+            std::cerr << "sph_surface: " << e.what() << "\n";
+        if (sharing)
+            processes->abort(1);
         return 1;
     }
 }

@@ -1,0 +1,67 @@
+#pragma once
+/// @file Processes.h  The processes of one run: the ones mpirun started, or this one alone.
+/// MPI stays behind this small interface (Processes.cc is the only file that includes mpi.h),
+/// and it is joined only when mpirun launched the program: a plain run never initialises it.
+/// Without MPI in the build (no Open MPI found), the class is the one-process case.
+///
+/// Every call but rank(), size() and abort() is collective: each process makes the same calls
+/// in the same order, or they wait for each other forever.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sph::cluster {
+
+/// How many processes the launcher (mpirun, srun) says it started, read from its environment
+/// (OMPI_COMM_WORLD_SIZE, PMI_SIZE); nothing when not started by one.
+std::optional<int> launchedProcesses();
+
+/// Whether this build can join mpirun's processes.
+bool builtWithMpi();
+
+class Processes {
+public:
+    /// Joins mpirun's processes when launched by it, else stands alone.
+    /// @throw std::runtime_error when launched as several processes by a build without MPI
+    ///        (each copy would do the whole job and write the same files), or when MPI
+    ///        cannot start.
+    Processes(int& argc, char**& argv);
+    /// Leaves MPI (MPI_Finalize) if it was joined.
+    ~Processes();
+    Processes(const Processes&) = delete;
+    Processes& operator=(const Processes&) = delete;
+
+    int rank() const { return mRank; }
+    int size() const { return mSize; }
+    bool first() const { return mRank == 0; }
+    bool distributed() const { return mSize > 1; }
+
+    /// Worker threads a process should use by default: this machine's cores shared among the
+    /// processes mpirun put on it (at least 1); 0 when alone (the library's default: all).
+    int defaultThreads() const;
+
+    /// "process R of N" for messages (empty when alone).
+    std::string label() const;
+
+    /// Sums of every process's @a value.
+    std::uint64_t sum(std::uint64_t value) const;
+    /// The largest of every process's @a value.
+    int max(int value) const;
+    /// Every process's @a text in rank order, on the first process; empty on the others.
+    std::vector<std::string> gather(const std::string& text) const;
+    /// Waits for every process.
+    void barrier() const;
+
+    /// Stops every process of the run with exit status @a code (MPI_Abort); a plain exit when
+    /// alone. For a failure on one process that the others cannot know of.
+    [[noreturn]] void abort(int code) const;
+
+private:
+    int mRank = 0;
+    int mSize = 1;
+    bool mJoined = false;
+};
+
+} // namespace sph::cluster
