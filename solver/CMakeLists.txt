@@ -8,6 +8,7 @@ add_library(sph_solver
     Flow.cc
     Shapes.cc
     Simulation.cc
+    Slabs.cc
     forces/ExternalForces.cc
     forces/Registry.cc
     forces/SurfaceTension.cc
@@ -19,7 +20,7 @@ add_library(sph_solver
 add_library(sph::solver ALIAS sph_solver)
 target_include_directories(sph_solver PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(sph_solver
-    PUBLIC sph::geometry Eigen3::Eigen TBB::tbb
+    PUBLIC sph::geometry sph::cluster Eigen3::Eigen TBB::tbb
     PRIVATE sph::warnings)
 # --- scene reader (SceneReader.cc and friends) ---
 target_sources(sph_solver PRIVATE

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace sph {
 
@@ -18,12 +19,17 @@ std::size_t NeighborLists::pairs() const {
     return total;
 }
 
-NeighborGrid::NeighborGrid(const Box& domain, float cellSize)
+NeighborGrid::NeighborGrid(const Box& domain, float cellSize, int slabAxis)
     // Cells 1e-6 larger than asked, and cell coordinates in double (clampCoord): then two
     // points whose float distance is below cellSize are never two cells apart after rounding
     // (test NeighborGrid.PairJustInsideRadiusAcrossTwoCellBoundaries).
     : mOrigin(domain.min), mInvCell(static_cast<float>(1.0 / (double(cellSize) * (1.0 + 1e-6)))) {
     if (!(cellSize > 0.0f)) throw std::invalid_argument("NeighborGrid: cell size must be > 0");
+    if (slabAxis < 0 || slabAxis > 2) throw std::invalid_argument("NeighborGrid: no axis " +
+                                                                  std::to_string(slabAxis));
+    for (int a = 0, k = 0; a < 3; ++a)
+        if (a != slabAxis) mAxis[k++] = a;
+    mAxis[2] = slabAxis;
     double cells = 1;
     for (int a = 0; a < 3; ++a) {
         const float extent = std::max(domain.max[a] - domain.min[a], cellSize);
@@ -42,11 +48,13 @@ int NeighborGrid::clampCoord(float v, int axis) const {
 }
 
 std::uint32_t NeighborGrid::cellOf(const Vec3& x) const {
-    const int cx = clampCoord(x[0], 0), cy = clampCoord(x[1], 1), cz = clampCoord(x[2], 2);
-    return static_cast<std::uint32_t>((cz * mDims[1] + cy) * mDims[0] + cx);
+    const int a0 = mAxis[0], a1 = mAxis[1], a2 = mAxis[2];
+    const int c0 = clampCoord(x[a0], a0), c1 = clampCoord(x[a1], a1), c2 = clampCoord(x[a2], a2);
+    return static_cast<std::uint32_t>((c2 * mDims[a1] + c1) * mDims[a0] + c0);
 }
 
-void NeighborGrid::sort(const std::vector<Vec3>& points, std::vector<std::uint32_t>& order) {
+void NeighborGrid::sort(const std::vector<Vec3>& points, std::vector<std::uint32_t>& order,
+                        const std::vector<std::uint32_t>* keys) {
     const std::size_t n = points.size();
     mCellOfPoint.resize(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
@@ -62,6 +70,26 @@ void NeighborGrid::sort(const std::vector<Vec3>& points, std::vector<std::uint32
     std::vector<std::uint32_t> cursor(mCellStart.begin(), mCellStart.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
         order[cursor[mCellOfPoint[i]]++] = static_cast<std::uint32_t>(i);
+    if (!keys)
+        return;
+    // Each cell's few points by key (insertion sort: a cell holds about 8, usually in order
+    // already from the last sort).
+    const std::vector<std::uint32_t>& key = *keys;
+    const std::size_t cells = mCellStart.size() - 1;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c) {
+            std::uint32_t* begin = order.data() + mCellStart[c];
+            std::uint32_t* end = order.data() + mCellStart[c + 1];
+            for (std::uint32_t* i = begin + (begin != end); i < end; ++i) {
+                const std::uint32_t moving = *i;
+                std::uint32_t* j = i;
+                for (; j > begin && key[*(j - 1)] > key[moving]; --j)
+                    *j = *(j - 1);
+                *j = moving;
+            }
+        }
+    });
 }
 
 namespace {
@@ -131,7 +159,8 @@ void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
     lists.mBegin.resize(n);
     lists.mCount.resize(n);
     const float r2 = radius * radius;
-    const int nx = mDims[0], ny = mDims[1], nz = mDims[2];
+    const int a0 = mAxis[0], a1 = mAxis[1], a2 = mAxis[2];
+    const int nx = mDims[a0], ny = mDims[a1], nz = mDims[a2];
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
                       [&](const tbb::blocked_range<std::size_t>& br) {
         Candidates cand;
@@ -143,8 +172,9 @@ void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
             int lastCell[3] = {-1, -1, -1};
             for (std::size_t i = b * NeighborLists::kBlock; i < end; ++i) {
                 const Vec3 q = queries[i];
-                const int cx = clampCoord(q[0], 0), cy = clampCoord(q[1], 1),
-                          cz = clampCoord(q[2], 2);
+                // Cell coordinates along the fastest, middle and slowest axis.
+                const int cx = clampCoord(q[a0], a0), cy = clampCoord(q[a1], a1),
+                          cz = clampCoord(q[a2], a2);
                 if (cx != lastCell[0] || cy != lastCell[1] || cz != lastCell[2]) {
                     // Gather the neighbourhood once for every run of queries in one cell
                     // (queries sorted by cell come in such runs).

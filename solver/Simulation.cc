@@ -19,6 +19,16 @@
 namespace sph {
 namespace {
 
+/// The longest axis of the container: the neighbour grid's slowest, across which the fluid is
+/// split among processes (the most layers to balance them with).
+int slabAxis(const Scene& scene) {
+    const Vec3 extent = scene.container.max - scene.container.min;
+    int axis = 2;
+    for (int a = 1; a >= 0; --a)
+        if (extent[a] > extent[axis]) axis = a;
+    return axis;
+}
+
 Box gridDomain(const Scene& scene) {
     const float margin = (boundaryLayers(scene) + 1) * scene.particleSpacing;
     return {scene.container.min - Vec3::Constant(margin),
@@ -50,10 +60,11 @@ struct ParticleHealth {
     }
 };
 
-ParticleHealth surveyParticles(const FluidParticles& f, float speedOfSound, float densityLimit) {
+ParticleHealth surveyParticles(const FluidParticles& f, std::size_t begin, std::size_t end,
+                               float speedOfSound, float densityLimit) {
     const float cs2 = speedOfSound * speedOfSound;
     return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, f.size(), 4096), ParticleHealth{},
+        tbb::blocked_range<std::size_t>(begin, end, 4096), ParticleHealth{},
         [&](const tbb::blocked_range<std::size_t>& r, ParticleHealth acc) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 acc.nonFinite +=
@@ -87,12 +98,23 @@ float Simulation::latticeMass(float rho0, float d, const Kernels& k) {
     return static_cast<float>(rho0 / sum);
 }
 
-Simulation::Simulation(const Scene& scene)
+Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
     : mScene(scene), mKernels(scene.supportRadius(), scene.kernelType),
       mMass(latticeMass(scene.fluid.restDensity, scene.particleSpacing, mKernels)),
-      mGrid(gridDomain(scene), scene.supportRadius()),
-      mBoundaryGrid(gridDomain(scene), scene.supportRadius()), mForces(makeForces(scene)),
-      mPressure(makePressureSolver(scene, mFluid)), mFlow(scene) {
+      mGrid(gridDomain(scene), scene.supportRadius(), slabAxis(scene)),
+      mBoundaryGrid(gridDomain(scene), scene.supportRadius(), slabAxis(scene)),
+      mForces(makeForces(scene)), mPressure(makePressureSolver(scene, mFluid)), mFlow(scene) {
+    if (processes && processes->distributed()) {
+        if (scene.pressure.solver == PressureSolverKind::Dfsph)
+            throw std::invalid_argument("pressure.solver \"dfsph\" does not run on several "
+                                        "processes yet (docs/parallel.md): run one process, or "
+                                        "the weakly compressible solver");
+        if (mFlow.active())
+            throw std::invalid_argument("sources, sinks and open container faces do not run on "
+                                        "several processes yet (docs/parallel.md): run one "
+                                        "process");
+        mSlabs = std::make_unique<Slabs>(*processes, mGrid.layers());
+    }
     for (const Shape& o : scene.obstacles) {
         mObstacles.push_back(solidOf(o));
         mMotions.push_back(motionOf(o.motion));
@@ -205,6 +227,10 @@ void Simulation::placeBoundary(double t) {
 }
 
 SimulationState Simulation::state() const {
+    if (mSlabs) {
+        const FluidParticles all = mSlabs->gather(mFluid);
+        return SimulationState{mFrame, mTime, all.x, all.v, all.id, mNextId, all.carried.all()};
+    }
     return SimulationState{mFrame, mTime, mFluid.x, mFluid.v, mFluid.id, mNextId,
                            mFluid.carried.all()};
 }
@@ -213,10 +239,10 @@ void Simulation::restore(const SimulationState& s) {
     const std::size_t n = s.x.size();
     if (s.v.size() != n || s.id.size() != n)
         throw std::invalid_argument("the state's positions, velocities and ids differ in count");
-    if (!mScene.particleCountChanges() && n != mFluid.size())
+    if (!mScene.particleCountChanges() && n != particleCount())
         throw std::invalid_argument("the state holds " + std::to_string(n) +
                                     " fluid particles, the scene makes " +
-                                    std::to_string(mFluid.size()));
+                                    std::to_string(particleCount()));
     if (n > s.nextId)
         throw std::invalid_argument("the state holds " + std::to_string(n) +
                                     " fluid particles but its next id is " +
@@ -243,8 +269,10 @@ void Simulation::restore(const SimulationState& s) {
     mNextId = s.nextId;
     mFrame = s.frame;
     mTime = s.time;
-    // The arrays are already in cell order: the stable counting sort keeps it, and the
+    // The arrays are already in cell order, by cell and id as the sort puts them, so the
     // neighbours, densities and pressures come out as they were at the end of the frame.
+    if (mSlabs)
+        mSlabs->replicated(); // each process keeps its slab of the whole state
     updateDensities();
 }
 
@@ -255,8 +283,13 @@ std::vector<std::string> Simulation::forceNames() const {
 }
 
 void Simulation::findNeighbors() {
-    // Re-sort the fluid by cell every sub-step (counting sort, O(n)) for cache locality.
-    mGrid.sort(mFluid.x, mOrder);
+    // On several processes: the slabs split anew, particles handed over, the halo fetched.
+    if (mSlabs)
+        mSlabs->distribute(mFluid, mGrid);
+    // Re-sort the fluid by cell every sub-step (counting sort, O(n)) for cache locality, and
+    // within a cell by id: the order depends on the particles alone, not on their history or
+    // on which process sorts them (on several, distribute() left them in this order already).
+    mGrid.sort(mFluid.x, mOrder, &mFluid.id);
     std::vector<Vec3> tmp;
     permute(mFluid.x, mOrder, tmp);
     permute(mFluid.v, mOrder, tmp);
@@ -271,7 +304,7 @@ void Simulation::findNeighbors() {
 StepContext Simulation::context() {
     return StepContext{mFluid,   mBoundary, mFluidNeighbors,          mBoundaryNeighbors,
                        mKernels, mMass,     mScene.fluid.restDensity, mTime,
-                       mBoundaryMoves};
+                       mBoundaryMoves, mSlabs.get()};
 }
 
 void Simulation::updateDensities() {
@@ -281,13 +314,13 @@ void Simulation::updateDensities() {
     mPressure->findDensities(ctx);
     const FluidParticles& f = mFluid;
     mStepMaxDensityError = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, f.size(), 4096), -1.0f,
+        tbb::blocked_range<std::size_t>(ownBegin(), ownEnd(), 4096), -1.0f,
         [&](const tbb::blocked_range<std::size_t>& r, float acc) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) acc = std::max(acc, f.rho[i]);
             return acc;
         },
         [](float a, float b) { return std::max(a, b); });
-    mStepMaxDensityError = mStepMaxDensityError / mScene.fluid.restDensity - 1.0f;
+    mStepMaxDensityError = largest(mStepMaxDensityError) / mScene.fluid.restDensity - 1.0f;
 }
 
 void Simulation::computeAccelerations(StepContext& ctx) {
@@ -297,14 +330,14 @@ void Simulation::computeAccelerations(StepContext& ctx) {
     for (const ForcePtr& force : mForces) force->addAccelerations(ctx);
     mPressure->addAccelerations(ctx);
     mMaxAcceleration = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, f.size(), 4096), 0.0f,
+        tbb::blocked_range<std::size_t>(ownBegin(), ownEnd(), 4096), 0.0f,
         [&](const tbb::blocked_range<std::size_t>& r, float acc) {
             for (std::size_t i = r.begin(); i != r.end(); ++i)
                 acc = std::max(acc, f.a[i].squaredNorm());
             return acc;
         },
         [](float a, float b) { return std::max(a, b); });
-    mMaxAcceleration = std::sqrt(mMaxAcceleration);
+    mMaxAcceleration = std::sqrt(largest(mMaxAcceleration));
 }
 
 std::vector<geometry::SolidPtr> Simulation::obstaclesAt(double t) const {
@@ -347,7 +380,9 @@ void Simulation::resolveCollisions(double t) {
     const float wall = boundaryLayers(mScene) * mScene.particleSpacing;
     std::array<bool, 6> open = mScene.openFaces;
     std::atomic<std::size_t> escaped{0};
-    forEachParticle(f.size(), [&](std::size_t i) {
+    const std::size_t first = ownBegin();
+    forEachParticle(ownEnd() - first, [&](std::size_t k) {
+        const std::size_t i = first + k;
         Vec3& x = f.x[i];
         Vec3& v = f.v[i];
         bool through = false;
@@ -386,12 +421,14 @@ double Simulation::step(double remaining) {
     computeAccelerations(ctx);
     const double dt =
         clipToFrame(mPressure->timeStep(ctx, mMaxAcceleration, mScene.time.maxTimeStep), remaining);
-    // Symplectic Euler, eqs. (13) to (15).
+    // Symplectic Euler, eqs. (13) to (15), of the owned particles (the halo's are replaced).
     FluidParticles& f = mFluid;
     const float h = static_cast<float>(dt);
-    forEachParticle(f.size(), [&](std::size_t i) { f.v[i] += f.a[i] * h; });
+    const std::size_t first = ownBegin(), owned = ownEnd() - first;
+    forEachParticle(owned, [&](std::size_t k) { f.v[first + k] += f.a[first + k] * h; });
+    refreshHalo(ctx, f.v); // advance() may read the neighbours' new velocities
     mPressure->advance(ctx, dt); // with the new velocities at the old positions
-    forEachParticle(f.size(), [&](std::size_t i) { f.x[i] += f.v[i] * h; });
+    forEachParticle(owned, [&](std::size_t k) { f.x[first + k] += f.v[first + k] * h; });
     resolveCollisions(mTime + dt);
     const double before = mTime;
     mTime += dt;
@@ -411,18 +448,32 @@ void Simulation::checkStability(const char* where) {
             ? "; try a smaller time.maxTimeStep, a larger pressure.maxIterations (deep water at "
               "a fine spacing, docs/physics.md \"DFSPH\") or a smaller pressure.cflNumber"
             : "; try a smaller time.timeStepScale or a higher fluid.speedOfSound";
-    const ParticleHealth health =
-        surveyParticles(mFluid, mScene.fluid.speedOfSound, 2.0f * mScene.fluid.restDensity);
+    ParticleHealth health = surveyParticles(mFluid, ownBegin(), ownEnd(),
+                                            mScene.fluid.speedOfSound,
+                                            2.0f * mScene.fluid.restDensity);
+    std::size_t escapedTotal = mEscaped;
+    if (mSlabs) { // every process sees the whole fluid's counts and throws alike
+        const cluster::Processes& p = mSlabs->processes();
+        const std::vector<std::uint64_t> counts =
+            p.sum(std::vector<std::uint64_t>{health.nonFinite, health.supersonic,
+                                             health.overDense, mEscaped});
+        health.nonFinite = counts[0];
+        health.supersonic = counts[1];
+        health.overDense = counts[2];
+        escapedTotal = counts[3];
+        health.maxSpeed2 = p.max(health.maxSpeed2);
+    }
+    const std::size_t count = particleCount();
     const std::size_t bad = health.nonFinite;
     std::ostringstream msg;
     if (bad > 0) {
-        msg << at << bad << " of " << mFluid.size()
+        msg << at << bad << " of " << count
             << " particles have non-finite position, velocity or density (" << where << ")"
             << hint;
         throw SimulationError(msg.str());
     }
-    if (mEscaped > 0) {
-        msg << at << mEscaped << " times a particle passed through every layer of the "
+    if (escapedTotal > 0) {
+        msg << at << escapedTotal << " times a particle passed through every layer of the "
             << "container's wall particles within one sub-step (" << where
             << "; put back inside, but the pressure no longer holds the fluid)" << hint;
         throw SimulationError(msg.str());
@@ -431,7 +482,7 @@ void Simulation::checkStability(const char* where) {
     const std::size_t fast = health.supersonic;
     const float vmax2 = health.maxSpeed2;
     if (fast > 0) {
-        msg << at << fast << " of " << mFluid.size()
+        msg << at << fast << " of " << count
             << " particles move faster than the speed of sound " << cs << " m/s (the fastest "
             << std::sqrt(vmax2) << " m/s, " << where
             << "); the weakly compressible model no longer holds" << hint;
@@ -440,7 +491,7 @@ void Simulation::checkStability(const char* where) {
     if (mStepMaxDensityError > 1.0f) {
         const std::size_t dense = health.overDense;
         msg << at << "density error " << mStepMaxDensityError * 100.0f << "% exceeds 100% at "
-            << dense << " of " << mFluid.size() << " particles (" << where << ")" << hint;
+            << dense << " of " << count << " particles (" << where << ")" << hint;
         throw SimulationError(msg.str());
     }
 }
@@ -473,20 +524,24 @@ FrameStats Simulation::advanceFrame() {
     checkStability("at the end of the frame");
     ++mFrame;
 
+    // The frame's statistics from the whole fluid in its one order, whatever the processes.
+    if (mSlabs)
+        mOutput = mSlabs->gather(mFluid);
+    const FluidParticles& all = output();
     const float rho0 = mScene.fluid.restDensity;
     double ke = 0.0, err = 0.0;
     float vmax2 = 0.0f;
-    for (std::size_t i = 0; i < mFluid.size(); ++i) {
-        const float v2 = mFluid.v[i].squaredNorm();
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        const float v2 = all.v[i].squaredNorm();
         ke += 0.5 * mMass * v2;
         vmax2 = std::max(vmax2, v2);
-        err += std::max(0.0f, mFluid.rho[i] - rho0) / rho0;
+        err += std::max(0.0f, all.rho[i] - rho0) / rho0;
     }
     s.frame = mFrame;
     s.time = mTime;
     s.kineticEnergy = ke;
     s.maxSpeed = std::sqrt(vmax2);
-    s.meanDensityError = mFluid.size() ? static_cast<float>(err / mFluid.size()) : 0.0f;
+    s.meanDensityError = all.size() ? static_cast<float>(err / all.size()) : 0.0f;
     s.emitted = mEmitted;
     s.removed = mRemoved;
     const SolverCounters now = mPressure->counters();

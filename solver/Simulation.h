@@ -13,12 +13,14 @@
 #include "ParticleSet.h"
 #include "Scene.h"
 #include "SimulationState.h"
+#include "Slabs.h"
 #include "forces/Force.h"
 #include "pressure/PressureSolver.h"
 
 #include <geometry/RigidMotion.h>
 
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -53,7 +55,11 @@ class Simulation {
 public:
     /// Samples the scene's fluid and boundaries; throws std::invalid_argument for a scene
     /// without fluid particles.
-    explicit Simulation(const Scene& scene);
+    /// With @a processes of several (mpirun), each process runs its slab of the fluid
+    /// (Slabs.h) and every call below but the accessors is collective; the frames are the same
+    /// bits whatever their number. Not yet with DFSPH, sources, sinks or open faces
+    /// (std::invalid_argument).
+    explicit Simulation(const Scene& scene, const cluster::Processes* processes = nullptr);
 
     /// Advances to the next frame time (frame + 1) / fps exactly.
     FrameStats advanceFrame();
@@ -63,17 +69,25 @@ public:
     double step(double maxDt);
 
     const Scene& scene() const { return mScene; }
+    /// This process's particles (alone: all of them; see ownedParticles()).
     const FluidParticles& fluid() const { return mFluid; }
+    /// The whole fluid as of the last advanceFrame(), in the order it has alone (x, v, rho,
+    /// id): fluid() alone; on several processes, gathered on the first one (empty elsewhere).
+    const FluidParticles& output() const { return mSlabs ? mOutput : mFluid; }
+    /// The fluid particles of the whole run (all processes).
+    std::size_t particleCount() const { return mSlabs ? mSlabs->total() : mFluid.size(); }
     const BoundaryParticles& boundary() const { return mBoundary; }
     float particleMass() const { return mMass; }
     float supportRadius() const { return mKernels.h(); }
     double time() const { return mTime; }
     int frame() const { return mFrame; }
     /// The state to continue from (see SimulationState.h): restoring it into a Simulation of
-    /// the same scene continues bit-identically.
+    /// the same scene continues bit-identically, on any number of processes. On several, it
+    /// is gathered on the first one (empty elsewhere).
     SimulationState state() const;
 
-    /// Continues from @a state, taken from a Simulation of the same scene.
+    /// Continues from @a state, taken from a Simulation of the same scene (on several
+    /// processes, each passes the whole state and keeps its slab of it).
     /// @throw std::invalid_argument when it cannot belong to this scene (another particle
     ///        count where the scene's cannot change, repeated ids or ids from nextId on,
     ///        non-finite values).
@@ -117,8 +131,15 @@ private:
     /// after @a before up to @a after; returns whether anything changed.
     bool exchangeParticles(double before, double after);
     void checkStability(const char* where);
+    /// The owned particles' index range (all of them alone).
+    std::size_t ownBegin() const { return mSlabs ? mSlabs->ownBegin() : 0; }
+    std::size_t ownEnd() const { return mSlabs ? mSlabs->ownEnd() : mFluid.size(); }
+    /// The largest of every process's @a value (itself alone).
+    float largest(float value) const { return mSlabs ? mSlabs->processes().max(value) : value; }
 
     Scene mScene;
+    std::unique_ptr<Slabs> mSlabs; ///< on several processes
+    FluidParticles mOutput;        ///< output() on several processes
     Kernels mKernels;
     float mMass;
     FluidParticles mFluid;

@@ -2,6 +2,7 @@
 /// @file StepContext.h
 /// What a force model sees during one sub-step, and the parallel loop they all use.
 
+#include "Halo.h"
 #include "Kernels.h"
 #include "NeighborGrid.h"
 #include "ParticleSet.h"
@@ -21,7 +22,18 @@ struct StepContext {
     float restDensity;                     ///< rho0, kg/m^3
     double time;                           ///< simulated time at the start of the sub-step, s
     bool boundaryMoves = false;            ///< whether boundary particles have velocities
+    /// Under mpirun (Slabs.h): the other processes' particles next to this one's, whose fields
+    /// refreshHalo() brings up to date; null alone.
+    const Halo* halo = nullptr;
 };
+
+/// After a pass that computed @a field for every particle, where the neighbours' sums read it:
+/// the halo's entries from their owners (nothing alone).
+template <typename T>
+void refreshHalo(const StepContext& ctx, std::vector<T>& field) {
+    if (ctx.halo)
+        ctx.halo->refresh(field);
+}
 
 /// Runs body(i) for every i in [0, n) in parallel. Each i is written by exactly one task and
 /// reads only shared inputs, so results do not depend on the number of threads.

@@ -17,6 +17,7 @@ void SurfaceTensionAkinci2013::prepare(StepContext& ctx) {
         }
         f.n[i] = n * scale;
     });
+    refreshHalo(ctx, f.n); // the neighbours' curvature term reads it
 }
 
 void SurfaceTensionAkinci2013::addAccelerations(StepContext& ctx) const {

@@ -38,6 +38,7 @@ void Wcsph::findDensities(StepContext& ctx) {
     } else {
         f.rho = f.carried[mDensityField];
     }
+    refreshHalo(ctx, f.rho); // the pressure below, and every sum over neighbours, read it
     mPressureTerm.resize(f.size());
     forEachParticle(f.size(), [&](std::size_t i) {
         const float rho = f.rho[i];

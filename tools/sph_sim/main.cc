@@ -11,6 +11,7 @@
 #include "solver/Simulation.h"
 #include "volume/FrameWriter.h"
 
+#include <cluster/Processes.h>
 #include <sph/Version.h>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -118,122 +120,181 @@ int main(int argc, char** argv) {
     app.add_flag("--print-scene-format", printFormat,
                  "Print the scene format reference (docs/scene-format.md) and exit");
     app.set_version_flag("--version", std::string("sph_sim ") + sph::kVersion);
-    CLI11_PARSE(app, argc, argv);
+    // Under mpirun every process runs its slab of the fluid (docs/parallel.md); the first one
+    // alone reads and writes the run's folder and speaks.
+    std::optional<sph::cluster::Processes> processes;
+    try {
+        processes.emplace(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "sph_sim: %s\n", e.what());
+        return 1;
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return processes->first() ? app.exit(e) : e.get_exit_code();
+    }
+    const bool lead = processes->first();
+    quiet = quiet || !lead;
 
     writeOptions.surface = !noSurface;
     writeOptions.velocity = !noVel;
     if (printFormat) {
-        std::fputs(sph::sceneFormatMarkdown().c_str(), stdout);
+        if (lead) std::fputs(sph::sceneFormatMarkdown().c_str(), stdout);
         return 0;
     }
     if (scenePath.empty()) {
-        std::fprintf(stderr, "sph_sim: no scene file given (see --help)\n");
+        if (lead) std::fprintf(stderr, "sph_sim: no scene file given (see --help)\n");
         return 2;
     }
 
+    if (threads == 0) threads = processes->defaultThreads();
     std::unique_ptr<tbb::global_control> threadLimit;
     if (threads > 0)
         threadLimit = std::make_unique<tbb::global_control>(
             tbb::global_control::max_allowed_parallelism, threads);
 
+    // Until the simulation starts every process meets the same errors: the first says them.
     sph::Scene scene;
     try {
         if (frames > 0) sets.push_back("time.frames=" + std::to_string(frames));
         scene = sph::readScene(scenePath, sets);
         for (const std::string& w : scene.warnings)
-            std::fprintf(stderr, "sph_sim: warning: %s\n", w.c_str());
+            if (lead) std::fprintf(stderr, "sph_sim: warning: %s\n", w.c_str());
     } catch (const sph::SceneError& e) {
-        std::fprintf(stderr, "%s\n", e.what());
+        if (lead) std::fprintf(stderr, "%s\n", e.what());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: %s\n", scenePath.c_str(), e.what());
+        if (lead) std::fprintf(stderr, "%s: %s\n", scenePath.c_str(), e.what());
         return 2;
     }
 
     const std::string stem = fs::path(scenePath).stem().string();
+    std::optional<sph::Simulation> simulation;
+    try {
+        simulation.emplace(scene, &*processes); // allocates; nothing is written before this
+    } catch (const std::invalid_argument& e) {
+        if (lead) std::fprintf(stderr, "sph_sim: %s: %s\n", scenePath.c_str(), e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "\nsph_sim: %s: %s\n", scenePath.c_str(), e.what());
+        if (processes->distributed()) processes->abort(1);
+        return 1;
+    }
+    sph::Simulation& sim = *simulation;
     try {
         const auto start = std::chrono::steady_clock::now();
-        sph::Simulation sim(scene); // allocates; nothing is written before this succeeds
-        fs::create_directories(outDir);
-        const sph::tools::RunLock lock(outDir, stem);
-        sph::tools::RunFolder folder(outDir, stem);
-        folder.removeTemporaries(); // left by a killed run; we hold the lock
         const std::string sceneJson = sph::checkpointSceneJson(scene);
+        // The first process's view of the folder: the lock, what is there, what to resume.
+        std::unique_ptr<sph::tools::RunLock> lock;
+        std::unique_ptr<sph::tools::RunFolder> folderHeld;
+        int status = -1;         // the first process's verdict: -1 go on, else the exit status
+        std::string resumeState; // the restart state to continue from
+        if (lead) {
+            fs::create_directories(outDir);
+            lock = std::make_unique<sph::tools::RunLock>(outDir, stem);
+            folderHeld = std::make_unique<sph::tools::RunFolder>(outDir, stem);
+            sph::tools::RunFolder& folder = *folderHeld;
+            folder.removeTemporaries(); // left by a killed run; we hold the lock
+            if (overwrite) {
+                if (!folder.empty() && !quiet)
+                    std::fprintf(stderr, "sph_sim: --overwrite: deleting %s of %s in %s\n",
+                                 folder.describe().c_str(), stem.c_str(), outDir.c_str());
+                folder.removeOutputs();
+            } else if (resume) {
+                const std::vector<int> states = folder.states();
+                for (auto it = states.rbegin(); it != states.rend() && resumeState.empty() &&
+                                                status < 0;
+                     ++it) {
+                    sph::Checkpoint c;
+                    try {
+                        c = sph::readCheckpoint(folder.statePath(*it));
+                    } catch (const sph::CheckpointError& e) {
+                        std::fprintf(stderr, "sph_sim: warning: %s; trying an older state\n",
+                                     e.what());
+                        continue;
+                    }
+                    const std::string changes = sph::describeSceneChanges(c.sceneJson, sceneJson);
+                    if (!changes.empty() && !force) {
+                        std::fprintf(stderr,
+                                     "sph_sim: %s: the scene changed since %s was written:\n%s"
+                                     "sph_sim: resuming would mix two simulations; --force "
+                                     "resumes anyway, --overwrite starts again\n",
+                                     scenePath.c_str(), folder.statePath(*it).c_str(),
+                                     changes.c_str());
+                        status = 2;
+                        break;
+                    }
+                    if (c.version != sph::kVersion && !quiet)
+                        std::fprintf(stderr, "sph_sim: warning: %s was written by sphvdb %s, "
+                                     "this is %s: the continuation may differ from an "
+                                     "uninterrupted run\n",
+                                     folder.statePath(*it).c_str(), c.version.c_str(),
+                                     sph::kVersion);
+                    if (c.state.frame >= scene.time.frames) {
+                        folder.pruneStates(c.state.frame, 2); // a kill may have come before it
+                        std::printf("sph_sim: %s: nothing to do, the run in %s is complete "
+                                    "(restart state at frame %d of %d)\n",
+                                    scenePath.c_str(), outDir.c_str(), c.state.frame,
+                                    scene.time.frames);
+                        status = 0;
+                        break;
+                    }
+                    resumeState = folder.statePath(*it);
+                }
+                if (status < 0 && resumeState.empty()) {
+                    if (!folder.empty()) {
+                        std::fprintf(stderr, "sph_sim: %s: cannot resume: %s holds %s of %s but "
+                                     "no valid restart state; --overwrite starts again\n",
+                                     scenePath.c_str(), outDir.c_str(),
+                                     folder.describe().c_str(), stem.c_str());
+                        status = 2;
+                    } else if (!quiet) {
+                        std::fprintf(stderr, "sph_sim: nothing to resume in %s; starting at "
+                                     "frame 1\n", outDir.c_str());
+                    }
+                }
+            } else if (!folder.empty()) {
+                std::fprintf(stderr, "sph_sim: %s: %s already holds %s of %s; --resume "
+                             "continues that run, --overwrite deletes it and starts again, -o "
+                             "chooses another folder\n",
+                             scenePath.c_str(), outDir.c_str(), folder.describe().c_str(),
+                             stem.c_str());
+                status = 2;
+            }
+        }
+        status = processes->max(status);
+        if (status >= 0) return status;
+        resumeState = processes->broadcast(resumeState);
 
         int firstFrame = 1;
-        if (overwrite) {
-            if (!folder.empty() && !quiet)
-                std::fprintf(stderr, "sph_sim: --overwrite: deleting %s of %s in %s\n",
-                             folder.describe().c_str(), stem.c_str(), outDir.c_str());
-            folder.removeOutputs();
-        } else if (resume) {
-            bool found = false;
-            const std::vector<int> states = folder.states();
-            for (auto it = states.rbegin(); it != states.rend() && !found; ++it) {
-                sph::Checkpoint c;
-                try {
-                    c = sph::readCheckpoint(folder.statePath(*it));
-                } catch (const sph::CheckpointError& e) {
-                    std::fprintf(stderr, "sph_sim: warning: %s; trying an older state\n", e.what());
-                    continue;
-                }
-                const std::string changes = sph::describeSceneChanges(c.sceneJson, sceneJson);
-                if (!changes.empty() && !force) {
-                    std::fprintf(stderr,
-                                 "sph_sim: %s: the scene changed since %s was written:\n%s"
-                                 "sph_sim: resuming would mix two simulations; --force resumes "
-                                 "anyway, --overwrite starts again\n",
-                                 scenePath.c_str(), folder.statePath(*it).c_str(), changes.c_str());
-                    return 2;
-                }
-                if (c.version != sph::kVersion && !quiet)
-                    std::fprintf(stderr, "sph_sim: warning: %s was written by sphvdb %s, this is "
-                                 "%s: the continuation may differ from an uninterrupted run\n",
-                                 folder.statePath(*it).c_str(), c.version.c_str(), sph::kVersion);
-                if (c.state.frame >= scene.time.frames) {
-                    folder.pruneStates(c.state.frame, 2); // a kill may have come before it
-                    std::printf("sph_sim: %s: nothing to do, the run in %s is complete (restart "
-                                "state at frame %d of %d)\n", scenePath.c_str(), outDir.c_str(),
-                                c.state.frame, scene.time.frames);
-                    return 0;
-                }
-                try {
-                    sim.restore(c.state);
-                } catch (const std::invalid_argument& e) {
+        if (!resumeState.empty()) {
+            // Every process reads the state and keeps its slab of it.
+            try {
+                sim.restore(sph::readCheckpoint(resumeState).state);
+            } catch (const std::invalid_argument& e) {
+                if (lead)
                     std::fprintf(stderr, "sph_sim: %s: cannot resume from %s: %s\n",
-                                 scenePath.c_str(), folder.statePath(*it).c_str(), e.what());
-                    return 2;
-                }
-                found = true;
+                                 scenePath.c_str(), resumeState.c_str(), e.what());
+                return 2;
             }
-            if (found) {
-                firstFrame = sim.frame() + 1;
-                const std::vector<int> missing = folder.missingFrames(sim.frame());
+            firstFrame = sim.frame() + 1;
+            if (lead) {
+                const std::vector<int> missing = folderHeld->missingFrames(sim.frame());
                 if (!missing.empty())
                     std::fprintf(stderr, "sph_sim: warning: %zu frames before the restart state "
-                                 "are missing from %s (the first: %d); they are not written again\n",
-                                 missing.size(), outDir.c_str(), missing.front());
-                folder.removeAfter(sim.frame());
+                                 "are missing from %s (the first: %d); they are not written "
+                                 "again\n", missing.size(), outDir.c_str(), missing.front());
+                folderHeld->removeAfter(sim.frame());
                 if (!quiet)
                     std::fprintf(stderr, "sph_sim: resuming %s at frame %d (t = %g s)\n",
                                  stem.c_str(), firstFrame, sim.time());
-            } else if (!folder.empty()) {
-                std::fprintf(stderr, "sph_sim: %s: cannot resume: %s holds %s of %s but no valid "
-                             "restart state; --overwrite starts again\n",
-                             scenePath.c_str(), outDir.c_str(), folder.describe().c_str(),
-                             stem.c_str());
-                return 2;
-            } else if (!quiet) {
-                std::fprintf(stderr, "sph_sim: nothing to resume in %s; starting at frame 1\n",
-                             outDir.c_str());
             }
-        } else if (!folder.empty()) {
-            std::fprintf(stderr, "sph_sim: %s: %s already holds %s of %s; --resume continues that "
-                         "run, --overwrite deletes it and starts again, -o chooses another folder\n",
-                         scenePath.c_str(), outDir.c_str(), folder.describe().c_str(), stem.c_str());
-            return 2;
         }
-        sph::tools::StatsLog stats(folder.statsPath(), firstFrame - 1);
+        std::unique_ptr<sph::tools::StatsLog> stats;
+        if (lead)
+            stats = std::make_unique<sph::tools::StatsLog>(folderHeld->statsPath(),
+                                                            firstFrame - 1);
 
         sph::volume::RasterSettings raster;
         raster.voxelSize = scene.voxelSize();
@@ -268,17 +329,25 @@ int main(int argc, char** argv) {
             std::snprintf(visc, sizeof visc, " (artificial viscosity %g)",
                           scene.fluid.artificialViscosity);
             pressure += visc;
-            std::fprintf(stderr, "sph_sim: %s: %zu fluid and %zu boundary particles, %d frames at %g fps -> %s\n"
+            std::fprintf(stderr, "sph_sim: %s: %zu fluid and %zu boundary particles, %d frames at %g fps -> %s%s\n"
                          "sph_sim: forces:%s, %s, kernels %s\n",
-                         scenePath.c_str(), sim.fluid().size(), sim.boundary().size(),
-                         scene.time.frames, scene.time.fps, outDir.c_str(), models.c_str(),
-                         pressure.c_str(), sph::kernelName(scene.kernelType));
+                         scenePath.c_str(), sim.particleCount(), sim.boundary().size(),
+                         scene.time.frames, scene.time.fps, outDir.c_str(),
+                         processes->distributed()
+                             ? (", " + std::to_string(processes->size()) + " processes").c_str()
+                             : "",
+                         models.c_str(), pressure.c_str(), sph::kernelName(scene.kernelType));
         }
         // The obstacles' mesh beside the frames (written again by a run from frame 1).
-        sph::tools::ObstacleOutput obstacles(scene, raster.voxelSize);
-        obstacles.writeStill(folder, firstFrame == 1);
-        if (!noPoints) folder.createPointsFolder();
-        sph::tools::ProgressBar bar(scene.time.frames, !quiet, firstFrame - 1);
+        std::unique_ptr<sph::tools::ObstacleOutput> obstacles;
+        std::unique_ptr<sph::tools::ProgressBar> bar;
+        if (lead) {
+            obstacles = std::make_unique<sph::tools::ObstacleOutput>(scene, raster.voxelSize);
+            obstacles->writeStill(*folderHeld, firstFrame == 1);
+            if (!noPoints) folderHeld->createPointsFolder();
+            bar = std::make_unique<sph::tools::ProgressBar>(scene.time.frames, !quiet,
+                                                            firstFrame - 1);
+        }
         std::signal(SIGINT, requestStop);
         std::signal(SIGTERM, requestStop);
         long totalSteps = 0;
@@ -291,13 +360,14 @@ int main(int argc, char** argv) {
         std::future<void> writing;
         auto write = [&](const FrameJob& job) {
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
-                folder.framePath(job.stats.frame), job.view(), raster, job.meta, job.options);
-            stats.append(job.stats, job.x.size(), written.activeVoxels);
+                folderHeld->framePath(job.stats.frame), job.view(), raster, job.meta,
+                job.options);
+            stats->append(job.stats, job.x.size(), written.activeVoxels);
             if (job.writeState) {
-                sph::writeCheckpoint(folder.statePath(job.stats.frame),
+                sph::writeCheckpoint(folderHeld->statePath(job.stats.frame),
                                      sph::Checkpoint{job.state, sceneJson, sph::kVersion});
-                folder.addState(job.stats.frame);
-                folder.pruneStates(job.stats.frame, 2);
+                folderHeld->addState(job.stats.frame);
+                folderHeld->pruneStates(job.stats.frame, 2);
             }
         };
         auto waitForWriter = [&] {
@@ -307,29 +377,40 @@ int main(int argc, char** argv) {
             const sph::FrameStats s = sim.advanceFrame();
             totalSteps += s.substeps;
             simSeconds += s.wallSeconds;
-            auto job = std::make_shared<FrameJob>();
-            job->stats = s;
-            job->x = sim.fluid().x;
-            job->v = sim.fluid().v;
-            job->rho = sim.fluid().rho;
-            job->id = sim.fluid().id;
-            job->meta.frame = s.frame;
-            job->meta.time = s.time;
-            job->meta.fps = scene.time.fps;
-            job->meta.sceneName = scene.name;
-            const bool stopping = gStopRequested != 0 && s.frame < scene.time.frames;
-            job->writeState = checkpointEvery > 0 && (s.frame % checkpointEvery == 0 ||
-                                                      s.frame == scene.time.frames || stopping);
-            if (job->writeState) job->state = sim.state();
-            waitForWriter();
-            job->options = writeOptions;
-            job->options.collision = obstacles.atFrame(s.frame, s.time, folder, !noCollision);
-            if (!noPoints) job->options.pointsPath = folder.pointsPath(s.frame);
-            writing = std::async(std::launch::async, [job, &write] { write(*job); });
-            bar.update(f, s.substeps, s.substeps * double(sim.fluid().size()) / s.wallSeconds);
-            if (stopping) {
+            // Every process stops at the same frame (a signal may reach them apart).
+            const bool stopping =
+                processes->max(int(gStopRequested != 0)) != 0 && s.frame < scene.time.frames;
+            const bool writeState = checkpointEvery > 0 && (s.frame % checkpointEvery == 0 ||
+                                                            s.frame == scene.time.frames ||
+                                                            stopping);
+            sph::SimulationState state;
+            if (writeState) state = sim.state(); // gathered on the first process
+            if (lead) {
+                auto job = std::make_shared<FrameJob>();
+                job->stats = s;
+                const sph::FluidParticles& all = sim.output();
+                job->x = all.x;
+                job->v = all.v;
+                job->rho = all.rho;
+                job->id = all.id;
+                job->meta.frame = s.frame;
+                job->meta.time = s.time;
+                job->meta.fps = scene.time.fps;
+                job->meta.sceneName = scene.name;
+                job->writeState = writeState;
+                job->state = std::move(state);
                 waitForWriter();
-                bar.finish();
+                job->options = writeOptions;
+                job->options.collision =
+                    obstacles->atFrame(s.frame, s.time, *folderHeld, !noCollision);
+                if (!noPoints) job->options.pointsPath = folderHeld->pointsPath(s.frame);
+                writing = std::async(std::launch::async, [job, &write] { write(*job); });
+                bar->update(f, s.substeps, s.substeps * double(sim.particleCount()) / s.wallSeconds);
+            }
+            if (stopping) {
+                if (!lead) return 130;
+                waitForWriter();
+                bar->finish();
                 if (checkpointEvery > 0)
                     std::fprintf(stderr, "sph_sim: interrupted after frame %d of %d; its frame and "
                                  "restart state are complete; continue with: sph_sim %s -o %s "
@@ -341,8 +422,9 @@ int main(int argc, char** argv) {
                 return 130;
             }
         }
+        if (!lead) return 0;
         waitForWriter();
-        bar.finish();
+        bar->finish();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double simulated = sim.time() - (firstFrame - 1) / scene.time.fps;
@@ -357,13 +439,20 @@ int main(int argc, char** argv) {
                     "particle-steps/s, %.1f wall s per simulated s; frames in %s\n",
                     scene.time.frames - firstFrame + 1, simulated,
                     sph::tools::ProgressBar::formatSeconds(wall).c_str(), totalSteps, iterations,
-                    totalSteps * double(sim.fluid().size()) / simSeconds * 1e-6,
+                    totalSteps * double(sim.particleCount()) / simSeconds * 1e-6,
                     wall / simulated, outDir.c_str());
     } catch (const sph::SimulationError& e) {
-        std::fprintf(stderr, "\nsph_sim: %s: simulation unstable: %s\n", scenePath.c_str(), e.what());
+        // Thrown by every process alike (the checks count the whole fluid).
+        if (lead)
+            std::fprintf(stderr, "\nsph_sim: %s: simulation unstable: %s\n", scenePath.c_str(),
+                         e.what());
         return 3;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "\nsph_sim: %s: %s\n", scenePath.c_str(), e.what());
+        // This process's own failure (a write, a lock, memory): on several processes the
+        // others would wait for it forever, so it stops them all.
+        std::fprintf(stderr, "\nsph_sim: %s%s%s: %s\n", scenePath.c_str(),
+                     processes->distributed() ? ", " : "", processes->label().c_str(), e.what());
+        if (processes->distributed()) processes->abort(1);
         return 1;
     }
     return 0;
