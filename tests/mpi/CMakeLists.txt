@@ -7,3 +7,9 @@ if(SPH_WITH_MPI AND TARGET sph_render)
                      ${CMAKE_CURRENT_BINARY_DIR}/tools)
     set_tests_properties(mpi.tools PROPERTIES LABELS mpi TIMEOUT 300)
 endif()
+if(SPH_WITH_MPI)
+    add_test(NAME mpi.sim
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sim.sh $<TARGET_FILE:sph_sim>
+                     ${CMAKE_CURRENT_BINARY_DIR}/sim)
+    set_tests_properties(mpi.sim PROPERTIES LABELS mpi TIMEOUT 600)
+endif()

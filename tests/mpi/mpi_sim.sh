@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# sph_sim under mpirun (docs/parallel.md): a dam break with surface tension, adhesion, a still
+# sphere and an oscillating paddle gives the same frames, particles, obstacle meshes and restart
+# states on 1 to 4 processes as one process alone; a run on 3 processes continued on 2
+# (--resume) too; a killed process stops the run, leaves only complete files, and --resume
+# finishes it with the same frames. Bad uses are refused with a message and exit 2.
+#   mpi_sim.sh SPH_SIM WORKDIR
+set -euo pipefail
+sim=$1 work=$2
+source "$(dirname "$0")/mpirun_env.sh"
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+fail() { echo "mpi_sim: FAIL: $*" >&2; exit 1; }
+# Two VDB files alike but for the random UUID OpenVDB writes at bytes 21 to 56.
+same_vdb() { cmp -s <(head -c 21 "$1"; tail -c +58 "$1") <(head -c 21 "$2"; tail -c +58 "$2"); }
+# same_run REFERENCE DIR WHAT: every frame, points file, obstacle mesh and state of REFERENCE
+# is in DIR and the same.
+same_run() {
+    local f g n=0
+    for f in "$1"/*.vdb "$1"/points/*.vdb; do
+        g=$2/${f#"$1"/}
+        [ -f "$g" ] || fail "$3: ${f#"$1"/} is missing"
+        same_vdb "$f" "$g" || fail "$3: ${f#"$1"/} differs"
+        n=$((n + 1))
+    done
+    for f in "$1"/*.ply "$1"/*.state; do
+        g=$2/${f#"$1"/}
+        cmp -s "$f" "$g" || fail "$3: ${f#"$1"/} differs or is missing"
+        n=$((n + 1))
+    done
+    [ "$n" -ge 30 ] || fail "$3: only $n files compared"
+    # the statistics but the wall times
+    cmp -s <(sed 's/,"wallSeconds":[^}]*//' "$1"/*.stats.jsonl) \
+        <(sed 's/,"wallSeconds":[^}]*//' "$2"/*.stats.jsonl) || fail "$3: the statistics differ"
+}
+
+cat >dam.json <<'JSON'
+{
+    "name": "mpi_dam",
+    "particles": {"spacing": 0.0146},
+    "container": {"min": [0, 0, 0], "max": [0.584, 0.4, 0.146]},
+    "fluid": {
+        "viscosity": 0.005, "speedOfSound": 30,
+        "surfaceTension": {"model": "akinci2013", "coefficient": 0.5},
+        "adhesion": 0.5
+    },
+    "fluidBlocks": [{"shape": "box", "min": [0, 0, 0], "max": [0.146, 0.292, 0.146]}],
+    "obstacles": [
+        {"shape": "sphere", "center": [0.3, 0.04, 0.073], "radius": 0.04},
+        {"shape": "box", "min": [0.45, 0.0, 0.02], "max": [0.47, 0.12, 0.126],
+         "motion": {"type": "oscillation", "direction": [1, 0, 0], "amplitude": 0.02,
+                    "frequency": 4}}
+    ],
+    "time": {"fps": 60, "frames": 12}
+}
+JSON
+
+"$sim" dam.json -o one -q >one.log || fail "one process: $(cat one.log)"
+grep -q "12 frames" one.log || fail "one process: $(cat one.log)"
+for n in 1 2 3 4; do
+    run_mpi "$n" "$sim" dam.json -o "np$n" >"np$n.log" 2>&1 || fail "-np $n: $(cat "np$n.log")"
+    [ "$n" = 1 ] || grep -q "$n processes" "np$n.log" || fail "-np $n: not on $n processes"
+    same_run one "np$n" "-np $n"
+done
+
+# 3 processes for 5 frames, then 2 processes resume to the end.
+run_mpi 3 "$sim" dam.json -o switch -q --frames 5 >/dev/null
+run_mpi 2 "$sim" dam.json -o switch -q --resume >switch.log 2>&1 || fail "resume: $(cat switch.log)"
+same_run one switch "3 then 2 processes"
+
+# A process killed during the run: mpirun stops them all; what is left is complete, and
+# --resume on 4 processes gives the same frames.
+run_mpi 3 "$sim" dam.json -o killed -q >killed.log 2>&1 &
+launcher=$!
+for _ in $(seq 1200); do
+    [ -f killed/dam_0004.state ] && break
+    sleep 0.02
+done
+[ -f killed/dam_0004.state ] || fail "the run to kill did not get to frame 4"
+victim=$(pgrep -f "^$sim dam.json -o killed" | tail -1) # a process of the run, not mpirun
+[ -n "$victim" ] || fail "no process of the run to kill"
+kill -9 "$victim"
+status=0
+wait "$launcher" || status=$?
+[ "$status" != 0 ] || fail "the run with a killed process exited 0"
+[ -f killed/dam_0012.state ] && fail "the run was not killed before its end"
+for f in killed/*.vdb killed/points/*.vdb; do
+    same_vdb "$f" "one/${f#killed/}" || fail "the killed run left ${f#killed/} incomplete"
+done
+run_mpi 4 "$sim" dam.json -o killed --resume >resume.log 2>&1 ||
+    fail "resume after the kill: $(cat resume.log)"
+grep -q "resuming dam at frame" resume.log || fail "did not resume: $(cat resume.log)"
+! ls -a killed killed/points | grep -q 'tmp' || fail "temporary files left: $(ls -a killed)"
+same_run one killed "killed, then resumed on 4"
+
+# Not yet on several processes: DFSPH, and sources, sinks or open faces (exit 2, said once).
+status=0
+run_mpi 2 "$sim" dam.json -o dfsph --set pressure.solver=dfsph >dfsph.log 2>&1 || status=$?
+[ "$status" = 2 ] || fail "DFSPH on 2 processes: exit $status: $(cat dfsph.log)"
+[ "$(grep -c 'does not run on several processes' dfsph.log)" = 1 ] ||
+    fail "DFSPH on 2 processes: $(cat dfsph.log)"
+[ ! -e dfsph ] || fail "DFSPH on 2 processes wrote $(ls dfsph)"
+echo "mpi_sim: passed"
