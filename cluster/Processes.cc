@@ -108,6 +108,116 @@ std::uint64_t Processes::sum(std::uint64_t value) const {
     return value;
 }
 
+std::vector<std::uint64_t> Processes::sum(const std::vector<std::uint64_t>& values) const {
+#ifdef SPH_WITH_MPI
+    if (mJoined) {
+        std::vector<std::uint64_t> total(values.size());
+        check(MPI_Allreduce(values.data(), total.data(), static_cast<int>(values.size()),
+                            MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+        return total;
+    }
+#endif
+    return values;
+}
+
+std::vector<double> Processes::sum(const std::vector<double>& values) const {
+#ifdef SPH_WITH_MPI
+    if (mJoined) {
+        std::vector<double> total(values.size());
+        check(MPI_Allreduce(values.data(), total.data(), static_cast<int>(values.size()),
+                            MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+        return total;
+    }
+#endif
+    return values;
+}
+
+float Processes::max(float value) const {
+#ifdef SPH_WITH_MPI
+    if (mJoined) {
+        float largest = 0;
+        check(MPI_Allreduce(&value, &largest, 1, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+        return largest;
+    }
+#endif
+    return value;
+}
+
+double Processes::max(double value) const {
+#ifdef SPH_WITH_MPI
+    if (mJoined) {
+        double largest = 0;
+        check(MPI_Allreduce(&value, &largest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+        return largest;
+    }
+#endif
+    return value;
+}
+
+std::string Processes::broadcast(const std::string& text) const {
+#ifdef SPH_WITH_MPI
+    if (mJoined) {
+        unsigned long long length = text.size();
+        check(MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
+        if (length > 1ull << 30)
+            throw std::length_error("Processes::broadcast: more than 1 GiB");
+        std::string all = first() ? text : std::string(length, '\0');
+        check(MPI_Bcast(all.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD),
+              "MPI_Bcast");
+        return all;
+    }
+#endif
+    return text;
+}
+
+std::vector<std::string> Processes::exchange(const std::vector<std::string>& outgoing) const {
+    if (outgoing.size() != static_cast<std::size_t>(mSize))
+        throw std::invalid_argument("Processes::exchange: " + std::to_string(outgoing.size()) +
+                                    " messages for " + std::to_string(mSize) + " processes");
+#ifdef SPH_WITH_MPI
+    if (mJoined) {
+        std::vector<int> sendCounts(mSize), sendOffsets(mSize), recvCounts(mSize),
+            recvOffsets(mSize);
+        std::size_t sent = 0;
+        for (int r = 0; r < mSize; ++r) {
+            sendOffsets[r] = static_cast<int>(sent);
+            sendCounts[r] = static_cast<int>(outgoing[r].size());
+            sent += outgoing[r].size();
+        }
+        if (sent > std::size_t(1) << 30)
+            throw std::length_error("Processes::exchange: more than 1 GiB from one process");
+        std::string send;
+        send.reserve(sent);
+        for (const std::string& part : outgoing) send += part;
+        check(MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT,
+                           MPI_COMM_WORLD),
+              "MPI_Alltoall");
+        std::size_t received = 0;
+        for (int r = 0; r < mSize; ++r) {
+            recvOffsets[r] = static_cast<int>(received);
+            received += static_cast<std::size_t>(recvCounts[r]);
+        }
+        if (received > std::size_t(1) << 30)
+            throw std::length_error("Processes::exchange: more than 1 GiB to one process");
+        std::string recv(received, '\0');
+        check(MPI_Alltoallv(send.data(), sendCounts.data(), sendOffsets.data(), MPI_CHAR,
+                            recv.data(), recvCounts.data(), recvOffsets.data(), MPI_CHAR,
+                            MPI_COMM_WORLD),
+              "MPI_Alltoallv");
+        std::vector<std::string> incoming(mSize);
+        for (int r = 0; r < mSize; ++r)
+            incoming[r] = recv.substr(static_cast<std::size_t>(recvOffsets[r]),
+                                      static_cast<std::size_t>(recvCounts[r]));
+        return incoming;
+    }
+#endif
+    return outgoing;
+}
+
 int Processes::max(int value) const {
 #ifdef SPH_WITH_MPI
     if (mJoined) {

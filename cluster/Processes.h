@@ -47,8 +47,19 @@ public:
 
     /// Sums of every process's @a value.
     std::uint64_t sum(std::uint64_t value) const;
+    /// Element by element, the sums of every process's @a values (all of the same length).
+    std::vector<std::uint64_t> sum(const std::vector<std::uint64_t>& values) const;
+    /// The same for doubles: exact where at most one process's entry is not zero.
+    std::vector<double> sum(const std::vector<double>& values) const;
     /// The largest of every process's @a value.
     int max(int value) const;
+    float max(float value) const;
+    double max(double value) const;
+    /// The first process's @a text, on every process.
+    std::string broadcast(const std::string& text) const;
+    /// Sends @a outgoing[r] to process r (one entry per process, empty for none) and returns
+    /// what each process sent to this one, by rank.
+    std::vector<std::string> exchange(const std::vector<std::string>& outgoing) const;
     /// Every process's @a text in rank order, on the first process; empty on the others.
     std::vector<std::string> gather(const std::string& text) const;
     /// Waits for every process.

@@ -4,6 +4,7 @@ add_library(sph_solver
     Checkpoint.cc
     Density.cc
     NeighborGrid.cc
+    Partition.cc
     Sampling.cc
     Flow.cc
     Shapes.cc

@@ -105,10 +105,6 @@ Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
       mBoundaryGrid(gridDomain(scene), scene.supportRadius(), slabAxis(scene)),
       mForces(makeForces(scene)), mPressure(makePressureSolver(scene, mFluid)), mFlow(scene) {
     if (processes && processes->distributed()) {
-        if (scene.pressure.solver == PressureSolverKind::Dfsph)
-            throw std::invalid_argument("pressure.solver \"dfsph\" does not run on several "
-                                        "processes yet (docs/parallel.md): run one process, or "
-                                        "the weakly compressible solver");
         if (mFlow.active())
             throw std::invalid_argument("sources, sinks and open container faces do not run on "
                                         "several processes yet (docs/parallel.md): run one "
@@ -296,6 +292,16 @@ void Simulation::findNeighbors() {
     std::vector<std::uint32_t> tmpId;
     permute(mFluid.id, mOrder, tmpId);
     mFluid.carried.permute(mOrder, mScratch);
+    // This process's layers and where each starts (after distribute() the owned particles
+    // are those layers; alone, all of them).
+    const int firstLayer = mSlabs ? mSlabs->firstLayer() : 0;
+    const int endLayer = mSlabs ? mSlabs->endLayer() : mGrid.layers();
+    std::vector<std::uint32_t> starts(1, mGrid.layerBegin(firstLayer));
+    for (int l = firstLayer + 1; l <= endLayer; ++l) starts.push_back(mGrid.layerBegin(l));
+    const std::size_t begin = starts.front(), end = starts.back();
+    if (mSlabs && (begin != mSlabs->ownBegin() || end != mSlabs->ownEnd()))
+        throw std::logic_error("Simulation: the owned particles are not this process's layers");
+    mPartition.update(begin, end, std::move(starts), firstLayer, mGrid.layers(), mSlabs.get());
     const float h = mKernels.h();
     mGrid.buildLists(mFluid.x, mFluid.x, h, mFluidNeighbors);
     mBoundaryGrid.buildLists(mFluid.x, mBoundary.x, h, mBoundaryNeighbors);
@@ -304,7 +310,7 @@ void Simulation::findNeighbors() {
 StepContext Simulation::context() {
     return StepContext{mFluid,   mBoundary, mFluidNeighbors,          mBoundaryNeighbors,
                        mKernels, mMass,     mScene.fluid.restDensity, mTime,
-                       mBoundaryMoves, mSlabs.get()};
+                       mBoundaryMoves, &mPartition};
 }
 
 void Simulation::updateDensities() {

@@ -57,7 +57,7 @@ public:
     /// without fluid particles.
     /// With @a processes of several (mpirun), each process runs its slab of the fluid
     /// (Slabs.h) and every call below but the accessors is collective; the frames are the same
-    /// bits whatever their number. Not yet with DFSPH, sources, sinks or open faces
+    /// bits whatever their number. Not yet with sources, sinks or open faces
     /// (std::invalid_argument).
     explicit Simulation(const Scene& scene, const cluster::Processes* processes = nullptr);
 
@@ -132,13 +132,14 @@ private:
     bool exchangeParticles(double before, double after);
     void checkStability(const char* where);
     /// The owned particles' index range (all of them alone).
-    std::size_t ownBegin() const { return mSlabs ? mSlabs->ownBegin() : 0; }
-    std::size_t ownEnd() const { return mSlabs ? mSlabs->ownEnd() : mFluid.size(); }
+    std::size_t ownBegin() const { return mPartition.begin(); }
+    std::size_t ownEnd() const { return mPartition.end(mFluid.size()); }
     /// The largest of every process's @a value (itself alone).
-    float largest(float value) const { return mSlabs ? mSlabs->processes().max(value) : value; }
+    float largest(float value) const { return mPartition.max(value); }
 
     Scene mScene;
     std::unique_ptr<Slabs> mSlabs; ///< on several processes
+    Partition mPartition;          ///< what the passes see of them (all of the fluid alone)
     FluidParticles mOutput;        ///< output() on several processes
     Kernels mKernels;
     float mMass;

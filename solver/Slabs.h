@@ -5,7 +5,7 @@
 /// at every sub-step. Each process owns the particles of its layers and holds a halo: copies
 /// of the particles in the one layer below and the one above its range (the neighbour search
 /// reaches one cell), refreshed after each pass that its owned particles' sums read
-/// (Halo.h). docs/parallel.md has the design and why the frames do not depend on the number of
+/// (Partition.h, which the passes see). docs/parallel.md has the design and why the frames do not depend on the number of
 /// processes:
 /// - the fluid is sorted by cell and, within a cell, by particle id, so the order of a cell's
 ///   particles is the same wherever it is sorted;
@@ -15,7 +15,6 @@
 ///
 /// Local arrays are [lower halo | owned | upper halo], in that sorted order.
 
-#include "Halo.h"
 #include "NeighborGrid.h"
 #include "ParticleSet.h"
 
@@ -28,7 +27,7 @@
 
 namespace sph {
 
-class Slabs final : public Halo {
+class Slabs {
 public:
     /// For a grid of @a layers layers across its slab axis.
     Slabs(const cluster::Processes& processes, int layers);
@@ -50,8 +49,9 @@ public:
     /// arrays are then in sorted order: sorting them again with the ids leaves them as they are.
     void distribute(FluidParticles& fluid, NeighborGrid& grid);
 
-    void refresh(std::vector<float>& field) const override;
-    void refresh(std::vector<Vec3>& field) const override;
+    /// Overwrites the halo's entries of @a field with their owners' values (collective).
+    void refresh(std::vector<float>& field) const;
+    void refresh(std::vector<Vec3>& field) const;
 
     /// The owned particles of every process, on the first one, in the order the whole fluid
     /// has alone (x, v, rho, id and the carried fields; empty elsewhere).
@@ -61,6 +61,9 @@ public:
     std::size_t total() const { return mTotal; }
     /// The first layer of each process's slab, and the grid's layer count at the end.
     const std::vector<int>& split() const { return mFirst; }
+    /// This process's layers [firstLayer(), endLayer()).
+    int firstLayer() const { return mFirst[static_cast<std::size_t>(mProcesses.rank())]; }
+    int endLayer() const { return mFirst[static_cast<std::size_t>(mProcesses.rank()) + 1]; }
 
 private:
     int ownerOf(int layer) const;

@@ -2,10 +2,10 @@
 /// @file StepContext.h
 /// What a force model sees during one sub-step, and the parallel loop they all use.
 
-#include "Halo.h"
 #include "Kernels.h"
 #include "NeighborGrid.h"
 #include "ParticleSet.h"
+#include "Partition.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -22,17 +22,17 @@ struct StepContext {
     float restDensity;                     ///< rho0, kg/m^3
     double time;                           ///< simulated time at the start of the sub-step, s
     bool boundaryMoves = false;            ///< whether boundary particles have velocities
-    /// Under mpirun (Slabs.h): the other processes' particles next to this one's, whose fields
-    /// refreshHalo() brings up to date; null alone.
-    const Halo* halo = nullptr;
+    /// Which particles are this process's own, the halo of other processes' particles next
+    /// to them (Slabs.h), and sums over the whole fluid; null: one process, all of them.
+    const Partition* partition = nullptr;
 };
 
 /// After a pass that computed @a field for every particle, where the neighbours' sums read it:
 /// the halo's entries from their owners (nothing alone).
 template <typename T>
 void refreshHalo(const StepContext& ctx, std::vector<T>& field) {
-    if (ctx.halo)
-        ctx.halo->refresh(field);
+    if (ctx.partition)
+        ctx.partition->refresh(field);
 }
 
 /// Runs body(i) for every i in [0, n) in parallel. Each i is written by exactly one task and

@@ -28,20 +28,33 @@ constexpr float kTinyDiagonal = 1e-6f;
 /// Rounds of the active set (each with its conjugate gradients) before projected Jacobi.
 constexpr int kActiveSetRounds = 3;
 
-/// Sums of per-particle values in fixed blocks, added in block order: the same bits for any
-/// number of threads.
-double deterministicSum(const std::vector<float>& values, std::size_t n) {
-    constexpr std::size_t kBlock = 4096;
-    const std::size_t blocks = (n + kBlock - 1) / kBlock;
-    std::vector<double> partial(blocks, 0.0);
-    forEachParticle(blocks, [&](std::size_t b) {
-        double s = 0.0;
-        for (std::size_t i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) s += values[i];
-        partial[b] = s;
+/// What the solver sees of the processes (Partition.h): alone when the context has none.
+const Partition& partitionOf(const StepContext& ctx) {
+    static const Partition alone;
+    return ctx.partition ? *ctx.partition : alone;
+}
+
+/// The sum over the whole fluid of per-particle values: layer by layer, the same bits for
+/// any number of threads and processes (Partition::sum).
+double fluidSum(const StepContext& ctx, const std::vector<float>& values) {
+    return partitionOf(ctx).sum(values);
+}
+
+/// The number of the whole fluid's particles.
+double fluidCount(const StepContext& ctx) {
+    return static_cast<double>(partitionOf(ctx).count(ctx.fluid.size()));
+}
+
+/// How many of this process's own particles (of the whole fluid's) @a test holds for.
+template <typename Test>
+std::uint64_t countOwned(const StepContext& ctx, const Test& test) {
+    const Partition& p = partitionOf(ctx);
+    std::atomic<std::uint64_t> count{0};
+    const std::size_t first = p.begin(), owned = p.end(ctx.fluid.size()) - first;
+    forEachParticle(owned, [&](std::size_t k) {
+        if (test(first + k)) count.fetch_add(1, std::memory_order_relaxed);
     });
-    double total = 0.0;
-    for (double s : partial) total += s;
-    return total;
+    return p.sum(count.load());
 }
 
 } // namespace
@@ -74,6 +87,7 @@ Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
 void Dfsph::findDensities(StepContext& ctx) {
     sumDensities(ctx);
     FluidParticles& f = ctx.fluid;
+    refreshHalo(ctx, f.rho); // the viscosity and surface tension read the neighbours'.
     const BoundaryParticles& bd = ctx.boundary;
     const std::size_t n = f.size();
     const float volume = ctx.mass / mRho0, invRho0 = 1.0f / mRho0;
@@ -170,11 +184,12 @@ void Dfsph::densityRates(const StepContext& ctx) {
     });
 }
 
-void Dfsph::moves(const StepContext& ctx, const std::vector<float>& y) {
+void Dfsph::moves(const StepContext& ctx, std::vector<float>& y) {
     // What values y do: m_i = -sum_j (y_i + y_j) V grad W_ij - y_i sum_b k_b V_b grad W_ib,
     // the symmetric pressure gradient, against the walls with the pairs' factors k_b.
     const std::size_t n = ctx.fluid.size();
     const std::vector<Vec3>& x = ctx.fluid.x;
+    refreshHalo(ctx, y); // the halo's values from their owners: the sums read them
     mMove.resize(n);
     forEachParticle(n, [&](std::size_t i) {
         const float yi = y[i];
@@ -188,9 +203,10 @@ void Dfsph::moves(const StepContext& ctx, const std::vector<float>& y) {
         }
         mMove[i] = m;
     });
+    refreshHalo(ctx, mMove);
 }
 
-void Dfsph::apply(const StepContext& ctx, const std::vector<float>& y, std::vector<float>& out) {
+void Dfsph::apply(const StepContext& ctx, std::vector<float>& y, std::vector<float>& out) {
     // (A y)_i = sum_j V (m_i - m_j) . grad W_ij + m_i . sum_b k_b V_b grad W_ib, the density
     // change (or its rate) that the moves m of y make. A = -G^T G with G the moves: symmetric
     // and negative semi-definite, its diagonal -mDiagonal.
@@ -211,12 +227,14 @@ void Dfsph::apply(const StepContext& ctx, const std::vector<float>& y, std::vect
     });
 }
 
-double Dfsph::compressionError(std::size_t n, bool fullOnly) {
+double Dfsph::compressionError(const StepContext& ctx, bool fullOnly) {
     // The mean compression (or compression rate) left, as Bender and Koschier measure it.
+    const std::size_t n = ctx.fluid.size();
     forEachParticle(n, [&](std::size_t i) {
         mError[i] = (!fullOnly || mFull[i]) ? std::max(mResidual[i], 0.0f) : 0.0f;
     });
-    return n ? deterministicSum(mError, n) / static_cast<double>(n) : 0.0;
+    const double count = fluidCount(ctx);
+    return count > 0.0 ? fluidSum(ctx, mError) / count : 0.0;
 }
 
 void Dfsph::residual(const StepContext& ctx) {
@@ -245,26 +263,29 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
     mPreconditioned.resize(n);
     auto dot = [&](const std::vector<float>& a, const std::vector<float>& b) {
         forEachParticle(n, [&](std::size_t i) { mError[i] = mActive[i] ? a[i] * b[i] : 0.0f; });
-        return deterministicSum(mError, n);
+        return fluidSum(ctx, mError);
     };
     int iterations = 0;
     residual(ctx);
     const int cgLimit = maxIterations / 2;
     for (int round = 0; round < kActiveSetRounds && iterations < cgLimit; ++round) {
-        if (compressionError(n, fullOnly) <= tolerance && iterations >= minIterations) break;
-        std::atomic<std::size_t> changed{0}, zeroed{0};
+        if (compressionError(ctx, fullOnly) <= tolerance && iterations >= minIterations) break;
+        // Counted over the whole fluid, so that every process takes the same branch.
+        const std::uint64_t changed = countOwned(ctx, [&](std::size_t i) {
+            const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
+            return round == 0 || active != static_cast<bool>(mActive[i]);
+        });
+        const std::uint64_t zeroed = countOwned(ctx, [&](std::size_t i) {
+            const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
+            return !active && y[i] != 0.0f;
+        });
         forEachParticle(n, [&](std::size_t i) {
             const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
-            if (round == 0 || active != static_cast<bool>(mActive[i]))
-                changed.fetch_add(1, std::memory_order_relaxed);
             mActive[i] = active;
-            if (!active && y[i] != 0.0f) {
-                y[i] = 0.0f;
-                zeroed.fetch_add(1, std::memory_order_relaxed);
-            }
+            if (!active) y[i] = 0.0f;
         });
-        if (changed.load() == 0) break;
-        if (zeroed.load() > 0) residual(ctx); // else r is still that of y
+        if (changed == 0) break;
+        if (zeroed > 0) residual(ctx); // else r is still that of y
         forEachParticle(n, [&](std::size_t i) {
             mPreconditioned[i] = mActive[i] ? r[i] / mDiagonal[i] : 0.0f;
             mDirection[i] = mPreconditioned[i];
@@ -286,7 +307,7 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
             forEachParticle(n, [&](std::size_t i) {
                 mError[i] = mActive[i] && (!fullOnly || mFull[i]) ? std::abs(r[i]) : 0.0f;
             });
-            if (deterministicSum(mError, n) <= 0.5 * tolerance * static_cast<double>(n)) break;
+            if (fluidSum(ctx, mError) <= 0.5 * tolerance * fluidCount(ctx)) break;
             const double rzNew = dot(r, mPreconditioned);
             const float beta = static_cast<float>(rzNew / rz);
             rz = rzNew;
@@ -299,7 +320,7 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         forEachParticle(n, [&](std::size_t i) { y[i] = std::max(y[i], 0.0f); });
         residual(ctx);
     }
-    double error = compressionError(n, fullOnly);
+    double error = compressionError(ctx, fullOnly);
     while ((error > tolerance || iterations < minIterations) && iterations < maxIterations) {
         forEachParticle(n, [&](std::size_t i) {
             if (mDiagonal[i] > tiny)
@@ -307,7 +328,7 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         });
         ++iterations;
         residual(ctx);
-        error = compressionError(n, fullOnly);
+        error = compressionError(ctx, fullOnly);
     }
     // mMove is that of y: the last residual() computed it.
     solves += 1;
@@ -364,9 +385,10 @@ void Dfsph::advance(StepContext& ctx, double dt) {
 double Dfsph::cflStep(const StepContext& ctx, float maxAcceleration) const {
     // The largest displacement of a sub-step, v dt + a dt^2, is at most mCfl spacings.
     const FluidParticles& f = ctx.fluid;
-    auto fastest = [](const std::vector<Vec3>& v) {
+    const Partition& p = partitionOf(ctx);
+    auto fastest = [](const std::vector<Vec3>& v, std::size_t begin, std::size_t end) {
         return tbb::parallel_reduce(
-            tbb::blocked_range<std::size_t>(0, v.size(), 4096), 0.0f,
+            tbb::blocked_range<std::size_t>(begin, end, 4096), 0.0f,
             [&](const tbb::blocked_range<std::size_t>& r, float acc) {
                 for (std::size_t i = r.begin(); i != r.end(); ++i)
                     acc = std::max(acc, v[i].squaredNorm());
@@ -374,8 +396,9 @@ double Dfsph::cflStep(const StepContext& ctx, float maxAcceleration) const {
             },
             [](float a, float b) { return std::max(a, b); });
     };
-    float v2 = fastest(f.v);
-    if (ctx.boundaryMoves) v2 = std::max(v2, fastest(ctx.boundary.v));
+    // The whole fluid's fastest (the boundary is the same on every process).
+    float v2 = p.max(fastest(f.v, p.begin(), p.end(f.size())));
+    if (ctx.boundaryMoves) v2 = std::max(v2, fastest(ctx.boundary.v, 0, ctx.boundary.size()));
     const double v = std::sqrt(static_cast<double>(v2)), a = maxAcceleration;
     const double reach = static_cast<double>(mCfl) * mSpacing;
     if (v <= 0.0 && a <= 0.0) return std::numeric_limits<double>::infinity();

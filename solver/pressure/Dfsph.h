@@ -87,13 +87,13 @@ private:
     void solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
                bool fullOnly, std::uint64_t& solves, std::uint64_t& iterations);
     /// mMove of values @a y.
-    void moves(const StepContext& ctx, const std::vector<float>& y);
+    void moves(const StepContext& ctx, std::vector<float>& y);
     /// @a out = A y (and mMove of y).
-    void apply(const StepContext& ctx, const std::vector<float>& y, std::vector<float>& out);
+    void apply(const StepContext& ctx, std::vector<float>& y, std::vector<float>& out);
     /// mResidual = mSource + A mValue.
     void residual(const StepContext& ctx);
     /// The mean of max(mResidual, 0) over the particles that count, divided by all.
-    double compressionError(std::size_t n, bool fullOnly);
+    double compressionError(const StepContext& ctx, bool fullOnly);
     /// The sub-step of the CFL condition: the largest displacement in it is mCfl spacings.
     double cflStep(const StepContext& ctx, float maxAcceleration) const;
 };

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # sph_sim under mpirun (docs/parallel.md): a dam break with surface tension, adhesion, a still
 # sphere and an oscillating paddle gives the same frames, particles, obstacle meshes and restart
-# states on 1 to 4 processes as one process alone; a run on 3 processes continued on 2
-# (--resume) too; a killed process stops the run, leaves only complete files, and --resume
-# finishes it with the same frames. Bad uses are refused with a message and exit 2.
+# states on 1 to 4 processes as one process alone, with either pressure solver; a run on 3
+# processes continued on 2 (--resume) too; a killed process stops the run, leaves only complete
+# files, and --resume finishes it with the same frames. What does not run on several processes
+# yet is refused with a message and exit 2.
 #   mpi_sim.sh SPH_SIM WORKDIR
 set -euo pipefail
 sim=$1 work=$2
@@ -94,11 +95,22 @@ grep -q "resuming dam at frame" resume.log || fail "did not resume: $(cat resume
 ! ls -a killed killed/points | grep -q 'tmp' || fail "temporary files left: $(ls -a killed)"
 same_run one killed "killed, then resumed on 4"
 
-# Not yet on several processes: DFSPH, and sources, sinks or open faces (exit 2, said once).
+# DFSPH: its solves' sums and decisions over the whole fluid, the same on 2 and 4 processes.
+"$sim" dam.json -o dfsph1 -q --set pressure.solver=dfsph >/dev/null
+for n in 2 4; do
+    run_mpi "$n" "$sim" dam.json -o "dfsph$n" -q --set pressure.solver=dfsph >/dev/null
+    same_run dfsph1 "dfsph$n" "DFSPH on $n processes"
+done
+
+# Not yet on several processes: sources, sinks and open faces (exit 2, said once, nothing
+# written).
+sed 's/"obstacles": \[/"sinks": [{"shape": "box", "min": [0.5, 0, 0], "max": [0.584, 0.1, 0.146]}],\n    "obstacles": [/' \
+    dam.json >sink.json
+"$sim" sink.json -o sink1 -q >/dev/null || fail "the scene with a sink does not run alone"
 status=0
-run_mpi 2 "$sim" dam.json -o dfsph --set pressure.solver=dfsph >dfsph.log 2>&1 || status=$?
-[ "$status" = 2 ] || fail "DFSPH on 2 processes: exit $status: $(cat dfsph.log)"
-[ "$(grep -c 'does not run on several processes' dfsph.log)" = 1 ] ||
-    fail "DFSPH on 2 processes: $(cat dfsph.log)"
-[ ! -e dfsph ] || fail "DFSPH on 2 processes wrote $(ls dfsph)"
+run_mpi 2 "$sim" sink.json -o sink2 >sink.log 2>&1 || status=$?
+[ "$status" = 2 ] || fail "a sink on 2 processes: exit $status: $(cat sink.log)"
+[ "$(grep -c 'do not run on several processes' sink.log)" = 1 ] ||
+    fail "a sink on 2 processes: $(cat sink.log)"
+[ ! -e sink2 ] || fail "a sink on 2 processes wrote $(ls sink2)"
 echo "mpi_sim: passed"
