@@ -156,7 +156,9 @@ bool ParticleFlow::emits(double before, double after) const {
 
 std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
                                const std::vector<geometry::SolidPtr>& obstacles,
-                               std::uint32_t& nextId) const {
+                               std::uint32_t& nextId,
+                               const std::function<void(std::vector<std::uint64_t>&)>& combine,
+                               bool append) const {
     const float d = mSpacing;
     const Box& c = mContainer;
     const float minGap2 = 0.5625f * d * d; // (3/4 d)^2
@@ -190,16 +192,26 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
         for (std::size_t i = 0; i < f.size(); ++i)
             if (close[i])
                 neighbours.push_back(f.x[i]);
-        f.x.reserve(f.size() + fresh.size());
-        f.v.reserve(f.size() + fresh.size());
-        f.id.reserve(f.size() + fresh.size());
         std::vector<Box> obstacleReach;
         for (const geometry::SolidPtr& o : obstacles)
             obstacleReach.push_back(o->bounds().expanded(half));
-        for (const Vec3& x : fresh) {
+        // Which points the fluid blocks (on several processes, any process's particles).
+        std::vector<std::uint64_t> crowded(fresh.size(), 0);
+        for (std::size_t k = 0; k < fresh.size(); ++k)
+            for (const Vec3& y : neighbours)
+                crowded[k] = crowded[k] || (fresh[k] - y).squaredNorm() < minGap2;
+        if (combine)
+            combine(crowded);
+        if (append) {
+            f.x.reserve(f.size() + fresh.size());
+            f.v.reserve(f.size() + fresh.size());
+            f.id.reserve(f.size() + fresh.size());
+        }
+        for (std::size_t k = 0; k < fresh.size(); ++k) {
+            const Vec3& x = fresh[k];
             // As the initial fluid: at least (about) half a spacing from a closed wall and
             // from an obstacle, so that no particle starts against the boundary's first layer.
-            bool blocked = false;
+            bool blocked = crowded[k] != 0;
             for (int a = 0; a < 3; ++a) {
                 blocked = blocked || x[a] <= c.min[a] || x[a] >= c.max[a] ||
                           (!mOpen[2 * a] && x[a] - c.min[a] < half) ||
@@ -207,8 +219,6 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
             }
             if (blocked)
                 continue;
-            for (const Vec3& y : neighbours)
-                blocked = blocked || (x - y).squaredNorm() < minGap2;
             for (std::size_t o = 0; o < obstacles.size(); ++o)
                 blocked = blocked || (obstacleReach[o].contains(x) &&
                                       obstacles[o]->bandedDistance(x, 2 * half) < half);
@@ -221,11 +231,14 @@ std::size_t ParticleFlow::emit(FluidParticles& f, double before, double after,
             if (nextId == std::numeric_limits<std::uint32_t>::max())
                 throw std::overflow_error("the sources have emitted 2^32 - 1 particles; the "
                                           "particle ids have run out");
-            const std::size_t i = f.size();
-            f.resize(i + 1);
-            f.x[i] = x;
-            f.v[i] = nozzle.velocity;
-            f.id[i] = nextId++;
+            if (append) {
+                const std::size_t i = f.size();
+                f.resize(i + 1);
+                f.x[i] = x;
+                f.v[i] = nozzle.velocity;
+                f.id[i] = nextId;
+            }
+            ++nextId;
             ++added;
         }
     }

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace sph {
@@ -65,9 +66,14 @@ public:
     /// closed container face or to one of @a obstacles (as the initial fluid), outside the
     /// container or inside a sink active at @a after is skipped. Returns how many were added.
     /// @throw std::overflow_error when the ids would run out (2^32 particles emitted).
+    /// On several processes (Slabs.h) each holds part of the fluid: @a combine gets, per
+    /// nozzle, the lattice points this process's particles block (1) and must leave those the
+    /// whole fluid's block; only the process with @a append adds the particles, every one
+    /// counts them and advances @a nextId alike.
     std::size_t emit(FluidParticles& fluid, double before, double after,
-                     const std::vector<geometry::SolidPtr>& obstacles,
-                     std::uint32_t& nextId) const;
+                     const std::vector<geometry::SolidPtr>& obstacles, std::uint32_t& nextId,
+                     const std::function<void(std::vector<std::uint64_t>&)>& combine = {},
+                     bool append = true) const;
 
 private:
     struct Nozzle {

@@ -105,10 +105,6 @@ Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
       mBoundaryGrid(gridDomain(scene), scene.supportRadius(), slabAxis(scene)),
       mForces(makeForces(scene)), mPressure(makePressureSolver(scene, mFluid)), mFlow(scene) {
     if (processes && processes->distributed()) {
-        if (mFlow.active())
-            throw std::invalid_argument("sources, sinks and open container faces do not run on "
-                                        "several processes yet (docs/parallel.md): run one "
-                                        "process");
         mSlabs = std::make_unique<Slabs>(*processes, mGrid.layers());
     }
     for (const Shape& o : scene.obstacles) {
@@ -359,6 +355,24 @@ std::vector<geometry::SolidPtr> Simulation::obstaclesAt(double t) const {
 bool Simulation::exchangeParticles(double before, double after) {
     if (!mFlow.active())
         return false;
+    if (mSlabs) {
+        // Each process removes from its own particles and the first one adds the emitted
+        // ones, which the next distribute() hands to their slabs' owners. The halo goes first
+        // (it is fetched again then), so the neighbour search must follow: true.
+        mSlabs->dropHalo(mFluid);
+        const cluster::Processes& p = mSlabs->processes();
+        const std::size_t removed = p.sum(std::uint64_t(mFlow.remove(mFluid, after)));
+        const std::size_t emitted =
+            mFlow.emits(before, after)
+                ? mFlow.emit(mFluid, before, after, obstaclesAt(after), mNextId,
+                             [&p](std::vector<std::uint64_t>& blocked) { blocked = p.sum(blocked); },
+                             p.first())
+                : 0;
+        mSlabs->ownAll(mFluid);
+        mRemoved += removed;
+        mEmitted += emitted;
+        return true;
+    }
     const std::size_t removed = mFlow.remove(mFluid, after);
     // The obstacles are posed only when a layer is due (every d / speed seconds).
     const std::size_t emitted = mFlow.emits(before, after)

@@ -57,8 +57,7 @@ public:
     /// without fluid particles.
     /// With @a processes of several (mpirun), each process runs its slab of the fluid
     /// (Slabs.h) and every call below but the accessors is collective; the frames are the same
-    /// bits whatever their number. Not yet with sources, sinks or open faces
-    /// (std::invalid_argument).
+    /// bits whatever their number.
     explicit Simulation(const Scene& scene, const cluster::Processes* processes = nullptr);
 
     /// Advances to the next frame time (frame + 1) / fps exactly.

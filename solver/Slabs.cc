@@ -233,6 +233,15 @@ void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
     mReplicated = false;
 }
 
+void Slabs::dropHalo(FluidParticles& f) {
+    if (mReplicated)
+        throw std::logic_error("Slabs::dropHalo before the fluid was distributed");
+    Records own(f.carried.count());
+    for (std::size_t i = mOwnBegin; i < mOwnEnd; ++i) own.append(f, i, false);
+    own.into(f);
+    ownAll(f);
+}
+
 template <typename T>
 void Slabs::refreshField(std::vector<T>& field) const {
     const std::size_t processes = static_cast<std::size_t>(mProcesses.size());

@@ -51,6 +51,14 @@ public:
 
     /// Overwrites the halo's entries of @a field with their owners' values (collective).
     void refresh(std::vector<float>& field) const;
+    /// Before particles are removed or added: keeps the owned particles alone (the next
+    /// distribute() fetches the halo again).
+    void dropHalo(FluidParticles& fluid);
+    /// After that: every particle held is this process's own (some may have to move on).
+    void ownAll(const FluidParticles& fluid) {
+        mOwnBegin = 0;
+        mOwnEnd = fluid.size();
+    }
     void refresh(std::vector<Vec3>& field) const;
 
     /// The owned particles of every process, on the first one, in the order the whole fluid

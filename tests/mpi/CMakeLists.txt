@@ -10,6 +10,6 @@ endif()
 if(SPH_WITH_MPI)
     add_test(NAME mpi.sim
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sim.sh $<TARGET_FILE:sph_sim>
-                     ${CMAKE_CURRENT_BINARY_DIR}/sim)
+                     ${CMAKE_CURRENT_BINARY_DIR}/sim ${PROJECT_SOURCE_DIR}/scenes)
     set_tests_properties(mpi.sim PROPERTIES LABELS mpi TIMEOUT 600)
 endif()

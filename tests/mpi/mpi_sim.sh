@@ -3,11 +3,10 @@
 # sphere and an oscillating paddle gives the same frames, particles, obstacle meshes and restart
 # states on 1 to 4 processes as one process alone, with either pressure solver; a run on 3
 # processes continued on 2 (--resume) too; a killed process stops the run, leaves only complete
-# files, and --resume finishes it with the same frames. What does not run on several processes
-# yet is refused with a message and exit 2.
-#   mpi_sim.sh SPH_SIM WORKDIR
+# files, and --resume finishes it with the same frames; sources, sinks and open faces too.
+#   mpi_sim.sh SPH_SIM WORKDIR SCENES
 set -euo pipefail
-sim=$1 work=$2
+sim=$1 work=$2 scenes=$3
 source "$(dirname "$0")/mpirun_env.sh"
 rm -rf "$work"
 mkdir -p "$work"
@@ -30,7 +29,7 @@ same_run() {
         cmp -s "$f" "$g" || fail "$3: ${f#"$1"/} differs or is missing"
         n=$((n + 1))
     done
-    [ "$n" -ge 30 ] || fail "$3: only $n files compared"
+    [ "$n" -ge 20 ] || fail "$3: only $n files compared"
     # the statistics but the wall times
     cmp -s <(sed 's/,"wallSeconds":[^}]*//' "$1"/*.stats.jsonl) \
         <(sed 's/,"wallSeconds":[^}]*//' "$2"/*.stats.jsonl) || fail "$3: the statistics differ"
@@ -102,15 +101,21 @@ for n in 2 4; do
     same_run dfsph1 "dfsph$n" "DFSPH on $n processes"
 done
 
-# Not yet on several processes: sources, sinks and open faces (exit 2, said once, nothing
-# written).
+# Sources, sinks and open faces: each process removes from its own particles, the lattice
+# points any process's particles block are not emitted, the ids come out alike. A sink in the
+# dam break's path, the faucet (a source over a glass) and the obstacle course (an open face).
 sed 's/"obstacles": \[/"sinks": [{"shape": "box", "min": [0.5, 0, 0], "max": [0.584, 0.1, 0.146]}],\n    "obstacles": [/' \
     dam.json >sink.json
-"$sim" sink.json -o sink1 -q >/dev/null || fail "the scene with a sink does not run alone"
-status=0
-run_mpi 2 "$sim" sink.json -o sink2 >sink.log 2>&1 || status=$?
-[ "$status" = 2 ] || fail "a sink on 2 processes: exit $status: $(cat sink.log)"
-[ "$(grep -c 'do not run on several processes' sink.log)" = 1 ] ||
-    fail "a sink on 2 processes: $(cat sink.log)"
-[ ! -e sink2 ] || fail "a sink on 2 processes wrote $(ls sink2)"
+for run in "sink.json --frames 24" "$scenes/faucet.json --frames 10" \
+    "$scenes/obstacle_course.json --frames 30 --set particles.spacing=0.03"; do
+    read -r -a args <<<"$run"
+    name=$(basename "${args[0]}" .json)
+    "$sim" "${args[@]}" -o "flow1_$name" -q >/dev/null
+    grep -q '"emitted":[1-9]\|"removed":[1-9]' "flow1_$name"/*.stats.jsonl ||
+        fail "$name: nothing emitted or removed"
+    for n in 2 3; do
+        run_mpi "$n" "$sim" "${args[@]}" -o "flow${n}_$name" -q >/dev/null
+        same_run "flow1_$name" "flow${n}_$name" "$name on $n processes"
+    done
+done
 echo "mpi_sim: passed"
