@@ -7,7 +7,7 @@ void sumDensities(StepContext& ctx) {
     const BoundaryParticles& bd = ctx.boundary;
     const float m = ctx.mass;
     ctx.kernels.visit([&](auto W, auto) {
-        forEachParticle(f.size(), [&](std::size_t i) {
+        forEachOwned(ctx, [&](std::size_t i) { // the halo's come from their owners
             const Vec3 xi = f.x[i];
             float rho = 0.0f; // eq. (8), the particle itself included
             const std::uint32_t* nb = ctx.fluidNeighbors.data(i);

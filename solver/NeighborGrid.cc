@@ -152,7 +152,7 @@ std::size_t selectWithin(const Vec3& q, const Candidates& cand, float r2, std::u
 
 void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
                               const std::vector<Vec3>& sortedPoints, float radius,
-                              NeighborLists& lists) const {
+                              NeighborLists& lists, std::size_t first, std::size_t last) const {
     const std::size_t n = queries.size();
     const std::size_t blocks = (n + NeighborLists::kBlock - 1) / NeighborLists::kBlock;
     lists.mBlocks.resize(blocks);
@@ -171,6 +171,11 @@ void NeighborGrid::buildLists(const std::vector<Vec3>& queries,
             const std::size_t end = std::min(n, (b + 1) * NeighborLists::kBlock);
             int lastCell[3] = {-1, -1, -1};
             for (std::size_t i = b * NeighborLists::kBlock; i < end; ++i) {
+                if (i < first || i >= last) {
+                    lists.mBegin[i] = static_cast<std::uint32_t>(used);
+                    lists.mCount[i] = 0;
+                    continue;
+                }
                 const Vec3 q = queries[i];
                 // Cell coordinates along the fastest, middle and slowest axis.
                 const int cx = clampCoord(q[a0], a0), cy = clampCoord(q[a1], a1),

@@ -57,8 +57,10 @@ public:
 
     /// For each of `queries`, the indices of the sorted points (as passed to the last
     /// sort(), after reordering) closer than `radius`, including itself if it is one.
+    /// Only the queries [first, last) get lists (the others none), when given.
     void buildLists(const std::vector<Vec3>& queries, const std::vector<Vec3>& sortedPoints,
-                    float radius, NeighborLists& lists) const;
+                    float radius, NeighborLists& lists, std::size_t first = 0,
+                    std::size_t last = static_cast<std::size_t>(-1)) const;
 
     /// Brute-force reference used by the tests: all points with |q - p| < radius.
     static std::vector<std::uint32_t> bruteForce(const Vec3& q, const std::vector<Vec3>& points,

@@ -282,12 +282,16 @@ void Simulation::findNeighbors() {
     // within a cell by id: the order depends on the particles alone, not on their history or
     // on which process sorts them (on several, distribute() left them in this order already).
     mGrid.sort(mFluid.x, mOrder, &mFluid.id);
-    std::vector<Vec3> tmp;
-    permute(mFluid.x, mOrder, tmp);
-    permute(mFluid.v, mOrder, tmp);
-    std::vector<std::uint32_t> tmpId;
-    permute(mFluid.id, mOrder, tmpId);
-    mFluid.carried.permute(mOrder, mScratch);
+    bool moved = false;
+    for (std::size_t i = 0; i < mOrder.size() && !moved; ++i) moved = mOrder[i] != i;
+    if (moved) {
+        std::vector<Vec3> tmp;
+        permute(mFluid.x, mOrder, tmp);
+        permute(mFluid.v, mOrder, tmp);
+        std::vector<std::uint32_t> tmpId;
+        permute(mFluid.id, mOrder, tmpId);
+        mFluid.carried.permute(mOrder, mScratch);
+    }
     // This process's layers and where each starts (after distribute() the owned particles
     // are those layers; alone, all of them).
     const int firstLayer = mSlabs ? mSlabs->firstLayer() : 0;
@@ -299,8 +303,12 @@ void Simulation::findNeighbors() {
         throw std::logic_error("Simulation: the owned particles are not this process's layers");
     mPartition.update(begin, end, std::move(starts), firstLayer, mGrid.layers(), mSlabs.get());
     const float h = mKernels.h();
-    mGrid.buildLists(mFluid.x, mFluid.x, h, mFluidNeighbors);
-    mBoundaryGrid.buildLists(mFluid.x, mBoundary.x, h, mBoundaryNeighbors);
+    // The halo's own lists only when the pressure solver's passes run over it; the other
+    // passes compute the owned particles alone and refresh the halo (Partition.h).
+    const bool all = !mSlabs || mPressure->needsHaloNeighbours();
+    const std::size_t first = all ? 0 : begin, last = all ? mFluid.size() : end;
+    mGrid.buildLists(mFluid.x, mFluid.x, h, mFluidNeighbors, first, last);
+    mBoundaryGrid.buildLists(mFluid.x, mBoundary.x, h, mBoundaryNeighbors, first, last);
 }
 
 StepContext Simulation::context() {

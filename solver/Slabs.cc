@@ -1,111 +1,102 @@
 #include "Slabs.h"
 
+#include <algorithm>
 #include <cstring>
+#include <type_traits>
 #include <stdexcept>
 
 namespace sph {
 namespace {
 
-/// Particles as bytes: x, v, id, [rho,] then each carried field, 4 bytes each.
-class Writer {
-public:
-    explicit Writer(std::string& out) : mOut(out) {}
-    template <typename T>
-    void put(const T& value) {
-        const std::size_t at = mOut.size();
-        mOut.resize(at + sizeof(T));
-        std::memcpy(&mOut[at], &value, sizeof(T));
-    }
+/// Calls fn(array) for each per-particle array that travels with a particle between processes:
+/// x, v, [rho,] id, then the carried fields.
+template <typename Fn>
+void forEachArray(FluidParticles& f, bool withDensity, const Fn& fn) {
+    fn(f.x);
+    fn(f.v);
+    if (withDensity) fn(f.rho);
+    fn(f.id);
+    for (std::size_t k = 0; k < f.carried.count(); ++k) fn(f.carried[k]);
+}
 
-private:
-    std::string& mOut;
-};
+template <typename Fn>
+void forEachArray(const FluidParticles& f, bool withDensity, const Fn& fn) {
+    forEachArray(const_cast<FluidParticles&>(f), withDensity,
+                 [&](auto& array) { fn(static_cast<const decltype(array)&>(array)); });
+}
 
-class Reader {
-public:
-    explicit Reader(const std::string& in) : mIn(in) {}
-    template <typename T>
-    T get() {
-        if (mAt + sizeof(T) > mIn.size())
+template <typename T>
+void putBytes(std::string& out, const T* data, std::size_t count) {
+    const std::size_t at = out.size();
+    out.resize(at + count * sizeof(T));
+    if (count) std::memcpy(&out[at], static_cast<const void*>(data), count * sizeof(T));
+}
+
+/// A message is a sequence of chunks: a particle count, then each array's values for them.
+/// Appends particles [begin, end) of @a f.
+void packRange(const FluidParticles& f, std::size_t begin, std::size_t end, bool withDensity,
+               std::string& out) {
+    const std::uint64_t count = end - begin;
+    putBytes(out, &count, 1);
+    forEachArray(f, withDensity, [&](const auto& array) { putBytes(out, array.data() + begin, count); });
+}
+
+/// Appends the particles @a indices of @a f, in that order.
+void packIndices(const FluidParticles& f, const std::vector<std::uint32_t>& indices,
+                 bool withDensity, std::string& out) {
+    const std::uint64_t count = indices.size();
+    putBytes(out, &count, 1);
+    forEachArray(f, withDensity, [&](const auto& array) {
+        using T = typename std::decay_t<decltype(array)>::value_type;
+        std::vector<T> picked(indices.size());
+        for (std::size_t k = 0; k < indices.size(); ++k) picked[k] = array[indices[k]];
+        putBytes(out, picked.data(), picked.size());
+    });
+}
+
+/// The particles of a message (all its chunks).
+std::size_t countIn(const std::string& in, bool withDensity, const FluidParticles& f) {
+    std::size_t perParticle = 0;
+    forEachArray(f, withDensity, [&](const auto& array) {
+        perParticle += sizeof(typename std::decay_t<decltype(array)>::value_type);
+    });
+    std::size_t at = 0, total = 0;
+    while (at < in.size()) {
+        std::uint64_t count = 0;
+        if (at + sizeof count > in.size())
             throw std::runtime_error("Slabs: a message from another process is cut short");
-        T value;
-        std::memcpy(static_cast<void*>(&value), &mIn[mAt], sizeof(T));
-        mAt += sizeof(T);
-        return value;
+        std::memcpy(&count, &in[at], sizeof count);
+        at += sizeof count + count * perParticle;
+        total += count;
     }
-    bool done() const { return mAt == mIn.size(); }
+    if (at != in.size())
+        throw std::runtime_error("Slabs: a message from another process is cut short");
+    return total;
+}
 
-private:
-    const std::string& mIn;
-    std::size_t mAt = 0;
-};
-
-/// The per-particle arrays that travel with a particle, as plain vectors.
-struct Records {
-    std::vector<Vec3> x, v;
-    std::vector<float> rho;
-    std::vector<std::uint32_t> id;
-    std::vector<std::vector<float>> carried;
-
-    explicit Records(std::size_t fields) : carried(fields) {}
-    std::size_t size() const { return x.size(); }
-
-    void append(const FluidParticles& f, std::size_t i, bool withDensity) {
-        x.push_back(f.x[i]);
-        v.push_back(f.v[i]);
-        if (withDensity)
-            rho.push_back(f.rho[i]);
-        id.push_back(f.id[i]);
-        for (std::size_t k = 0; k < carried.size(); ++k)
-            carried[k].push_back(f.carried[k][i]);
-    }
-    void append(const Records& o) {
-        x.insert(x.end(), o.x.begin(), o.x.end());
-        v.insert(v.end(), o.v.begin(), o.v.end());
-        rho.insert(rho.end(), o.rho.begin(), o.rho.end());
-        id.insert(id.end(), o.id.begin(), o.id.end());
-        for (std::size_t k = 0; k < carried.size(); ++k)
-            carried[k].insert(carried[k].end(), o.carried[k].begin(), o.carried[k].end());
-    }
-    /// Replaces @a f's particles with these (a, p and n sized, not set).
-    void into(FluidParticles& f) {
-        f.resize(size());
-        f.x.swap(x);
-        f.v.swap(v);
-        if (!rho.empty())
-            f.rho.swap(rho);
-        f.id.swap(id);
-        for (std::size_t k = 0; k < carried.size(); ++k)
-            f.carried[k].swap(carried[k]);
-    }
-};
-
-void pack(const FluidParticles& f, std::size_t begin, std::size_t end, bool withDensity,
-          std::string& out) {
-    Writer w(out);
-    const std::size_t fields = f.carried.count();
-    for (std::size_t i = begin; i < end; ++i) {
-        w.put(f.x[i]);
-        w.put(f.v[i]);
-        if (withDensity)
-            w.put(f.rho[i]);
-        w.put(f.id[i]);
-        for (std::size_t k = 0; k < fields; ++k)
-            w.put(f.carried[k][i]);
+/// Writes the particles of message @a in into @a f's arrays from index @a at on (the arrays
+/// must be long enough; countIn() says how many).
+void unpackAt(const std::string& in, bool withDensity, FluidParticles& f, std::size_t at) {
+    std::size_t pos = 0;
+    while (pos < in.size()) {
+        std::uint64_t count = 0;
+        std::memcpy(&count, &in[pos], sizeof count);
+        pos += sizeof count;
+        forEachArray(f, withDensity, [&](auto& array) {
+            using T = typename std::decay_t<decltype(array)>::value_type;
+            if (count) std::memcpy(static_cast<void*>(array.data() + at), &in[pos], count * sizeof(T));
+            pos += count * sizeof(T);
+        });
+        at += count;
     }
 }
 
-void unpack(const std::string& in, bool withDensity, Records& into) {
-    Reader r(in);
-    while (!r.done()) {
-        into.x.push_back(r.get<Vec3>());
-        into.v.push_back(r.get<Vec3>());
-        if (withDensity)
-            into.rho.push_back(r.get<float>());
-        into.id.push_back(r.get<std::uint32_t>());
-        for (std::vector<float>& field : into.carried)
-            field.push_back(r.get<float>());
-    }
+/// Appends the particles of @a in to @a f.
+void unpackAppend(const std::string& in, bool withDensity, FluidParticles& f) {
+    const std::size_t n = f.size(), added = countIn(in, withDensity, f);
+    if (added == 0) return;
+    f.resize(n + added);
+    unpackAt(in, withDensity, f, n);
 }
 
 } // namespace
@@ -127,7 +118,6 @@ int Slabs::ownerOf(int layer) const {
 
 void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
     const int me = mProcesses.rank(), processes = mProcesses.size();
-    const std::size_t fields = f.carried.count();
     // The particles this process holds as its own: the last owned range, or all of them.
     const std::size_t begin = mReplicated ? 0 : mOwnBegin;
     const std::size_t end = mReplicated ? f.size() : mOwnEnd;
@@ -139,45 +129,66 @@ void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
     }
     if (!mReplicated)
         count = mProcesses.sum(count);
-    // Process r's slab starts at the first layer with r / N of the particles below it.
+    // Process r's slab starts at the layer boundary closest to r / N of the particles below
+    // it (not before the previous slab's start).
     std::uint64_t total = 0;
     for (std::uint64_t c : count) total += c;
     mTotal = static_cast<std::size_t>(total);
-    std::uint64_t below = 0;
+    std::uint64_t below = 0; // the particles below layer l
     int l = 0;
+    const std::uint64_t n = static_cast<std::uint64_t>(processes);
     for (int r = 1; r < processes; ++r) {
-        while (l < mLayers && below * std::uint64_t(processes) < std::uint64_t(r) * total)
-            below += count[static_cast<std::size_t>(l++)];
+        const std::uint64_t target = std::uint64_t(r) * total; // in units of 1 / N particle
+        // Move up while the next boundary is at least as close: |below + c - t/N| <= |below - t/N|.
+        while (l < mLayers) {
+            const std::uint64_t next = below + count[static_cast<std::size_t>(l)];
+            const std::uint64_t here = below * n, there = next * n;
+            const std::uint64_t missHere = here > target ? here - target : target - here;
+            const std::uint64_t missThere = there > target ? there - target : target - there;
+            if (here >= target || missThere > missHere) break;
+            below = next;
+            ++l;
+        }
         mFirst[r] = l;
     }
     const int firstMine = mFirst[me], endMine = mFirst[me + 1];
 
     // Keep what stays, send what left this slab (nothing to send when all hold everything).
-    Records own(fields);
-    std::vector<std::string> out(static_cast<std::size_t>(processes));
+    std::vector<std::uint32_t> keep;
+    keep.reserve(end - begin);
+    std::vector<std::vector<std::uint32_t>> leaving(static_cast<std::size_t>(processes));
     for (std::size_t i = begin; i < end; ++i) {
         const int at = layer[i - begin];
-        if (at >= firstMine && at < endMine) {
-            own.append(f, i, false);
-        } else if (!mReplicated) {
-            pack(f, i, i + 1, false, out[static_cast<std::size_t>(ownerOf(at))]);
-        }
+        if (at >= firstMine && at < endMine)
+            keep.push_back(static_cast<std::uint32_t>(i));
+        else if (!mReplicated)
+            leaving[static_cast<std::size_t>(ownerOf(at))].push_back(static_cast<std::uint32_t>(i));
     }
+    std::vector<std::string> out(static_cast<std::size_t>(processes));
+    if (!mReplicated)
+        for (int r = 0; r < processes; ++r)
+            if (!leaving[static_cast<std::size_t>(r)].empty())
+                packIndices(f, leaving[static_cast<std::size_t>(r)], false,
+                            out[static_cast<std::size_t>(r)]);
+    // In place: keep is increasing and keep[k] >= k.
+    forEachArray(f, false, [&](auto& array) {
+        for (std::size_t k = 0; k < keep.size(); ++k) array[k] = array[keep[k]];
+    });
+    f.resize(keep.size());
     if (!mReplicated) {
         const std::vector<std::string> in = mProcesses.exchange(out);
         for (const std::string& message : in)
-            unpack(message, false, own);
+            unpackAppend(message, false, f);
     }
-    own.into(f);
 
     // The owned particles by cell and id; the grid's layer ranges are then theirs.
     std::vector<std::uint32_t> order;
     grid.sort(f.x, order, &f.id);
-    {
-        Records sorted(fields);
-        for (std::uint32_t i : order) sorted.append(f, i, false);
-        sorted.into(f);
-    }
+    forEachArray(f, false, [&](auto& array) {
+        std::decay_t<decltype(array)> sorted(array.size());
+        for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = array[order[i]];
+        array.swap(sorted);
+    });
     const std::size_t owned = f.size();
 
     // The halo: to every other process with a slab, the owned layers next to it.
@@ -193,7 +204,7 @@ void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
             if (next < firstMine || next >= endMine)
                 continue;
             const std::size_t b = grid.layerBegin(next), e = grid.layerBegin(next + 1);
-            pack(f, b, e, false, out[static_cast<std::size_t>(r)]);
+            packRange(f, b, e, false, out[static_cast<std::size_t>(r)]);
             sendOwned[static_cast<std::size_t>(r)].emplace_back(b, e);
         }
     }
@@ -205,24 +216,24 @@ void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
         if (!in[static_cast<std::size_t>(r)].empty() && r != lowOwner && r != highOwner)
             throw std::logic_error("Slabs: process " + std::to_string(r) +
                                    " sent a halo that is not this one's");
-    Records lower(fields), upper(fields);
-    if (lowOwner >= 0)
-        unpack(in[static_cast<std::size_t>(lowOwner)], false, lower);
-    if (highOwner >= 0)
-        unpack(in[static_cast<std::size_t>(highOwner)], false, upper);
+    static const std::string none;
+    const std::string& lowerMessage = lowOwner >= 0 ? in[static_cast<std::size_t>(lowOwner)] : none;
+    const std::string& upperMessage =
+        highOwner >= 0 ? in[static_cast<std::size_t>(highOwner)] : none;
+    const std::size_t lower = countIn(lowerMessage, false, f);
+    const std::size_t upper = countIn(upperMessage, false, f);
 
     // [lower halo | owned | upper halo]
-    Records all(fields);
-    all.append(lower);
-    {
-        Records mine(fields);
-        for (std::size_t i = 0; i < owned; ++i) mine.append(f, i, false);
-        all.append(mine);
-    }
-    all.append(upper);
-    all.into(f);
-    mOwnBegin = lower.size();
-    mOwnEnd = mOwnBegin + owned;
+    f.resize(lower + owned + upper);
+    if (lower > 0)
+        forEachArray(f, false, [&](auto& array) {
+            std::copy_backward(array.begin(), array.begin() + static_cast<std::ptrdiff_t>(owned),
+                               array.begin() + static_cast<std::ptrdiff_t>(lower + owned));
+        });
+    unpackAt(lowerMessage, false, f, 0);
+    unpackAt(upperMessage, false, f, lower + owned);
+    mOwnBegin = lower;
+    mOwnEnd = lower + owned;
     for (int r = 0; r < processes; ++r)
         for (const auto& [b, e] : sendOwned[static_cast<std::size_t>(r)])
             mSendTo[static_cast<std::size_t>(r)].emplace_back(b + mOwnBegin, e + mOwnBegin);
@@ -236,9 +247,11 @@ void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
 void Slabs::dropHalo(FluidParticles& f) {
     if (mReplicated)
         throw std::logic_error("Slabs::dropHalo before the fluid was distributed");
-    Records own(f.carried.count());
-    for (std::size_t i = mOwnBegin; i < mOwnEnd; ++i) own.append(f, i, false);
-    own.into(f);
+    forEachArray(f, false, [&](auto& array) {
+        std::copy(array.begin() + static_cast<std::ptrdiff_t>(mOwnBegin),
+                  array.begin() + static_cast<std::ptrdiff_t>(mOwnEnd), array.begin());
+    });
+    f.resize(mOwnEnd - mOwnBegin);
     ownAll(f);
 }
 
@@ -246,19 +259,21 @@ template <typename T>
 void Slabs::refreshField(std::vector<T>& field) const {
     const std::size_t processes = static_cast<std::size_t>(mProcesses.size());
     std::vector<std::string> out(processes);
-    for (std::size_t r = 0; r < processes; ++r) {
-        Writer w(out[r]);
-        for (const auto& [b, e] : mSendTo[r])
-            for (std::size_t i = b; i < e; ++i) w.put(field[i]);
-    }
+    for (std::size_t r = 0; r < processes; ++r)
+        for (const auto& [b, e] : mSendTo[r]) putBytes(out[r], field.data() + b, e - b);
     const std::vector<std::string> in = mProcesses.exchange(out);
     for (std::size_t r = 0; r < processes; ++r) {
-        Reader reader(in[r]);
-        for (const auto& [b, e] : mReceiveFrom[r])
-            for (std::size_t i = b; i < e; ++i) field[i] = reader.template get<T>();
-        if (!reader.done())
-            throw std::logic_error("Slabs: process " + std::to_string(r) +
-                                   " sent more halo values than this one holds");
+        std::size_t expected = 0, pos = 0;
+        for (const auto& [b, e] : mReceiveFrom[r]) expected += e - b;
+        if (in[r].size() != expected * sizeof(T))
+            throw std::logic_error("Slabs: process " + std::to_string(r) + " sent " +
+                                   std::to_string(in[r].size()) + " bytes of halo values for " +
+                                   std::to_string(expected));
+        for (const auto& [b, e] : mReceiveFrom[r]) {
+            if (e > b)
+                std::memcpy(static_cast<void*>(field.data() + b), &in[r][pos], (e - b) * sizeof(T));
+            pos += (e - b) * sizeof(T);
+        }
     }
 }
 
@@ -267,14 +282,13 @@ void Slabs::refresh(std::vector<Vec3>& field) const { refreshField(field); }
 
 FluidParticles Slabs::gather(const FluidParticles& f) const {
     std::string mine;
-    pack(f, mOwnBegin, mOwnEnd, true, mine);
+    packRange(f, mOwnBegin, mOwnEnd, true, mine);
     const std::vector<std::string> parts = mProcesses.gather(mine);
     FluidParticles all;
     all.carried = f.carried; // the same fields, by name
-    Records records(f.carried.count());
+    all.resize(0);
     for (const std::string& part : parts)
-        unpack(part, true, records);
-    records.into(all);
+        unpackAppend(part, true, all);
     return all;
 }
 

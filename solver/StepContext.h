@@ -45,4 +45,17 @@ void forEachParticle(std::size_t n, const Body& body) {
                       });
 }
 
+/// Runs body(i), in parallel, for this process's own particles (all of them alone): for a
+/// pass whose results for the halo are not needed or are refreshed from their owners.
+template <typename Body>
+void forEachOwned(const StepContext& ctx, const Body& body) {
+    const std::size_t n = ctx.fluid.size();
+    const std::size_t begin = ctx.partition ? ctx.partition->begin() : 0;
+    const std::size_t end = ctx.partition ? ctx.partition->end(n) : n;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 512),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
+                      });
+}
+
 } // namespace sph

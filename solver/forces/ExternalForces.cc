@@ -46,7 +46,7 @@ Vec3 fieldAcceleration(const ForceField& f, const Vec3& x, double t) {
 
 void ExternalForces::addAccelerations(StepContext& ctx) const {
     FluidParticles& p = ctx.fluid;
-    forEachParticle(p.size(), [&](std::size_t i) {
+    forEachOwned(ctx, [&](std::size_t i) {
         Vec3 acc = mGravity;
         for (const ForceField& f : mFields) acc += fieldAcceleration(f, p.x[i], ctx.time);
         p.a[i] += acc;

@@ -6,7 +6,7 @@ void SurfaceTensionAkinci2013::prepare(StepContext& ctx) {
     FluidParticles& f = ctx.fluid;
     const Kernels& k = ctx.kernels;
     const float scale = k.h() * ctx.mass;
-    forEachParticle(f.size(), [&](std::size_t i) {
+    forEachOwned(ctx, [&](std::size_t i) {
         const Vec3 xi = f.x[i];
         Vec3 n = Vec3::Zero();
         const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
@@ -24,7 +24,7 @@ void SurfaceTensionAkinci2013::addAccelerations(StepContext& ctx) const {
     FluidParticles& f = ctx.fluid;
     const Kernels& k = ctx.kernels;
     const float m = ctx.mass, rho0 = ctx.restDensity, gamma = mGamma;
-    forEachParticle(f.size(), [&](std::size_t i) {
+    forEachOwned(ctx, [&](std::size_t i) {
         const Vec3 xi = f.x[i], ni = f.n[i];
         const float rhoi = f.rho[i];
         Vec3 acc = Vec3::Zero();
@@ -47,7 +47,7 @@ void AdhesionAkinci2013::addAccelerations(StepContext& ctx) const {
     FluidParticles& f = ctx.fluid;
     const Kernels& k = ctx.kernels;
     const float beta = mBeta;
-    forEachParticle(f.size(), [&](std::size_t i) {
+    forEachOwned(ctx, [&](std::size_t i) {
         const Vec3 xi = f.x[i];
         Vec3 acc = Vec3::Zero();
         const std::uint32_t* bn = ctx.boundaryNeighbors.data(i);

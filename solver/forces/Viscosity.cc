@@ -6,7 +6,7 @@ void ViscosityMueller2003::addAccelerations(StepContext& ctx) const {
     FluidParticles& f = ctx.fluid;
     const Kernels& k = ctx.kernels;
     const float m = ctx.mass;
-    forEachParticle(f.size(), [&](std::size_t i) {
+    forEachOwned(ctx, [&](std::size_t i) {
         const Vec3 xi = f.x[i], vi = f.v[i];
         Vec3 sum = Vec3::Zero();
         const std::uint32_t* nb = ctx.fluidNeighbors.data(i);

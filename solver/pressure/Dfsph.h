@@ -48,6 +48,9 @@ public:
     void addAccelerations(StepContext&) override {}
     void advance(StepContext& ctx, double dt) override;
     double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const override;
+    /// Its solves run over the halo too (their values are refreshed, their moves and the
+    /// walls' push of the halo computed here).
+    bool needsHaloNeighbours() const override { return true; }
     SolverCounters counters() const override { return mCounters; }
 
 private:

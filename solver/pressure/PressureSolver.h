@@ -60,6 +60,9 @@ public:
     /// The sub-step length for the accelerations in ctx.fluid.a (the largest |a| is
     /// @a maxAcceleration), at most @a maxDt.
     virtual double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const = 0;
+    /// Whether its passes need the halo particles' own neighbour lists (on several
+    /// processes, Slabs.h); without, only the owned particles get lists.
+    virtual bool needsHaloNeighbours() const { return false; }
     /// Iterations and solves so far.
     virtual SolverCounters counters() const { return {}; }
 };

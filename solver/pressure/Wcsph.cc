@@ -67,7 +67,7 @@ void Wcsph::addAccelerations(StepContext& ctx) {
     const float nuScale = 2.0f * mArtificialViscosity * h * mSpeedOfSound;
     const bool moving = ctx.boundaryMoves;
     k.visit([&](auto, auto gradFactor) {
-        forEachParticle(f.size(), [&](std::size_t i) {
+        forEachOwned(ctx, [&](std::size_t i) {
             const Vec3 xi = f.x[i], vi = f.v[i];
             const float pi = mPressureTerm[i], rhoi = f.rho[i];
             Vec3 acc = Vec3::Zero();
@@ -132,7 +132,7 @@ void Wcsph::densityRates(StepContext& ctx) {
     const Vec3 gHydro = mGravity * (mRho0 / (mSpeedOfSound * mSpeedOfSound));
     mDensityRate.resize(f.size());
     ctx.kernels.visit([&](auto, auto gradFactor) {
-        forEachParticle(f.size(), [&](std::size_t i) {
+        forEachOwned(ctx, [&](std::size_t i) {
             const Vec3 xi = f.x[i], vi = f.v[i];
             const float rhoi = f.rho[i];
             float flow = 0.0f, diffusion = 0.0f;
@@ -164,7 +164,7 @@ void Wcsph::advance(StepContext& ctx, double dt) {
     densityRates(ctx);
     std::vector<float>& rho = ctx.fluid.carried[mDensityField];
     const float h = static_cast<float>(dt);
-    forEachParticle(rho.size(), [&](std::size_t i) { rho[i] += h * mDensityRate[i]; });
+    forEachOwned(ctx, [&](std::size_t i) { rho[i] += h * mDensityRate[i]; });
 }
 
 double Wcsph::timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const {
