@@ -276,3 +276,67 @@ TEST(NeighborGrid, ListsEqualBruteForceNearCellBoundaries) {
         }
     }
 }
+
+TEST(NeighborGrid, EverySlabAxisGivesTheBruteForceLists) {
+    // The slab axis is the slowest of the cell index (Slabs.h splits the fluid across it);
+    // rows run along the lowest other axis. The lists stay exact for each choice.
+    const Box box{Vec3(-0.3f, 0.0f, 0.1f), Vec3(0.5f, 0.35f, 0.4f)};
+    const std::vector<Vec3> points = randomPoints(3000, box, 11);
+    for (int axis = 0; axis < 3; ++axis) {
+        NeighborGrid grid(box, 0.05f, axis);
+        EXPECT_EQ(grid.slabAxis(), axis);
+        const std::vector<Vec3> sorted = sortAndReorder(grid, points);
+        expectListsEqualBruteForce(grid, sorted, sorted, 0.05f);
+        // Layer by layer across the axis: each layer's points are one range, in order.
+        ASSERT_EQ(grid.layerBegin(0), 0u);
+        ASSERT_EQ(grid.layerBegin(grid.layers()), points.size());
+        for (int l = 0; l < grid.layers(); ++l)
+            for (std::uint32_t i = grid.layerBegin(l); i < grid.layerBegin(l + 1); ++i)
+                ASSERT_EQ(grid.layerOf(sorted[i]), l) << "axis " << axis << " point " << i;
+    }
+    EXPECT_THROW(NeighborGrid(box, 0.05f, 3), std::invalid_argument);
+}
+
+TEST(NeighborGrid, KeysOrderEachCellWhateverTheInputOrder) {
+    // Sorted with keys (particle ids), the order is a function of the set of points alone:
+    // any input order gives the same sorted points, within a cell by increasing key.
+    const Box box{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+    const std::vector<Vec3> points = randomPoints(2000, box, 5);
+    std::vector<std::uint32_t> keys(points.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = static_cast<std::uint32_t>(i * 7919 % 2000);
+    NeighborGrid grid(box, 0.1f, 1);
+    std::vector<std::uint32_t> order;
+    grid.sort(points, order, &keys);
+    std::vector<std::uint32_t> sortedKeys;
+    for (std::uint32_t i : order) sortedKeys.push_back(keys[i]);
+    // A shuffled copy of the same points and keys sorts to the same key sequence.
+    std::vector<std::size_t> shuffle(points.size());
+    for (std::size_t i = 0; i < shuffle.size(); ++i) shuffle[i] = i;
+    std::shuffle(shuffle.begin(), shuffle.end(), std::mt19937(3));
+    std::vector<Vec3> points2;
+    std::vector<std::uint32_t> keys2;
+    for (std::size_t i : shuffle) {
+        points2.push_back(points[i]);
+        keys2.push_back(keys[i]);
+    }
+    std::vector<std::uint32_t> order2;
+    grid.sort(points2, order2, &keys2);
+    std::vector<std::uint32_t> sortedKeys2;
+    for (std::uint32_t i : order2) sortedKeys2.push_back(keys2[i]);
+    EXPECT_EQ(sortedKeys, sortedKeys2);
+}
+
+TEST(NeighborGrid, ListsForARangeOfQueriesOnly) {
+    const Box box{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+    NeighborGrid grid(box, 0.1f);
+    const std::vector<Vec3> sorted = sortAndReorder(grid, randomPoints(1500, box, 9));
+    NeighborLists all, some;
+    grid.buildLists(sorted, sorted, 0.1f, all);
+    grid.buildLists(sorted, sorted, 0.1f, some, 300, 900);
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+        if (i >= 300 && i < 900)
+            EXPECT_EQ(listOf(some, i), listOf(all, i)) << i;
+        else
+            EXPECT_EQ(some.count(i), 0u) << i;
+    }
+}
