@@ -76,7 +76,7 @@ add_library(sph::version ALIAS sph_version)
 
 # Pipeline stages, each depending only on the ones before it:
 # geometry -> solver -> volume -> surfacing -> render (geometry: meshes, solids, motion);
-# cluster (the processes of a run under mpirun) is used by the tools alone, for now;
+# cluster (the processes of a run under mpirun, MPI behind one class) sits below them all;
 # whitewater (spray, foam, bubbles from the frames) needs none of them.
 add_subdirectory(cluster)
 add_subdirectory(geometry)

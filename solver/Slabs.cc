@@ -21,8 +21,11 @@ void forEachArray(FluidParticles& f, bool withDensity, const Fn& fn) {
 
 template <typename Fn>
 void forEachArray(const FluidParticles& f, bool withDensity, const Fn& fn) {
-    forEachArray(const_cast<FluidParticles&>(f), withDensity,
-                 [&](auto& array) { fn(static_cast<const decltype(array)&>(array)); });
+    fn(f.x);
+    fn(f.v);
+    if (withDensity) fn(f.rho);
+    fn(f.id);
+    for (std::size_t k = 0; k < f.carried.count(); ++k) fn(f.carried[k]);
 }
 
 template <typename T>
