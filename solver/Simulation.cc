@@ -554,7 +554,7 @@ FrameStats Simulation::advanceFrame() {
 
     // The frame's statistics from the whole fluid in its one order, whatever the processes.
     if (mSlabs)
-        mOutput = mSlabs->gather(mFluid);
+        mOutput = mSlabs->gather(mFluid, true); // each process rasterises a share of it
     const FluidParticles& all = output();
     const float rho0 = mScene.fluid.restDensity;
     double ke = 0.0, err = 0.0;

@@ -71,7 +71,7 @@ public:
     /// This process's particles (alone: all of them; see ownedParticles()).
     const FluidParticles& fluid() const { return mFluid; }
     /// The whole fluid as of the last advanceFrame(), in the order it has alone (x, v, rho,
-    /// id): fluid() alone; on several processes, gathered on the first one (empty elsewhere).
+    /// id): fluid() alone; on several processes, gathered on every one.
     const FluidParticles& output() const { return mSlabs ? mOutput : mFluid; }
     /// The fluid particles of the whole run (all processes).
     std::size_t particleCount() const { return mSlabs ? mSlabs->total() : mFluid.size(); }

@@ -283,15 +283,21 @@ void Slabs::refreshField(std::vector<T>& field) const {
 void Slabs::refresh(std::vector<float>& field) const { refreshField(field); }
 void Slabs::refresh(std::vector<Vec3>& field) const { refreshField(field); }
 
-FluidParticles Slabs::gather(const FluidParticles& f) const {
+FluidParticles Slabs::gather(const FluidParticles& f, bool everywhere) const {
     std::string mine;
     packRange(f, mOwnBegin, mOwnEnd, true, mine);
     const std::vector<std::string> parts = mProcesses.gather(mine);
     FluidParticles all;
     all.carried = f.carried; // the same fields, by name
     all.resize(0);
-    for (const std::string& part : parts)
-        unpackAppend(part, true, all);
+    if (everywhere) {
+        std::string joined; // a message of every process's chunks, in rank order
+        for (const std::string& part : parts) joined += part;
+        unpackAppend(mProcesses.broadcast(joined), true, all);
+    } else {
+        for (const std::string& part : parts)
+            unpackAppend(part, true, all);
+    }
     return all;
 }
 

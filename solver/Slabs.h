@@ -61,9 +61,10 @@ public:
     }
     void refresh(std::vector<Vec3>& field) const;
 
-    /// The owned particles of every process, on the first one, in the order the whole fluid
-    /// has alone (x, v, rho, id and the carried fields; empty elsewhere).
-    FluidParticles gather(const FluidParticles& fluid) const;
+    /// The owned particles of every process, on the first one (@a everywhere: on every one),
+    /// in the order the whole fluid has alone (x, v, rho, id and the carried fields; empty
+    /// elsewhere).
+    FluidParticles gather(const FluidParticles& fluid, bool everywhere = false) const;
 
     /// The number of particles owned by all processes.
     std::size_t total() const { return mTotal; }

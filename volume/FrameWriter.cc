@@ -51,15 +51,40 @@ std::uint64_t CollisionGrid::activeVoxels() const {
     return mImpl->grid ? mImpl->grid->activeVoxelCount() : 0;
 }
 
+struct SharedRaster::Impl {
+    RasterGrids grids;
+};
+
+SharedRaster::SharedRaster(const ParticleView& view, const RasterSettings& settings,
+                           bool withVelocity) {
+    ParticleView particles = view;
+    if (!withVelocity)
+        particles.velocities = nullptr;
+    auto impl = std::make_shared<Impl>();
+    impl->grids = rasterize(particles, settings);
+    mImpl = std::move(impl);
+}
+
+std::string SharedRaster::pack() const { return packLeaves(mImpl->grids); }
+
+void SharedRaster::merge(const std::string& packed) { mergeLeaves(mImpl->grids, packed); }
+
 FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const RasterSettings& settings, const FrameMetadata& metadata,
-                        const WriteOptions& options) {
+                        const WriteOptions& options, const SharedRaster* rasterised) {
     if (options.surface)
         validateSurface(metadata.isoValue, options.surfaceHalfWidth);
     ParticleView particles = view;
     if (!options.velocity)
         particles.velocities = nullptr;
-    const RasterGrids grids = rasterize(particles, settings);
+    RasterGrids grids;
+    if (rasterised) {
+        grids = rasterised->impl().grids;
+        if (!options.velocity)
+            grids.vel = nullptr;
+    } else {
+        grids = rasterize(particles, settings);
+    }
 
     openvdb::MetaMap fileMeta;
     describe(fileMeta, settings, metadata, view.count);

@@ -94,8 +94,32 @@ struct FrameSummary {
 /// @throw RasterError for bad particles or settings (nothing is written).
 /// @throw IoError naming `path` and the reason when the file cannot be written; the
 ///        temporary is removed and an existing file at `path` is left as it was.
+/// With @a rasterised (the shares of every process, merged), its grids are written instead of
+/// rasterising `view` again.
 FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const RasterSettings& settings, const FrameMetadata& metadata,
-                        const WriteOptions& options = {});
+                        const WriteOptions& options = {},
+                        const class SharedRaster* rasterised = nullptr);
+
+/// A frame's `density` and `vel` grids rasterised in shares by several processes (sph_sim
+/// under mpirun), OpenVDB kept inside: each process rasterises its share of the leaves from
+/// the whole frame's particles (settings.shareIndex of settings.shareCount), sends pack() to
+/// the first, which merge()s them all and passes the result to writeFrame(). The merged grids
+/// are those of one process alone.
+class SharedRaster {
+public:
+    /// This process's share (@a withVelocity: the `vel` grid too).
+    /// @throw RasterError for bad particles or settings.
+    SharedRaster(const ParticleView& view, const RasterSettings& settings, bool withVelocity);
+    std::string pack() const;
+    /// @throw RasterError for bytes that are not another share of such grids.
+    void merge(const std::string& packed);
+
+    struct Impl;
+    const Impl& impl() const { return *mImpl; }
+
+private:
+    std::shared_ptr<Impl> mImpl;
+};
 
 } // namespace sph::volume

@@ -63,6 +63,11 @@ struct RasterSettings {
     float pruneBelow = 0.0f;
     SurfaceKernel kernel = SurfaceKernel::Isotropic;
     AnisotropySettings anisotropy; ///< used with SurfaceKernel::Anisotropic
+    /// One share of the work among processes (sph_sim under mpirun): only the leaves k of the
+    /// frame's sorted candidate leaves with k % shareCount == shareIndex are made; the shares'
+    /// leaves together (mergeLeaves()) are the grids of one share of all.
+    int shareCount = 1;
+    int shareIndex = 0;
 };
 
 /// "isotropic" or "anisotropic" (the scene key output.surfaceKernel and the frame metadata).

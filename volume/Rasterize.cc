@@ -33,6 +33,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -63,6 +64,12 @@ void validate(const RasterSettings& s) {
     if (!(s.pruneBelow >= 0.0f && s.pruneBelow < 1.0f)) {
         std::ostringstream msg;
         msg << "raster settings: pruneBelow = " << s.pruneBelow << " is not in [0, 1)";
+        throw RasterError(msg.str());
+    }
+    if (s.shareCount < 1 || s.shareIndex < 0 || s.shareIndex >= s.shareCount) {
+        std::ostringstream msg;
+        msg << "raster settings: share " << s.shareIndex << " of " << s.shareCount
+            << " does not exist";
         throw RasterError(msg.str());
     }
     if (double(s.supportRadius) / double(s.voxelSize) > 4096.0) {
@@ -664,6 +671,8 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
                                                                          withVelocity);
                           LeafRasterizer::Mask mask;
                           for (std::size_t l = r.begin(); l < r.end(); ++l) {
+                              if (l % std::size_t(s.shareCount) != std::size_t(s.shareIndex))
+                                  continue; // another process's share
                               if (!raster->run(leaves[l], mask))
                                   continue;
                               const Coord origin = leafOrigin(leaves[l]);
@@ -690,6 +699,83 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
 }
 
 } // namespace
+
+namespace {
+
+/// A leaf as bytes, exactly: its origin, its active-voxel mask and all 512 values (inactive
+/// ones too, which the frame file keeps).
+template <typename Leaf>
+void packLeaf(const Leaf& leaf, std::string& out) {
+    const Coord origin = leaf.origin();
+    const std::int32_t xyz[3] = {origin.x(), origin.y(), origin.z()};
+    std::uint64_t words[kLeafSize / 64] = {};
+    for (auto on = leaf.getValueMask().beginOn(); on; ++on)
+        words[on.pos() / 64] |= std::uint64_t(1) << (on.pos() % 64);
+    out.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+    out.append(reinterpret_cast<const char*>(words), sizeof words);
+    out.append(reinterpret_cast<const char*>(leaf.buffer().data()),
+               kLeafSize * sizeof(typename Leaf::ValueType));
+}
+
+template <typename Leaf>
+std::size_t unpackLeaf(const std::string& in, std::size_t at, typename Leaf::ValueType background,
+                       std::unique_ptr<Leaf>& leaf) {
+    constexpr std::size_t bytes =
+        3 * sizeof(std::int32_t) + kLeafSize / 8 + kLeafSize * sizeof(typename Leaf::ValueType);
+    if (at + bytes > in.size())
+        throw RasterError("the leaves of another share are cut short");
+    std::int32_t xyz[3];
+    std::uint64_t words[kLeafSize / 64];
+    std::memcpy(xyz, &in[at], sizeof xyz);
+    std::memcpy(words, &in[at + sizeof xyz], sizeof words);
+    leaf = std::make_unique<Leaf>(Coord(xyz[0], xyz[1], xyz[2]), background);
+    std::memcpy(static_cast<void*>(leaf->buffer().data()), &in[at + sizeof xyz + sizeof words],
+                kLeafSize * sizeof(typename Leaf::ValueType));
+    for (int i = 0; i < kLeafSize; ++i)
+        if (words[i / 64] >> (i % 64) & 1u)
+            leaf->setActiveState(openvdb::Index(i), true);
+    return at + bytes;
+}
+
+} // namespace
+
+std::string packLeaves(const RasterGrids& grids) {
+    // [density leaf count][density leaves][vel leaf count][vel leaves]
+    std::string out;
+    auto packTree = [&out](const auto& tree) {
+        const std::uint64_t count = tree.leafCount();
+        out.append(reinterpret_cast<const char*>(&count), sizeof count);
+        for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) packLeaf(*leaf, out);
+    };
+    packTree(grids.density->tree());
+    if (grids.vel)
+        packTree(grids.vel->tree());
+    return out;
+}
+
+void mergeLeaves(RasterGrids& grids, const std::string& packed) {
+    std::size_t at = 0;
+    auto mergeTree = [&](auto& tree) {
+        using Leaf = typename std::decay_t<decltype(tree)>::LeafNodeType;
+        std::uint64_t count = 0;
+        if (at + sizeof count > packed.size())
+            throw RasterError("the leaves of another share are cut short");
+        std::memcpy(&count, &packed[at], sizeof count);
+        at += sizeof count;
+        for (std::uint64_t k = 0; k < count; ++k) {
+            std::unique_ptr<Leaf> leaf;
+            at = unpackLeaf(packed, at, tree.background(), leaf);
+            if (tree.probeConstLeaf(leaf->origin()))
+                throw RasterError("the leaves of two shares overlap");
+            tree.addLeaf(leaf.release());
+        }
+    };
+    mergeTree(grids.density->tree());
+    if (grids.vel)
+        mergeTree(grids.vel->tree());
+    if (at != packed.size())
+        throw RasterError("the leaves of another share hold more than their grids");
+}
 
 RasterGrids rasterize(const ParticleView& view, const RasterSettings& settings) {
     return rasterizeImpl(view, settings, true);

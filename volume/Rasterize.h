@@ -9,6 +9,8 @@
 
 #include <openvdb/openvdb.h>
 
+#include <string>
+
 namespace sph::volume {
 
 /// The grids rasterised from one set of particles. `vel` is null when the view has no
@@ -17,6 +19,12 @@ struct RasterGrids {
     openvdb::FloatGrid::Ptr density;
     openvdb::Vec3fGrid::Ptr vel;
 };
+
+/// The leaves of @a grids as bytes (OpenVDB's stream format), to send to another process.
+std::string packLeaves(const RasterGrids& grids);
+/// Adds the leaves that packLeaves() made from another share of the same frame to @a grids
+/// (the shares' leaves are disjoint). @throw RasterError for bytes that are not such grids.
+void mergeLeaves(RasterGrids& grids, const std::string& packed);
 
 /// Calls openvdb::initialize() once per process (thread-safe); every entry point of this
 /// library calls it, so callers need not.

@@ -43,6 +43,10 @@ extern "C" void requestStop(int sig) {
 /// What is written for one frame, taken from the simulation when the frame is complete, so
 /// that it can be written while the solver computes the next one.
 struct FrameJob {
+    /// On several processes: the first process's share of the frame's grids, and the other
+    /// processes' shares (packed), which the writer merges into it.
+    std::shared_ptr<sph::volume::SharedRaster> rasterised;
+    std::vector<std::string> otherShares;
     sph::FrameStats stats;
     std::vector<sph::Vec3> x, v;
     std::vector<float> rho;
@@ -359,9 +363,10 @@ int main(int argc, char** argv) {
         // its obstacle mesh) identically. A write that fails stops the run at the next frame.
         std::future<void> writing;
         auto write = [&](const FrameJob& job) {
+            for (const std::string& share : job.otherShares) job.rasterised->merge(share);
             const sph::volume::FrameSummary written = sph::volume::writeFrame(
                 folderHeld->framePath(job.stats.frame), job.view(), raster, job.meta,
-                job.options);
+                job.options, job.rasterised.get());
             stats->append(job.stats, job.x.size(), written.activeVoxels);
             if (job.writeState) {
                 sph::writeCheckpoint(folderHeld->statePath(job.stats.frame),
@@ -372,6 +377,38 @@ int main(int argc, char** argv) {
         };
         auto waitForWriter = [&] {
             if (writing.valid()) writing.get(); // rethrows what the writer threw
+        };
+        // The first process hands a frame to the writer thread, at most one frame behind.
+        auto submit = [&](const std::shared_ptr<FrameJob>& job) {
+            waitForWriter();
+            job->options = writeOptions;
+            job->options.collision = obstacles->atFrame(job->stats.frame, job->stats.time,
+                                                        *folderHeld, !noCollision);
+            if (!noPoints) job->options.pointsPath = folderHeld->pointsPath(job->stats.frame);
+            writing = std::async(std::launch::async, [job, &write] { write(*job); });
+        };
+        // On several processes: the frame whose shares are being rasterised. Its shares are
+        // gathered by the main thread, at the same point on every process.
+        struct Share {
+            std::shared_ptr<sph::volume::SharedRaster> grids; // the first process's
+            std::string packed;                               // the others'
+        };
+        struct PendingShare {
+            std::shared_ptr<FrameJob> job;
+            std::future<Share> share;
+        };
+        std::unique_ptr<PendingShare> pending;
+        auto finishShares = [&] {
+            if (!pending) return;
+            Share share = pending->share.get(); // rethrows what the rasterising threw
+            std::vector<std::string> shares = processes->gather(share.packed);
+            if (lead) {
+                pending->job->rasterised = share.grids;
+                pending->job->otherShares.assign(std::make_move_iterator(shares.begin() + 1),
+                                                 std::make_move_iterator(shares.end()));
+                submit(pending->job);
+            }
+            pending.reset();
         };
         for (int f = firstFrame; f <= scene.time.frames; ++f) {
             const sph::FrameStats s = sim.advanceFrame();
@@ -385,29 +422,49 @@ int main(int argc, char** argv) {
                                                             stopping);
             sph::SimulationState state;
             if (writeState) state = sim.state(); // gathered on the first process
-            if (lead) {
-                auto job = std::make_shared<FrameJob>();
-                job->stats = s;
-                const sph::FluidParticles& all = sim.output();
+            auto job = std::make_shared<FrameJob>();
+            const sph::FluidParticles& all = sim.output();
+            if (lead || processes->distributed()) {
                 job->x = all.x;
                 job->v = all.v;
                 job->rho = all.rho;
                 job->id = all.id;
+            }
+            if (lead) {
+                job->stats = s;
                 job->meta.frame = s.frame;
                 job->meta.time = s.time;
                 job->meta.fps = scene.time.fps;
                 job->meta.sceneName = scene.name;
                 job->writeState = writeState;
                 job->state = std::move(state);
-                waitForWriter();
-                job->options = writeOptions;
-                job->options.collision =
-                    obstacles->atFrame(s.frame, s.time, *folderHeld, !noCollision);
-                if (!noPoints) job->options.pointsPath = folderHeld->pointsPath(s.frame);
-                writing = std::async(std::launch::async, [job, &write] { write(*job); });
                 bar->update(f, s.substeps, s.substeps * double(sim.particleCount()) / s.wallSeconds);
             }
+            if (!processes->distributed()) {
+                submit(job);
+            } else {
+                // Each process rasterises its share of this frame's leaves in a thread of
+                // its own while the next frame is computed; the shares meet on the first
+                // process a frame later (finishShares), which then writes the frame.
+                sph::volume::RasterSettings share = raster;
+                share.shareCount = processes->size();
+                share.shareIndex = processes->rank();
+                const bool velocity = writeOptions.velocity, first = lead;
+                std::future<Share> rasterising =
+                    std::async(std::launch::async, [job, share, velocity, first] {
+                        Share out;
+                        out.grids = std::make_shared<sph::volume::SharedRaster>(
+                            job->view(), share, velocity);
+                        if (!first) out.packed = out.grids->pack(); // the first keeps its own
+                        return out;
+                    });
+                finishShares();
+                pending = std::make_unique<PendingShare>();
+                pending->job = job;
+                pending->share = std::move(rasterising);
+            }
             if (stopping) {
+                finishShares();
                 if (!lead) return 130;
                 waitForWriter();
                 bar->finish();
@@ -422,6 +479,7 @@ int main(int argc, char** argv) {
                 return 130;
             }
         }
+        finishShares();
         if (!lead) return 0;
         waitForWriter();
         bar->finish();
