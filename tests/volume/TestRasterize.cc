@@ -457,3 +457,45 @@ TEST(Rasterize, VelocityIsBitIdenticalForOneAndTwoThreadsWithAWideKernel) {
     ASSERT_TRUE(sameLeafBytes(one.density->tree(), two.density->tree()));
     ASSERT_TRUE(sameLeafBytes(one.vel->tree(), two.vel->tree()));
 }
+
+TEST(Rasterize, SharesOfTheLeavesMergeIntoTheWholeGrids) {
+    // sph_sim on several processes: each makes every N-th candidate leaf, the shares are
+    // packed, sent and merged; the result has the leaves, masks and every value (inactive
+    // voxels' too, with pruning) of one rasterisation of all.
+    const std::vector<float> pos = randomBox(3000, -0.3f, 0.3f, 21);
+    const std::vector<float> vel = randomBox(3000, -1.0f, 1.0f, 22);
+    RasterSettings s = settings(0.02f, 0.06f);
+    s.pruneBelow = 1e-3f;
+    const ParticleView view = viewOf(pos, &vel);
+    const sph::volume::RasterGrids whole = sph::volume::rasterize(view, s);
+    for (int count : {2, 3, 5}) {
+        std::vector<sph::volume::RasterGrids> shares;
+        for (int index = 0; index < count; ++index) {
+            RasterSettings share = s;
+            share.shareCount = count;
+            share.shareIndex = index;
+            shares.push_back(sph::volume::rasterize(view, share));
+        }
+        std::size_t leaves = 0;
+        for (const auto& g : shares) leaves += g.density->tree().leafCount();
+        EXPECT_EQ(leaves, whole.density->tree().leafCount()) << count;
+        for (int index = 1; index < count; ++index)
+            sph::volume::mergeLeaves(shares[0], sph::volume::packLeaves(shares[index]));
+        EXPECT_EQ(shares[0].density->activeVoxelCount(), whole.density->activeVoxelCount());
+        EXPECT_TRUE(sameLeafBytes(shares[0].density->tree(), whole.density->tree())) << count;
+        EXPECT_TRUE(sameLeafBytes(shares[0].vel->tree(), whole.vel->tree())) << count;
+        for (auto a = shares[0].density->tree().cbeginLeaf(); a; ++a)
+            EXPECT_EQ(a->getValueMask(),
+                      whole.density->tree().probeConstLeaf(a->origin())->getValueMask());
+    }
+    // A share merged twice, cut short, or that does not exist is an error, not a crash.
+    RasterSettings half = s;
+    half.shareCount = 2;
+    sph::volume::RasterGrids first = sph::volume::rasterize(view, half);
+    const std::string packed = sph::volume::packLeaves(first);
+    EXPECT_THROW(sph::volume::mergeLeaves(first, packed), sph::volume::RasterError);
+    EXPECT_THROW(sph::volume::mergeLeaves(first, packed.substr(0, packed.size() / 2)),
+                 sph::volume::RasterError);
+    half.shareIndex = 2;
+    EXPECT_THROW(sph::volume::rasterize(view, half), sph::volume::RasterError);
+}
