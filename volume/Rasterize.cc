@@ -708,11 +708,11 @@ template <typename Leaf>
 void packLeaf(const Leaf& leaf, std::string& out) {
     const Coord origin = leaf.origin();
     const std::int32_t xyz[3] = {origin.x(), origin.y(), origin.z()};
-    std::uint64_t words[kLeafSize / 64] = {};
+    std::string mask(kLeafSize / 8, '\0'); // bit i of byte i / 8: voxel i is active
     for (auto on = leaf.getValueMask().beginOn(); on; ++on)
-        words[on.pos() / 64] |= std::uint64_t(1) << (on.pos() % 64);
+        mask[on.pos() / 8] = char(mask[on.pos() / 8] | (1 << (on.pos() % 8)));
     out.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
-    out.append(reinterpret_cast<const char*>(words), sizeof words);
+    out += mask;
     out.append(reinterpret_cast<const char*>(leaf.buffer().data()),
                kLeafSize * sizeof(typename Leaf::ValueType));
 }
@@ -720,21 +720,23 @@ void packLeaf(const Leaf& leaf, std::string& out) {
 template <typename Leaf>
 std::size_t unpackLeaf(const std::string& in, std::size_t at, typename Leaf::ValueType background,
                        std::unique_ptr<Leaf>& leaf) {
-    constexpr std::size_t bytes =
-        3 * sizeof(std::int32_t) + kLeafSize / 8 + kLeafSize * sizeof(typename Leaf::ValueType);
-    if (at + bytes > in.size())
+    using Value = typename Leaf::ValueType;
+    constexpr std::size_t kOrigin = 3 * sizeof(std::int32_t), kMask = kLeafSize / 8;
+    if (in.size() < at || in.size() - at < kOrigin + kMask + kLeafSize * sizeof(Value))
         throw RasterError("the leaves of another share are cut short");
-    std::int32_t xyz[3];
-    std::uint64_t words[kLeafSize / 64];
-    std::memcpy(xyz, &in[at], sizeof xyz);
-    std::memcpy(words, &in[at + sizeof xyz], sizeof words);
-    leaf = std::make_unique<Leaf>(Coord(xyz[0], xyz[1], xyz[2]), background);
-    std::memcpy(static_cast<void*>(leaf->buffer().data()), &in[at + sizeof xyz + sizeof words],
-                kLeafSize * sizeof(typename Leaf::ValueType));
+    const char* p = in.data() + at;
+    std::int32_t x = 0, y = 0, z = 0;
+    std::memcpy(&x, p, sizeof x);
+    std::memcpy(&y, p + 4, sizeof y);
+    std::memcpy(&z, p + 8, sizeof z);
+    leaf = std::make_unique<Leaf>(Coord(x, y, z), background);
+    const unsigned char* mask = reinterpret_cast<const unsigned char*>(p + kOrigin);
+    Value* values = leaf->buffer().data();
+    std::memcpy(static_cast<void*>(values), p + kOrigin + kMask, kLeafSize * sizeof(Value));
     for (int i = 0; i < kLeafSize; ++i)
-        if (words[i / 64] >> (i % 64) & 1u)
+        if ((mask[i / 8] >> (i % 8)) & 1u)
             leaf->setActiveState(openvdb::Index(i), true);
-    return at + bytes;
+    return at + kOrigin + kMask + kLeafSize * sizeof(Value);
 }
 
 } // namespace
