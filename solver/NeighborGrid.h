@@ -73,6 +73,11 @@ public:
     int layers() const { return mDims[mAxis[2]]; }
     /// The layer of cells that holds @a x (clamped into the grid like every point).
     int layerOf(const Vec3& x) const { return clampCoord(x[mAxis[2]], mAxis[2]); }
+    /// Where layer @a layer begins along the slab axis (m; layerOf() of a point at or above
+    /// it and below the next layer's start is @a layer, up to rounding).
+    double layerStart(int layer) const {
+        return double(mOrigin[mAxis[2]]) + double(layer) / double(mInvCell);
+    }
     /// The sorted points of layers [first, last) are [layerBegin(first), layerBegin(last)),
     /// for the last sort().
     std::uint32_t layerBegin(int layer) const {

@@ -554,7 +554,7 @@ FrameStats Simulation::advanceFrame() {
 
     // The frame's statistics from the whole fluid in its one order, whatever the processes.
     if (mSlabs)
-        mOutput = mSlabs->gather(mFluid, true); // each process rasterises a share of it
+        mOutput = mSlabs->gather(mFluid); // on the first process
     const FluidParticles& all = output();
     const float rho0 = mScene.fluid.restDensity;
     double ke = 0.0, err = 0.0;
@@ -580,6 +580,31 @@ FrameStats Simulation::advanceFrame() {
     if (s.substeps == 0) s.minTimeStep = 0.0;
     s.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return s;
+}
+
+Simulation::OutputShare Simulation::outputShare(double below, double above) const {
+    OutputShare share;
+    if (!mSlabs) return share;
+    // The slabs' boundaries along the axis: the split's layer starts, the outer ones open.
+    const std::vector<int>& first = mSlabs->split();
+    const int layers = mGrid.layers();
+    auto boundary = [&](int layer) {
+        if (layer <= 0) return -std::numeric_limits<double>::infinity();
+        if (layer >= layers) return std::numeric_limits<double>::infinity();
+        return mGrid.layerStart(layer);
+    };
+    const std::size_t processes = first.size() - 1;
+    std::vector<double> from(processes), to(processes);
+    for (std::size_t r = 0; r < processes; ++r) {
+        from[r] = boundary(r == 0 ? 0 : first[r]) - below;
+        to[r] = boundary(r + 1 == processes ? layers : first[r + 1]) + above;
+    }
+    const int me = mSlabs->processes().rank();
+    share.axis = mGrid.slabAxis();
+    share.from = boundary(me == 0 ? 0 : first[std::size_t(me)]);
+    share.to = boundary(std::size_t(me) + 1 == processes ? layers : first[std::size_t(me) + 1]);
+    share.particles = mSlabs->window(mFluid, share.axis, from, to);
+    return share;
 }
 
 } // namespace sph

@@ -71,8 +71,22 @@ public:
     /// This process's particles (alone: all of them; see ownedParticles()).
     const FluidParticles& fluid() const { return mFluid; }
     /// The whole fluid as of the last advanceFrame(), in the order it has alone (x, v, rho,
-    /// id): fluid() alone; on several processes, gathered on every one.
+    /// id): fluid() alone; on several processes, gathered on the first one (empty elsewhere).
     const FluidParticles& output() const { return mSlabs ? mOutput : mFluid; }
+
+    /// On several processes, this process's share of a frame's leaves: its slab of the axis,
+    /// [from, to) (the first slab from -infinity, the last to +infinity, so that the slabs
+    /// cover it), and the particles of the whole fluid, as of the last advanceFrame() and in
+    /// its order, within @a below under and @a above over it (volume::shareReach()).
+    /// Alone: axis -1 and no particles (output() is the whole fluid).
+    struct OutputShare {
+        int axis = -1;
+        double from = -std::numeric_limits<double>::infinity();
+        double to = std::numeric_limits<double>::infinity();
+        FluidParticles particles;
+    };
+    /// Collective: every process calls it after the same advanceFrame(), with the same reach.
+    OutputShare outputShare(double below, double above) const;
     /// The fluid particles of the whole run (all processes).
     std::size_t particleCount() const { return mSlabs ? mSlabs->total() : mFluid.size(); }
     const BoundaryParticles& boundary() const { return mBoundary; }

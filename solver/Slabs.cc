@@ -283,21 +283,37 @@ void Slabs::refreshField(std::vector<T>& field) const {
 void Slabs::refresh(std::vector<float>& field) const { refreshField(field); }
 void Slabs::refresh(std::vector<Vec3>& field) const { refreshField(field); }
 
-FluidParticles Slabs::gather(const FluidParticles& f, bool everywhere) const {
+FluidParticles Slabs::window(const FluidParticles& f, int axis, const std::vector<double>& from,
+                             const std::vector<double>& to) const {
+    const std::size_t processes = static_cast<std::size_t>(mProcesses.size());
+    if (axis < 0 || axis > 2 || from.size() != processes || to.size() != processes)
+        throw std::invalid_argument("Slabs::window: an axis and an interval per process");
+    std::vector<std::string> out(processes);
+    std::vector<std::uint32_t> picked;
+    for (std::size_t r = 0; r < processes; ++r) {
+        picked.clear();
+        for (std::size_t i = mOwnBegin; i < mOwnEnd; ++i) {
+            const double at = f.x[i][axis];
+            if (at >= from[r] && at < to[r]) picked.push_back(static_cast<std::uint32_t>(i));
+        }
+        packIndices(f, picked, true, out[r]);
+    }
+    FluidParticles held;
+    held.carried = f.carried; // the same fields, by name
+    held.resize(0);
+    for (const std::string& message : mProcesses.exchange(out)) // in rank order
+        unpackAppend(message, true, held);
+    return held;
+}
+
+FluidParticles Slabs::gather(const FluidParticles& f) const {
     std::string mine;
     packRange(f, mOwnBegin, mOwnEnd, true, mine);
-    const std::vector<std::string> parts = mProcesses.gather(mine);
     FluidParticles all;
     all.carried = f.carried; // the same fields, by name
     all.resize(0);
-    if (everywhere) {
-        std::string joined; // a message of every process's chunks, in rank order
-        for (const std::string& part : parts) joined += part;
-        unpackAppend(mProcesses.broadcast(joined), true, all);
-    } else {
-        for (const std::string& part : parts)
-            unpackAppend(part, true, all);
-    }
+    for (const std::string& part : mProcesses.gather(mine)) // empty but on the first
+        unpackAppend(part, true, all);
     return all;
 }
 

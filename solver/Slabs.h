@@ -61,10 +61,15 @@ public:
     }
     void refresh(std::vector<Vec3>& field) const;
 
-    /// The owned particles of every process, on the first one (@a everywhere: on every one),
-    /// in the order the whole fluid has alone (x, v, rho, id and the carried fields; empty
-    /// elsewhere).
-    FluidParticles gather(const FluidParticles& fluid, bool everywhere = false) const;
+    /// The owned particles of every process, on the first one, in the order the whole fluid
+    /// has alone (x, v, rho, id and the carried fields; empty elsewhere).
+    FluidParticles gather(const FluidParticles& fluid) const;
+
+    /// Collective: to each process r, the owned particles of every process whose coordinate
+    /// along @a axis lies in [from[r], to[r]), in the order the whole fluid has alone (x, v,
+    /// rho, id and the carried fields): a process's slab and as much halo as it asks for.
+    FluidParticles window(const FluidParticles& fluid, int axis, const std::vector<double>& from,
+                          const std::vector<double>& to) const;
 
     /// The number of particles owned by all processes.
     std::size_t total() const { return mTotal; }

@@ -102,8 +102,9 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const class SharedRaster* rasterised = nullptr);
 
 /// A frame's `density` and `vel` grids rasterised in shares by several processes (sph_sim
-/// under mpirun), OpenVDB kept inside: each process rasterises its share of the leaves from
-/// the whole frame's particles (settings.shareIndex of settings.shareCount), sends pack() to
+/// under mpirun), OpenVDB kept inside: each process rasterises the leaves of its slab of the
+/// share axis (settings.shareAxis, shareFrom, shareTo) from the frame's particles within
+/// shareReach() of it, in the whole frame's order (its own and a halo), sends pack() to
 /// the first, which merge()s them all and passes the result to writeFrame(). The merged grids
 /// are those of one process alone.
 class SharedRaster {

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace sph::volume {
@@ -63,12 +64,25 @@ struct RasterSettings {
     float pruneBelow = 0.0f;
     SurfaceKernel kernel = SurfaceKernel::Isotropic;
     AnisotropySettings anisotropy; ///< used with SurfaceKernel::Anisotropic
-    /// One share of the work among processes (sph_sim under mpirun): only the leaves k of the
-    /// frame's sorted candidate leaves with k % shareCount == shareIndex are made; the shares'
-    /// leaves together (mergeLeaves()) are the grids of one share of all.
-    int shareCount = 1;
-    int shareIndex = 0;
+    /// One share of the work among processes (sph_sim under mpirun): with shareAxis 0, 1 or
+    /// 2, only the leaves whose origin's coordinate along that axis (m) lies in
+    /// [shareFrom, shareTo) are made. The shares of intervals that cover the axis, merged
+    /// (mergeLeaves()), are the grids of one rasterisation of all; each share needs only the
+    /// particles within shareReach() of its interval (a subsequence of the whole frame's, in
+    /// the same order), so a process rasterises its slab from its particles and halo.
+    /// -1 (the default): every leaf.
+    int shareAxis = -1;
+    double shareFrom = -std::numeric_limits<double>::infinity();
+    double shareTo = std::numeric_limits<double>::infinity();
 };
+
+/// How far below shareFrom and above shareTo (m) a share's particles must reach: a particle
+/// farther from the interval changes none of its leaves. Isotropic: the kernel's support and
+/// a leaf above; anisotropic: the neighbourhoods of the kernels that reach them too.
+struct ShareReach {
+    double below = 0.0, above = 0.0;
+};
+ShareReach shareReach(const RasterSettings& settings);
 
 /// "isotropic" or "anisotropic" (the scene key output.surfaceKernel and the frame metadata).
 inline const char* surfaceKernelName(SurfaceKernel k) {

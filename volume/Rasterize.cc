@@ -66,10 +66,11 @@ void validate(const RasterSettings& s) {
         msg << "raster settings: pruneBelow = " << s.pruneBelow << " is not in [0, 1)";
         throw RasterError(msg.str());
     }
-    if (s.shareCount < 1 || s.shareIndex < 0 || s.shareIndex >= s.shareCount) {
+    if (s.shareAxis < -1 || s.shareAxis > 2 || std::isnan(s.shareFrom) ||
+        std::isnan(s.shareTo) || s.shareFrom > s.shareTo) {
         std::ostringstream msg;
-        msg << "raster settings: share " << s.shareIndex << " of " << s.shareCount
-            << " does not exist";
+        msg << "raster settings: the share [" << s.shareFrom << ", " << s.shareTo
+            << ") of axis " << s.shareAxis << " does not exist";
         throw RasterError(msg.str());
     }
     if (double(s.supportRadius) / double(s.voxelSize) > 4096.0) {
@@ -662,6 +663,12 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
     const int reach = constants.reachBlocks();
     const std::vector<std::uint64_t> leaves = candidateLeaves(bins.keys, reach);
 
+    // A share makes the leaves whose origin lies in its interval of the share axis.
+    auto mine = [&](std::uint64_t key) {
+        if (s.shareAxis < 0) return true;
+        const double at = double(leafOrigin(key)[s.shareAxis]) * double(s.voxelSize);
+        return at >= s.shareFrom && at < s.shareTo;
+    };
     std::vector<std::unique_ptr<FloatLeaf>> densityLeaves(leaves.size());
     std::vector<std::unique_ptr<Vec3fLeaf>> velLeaves(withVelocity ? leaves.size() : 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 16),
@@ -671,7 +678,7 @@ RasterGrids rasterizeImpl(const ParticleView& view, const RasterSettings& s, boo
                                                                          withVelocity);
                           LeafRasterizer::Mask mask;
                           for (std::size_t l = r.begin(); l < r.end(); ++l) {
-                              if (l % std::size_t(s.shareCount) != std::size_t(s.shareIndex))
+                              if (!mine(leaves[l]))
                                   continue; // another process's share
                               if (!raster->run(leaves[l], mask))
                                   continue;
@@ -785,6 +792,24 @@ RasterGrids rasterize(const ParticleView& view, const RasterSettings& settings) 
 
 openvdb::FloatGrid::Ptr rasterizeDensity(const ParticleView& view, const RasterSettings& settings) {
     return rasterizeImpl(view, settings, false).density;
+}
+
+ShareReach shareReach(const RasterSettings& settings) {
+    validate(settings);
+    const double voxel = double(settings.voxelSize);
+    // A leaf's voxels lie within 7 voxels above its origin; a particle reaches the voxels
+    // within its support (the rows' margin included), plus a voxel for rounding.
+    double reach = double(KernelConstants(settings).reachVoxels) * voxel + voxel;
+    if (settings.kernel == SurfaceKernel::Anisotropic) {
+        // Anisotropy.cc: a kernel centre moves at most the neighbourhood radius R from its
+        // particle (the inflating step up to 3 R more), and a particle's ellipsoid is made
+        // from the particles of the 5^3 cells of R / 2 around its own, within 1.5 R of it
+        // along each axis (with inflation, their ellipsoids' too: 3 R).
+        const double radius =
+            double(settings.anisotropy.radiusFactor) * double(settings.supportRadius);
+        reach += settings.anisotropy.inflation < 0.0f ? 7.0 * radius : 2.5 * radius;
+    }
+    return {reach, reach + double(kLeafDim - 1) * voxel};
 }
 
 } // namespace sph::volume

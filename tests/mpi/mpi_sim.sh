@@ -3,7 +3,8 @@
 # sphere and an oscillating paddle gives the same frames, particles, obstacle meshes and restart
 # states on 1 to 4 processes as one process alone, with either pressure solver; a run on 3
 # processes continued on 2 (--resume) too; a killed process stops the run, leaves only complete
-# files, and --resume finishes it with the same frames; sources, sinks and open faces too.
+# files, and --resume finishes it with the same frames; the anisotropic surface kernel, sources,
+# sinks and open faces too.
 #   mpi_sim.sh SPH_SIM WORKDIR SCENES
 set -euo pipefail
 sim=$1 work=$2 scenes=$3
@@ -99,6 +100,20 @@ same_run one killed "killed, then resumed on 4"
 for n in 2 4; do
     run_mpi "$n" "$sim" dam.json -o "dfsph$n" -q --set pressure.solver=dfsph >/dev/null
     same_run dfsph1 "dfsph$n" "DFSPH on $n processes"
+done
+
+# Each process rasterises its slab's leaves from its particles and halo: the anisotropic
+# kernel's halo reaches the furthest (its neighbourhoods, and with inflation theirs).
+for opts in "output.surfaceKernel=anisotropic" \
+    "output.surfaceKernel=anisotropic --set output.anisotropyInflation=-0.5"; do
+    read -r -a set <<<"--set $opts --frames 6"
+    "$sim" dam.json -o aniso1 -q "${set[@]}" >/dev/null
+    for n in 2 3; do
+        rm -rf "aniso$n"
+        run_mpi "$n" "$sim" dam.json -o "aniso$n" -q "${set[@]}" >/dev/null
+        same_run aniso1 "aniso$n" "--set $opts on $n processes"
+    done
+    rm -rf aniso1
 done
 
 # Sources, sinks and open faces: each process removes from its own particles, the lattice

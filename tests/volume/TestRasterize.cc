@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -459,43 +460,95 @@ TEST(Rasterize, VelocityIsBitIdenticalForOneAndTwoThreadsWithAWideKernel) {
 }
 
 TEST(Rasterize, SharesOfTheLeavesMergeIntoTheWholeGrids) {
-    // sph_sim on several processes: each makes every N-th candidate leaf, the shares are
-    // packed, sent and merged; the result has the leaves, masks and every value (inactive
-    // voxels' too, with pruning) of one rasterisation of all.
-    const std::vector<float> pos = randomBox(3000, -0.3f, 0.3f, 21);
-    const std::vector<float> vel = randomBox(3000, -1.0f, 1.0f, 22);
-    RasterSettings s = settings(0.02f, 0.06f);
-    s.pruneBelow = 1e-3f;
+    // sph_sim on several processes: each makes the leaves whose origin lies in its slab of the
+    // share axis, from its particles and halo alone (those within shareReach() of the slab,
+    // in the whole frame's order); the shares are packed, sent and merged. The result has the
+    // leaves, masks and every value (inactive voxels' too, with pruning) of one rasterisation
+    // of all, for either kernel (the anisotropic one with and without its inflating step).
+    // A flat box, long across the share axes (x and z) against the anisotropic reach.
+    std::vector<float> pos = randomBox(30000, -0.3f, 0.3f, 21);
+    for (std::size_t i = 0; i < pos.size(); i += 3) {
+        pos[i] *= 4.0f;
+        pos[i + 2] *= 4.0f;
+    }
+    const std::vector<float> vel = randomBox(30000, -1.0f, 1.0f, 22);
     const ParticleView view = viewOf(pos, &vel);
-    const sph::volume::RasterGrids whole = sph::volume::rasterize(view, s);
-    for (int count : {2, 3, 5}) {
-        std::vector<sph::volume::RasterGrids> shares;
-        for (int index = 0; index < count; ++index) {
-            RasterSettings share = s;
-            share.shareCount = count;
-            share.shareIndex = index;
-            shares.push_back(sph::volume::rasterize(view, share));
-        }
-        std::size_t leaves = 0;
-        for (const auto& g : shares) leaves += g.density->tree().leafCount();
-        EXPECT_EQ(leaves, whole.density->tree().leafCount()) << count;
-        for (int index = 1; index < count; ++index)
-            sph::volume::mergeLeaves(shares[0], sph::volume::packLeaves(shares[index]));
-        EXPECT_EQ(shares[0].density->activeVoxelCount(), whole.density->activeVoxelCount());
-        EXPECT_TRUE(sameLeafBytes(shares[0].density->tree(), whole.density->tree())) << count;
-        EXPECT_TRUE(sameLeafBytes(shares[0].vel->tree(), whole.vel->tree())) << count;
-        for (auto a = shares[0].density->tree().cbeginLeaf(); a; ++a)
-            EXPECT_EQ(a->getValueMask(),
-                      whole.density->tree().probeConstLeaf(a->origin())->getValueMask());
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    for (int variant = 0; variant < 3; ++variant) {
+        RasterSettings s = settings(0.02f, 0.06f);
+        s.pruneBelow = 1e-3f;
+        if (variant > 0) s.kernel = sph::volume::SurfaceKernel::Anisotropic;
+        if (variant == 2) s.anisotropy.inflation = -0.5f;
+        const sph::volume::RasterGrids whole = sph::volume::rasterize(view, s);
+        const sph::volume::ShareReach reach = sph::volume::shareReach(s);
+        for (int axis : {0, 2})
+            for (int count : {2, 3, 5}) {
+                std::vector<sph::volume::RasterGrids> shares;
+                std::size_t held = 0;
+                for (int index = 0; index < count; ++index) {
+                    RasterSettings share = s;
+                    share.shareAxis = axis;
+                    share.shareFrom = index == 0 ? -kInf : -1.2 + 2.4 * index / count;
+                    share.shareTo = index == count - 1 ? kInf : -1.2 + 2.4 * (index + 1) / count;
+                    std::vector<float> p, v;
+                    for (std::size_t i = 0; i < pos.size() / 3; ++i) {
+                        const double at = pos[3 * i + std::size_t(axis)];
+                        if (at < share.shareFrom - reach.below || at >= share.shareTo + reach.above)
+                            continue;
+                        p.insert(p.end(), &pos[3 * i], &pos[3 * i] + 3);
+                        v.insert(v.end(), &vel[3 * i], &vel[3 * i] + 3);
+                    }
+                    held += p.size() / 3;
+                    shares.push_back(sph::volume::rasterize(viewOf(p, &v), share));
+                }
+                const std::string what = "variant " + std::to_string(variant) + ", axis " +
+                                         std::to_string(axis) + ", " + std::to_string(count) +
+                                         " shares";
+                EXPECT_LT(held, std::size_t(count) * pos.size() / 3) << what; // not all everywhere
+                std::size_t leaves = 0;
+                for (const auto& g : shares) leaves += g.density->tree().leafCount();
+                EXPECT_EQ(leaves, whole.density->tree().leafCount()) << what;
+                for (int index = 1; index < count; ++index)
+                    sph::volume::mergeLeaves(shares[0], sph::volume::packLeaves(shares[index]));
+                EXPECT_EQ(shares[0].density->activeVoxelCount(), whole.density->activeVoxelCount())
+                    << what;
+                EXPECT_TRUE(sameLeafBytes(shares[0].density->tree(), whole.density->tree())) << what;
+                EXPECT_TRUE(sameLeafBytes(shares[0].vel->tree(), whole.vel->tree())) << what;
+                for (auto a = shares[0].density->tree().cbeginLeaf(); a; ++a)
+                    EXPECT_EQ(a->getValueMask(),
+                              whole.density->tree().probeConstLeaf(a->origin())->getValueMask())
+                        << what;
+            }
     }
     // A share merged twice, cut short, or that does not exist is an error, not a crash.
-    RasterSettings half = s;
-    half.shareCount = 2;
+    RasterSettings half = settings(0.02f, 0.06f);
+    half.shareAxis = 1;
+    half.shareTo = 0.0;
     sph::volume::RasterGrids first = sph::volume::rasterize(view, half);
     const std::string packed = sph::volume::packLeaves(first);
     EXPECT_THROW(sph::volume::mergeLeaves(first, packed), sph::volume::RasterError);
     EXPECT_THROW(sph::volume::mergeLeaves(first, packed.substr(0, packed.size() / 2)),
                  sph::volume::RasterError);
-    half.shareIndex = 2;
+    half.shareFrom = 0.1;
     EXPECT_THROW(sph::volume::rasterize(view, half), sph::volume::RasterError);
+    half.shareFrom = -1.0;
+    half.shareAxis = 3;
+    EXPECT_THROW(sph::volume::rasterize(view, half), sph::volume::RasterError);
+}
+
+TEST(Rasterize, AShareTooNarrowInItsParticlesDiffers) {
+    // The reach is needed: the same share from the particles of its interval alone (no halo)
+    // misses the leaves' contributions from across its edges.
+    const std::vector<float> pos = randomBox(3000, -0.3f, 0.3f, 21);
+    RasterSettings s = settings(0.02f, 0.06f);
+    s.shareAxis = 0;
+    s.shareFrom = -0.1;
+    s.shareTo = 0.1;
+    std::vector<float> inside;
+    for (std::size_t i = 0; i < pos.size() / 3; ++i)
+        if (pos[3 * i] >= s.shareFrom && pos[3 * i] < s.shareTo)
+            inside.insert(inside.end(), &pos[3 * i], &pos[3 * i] + 3);
+    const sph::volume::RasterGrids all = sph::volume::rasterize(viewOf(pos), s);
+    const sph::volume::RasterGrids cut = sph::volume::rasterize(viewOf(inside), s);
+    EXPECT_FALSE(sameLeafBytes(all.density->tree(), cut.density->tree()));
 }

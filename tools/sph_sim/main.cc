@@ -324,6 +324,8 @@ int main(int argc, char** argv) {
         raster.anisotropy.smoothing = scene.output.anisotropySmoothing;
         raster.anisotropy.inflation = scene.output.anisotropyInflation;
         raster.anisotropy.maxStretch = scene.output.anisotropyMaxStretch;
+        // On several processes: how far beyond its slab a process needs the particles.
+        const sph::volume::ShareReach reach = sph::volume::shareReach(raster);
 
         if (!quiet) {
             std::string models;
@@ -423,8 +425,8 @@ int main(int argc, char** argv) {
             sph::SimulationState state;
             if (writeState) state = sim.state(); // gathered on the first process
             auto job = std::make_shared<FrameJob>();
-            const sph::FluidParticles& all = sim.output();
-            if (lead || processes->distributed()) {
+            if (lead) { // on several processes, the whole fluid is gathered on the first
+                const sph::FluidParticles& all = sim.output();
                 job->x = all.x;
                 job->v = all.v;
                 job->rho = all.rho;
@@ -443,18 +445,26 @@ int main(int argc, char** argv) {
             if (!processes->distributed()) {
                 submit(job);
             } else {
-                // Each process rasterises its share of this frame's leaves in a thread of
-                // its own while the next frame is computed; the shares meet on the first
-                // process a frame later (finishShares), which then writes the frame.
+                // Each process rasterises the leaves of its slab from its particles and the
+                // halo they need, in a thread of its own while the next frame is computed;
+                // the shares meet on the first process a frame later (finishShares), which
+                // then writes the frame.
+                auto slab = std::make_shared<FrameJob>();
+                sph::Simulation::OutputShare mine = sim.outputShare(reach.below, reach.above);
+                slab->x = std::move(mine.particles.x);
+                slab->v = std::move(mine.particles.v);
+                slab->rho = std::move(mine.particles.rho);
+                slab->id = std::move(mine.particles.id);
                 sph::volume::RasterSettings share = raster;
-                share.shareCount = processes->size();
-                share.shareIndex = processes->rank();
+                share.shareAxis = mine.axis;
+                share.shareFrom = mine.from;
+                share.shareTo = mine.to;
                 const bool velocity = writeOptions.velocity, first = lead;
                 std::future<Share> rasterising =
-                    std::async(std::launch::async, [job, share, velocity, first] {
+                    std::async(std::launch::async, [slab, share, velocity, first] {
                         Share out;
                         out.grids = std::make_shared<sph::volume::SharedRaster>(
-                            job->view(), share, velocity);
+                            slab->view(), share, velocity);
                         if (!first) out.packed = out.grids->pack(); // the first keeps its own
                         return out;
                     });
