@@ -1,9 +1,11 @@
 #include "Processes.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #ifdef SPH_WITH_MPI
@@ -33,6 +35,7 @@ void check(int status, const char* what) {
         throw std::runtime_error(std::string(what) + ": " + std::string(text, length));
     }
 }
+
 #endif
 
 } // namespace
@@ -96,71 +99,47 @@ std::string Processes::label() const {
     return "process " + std::to_string(mRank) + " of " + std::to_string(mSize);
 }
 
-std::uint64_t Processes::sum(std::uint64_t value) const {
+#ifdef SPH_WITH_MPI
+namespace {
+template <typename T> MPI_Datatype datatype();
+template <> MPI_Datatype datatype<std::uint64_t>() { return MPI_UINT64_T; }
+template <> MPI_Datatype datatype<double>() { return MPI_DOUBLE; }
+template <> MPI_Datatype datatype<float>() { return MPI_FLOAT; }
+template <> MPI_Datatype datatype<int>() { return MPI_INT; }
+} // namespace
+#endif
+
+template <typename T>
+std::vector<T> Processes::reduce(std::vector<T> values, bool largest) const {
 #ifdef SPH_WITH_MPI
     if (mJoined) {
-        std::uint64_t total = 0;
-        check(MPI_Allreduce(&value, &total, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD),
+        const Waiting timed(mWaited);
+        std::vector<T> out(values.size());
+        check(MPI_Allreduce(values.data(), out.data(), static_cast<int>(values.size()),
+                            datatype<T>(), largest ? MPI_MAX : MPI_SUM, MPI_COMM_WORLD),
               "MPI_Allreduce");
-        return total;
+        return out;
     }
 #endif
-    return value;
+    (void)largest;
+    return values;
 }
 
+std::uint64_t Processes::sum(std::uint64_t value) const { return reduce<std::uint64_t>({value}, false)[0]; }
 std::vector<std::uint64_t> Processes::sum(const std::vector<std::uint64_t>& values) const {
-#ifdef SPH_WITH_MPI
-    if (mJoined) {
-        std::vector<std::uint64_t> total(values.size());
-        check(MPI_Allreduce(values.data(), total.data(), static_cast<int>(values.size()),
-                            MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD),
-              "MPI_Allreduce");
-        return total;
-    }
-#endif
-    return values;
+    return reduce(values, false);
 }
-
 std::vector<double> Processes::sum(const std::vector<double>& values) const {
-#ifdef SPH_WITH_MPI
-    if (mJoined) {
-        std::vector<double> total(values.size());
-        check(MPI_Allreduce(values.data(), total.data(), static_cast<int>(values.size()),
-                            MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
-              "MPI_Allreduce");
-        return total;
-    }
-#endif
-    return values;
+    return reduce(values, false);
 }
-
-float Processes::max(float value) const {
-#ifdef SPH_WITH_MPI
-    if (mJoined) {
-        float largest = 0;
-        check(MPI_Allreduce(&value, &largest, 1, MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD),
-              "MPI_Allreduce");
-        return largest;
-    }
-#endif
-    return value;
-}
-
-double Processes::max(double value) const {
-#ifdef SPH_WITH_MPI
-    if (mJoined) {
-        double largest = 0;
-        check(MPI_Allreduce(&value, &largest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
-              "MPI_Allreduce");
-        return largest;
-    }
-#endif
-    return value;
-}
+int Processes::max(int value) const { return reduce<int>({value}, true)[0]; }
+float Processes::max(float value) const { return reduce<float>({value}, true)[0]; }
+double Processes::max(double value) const { return reduce<double>({value}, true)[0]; }
 
 std::string Processes::broadcast(const std::string& text) const {
 #ifdef SPH_WITH_MPI
     if (mJoined) {
+        const Waiting timed(mWaited);
         unsigned long long length = text.size();
         check(MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
         if (length > 1ull << 30)
@@ -180,6 +159,7 @@ std::vector<std::string> Processes::exchange(const std::vector<std::string>& out
                                     " messages for " + std::to_string(mSize) + " processes");
 #ifdef SPH_WITH_MPI
     if (mJoined) {
+        const Waiting timed(mWaited);
         std::vector<int> sendCounts(mSize), sendOffsets(mSize), recvCounts(mSize),
             recvOffsets(mSize);
         std::size_t sent = 0;
@@ -218,21 +198,10 @@ std::vector<std::string> Processes::exchange(const std::vector<std::string>& out
     return outgoing;
 }
 
-int Processes::max(int value) const {
-#ifdef SPH_WITH_MPI
-    if (mJoined) {
-        int largest = 0;
-        check(MPI_Allreduce(&value, &largest, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD),
-              "MPI_Allreduce");
-        return largest;
-    }
-#endif
-    return value;
-}
-
 std::vector<std::string> Processes::gather(const std::string& text) const {
 #ifdef SPH_WITH_MPI
     if (mJoined) {
+        const Waiting timed(mWaited);
         if (text.size() > static_cast<std::size_t>(1) << 30)
             throw std::length_error("Processes::gather: more than 1 GiB from one process");
         const int length = static_cast<int>(text.size());
@@ -265,8 +234,10 @@ std::vector<std::string> Processes::gather(const std::string& text) const {
 
 void Processes::barrier() const {
 #ifdef SPH_WITH_MPI
-    if (mJoined)
+    if (mJoined) {
+        const Waiting timed(mWaited);
         check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+    }
 #endif
 }
 

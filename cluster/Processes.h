@@ -7,6 +7,7 @@
 /// Every call but rank(), size() and abort() is collective: each process makes the same calls
 /// in the same order, or they wait for each other forever.
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -69,7 +70,24 @@ public:
     /// alone. For a failure on one process that the others cannot know of.
     [[noreturn]] void abort(int code) const;
 
+    /// Wall seconds this process has spent in the calls above (its main thread's): the
+    /// time it waited for the others, and moved data.
+    double waitedSeconds() const { return mWaited; }
+
 private:
+    /// Adds the wall time of its scope to a counter.
+    struct Waiting {
+        explicit Waiting(double& total) : total(total), start(std::chrono::steady_clock::now()) {}
+        ~Waiting() {
+            total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
+        double& total;
+        std::chrono::steady_clock::time_point start;
+    };
+    /// Every process's @a values summed (or their largest), element by element.
+    template <typename T> std::vector<T> reduce(std::vector<T> values, bool largest) const;
+
+    mutable double mWaited = 0.0;
     int mRank = 0;
     int mSize = 1;
     bool mJoined = false;

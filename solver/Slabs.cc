@@ -1,6 +1,7 @@
 #include "Slabs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <type_traits>
 #include <stdexcept>
@@ -106,10 +107,45 @@ void unpackAppend(const std::string& in, bool withDensity, FluidParticles& f) {
 
 Slabs::Slabs(const cluster::Processes& processes, int layers)
     : mProcesses(processes), mLayers(layers), mFirst(processes.size() + 1, 0),
+      mWeight(static_cast<std::size_t>(processes.size()), 1.0 / processes.size()),
       mSendTo(processes.size()), mReceiveFrom(processes.size()) {
     if (layers < 1)
         throw std::invalid_argument("Slabs: no layers to split");
     mFirst.back() = layers;
+}
+
+void Slabs::weigh() {
+    // This process's busy time since the last call: the wall time less its waits for the
+    // others, for the particles it owned over that time.
+    const Clock::time_point now = Clock::now();
+    const double waited = mProcesses.waitedSeconds();
+    if (mMeasuring) {
+        mBusy += std::chrono::duration<double>(now - mSince).count() - (waited - mWaitedSince);
+        mSteps += double(mOwnEnd - mOwnBegin);
+    }
+    mSince = now;
+    mWaitedSince = waited;
+    mMeasuring = true;
+    if (++mCalls % kWeighEvery != 0) return;
+    // Every process's rate, the same on all of them, so that all split alike.
+    const std::size_t me = static_cast<std::size_t>(mProcesses.rank());
+    std::vector<double> rate(mWeight.size(), 0.0);
+    rate[me] = mBusy > 0.0 ? mSteps / mBusy : 0.0;
+    rate = mProcesses.sum(rate);
+    mBusy = mSteps = 0.0;
+    double sum = 0.0;
+    for (double r : rate) {
+        if (!(r > 0.0) || !std::isfinite(r)) return; // a process without work: keep the weights
+        sum += r;
+    }
+    // Half way to the shares the rates ask for (damped), none below a tenth of an even one.
+    const double n = double(mWeight.size());
+    double norm = 0.0;
+    for (std::size_t r = 0; r < mWeight.size(); ++r) {
+        mWeight[r] = std::max(rate[r] / sum, 0.1 / n);
+        norm += mWeight[r];
+    }
+    for (double& w : mWeight) w /= norm;
 }
 
 int Slabs::ownerOf(int layer) const {
@@ -130,25 +166,27 @@ void Slabs::distribute(FluidParticles& f, NeighborGrid& grid) {
         layer[i - begin] = grid.layerOf(f.x[i]);
         ++count[static_cast<std::size_t>(layer[i - begin])];
     }
-    if (!mReplicated)
+    if (!mReplicated) {
+        weigh();
         count = mProcesses.sum(count);
-    // Process r's slab starts at the layer boundary closest to r / N of the particles below
-    // it (not before the previous slab's start).
+    }
+    // Process r's slab starts at the layer boundary closest to its share of the particles
+    // below it (the weights of the processes before it; not before the previous slab's start).
     std::uint64_t total = 0;
     for (std::uint64_t c : count) total += c;
     mTotal = static_cast<std::size_t>(total);
     std::uint64_t below = 0; // the particles below layer l
     int l = 0;
-    const std::uint64_t n = static_cast<std::uint64_t>(processes);
+    double share = 0.0;
     for (int r = 1; r < processes; ++r) {
-        const std::uint64_t target = std::uint64_t(r) * total; // in units of 1 / N particle
-        // Move up while the next boundary is at least as close: |below + c - t/N| <= |below - t/N|.
+        share += mWeight[static_cast<std::size_t>(r - 1)];
+        const double target = share * double(total);
+        // Move up while the next boundary is at least as close.
         while (l < mLayers) {
             const std::uint64_t next = below + count[static_cast<std::size_t>(l)];
-            const std::uint64_t here = below * n, there = next * n;
-            const std::uint64_t missHere = here > target ? here - target : target - here;
-            const std::uint64_t missThere = there > target ? there - target : target - there;
-            if (here >= target || missThere > missHere) break;
+            if (double(below) >= target ||
+                std::abs(double(next) - target) > std::abs(double(below) - target))
+                break;
             below = next;
             ++l;
         }

@@ -20,6 +20,7 @@
 
 #include <cluster/Processes.h>
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -79,8 +80,20 @@ public:
     int firstLayer() const { return mFirst[static_cast<std::size_t>(mProcesses.rank())]; }
     int endLayer() const { return mFirst[static_cast<std::size_t>(mProcesses.rank()) + 1]; }
 
+    /// Each process's share of the particles (sums to 1; even at first). Every few sub-steps
+    /// the processes' measured speeds (owned particles over busy seconds: wall time less the
+    /// waits for the others) move it towards slabs that take them equally long: a process
+    /// that also writes the frames, or shares its cores, gets fewer. The split never changes
+    /// the results, only who computes them.
+    const std::vector<double>& weights() const { return mWeight; }
+
 private:
+    using Clock = std::chrono::steady_clock;
+    static constexpr int kWeighEvery = 4; ///< sub-steps between two new weights
     int ownerOf(int layer) const;
+    /// Measures this process since the last call and, every kWeighEvery calls, sets new
+    /// weights from every process's measurements (collective).
+    void weigh();
     template <typename T>
     void refreshField(std::vector<T>& field) const;
 
@@ -88,6 +101,11 @@ private:
     int mLayers;
     bool mReplicated = true;
     std::vector<int> mFirst; ///< per process, its first layer; mFirst[size] = layers
+    std::vector<double> mWeight;
+    bool mMeasuring = false;
+    int mCalls = 0;
+    Clock::time_point mSince;
+    double mWaitedSince = 0.0, mBusy = 0.0, mSteps = 0.0;
     std::size_t mOwnBegin = 0, mOwnEnd = 0, mTotal = 0;
     /// Per process, the local index ranges sent to it as its halo, in order.
     std::vector<std::vector<std::pair<std::size_t, std::size_t>>> mSendTo;

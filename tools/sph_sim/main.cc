@@ -490,6 +490,19 @@ int main(int argc, char** argv) {
             }
         }
         finishShares();
+        // How long each process waited for the others (and moved data): the imbalance.
+        std::string waited;
+        if (processes->distributed()) {
+            std::vector<double> each(static_cast<std::size_t>(processes->size()), 0.0);
+            each[static_cast<std::size_t>(processes->rank())] = processes->waitedSeconds();
+            each = processes->sum(each);
+            waited = "; processes waiting for each other";
+            for (std::size_t r = 0; r < each.size(); ++r) {
+                char text[32];
+                std::snprintf(text, sizeof text, "%s %.1f s", r ? "," : "", each[r]);
+                waited += text;
+            }
+        }
         if (!lead) return 0;
         waitForWriter();
         bar->finish();
@@ -504,11 +517,11 @@ int main(int argc, char** argv) {
                           " (%.1f pressure and %.1f divergence iterations each)",
                           solver.meanPressureIterations(), solver.meanDivergenceIterations());
         std::printf("sph_sim: %d frames (%.3f s simulated) in %s: %ld sub-steps%s, %.2fM fluid "
-                    "particle-steps/s, %.1f wall s per simulated s; frames in %s\n",
+                    "particle-steps/s, %.1f wall s per simulated s%s; frames in %s\n",
                     scene.time.frames - firstFrame + 1, simulated,
                     sph::tools::ProgressBar::formatSeconds(wall).c_str(), totalSteps, iterations,
                     totalSteps * double(sim.particleCount()) / simSeconds * 1e-6,
-                    wall / simulated, outDir.c_str());
+                    wall / simulated, waited.c_str(), outDir.c_str());
     } catch (const sph::SimulationError& e) {
         // Thrown by every process alike (the checks count the whole fluid).
         if (lead)
