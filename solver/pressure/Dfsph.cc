@@ -45,18 +45,6 @@ double fluidCount(const StepContext& ctx) {
     return static_cast<double>(partitionOf(ctx).count(ctx.fluid.size()));
 }
 
-/// How many of this process's own particles (of the whole fluid's) @a test holds for.
-template <typename Test>
-std::uint64_t countOwned(const StepContext& ctx, const Test& test) {
-    const Partition& p = partitionOf(ctx);
-    std::atomic<std::uint64_t> count{0};
-    const std::size_t first = p.begin(), owned = p.end(ctx.fluid.size()) - first;
-    forEachParticle(owned, [&](std::size_t k) {
-        if (test(first + k)) count.fetch_add(1, std::memory_order_relaxed);
-    });
-    return p.sum(count.load());
-}
-
 } // namespace
 
 Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
@@ -270,20 +258,24 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
     const int cgLimit = maxIterations / 2;
     for (int round = 0; round < kActiveSetRounds && iterations < cgLimit; ++round) {
         if (compressionError(ctx, fullOnly) <= tolerance && iterations >= minIterations) break;
-        // Counted over the whole fluid, so that every process takes the same branch.
-        const std::uint64_t changed = countOwned(ctx, [&](std::size_t i) {
-            const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
-            return round == 0 || active != static_cast<bool>(mActive[i]);
-        });
-        const std::uint64_t zeroed = countOwned(ctx, [&](std::size_t i) {
-            const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
-            return !active && y[i] != 0.0f;
-        });
+        // The new active set in one pass, with how many of this process's own particles
+        // changed and were zeroed, counted over the whole fluid so that every process takes
+        // the same branch.
+        const Partition& part = partitionOf(ctx);
+        const std::size_t ownFirst = part.begin(), ownLast = part.end(n);
+        std::atomic<std::uint64_t> changedHere{0}, zeroedHere{0};
         forEachParticle(n, [&](std::size_t i) {
             const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
+            if (i >= ownFirst && i < ownLast) {
+                if (round == 0 || active != static_cast<bool>(mActive[i]))
+                    changedHere.fetch_add(1, std::memory_order_relaxed);
+                if (!active && y[i] != 0.0f) zeroedHere.fetch_add(1, std::memory_order_relaxed);
+            }
             mActive[i] = active;
             if (!active) y[i] = 0.0f;
         });
+        const std::uint64_t changed = part.sum(changedHere.load());
+        const std::uint64_t zeroed = part.sum(zeroedHere.load());
         if (changed == 0) break;
         if (zeroed > 0) residual(ctx); // else r is still that of y
         forEachParticle(n, [&](std::size_t i) {
