@@ -35,7 +35,6 @@ void check(int status, const char* what) {
         throw std::runtime_error(std::string(what) + ": " + std::string(text, length));
     }
 }
-
 #endif
 
 } // namespace

@@ -586,23 +586,22 @@ Simulation::OutputShare Simulation::outputShare(double below, double above) cons
     OutputShare share;
     if (!mSlabs) return share;
     // The slabs' boundaries along the axis: the split's layer starts, the outer ones open.
+    // (split() starts at layer 0 and ends at the layer count).
     const std::vector<int>& first = mSlabs->split();
-    const int layers = mGrid.layers();
     auto boundary = [&](int layer) {
         if (layer <= 0) return -std::numeric_limits<double>::infinity();
-        if (layer >= layers) return std::numeric_limits<double>::infinity();
+        if (layer >= mGrid.layers()) return std::numeric_limits<double>::infinity();
         return mGrid.layerStart(layer);
     };
     const std::size_t processes = first.size() - 1;
     std::vector<double> from(processes), to(processes);
     for (std::size_t r = 0; r < processes; ++r) {
-        from[r] = boundary(r == 0 ? 0 : first[r]) - below;
-        to[r] = boundary(r + 1 == processes ? layers : first[r + 1]) + above;
+        from[r] = boundary(first[r]) - below;
+        to[r] = boundary(first[r + 1]) + above;
     }
-    const int me = mSlabs->processes().rank();
     share.axis = mGrid.slabAxis();
-    share.from = boundary(me == 0 ? 0 : first[std::size_t(me)]);
-    share.to = boundary(std::size_t(me) + 1 == processes ? layers : first[std::size_t(me) + 1]);
+    share.from = boundary(mSlabs->firstLayer());
+    share.to = boundary(mSlabs->endLayer());
     share.particles = mSlabs->window(mFluid, share.axis, from, to);
     return share;
 }

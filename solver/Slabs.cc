@@ -138,7 +138,7 @@ void Slabs::weigh() {
         if (!(r > 0.0) || !std::isfinite(r)) return; // a process without work: keep the weights
         sum += r;
     }
-    // Half way to the shares the rates ask for (damped), none below a tenth of an even one.
+    // The shares the rates ask for, none below a tenth of an even one.
     const double n = double(mWeight.size());
     double norm = 0.0;
     for (std::size_t r = 0; r < mWeight.size(); ++r) {

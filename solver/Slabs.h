@@ -80,19 +80,15 @@ public:
     int firstLayer() const { return mFirst[static_cast<std::size_t>(mProcesses.rank())]; }
     int endLayer() const { return mFirst[static_cast<std::size_t>(mProcesses.rank()) + 1]; }
 
-    /// Each process's share of the particles (sums to 1; even at first). Every few sub-steps
-    /// the processes' measured speeds (owned particles over busy seconds: wall time less the
-    /// waits for the others) move it towards slabs that take them equally long: a process
-    /// that also writes the frames, or shares its cores, gets fewer. The split never changes
-    /// the results, only who computes them.
-    const std::vector<double>& weights() const { return mWeight; }
-
 private:
     using Clock = std::chrono::steady_clock;
     static constexpr int kWeighEvery = 4; ///< sub-steps between two new weights
     int ownerOf(int layer) const;
-    /// Measures this process since the last call and, every kWeighEvery calls, sets new
-    /// weights from every process's measurements (collective).
+    /// Measures this process since the last call and, every kWeighEvery calls, sets each
+    /// process's share of the particles (mWeight, sums to 1, even at first) from every
+    /// process's speed (owned particles over busy seconds: wall time less the waits for the
+    /// others; collective): a process that also writes the frames, or shares its cores, gets
+    /// fewer. The split never changes the results, only who computes them.
     void weigh();
     template <typename T>
     void refreshField(std::vector<T>& field) const;

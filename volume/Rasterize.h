@@ -20,7 +20,8 @@ struct RasterGrids {
     openvdb::Vec3fGrid::Ptr vel;
 };
 
-/// The leaves of @a grids as bytes (OpenVDB's stream format), to send to another process.
+/// The leaves of @a grids as bytes (each leaf's origin, active mask and all 512 values), to
+/// send to another process.
 std::string packLeaves(const RasterGrids& grids);
 /// Adds the leaves that packLeaves() made from another share of the same frame to @a grids
 /// (the shares' leaves are disjoint). @throw RasterError for bytes that are not such grids.
