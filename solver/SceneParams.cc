@@ -792,8 +792,9 @@ std::vector<Param> buildTable() {
         "output.surfaceKernel",
         "Kernel of the frames' `density` and `surface` grids: `isotropic` is the SPH density "
         "(poly6 spheres); `anisotropic` gives each particle an ellipsoid fitted to its "
-        "neighbours (Yu and Turk 2013), flat along the free surface, for smoother surfaces "
-        "(docs/surfacing.md).",
+        "neighbours (Yu and Turk 2013), flat along the free surface, for smoother surfaces; "
+        "its `surface` is moved out by the flat-surface shift (metadata `surfaceOffset`), "
+        "so that it keeps the fluid's volume (docs/surfacing.md).",
         {{"isotropic", SurfaceKernel::Isotropic}, {"anisotropic", SurfaceKernel::Anisotropic}},
         [](S& s, int) -> SurfaceKernel& { return s.output.surfaceKernel; }));
     t.back().discriminator = true;
@@ -804,8 +805,9 @@ std::vector<Param> buildTable() {
             .only({"anisotropic"}));
     add(number<float>("output.anisotropySmoothing", "", closed(0, 1),
                       "How far each anisotropic kernel's centre moves to the weighted mean of "
-                      "its neighbourhood (lambda of Yu and Turk): smoother, but the fluid "
-                      "shrinks (docs/surfacing.md).",
+                      "its neighbourhood (lambda of Yu and Turk): smoother, but the density's "
+                      "iso surface shrinks (the `surface` grid's shift gives the volume back; "
+                      "docs/surfacing.md).",
                       [](S& s, int) -> float& { return s.output.anisotropySmoothing; })
             .only({"anisotropic"}));
     add(number<float>("output.anisotropyInflation", "", closed(-1, 0),

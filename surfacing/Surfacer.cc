@@ -5,6 +5,9 @@
 #include "VdbIO.h"
 #include "VdbMesher.h"
 
+#include "volume/Errors.h"
+#include "volume/Surface.h"
+
 #include <chrono>
 
 namespace sph::surfacing {
@@ -77,15 +80,32 @@ void smoothMesh(TriangleMesh& mesh, const SurfaceSettings& settings,
     taubinSmooth(mesh, smoothing);
 }
 
-openvdb::FloatGrid::Ptr frameGrid(const std::string& framePath, const SurfaceSettings& settings) {
-    return settings.gridSource ? settings.gridSource(framePath)
-                               : readFloatGrid(framePath, settings.gridName);
+FrameGrid frameGrid(const std::string& framePath, const SurfaceSettings& settings) {
+    FrameGrid out;
+    out.grid = settings.gridSource ? settings.gridSource(framePath)
+                                   : readFloatGrid(framePath, settings.gridName);
+    out.isoValue = settings.isoValue.value_or(defaultIsoValue(*out.grid));
+    const auto offset = out.grid->getMetadata<openvdb::FloatMetadata>("surfaceOffset");
+    if (!settings.applySurfaceOffset || out.grid->getGridClass() == openvdb::GRID_LEVEL_SET ||
+        !offset || offset->value() == 0.0f)
+        return out;
+    try {
+        openvdb::FloatGrid::Ptr surface = volume::surfaceFromDensity(
+            *out.grid, out.isoValue, 3.0f, volume::SurfaceMethod::FastSweeping, offset->value());
+        for (auto it = out.grid->beginMeta(); it != out.grid->endMeta(); ++it)
+            if (!(*surface)[it->first])
+                surface->insertMeta(it->first, *it->second);
+        out.grid = std::move(surface);
+    } catch (const volume::RasterError& e) {
+        throw SettingsError(framePath, std::string("surfaceOffset: ") + e.what());
+    }
+    out.isoValue = 0.0f;
+    return out;
 }
 
 MeshSummary surfaceFrame(const std::string& framePath, const std::string& meshPath,
                          const SurfaceSettings& settings) {
-    const openvdb::FloatGrid::Ptr grid = frameGrid(framePath, settings);
-    const float iso = settings.isoValue.value_or(defaultIsoValue(*grid));
+    const auto [grid, iso] = frameGrid(framePath, settings);
     const auto start = std::chrono::steady_clock::now();
     TriangleMesh mesh;
     try {

@@ -45,10 +45,25 @@ struct SurfaceSettings {
     /// Where a frame's grid comes from (a tool that re-rasterises the frame's particles);
     /// unset: readFloatGrid(frame, gridName). It throws an Error naming the file.
     std::function<openvdb::FloatGrid::Ptr(const std::string& framePath)> gridSource;
+    /// A fog density whose `surfaceOffset` metadata is not 0 (an anisotropic frame,
+    /// FrameWriter.h) is meshed as its iso surface moved outwards by that offset (through
+    /// its level set, volume::surfaceFromDensity), as sph_sim's `surface` grid is, so that
+    /// the mesh keeps the fluid's volume. false: the density's own iso surface.
+    bool applySurfaceOffset = true;
 };
 
-/// The grid of @a framePath as @a settings say (gridSource, or the named grid of the file).
-openvdb::FloatGrid::Ptr frameGrid(const std::string& framePath, const SurfaceSettings& settings);
+/// A grid to mesh and the iso value to mesh it at.
+struct FrameGrid {
+    openvdb::FloatGrid::Ptr grid;
+    float isoValue = 0.0f;
+};
+
+/// The grid of @a framePath as @a settings say (gridSource, or the named grid of the file;
+/// the offset level set for an offset density, see applySurfaceOffset) and its iso value
+/// (settings.isoValue or defaultIsoValue(); 0 for the offset level set, which is made at
+/// the density's iso value).
+/// @throw FrameReadError, SettingsError naming the file.
+FrameGrid frameGrid(const std::string& framePath, const SurfaceSettings& settings);
 
 /// Smooths @a mesh as @a settings say (nothing with 0 iterations), no vertex moving more
 /// than a voxel of @a grid, the grid it was meshed from.

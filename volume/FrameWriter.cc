@@ -15,7 +15,7 @@ namespace sph::volume {
 namespace {
 
 void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata& f,
-              std::size_t particleCount) {
+              std::size_t particleCount, float surfaceOffset) {
     m.insertMeta("frame", openvdb::Int32Metadata(f.frame));
     m.insertMeta("time", openvdb::DoubleMetadata(f.time));
     m.insertMeta("fps", openvdb::DoubleMetadata(f.fps));
@@ -28,6 +28,7 @@ void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata&
     m.insertMeta("particleCount", openvdb::Int64Metadata(openvdb::Int64(particleCount)));
     m.insertMeta("isoValue", openvdb::FloatMetadata(f.isoValue));
     m.insertMeta("surfaceKernel", openvdb::StringMetadata(surfaceKernelName(s.kernel)));
+    m.insertMeta("surfaceOffset", openvdb::FloatMetadata(surfaceOffset));
     m.insertMeta("lengthUnit", openvdb::StringMetadata("m"));
     m.insertMeta("timeUnit", openvdb::StringMetadata("s"));
     m.insertMeta(openvdb::GridBase::META_GRID_CREATOR, openvdb::StringMetadata(sph::kCreator));
@@ -74,6 +75,9 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const WriteOptions& options, const SharedRaster* rasterised) {
     if (options.surface)
         validateSurface(metadata.isoValue, options.surfaceHalfWidth);
+    if (!std::isfinite(options.surfaceOffset))
+        throw RasterError("surfaceOffset " + std::to_string(options.surfaceOffset) +
+                          " is not finite");
     ParticleView particles = view;
     if (!options.velocity)
         particles.velocities = nullptr;
@@ -87,14 +91,14 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
     }
 
     openvdb::MetaMap fileMeta;
-    describe(fileMeta, settings, metadata, view.count);
+    describe(fileMeta, settings, metadata, view.count, options.surfaceOffset);
     openvdb::GridCPtrVec out;
     grids.density->setSaveFloatAsHalf(options.half);
-    describe(*grids.density, settings, metadata, view.count);
+    describe(*grids.density, settings, metadata, view.count, options.surfaceOffset);
     out.push_back(grids.density);
     if (grids.vel) {
         grids.vel->setSaveFloatAsHalf(options.half);
-        describe(*grids.vel, settings, metadata, view.count);
+        describe(*grids.vel, settings, metadata, view.count, options.surfaceOffset);
         out.push_back(grids.vel);
     }
 
@@ -106,10 +110,11 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
             surface->setName("surface");
         } else {
             surface =
-                surfaceFromDensity(*grids.density, metadata.isoValue, options.surfaceHalfWidth);
+                surfaceFromDensity(*grids.density, metadata.isoValue, options.surfaceHalfWidth,
+                                   SurfaceMethod::FastSweeping, options.surfaceOffset);
         }
         surface->setSaveFloatAsHalf(options.half);
-        describe(*surface, settings, metadata, view.count);
+        describe(*surface, settings, metadata, view.count, options.surfaceOffset);
         out.push_back(surface);
     }
 
@@ -119,9 +124,9 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
         // the frame stays readable by tools that know no PointDataGrid (Debian's pyopenvdb).
         auto points =
             pointsFromParticles(view, options.pointsCellInSpacings * settings.particleSpacing);
-        describe(*points, settings, metadata, view.count);
+        describe(*points, settings, metadata, view.count, options.surfaceOffset);
         openvdb::MetaMap pointsMeta;
-        describe(pointsMeta, settings, metadata, view.count);
+        describe(pointsMeta, settings, metadata, view.count, options.surfaceOffset);
         summary.pointsFileBytes = writeVdbAtomically(options.pointsPath, {points}, pointsMeta);
         summary.hasPoints = true;
     }
@@ -131,7 +136,7 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
         openvdb::FloatGrid::Ptr collision =
             openvdb::gridPtrCast<openvdb::FloatGrid>(options.collision->impl().grid->copyGrid());
         collision->setSaveFloatAsHalf(options.half);
-        describe(*collision, settings, metadata, view.count);
+        describe(*collision, settings, metadata, view.count, options.surfaceOffset);
         out.push_back(collision);
         summary.hasCollision = true;
     }

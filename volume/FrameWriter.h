@@ -28,6 +28,8 @@
 /// | particleCount   | int64  | number of particles rasterised                   |
 /// | isoValue        | float  | suggested iso value of `density` for meshing     |
 /// | surfaceKernel   | string | "isotropic" or "anisotropic" (RasterSettings)    |
+/// | surfaceOffset   | float  | how far `surface` lies outside the density's iso |
+/// |                 |        | surface, m (WriteOptions::surfaceOffset)         |
 /// | lengthUnit      | string | "m"                                              |
 /// | timeUnit        | string | "s"                                              |
 /// | creator         | string | sph::kCreator, e.g. "sphvdb 0.1.0"               |
@@ -68,6 +70,10 @@ struct WriteOptions {
     bool velocity = true;          ///< write `vel` when the particles have velocities
     bool surface = true;           ///< write `surface`, the level set of density = isoValue
     float surfaceHalfWidth = 3.0f; ///< narrow-band half width of `surface`, voxels (>= 1)
+    /// `surface` is the density's iso surface moved outwards by this, m: 0 for the
+    /// isotropic kernel, flatSurfaceShift() (Surface.h) for the anisotropic one, so that it
+    /// keeps the fluid's volume. Meshers of `density` read it from the metadata.
+    float surfaceOffset = 0.0f;
     /// Where to write `points`, the particles as a PointDataGrid, in a file of its own
     /// (atomically, before the frame); empty: no points.
     std::string pointsPath;

@@ -18,6 +18,9 @@
 #include <openvdb/tree/LeafManager.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 #include <sstream>
 
 namespace sph::volume {
@@ -134,16 +137,101 @@ openvdb::FloatGrid::Ptr sweep(const openvdb::FloatGrid& density, float isoValue,
 } // namespace
 
 openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, float isoValue,
-                                           float halfWidth, SurfaceMethod method) {
+                                           float halfWidth, SurfaceMethod method, float offset) {
     initializeOpenVdb();
     validateSurface(isoValue, halfWidth);
+    if (!std::isfinite(offset)) {
+        std::ostringstream msg;
+        msg << "surface: offset " << offset << " is not finite";
+        throw RasterError(msg.str());
+    }
+    const float voxel = static_cast<float>(density.voxelSize()[0]);
+    // Distances on a band wider by the offset: every voxel within halfWidth of the moved
+    // surface is within halfWidth + |offset| of the iso surface, so its distance is known.
+    const float wider = offset == 0.0f ? halfWidth : halfWidth + std::abs(offset) / voxel;
     openvdb::FloatGrid::Ptr surface = method == SurfaceMethod::FastSweeping
-                                          ? sweep(density, isoValue, halfWidth)
-                                          : rebuild(density, isoValue, halfWidth);
+                                          ? sweep(density, isoValue, wider)
+                                          : rebuild(density, isoValue, wider);
+    if (offset != 0.0f) {
+        const float band = halfWidth * voxel;
+        openvdb::tree::LeafManager<openvdb::FloatTree>(surface->tree())
+            .foreach ([offset](openvdb::FloatTree::LeafNodeType& leaf, std::size_t) {
+                for (openvdb::Index i = 0; i < openvdb::FloatTree::LeafNodeType::SIZE; ++i)
+                    leaf.setValueOnly(i, leaf.getValue(i) - offset);
+            });
+        openvdb::tree::LeafManager<openvdb::FloatTree>(surface->tree()).foreach (CutToBand{band});
+        openvdb::tools::changeLevelSetBackground(surface->tree(), band);
+        openvdb::tools::signedFloodFill(surface->tree());
+        openvdb::tools::pruneLevelSet(surface->tree());
+    }
     surface->setName("surface");
     surface->setGridClass(openvdb::GRID_LEVEL_SET);
     surface->setTransform(density.transform().copy());
     return surface;
+}
+
+float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
+    if (settings.kernel == SurfaceKernel::Isotropic)
+        return 0.0f;
+    const double d = settings.particleSpacing, h = settings.supportRadius;
+    if (!(d > 0.0) || !(h > 0.0) || !std::isfinite(d) || !std::isfinite(h) || h > 100.0 * d)
+        throw RasterError("surface shift: particleSpacing and supportRadius must be > 0 (and "
+                          "h at most 100 d)");
+    // What a particle's grid values depend on reaches (2 neighbourhood radii with the
+    // inflating step) + h; the lattice extends that far beyond the measured columns.
+    const double reach = 2.0 * double(settings.anisotropy.radiusFactor) * h + h;
+    const int side = 2 * int(std::ceil(reach / d)) + 3;
+    const int depth = int(std::ceil(reach / d)) + 2;
+    std::vector<float> positions;
+    positions.reserve(std::size_t(side) * std::size_t(side) * std::size_t(depth) * 3);
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < depth; ++j)
+            for (int k = 0; k < side; ++k)
+                for (double c : {i * d, j * d, k * d})
+                    positions.push_back(static_cast<float>(c));
+    ParticleView view;
+    view.count = positions.size() / 3;
+    view.positions = positions.data();
+    RasterSettings s = settings;
+    s.pruneBelow = 0.0f;
+    s.shareAxis = -1;
+    s.shareFrom = -std::numeric_limits<double>::infinity();
+    s.shareTo = std::numeric_limits<double>::infinity();
+    const double middle = 0.5 * (side - 1) * d, top = (depth - 1) * d;
+    // The mean iso crossing below the top over the voxel columns whose centres lie in the
+    // lattice cell at the middle (so the lattice's phase against the voxels averages out).
+    auto crossing = [&](SurfaceKernel kernel) {
+        s.kernel = kernel;
+        const openvdb::FloatGrid::Ptr grid = rasterizeDensity(view, s);
+        const openvdb::FloatGrid::ConstAccessor acc = grid->getConstAccessor();
+        const openvdb::math::Transform& xf = grid->transform();
+        const openvdb::Coord lo = xf.worldToIndexCellCentered(
+                                 openvdb::Vec3d(middle - 0.5 * d, top, middle - 0.5 * d)),
+                             hi = xf.worldToIndexCellCentered(
+                                 openvdb::Vec3d(middle + 0.5 * d, top + h, middle + 0.5 * d));
+        const int below = lo.y() - int(std::ceil(h / s.voxelSize)) - 1;
+        double sum = 0.0;
+        int columns = 0;
+        for (int x = lo.x(); x < hi.x(); ++x)
+            for (int z = lo.z(); z < hi.z(); ++z) {
+                // Down from above the kernel's reach to the first voxel inside.
+                for (int y = hi.y() + 1; y > below; --y) {
+                    const float a = acc.getValue(openvdb::Coord(x, y - 1, z)),
+                                b = acc.getValue(openvdb::Coord(x, y, z));
+                    if (a > isoValue && b <= isoValue) {
+                        const double t = (double(a) - isoValue) / (double(a) - double(b));
+                        sum += xf.indexToWorld(openvdb::Vec3d(x, y - 1 + t, z)).y();
+                        ++columns;
+                        break;
+                    }
+                }
+            }
+        if (columns == 0)
+            throw RasterError("surface shift: the lattice half-space has no iso crossing at " +
+                              std::to_string(isoValue));
+        return sum / columns;
+    };
+    return static_cast<float>(crossing(SurfaceKernel::Isotropic) - crossing(settings.kernel));
 }
 
 } // namespace sph::volume

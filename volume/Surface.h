@@ -26,10 +26,12 @@ enum class SurfaceMethod {
 
 /// A narrow-band signed distance field (class GRID_LEVEL_SET, name `surface`, negative
 /// inside, background halfWidth * voxel size, same transform as `density`) of the surface
-/// density(x) = isoValue, where inside is density > isoValue.
-/// @throw RasterError if isoValue is not in (0, inf) or halfWidth < 1.
+/// density(x) = isoValue, where inside is density > isoValue, moved outwards by @a offset
+/// (m, may be negative): its zero crossing lies at distance offset outside the iso surface.
+/// @throw RasterError if isoValue is not in (0, inf), halfWidth < 1 or offset is not finite.
 openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, float isoValue,
                                            float halfWidth = 3.0f,
-                                           SurfaceMethod method = SurfaceMethod::FastSweeping);
+                                           SurfaceMethod method = SurfaceMethod::FastSweeping,
+                                           float offset = 0.0f);
 
 } // namespace sph::volume

@@ -8,11 +8,14 @@
 ///          of the mesh (2 for one closed surface without holes), thickness
 ///   measure_anisotropy [SPACING=0.01 [RADIUS_FACTOR SMOOTHING MAX_STRETCH [INFLATION]]]
 /// (the AnisotropySettings; their defaults otherwise).
-/// Both kernels mesh with our marching cubes at iso 0.5, voxel = spacing / 2.
+/// Our marching cubes, voxel = spacing / 2: the isotropic density and the anisotropic one at
+/// iso 0.5, and the anisotropic `surface` moved out by volume::flatSurfaceShift() (what
+/// sph_sim's anisotropic frames hold and sph_surface meshes, "anisotropic, shifted").
 #include "solver/Simulation.h"
 #include "surfacing/MarchingCubes.h"
 #include "surfacing/MeshStats.h"
 #include "volume/Rasterize.h"
+#include "volume/Surface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,19 +54,28 @@ Particles fromSimulation(const Scene& scene, int frames) {
     return p;
 }
 
-TriangleMesh mesh(const Particles& p, volume::SurfaceKernel kernel) {
+/// The isotropic and anisotropic density at iso 0.5, and the shifted anisotropic surface.
+enum class Kernel { Isotropic, Anisotropic, Shifted };
+
+TriangleMesh mesh(const Particles& p, Kernel kernel) {
     volume::RasterSettings s;
     s.voxelSize = 0.5f * p.spacing;
     s.supportRadius = p.h;
     s.particleMass = p.mass;
     s.restDensity = 1000.0f;
     s.particleSpacing = p.spacing;
-    s.kernel = kernel;
+    s.kernel = kernel == Kernel::Isotropic ? volume::SurfaceKernel::Isotropic
+                                           : volume::SurfaceKernel::Anisotropic;
     s.anisotropy = gAnisotropy;
     volume::ParticleView view;
     view.count = p.x.size() / 3;
     view.positions = p.x.data();
     const auto grid = volume::rasterizeDensity(view, s);
+    if (kernel == Kernel::Shifted) {
+        const auto surface = volume::surfaceFromDensity(
+            *grid, 0.5f, 3.0f, volume::SurfaceMethod::FastSweeping, volume::flatSurfaceShift(s));
+        return surfacing::marchingCubes(*surface, surfacing::settingsFor(*surface, 0.0f));
+    }
     return surfacing::marchingCubes(*grid, surfacing::settingsFor(*grid, 0.5f));
 }
 
@@ -76,12 +88,12 @@ std::pair<double, double> meanAndRms(const std::vector<double>& v) {
     return {mean, std::sqrt(ss / double(v.size()))};
 }
 
-const char* name(volume::SurfaceKernel k) {
-    return volume::surfaceKernelName(k);
+const char* name(Kernel k) {
+    return k == Kernel::Isotropic ? "isotropic"
+                                  : k == Kernel::Anisotropic ? "anisotropic" : "anisotropic, shifted";
 }
 
-constexpr volume::SurfaceKernel kKernels[] = {volume::SurfaceKernel::Isotropic,
-                                              volume::SurfaceKernel::Anisotropic};
+constexpr Kernel kKernels[] = {Kernel::Isotropic, Kernel::Anisotropic, Kernel::Shifted};
 
 void pool(double d) {
     Scene s;
@@ -227,6 +239,14 @@ int main(int argc, char** argv) {
         std::printf("anisotropy: radius factor %g, smoothing %g, max stretch %g, inflation %g, "
                     "min neighbours %d\n", gAnisotropy.radiusFactor, gAnisotropy.smoothing,
                     gAnisotropy.maxStretch, gAnisotropy.inflation, gAnisotropy.minNeighbours);
+        volume::RasterSettings s;
+        s.voxelSize = float(0.5 * d);
+        s.supportRadius = float(2 * d);
+        s.particleSpacing = float(d);
+        s.particleMass = float(1000.0 * d * d * d);
+        s.kernel = volume::SurfaceKernel::Anisotropic;
+        s.anisotropy = gAnisotropy;
+        std::printf("flat-surface shift (h = 2 d, m = rho0 d^3): %.4f d\n", volume::flatSurfaceShift(s) / d);
         sheet(d);
         sphere(d);
         pool(d);

@@ -50,7 +50,8 @@ class SphvdbSceneSettings(bpy.types.PropertyGroup):
         items=[("isotropic", "Isotropic", "The SPH density: a sphere around every particle"),
                ("anisotropic", "Anisotropic",
                 "Ellipsoids fitted to each particle's neighbours (Yu and Turk 2013): smoother "
-                "surfaces, but the water shrinks by about a particle spacing (docs/surfacing.md)")],
+                "surfaces; the meshes and the surface grid keep the water's volume, the density "
+                "grid's iso surface lies about a particle spacing inside (docs/surfacing.md)")],
         description="Kernel of the cache's density and surface grids (output.surfaceKernel)")
     frames: bpy.props.IntProperty(name="Frames", default=48, min=1,
                                   description="Frames to simulate, from the scene's start")

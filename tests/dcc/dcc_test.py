@@ -93,8 +93,16 @@ def setup(args):
         for end in ("min", "max"):
             check(abs(fromSim[end][a] - fromSurface[end][a]) < 1e-4,
                   f"anisotropic meshes of sph_sim and sph_surface differ: {fromSim} {fromSurface}")
-    check(fromSim["vertices"] != iso["vertices"],
-          "the anisotropic mesh has as many vertices as the isotropic one")
+    # Another surface (the files differ), moved out by the flat-surface shift to where the
+    # isotropic one is: the same bounds within a spacing (0.01).
+    isoPath, anisoPath = (os.path.join(args.work, folder, "cube_to_sphere_0001.ply")
+                          for folder in ("meshes", "meshes_aniso_sim"))
+    with open(isoPath, "rb") as a, open(anisoPath, "rb") as b:
+        check(a.read() != b.read(), "the anisotropic mesh is the isotropic one")
+    for a in range(3):
+        for end in ("min", "max"):
+            check(abs(fromSim[end][a] - iso[end][a]) < 0.01,
+                  f"the anisotropic mesh is not where the isotropic one is: {fromSim} {iso}")
     # Obstacles: a still sphere (one mesh) and a moving paddle (one mesh a frame).
     run([args.sim, os.path.join(args.scenes, "forces.json"), "-o", os.path.join(args.work, "still"),
          "-q", "--frames", "1", "--set", "particles.spacing=0.04", "--no-points"])

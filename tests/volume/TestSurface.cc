@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -44,7 +45,8 @@ struct Ball {
     RasterSettings settings = latticeSettings();
     openvdb::FloatGrid::Ptr density;
 
-    Ball() {
+    explicit Ball(SurfaceKernel kernel = SurfaceKernel::Isotropic) {
+        settings.kernel = kernel;
         const float d = 0.02f;
         for (int i = -5; i <= 5; ++i)
             for (int j = -5; j <= 5; ++j)
@@ -57,6 +59,18 @@ struct Ball {
         density = rasterizeDensity(view, settings);
     }
 };
+
+/// The volume inside a level set: every voxel counts its inside fraction, taken linear in
+/// phi across one voxel (clamp(1/2 - phi / voxel, 0, 1)); tiles count all their voxels.
+double insideVolume(const openvdb::FloatGrid& phi) {
+    const double v = phi.voxelSize()[0];
+    double sum = 0.0;
+    for (auto it = phi.tree().cbeginValueAll(); it; ++it) {
+        const double f = std::clamp(0.5 - double(*it) / v, 0.0, 1.0);
+        sum += f * double(it.getVoxelCount());
+    }
+    return sum * v * v * v;
+}
 
 } // namespace
 
@@ -217,8 +231,75 @@ TEST(Surface, NoFluidAboveTheIsoValueGivesAnEmptyLevelSet) {
     }
 }
 
+TEST(Surface, AnOffsetMovesTheZeroCrossingOutwardsByIt) {
+    const Ball ball;
+    const auto plain = surfaceFromDensity(*ball.density, 0.5f, 3.0f);
+    const float offset = 0.015f; // 1.5 voxels
+    const auto moved =
+        surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, offset);
+    EXPECT_EQ(openvdb::GRID_LEVEL_SET, moved->getGridClass());
+    EXPECT_NEAR(0.03f, moved->background(), 1e-6f);
+    const auto acc = plain->getConstAccessor();
+    std::size_t compared = 0, inner = 0;
+    for (auto it = moved->cbeginValueOn(); it; ++it) {
+        ASSERT_LT(std::abs(*it), 0.03f + 1e-6f) << it.getCoord();
+        const float before = acc.getValue(it.getCoord());
+        if (std::abs(before) < 0.025f) { // where the plain band knows the distance
+            EXPECT_NEAR(before - offset, *it, 1e-4f) << it.getCoord();
+            ++compared;
+        }
+        inner += *it < 0.0f && before > 0.0f; // outside the iso surface, inside the moved one
+    }
+    EXPECT_GT(compared, 1000u);
+    EXPECT_GT(inner, 500u);
+    // Deep inside and far outside: the band's limits, as without an offset.
+    EXPECT_NEAR(-0.03f, moved->tree().getValue(openvdb::Coord(0, 0, 0)), 1e-6f);
+    EXPECT_NEAR(0.03f, moved->tree().getValue(openvdb::Coord(40, 0, 0)), 1e-6f);
+    // A negative offset moves it inwards.
+    const auto shrunk =
+        surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, -offset);
+    EXPECT_LT(insideVolume(*shrunk), insideVolume(*plain));
+    EXPECT_GT(insideVolume(*moved), insideVolume(*plain));
+}
+
+TEST(Surface, FlatSurfaceShiftIsNoneIsotropicAndAboutASpacingAnisotropic) {
+    RasterSettings s = latticeSettings();
+    s.particleSpacing = 0.02f;
+    EXPECT_EQ(0.0f, flatSurfaceShift(s));
+    s.kernel = SurfaceKernel::Anisotropic;
+    const float shift = flatSurfaceShift(s);
+    // Yu and Turk's centres move a flat surface layer in by lambda x 1.006 d (0.9 d) and the
+    // flattened kernels reach less far out: about a spacing in all (1.04 d measured).
+    EXPECT_GT(shift, 0.9f * 0.02f);
+    EXPECT_LT(shift, 1.2f * 0.02f);
+    EXPECT_EQ(shift, flatSurfaceShift(s)); // the same lattice, the same bits
+    // Without moving the centres, only the flattened kernels' shorter reach is left.
+    s.anisotropy.smoothing = 0.0f;
+    const float flatOnly = flatSurfaceShift(s);
+    EXPECT_GT(flatOnly, 0.0f);
+    EXPECT_LT(flatOnly, 0.5f * shift);
+    s.particleSpacing = 0.0f;
+    EXPECT_THROW(flatSurfaceShift(s), RasterError);
+}
+
+TEST(Surface, TheShiftedAnisotropicBallKeepsTheIsotropicVolume) {
+    const Ball iso, aniso(SurfaceKernel::Anisotropic);
+    const double reference = insideVolume(*surfaceFromDensity(*iso.density, 0.5f, 3.0f));
+    const float shift = flatSurfaceShift(aniso.settings);
+    const double raw = insideVolume(*surfaceFromDensity(*aniso.density, 0.5f, 3.0f));
+    const double moved = insideVolume(
+        *surfaceFromDensity(*aniso.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, shift));
+    // The anisotropic iso surface holds half the ball (0.53); moved out by the flat shift it
+    // holds it all, 2.4% more on this ball of 5 spacings (a curved surface gains by the move
+    // more than a flat one; +1.1% on measure_anisotropy's ball of 8, docs/surfacing.md).
+    EXPECT_LT(raw, 0.6 * reference);
+    EXPECT_NEAR(1.0, moved / reference, 0.03) << raw / reference;
+}
+
 TEST(Surface, BadIsoValueOrBandIsRejected) {
     const Ball ball;
+    EXPECT_THROW(surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, NAN),
+                 RasterError);
     EXPECT_THROW(surfaceFromDensity(*ball.density, 0.0f, 3.0f), RasterError);
     EXPECT_THROW(surfaceFromDensity(*ball.density, 0.5f, 0.5f), RasterError);
     EXPECT_THROW(surfaceFromDensity(*ball.density, NAN, 3.0f), RasterError);

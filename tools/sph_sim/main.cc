@@ -326,6 +326,9 @@ int main(int argc, char** argv) {
         raster.anisotropy.maxStretch = scene.output.anisotropyMaxStretch;
         // On several processes: how far beyond its slab a process needs the particles.
         const sph::volume::ShareReach reach = sph::volume::shareReach(raster);
+        // The anisotropic `surface` moved out by the flat-surface shift, so it keeps the volume.
+        writeOptions.surfaceOffset =
+            sph::volume::flatSurfaceShift(raster, sph::volume::FrameMetadata{}.isoValue);
 
         if (!quiet) {
             std::string models;

@@ -51,13 +51,15 @@ struct Options {
     bool compare = false;
     std::string kernel = "frame";
     sph::volume::AnisotropySettings anisotropy;
+    bool noSurfaceOffset = false;
 };
 
 
 /// --kernel anisotropic: the frame's density again, from its points file, with the
 /// anisotropic kernel and the frame's own voxel size, support, mass and rest density.
 openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
-                                        const sph::volume::AnisotropySettings& anisotropy) {
+                                        const sph::volume::AnisotropySettings& anisotropy,
+                                        float iso) {
     const openvdb::FloatGrid::Ptr density = surf::readFloatGrid(frame, "density");
     sph::volume::RasterSettings s;
     try {
@@ -85,6 +87,9 @@ openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
             if (!(*grid)[it->first])
                 grid->insertMeta(it->first, *it->second);
         grid->insertMeta("surfaceKernel", openvdb::StringMetadata("anisotropic"));
+        // Meshed as sph_sim's anisotropic `surface`: moved out by the flat-surface shift.
+        grid->insertMeta("surfaceOffset",
+                         openvdb::FloatMetadata(sph::volume::flatSurfaceShift(s, iso)));
         return grid;
     } catch (const sph::volume::IoError& e) {
         throw surf::FrameReadError("", e.what());
@@ -151,8 +156,7 @@ FrameOutcome processFrame(const std::string& frame, const std::string& meshPath,
         if (!compare) {
             out.mesh = surf::surfaceFrame(frame, meshPath, settings);
         } else {
-            const auto grid = surf::frameGrid(frame, settings);
-            const float iso = settings.isoValue.value_or(surf::defaultIsoValue(*grid));
+            const auto [grid, iso] = surf::frameGrid(frame, settings);
             surf::TriangleMesh mc, vdb;
             try {
                 out.comparison = surf::compareMeshers(*grid, iso, settings.adaptivity, &mc, &vdb);
@@ -232,9 +236,9 @@ int run(const Options& opt, const sph::cluster::Processes& processes, bool& shar
     settings.smoothing.lambda = opt.smoothLambda;
     settings.smoothing.mu = opt.smoothMu;
     if (opt.kernel == "anisotropic")
-        settings.gridSource = [a = opt.anisotropy](const std::string& frame) {
-            return anisotropicGrid(frame, a);
-        };
+        settings.gridSource = [a = opt.anisotropy, iso = opt.iso.value_or(0.5f)](
+                                  const std::string& frame) { return anisotropicGrid(frame, a, iso); };
+    settings.applySurfaceOffset = !opt.noSurfaceOffset;
     if (opt.smooth > 0) {
         try { // once here, not per frame
             surf::checkSmoothing(settings.smoothing);
@@ -415,6 +419,9 @@ int main(int argc, char** argv) {
                    "--kernel anisotropic: Taubin's inflating step on the centres (-1 to 0)")
         ->check(CLI::Range(-1.0f, 0.0f))
         ->capture_default_str();
+    app.add_flag("--no-surface-offset", opt.noSurfaceOffset,
+                 "mesh an anisotropic density's own iso surface, not the one moved out by its "
+                 "surfaceOffset (the flat-surface shift that gives the fluid back its volume)");
     app.add_option("--anisotropy-stretch", opt.anisotropy.maxStretch,
                    "--kernel anisotropic: largest ratio of a kernel's longest to shortest axis")
         ->check(CLI::Range(1.0f, 100.0f))
