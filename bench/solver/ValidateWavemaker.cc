@@ -5,7 +5,9 @@
 /// same).
 ///   validate_wavemaker [PARTICLES_PER_DEPTH=10] [KH=1.5] [SPEED_OF_SOUND=0 (10 sqrt(g h))]
 ///   [H_OVER_DEPTH=0.1] [SLAB_PARTICLES=4] [SERIES.csv, - for none] [DELTA] [ALPHA=0.05]
-///   [wcsph|dfsph] [VISCOSITY=0.01 Pa s]
+///   [wcsph|dfsph] [VISCOSITY=0.01 Pa s] [CFL=0.4] [MAX_DENSITY_ERROR=0.01 %]
+///   [MAX_TIME_STEP=1/240 s] [MAX_DIVERGENCE_ERROR=0.1 %]
+///   [MAX_DIVERGENCE_ITERATIONS=100, 0 turns the divergence solve off]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -35,7 +37,9 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "usage: validate_wavemaker [PARTICLES_PER_DEPTH>=4] [KH>0.05] "
                                  "[SPEED_OF_SOUND>=0, 0 = 10 sqrt(g h)] [H_OVER_DEPTH>0] "
                                  "[SLAB_PARTICLES>=1] [SERIES.csv|-] [DELTA in [0, 1]] "
-                                 "[ALPHA>=0] [wcsph|dfsph] [VISCOSITY]\n");
+                                 "[ALPHA>=0] [wcsph|dfsph] [VISCOSITY] [CFL] "
+                                 "[MAX_DENSITY_ERROR] [MAX_TIME_STEP] [MAX_DIVERGENCE_ERROR] "
+                                 "[MAX_DIVERGENCE_ITERATIONS]\n");
             return 2;
         }
         const auto start = std::chrono::steady_clock::now();
@@ -47,14 +51,24 @@ int main(int argc, char** argv) {
         }
         scene.fluid.artificialViscosity = static_cast<float>(alpha);
         if (argc > 10) scene.fluid.viscosity = static_cast<float>(std::atof(argv[10]));
+        if (argc > 11) scene.pressure.cflNumber = static_cast<float>(std::atof(argv[11]));
+        if (argc > 12) scene.pressure.maxDensityError = static_cast<float>(std::atof(argv[12]));
+        if (argc > 13) scene.time.maxTimeStep = static_cast<float>(std::atof(argv[13]));
+        if (argc > 14) scene.pressure.maxDivergenceError = static_cast<float>(std::atof(argv[14]));
+        if (argc > 15) scene.pressure.maxDivergenceIterations = std::atoi(argv[15]);
         if (argc > 9 && std::string(argv[9]) == "dfsph") {
             scene.pressure.solver = PressureSolverKind::Dfsph;
             scene.kernelType = KernelType::CubicSpline;
         }
-        std::printf("density: %s, artificial viscosity %g\n\n",
+        std::printf("density: %s, artificial viscosity %g, viscosity %g Pa s, solver %s (CFL %g, "
+                    "max density error %g%%, max divergence error %g%% in at most %d iterations, max time step %g s)\n\n",
                     delta >= 0.0 ? ("continuity, delta " + std::to_string(delta)).c_str()
                                  : "summation",
-                    alpha);
+                    alpha, scene.fluid.viscosity,
+                    scene.pressure.solver == PressureSolverKind::Dfsph ? "dfsph" : "wcsph",
+                    scene.pressure.cflNumber, scene.pressure.maxDensityError,
+                    scene.pressure.maxDivergenceError, scene.pressure.maxDivergenceIterations,
+                    scene.time.maxTimeStep);
         Simulation sim(scene);
         const validation::WavemakerResult r = validation::measureWavemaker(sim, setup);
         const double wall =
