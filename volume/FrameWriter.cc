@@ -74,10 +74,7 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
                         const RasterSettings& settings, const FrameMetadata& metadata,
                         const WriteOptions& options, const SharedRaster* rasterised) {
     if (options.surface)
-        validateSurface(metadata.isoValue, options.surfaceHalfWidth);
-    if (!std::isfinite(options.surfaceOffset))
-        throw RasterError("surfaceOffset " + std::to_string(options.surfaceOffset) +
-                          " is not finite");
+        validateSurface(metadata.isoValue, options.surfaceHalfWidth, options.surfaceOffset);
     ParticleView particles = view;
     if (!options.velocity)
         particles.velocities = nullptr;

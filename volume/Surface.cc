@@ -25,12 +25,12 @@
 
 namespace sph::volume {
 
-void validateSurface(float isoValue, float halfWidth) {
+void validateSurface(float isoValue, float halfWidth, float offset) {
     if (!std::isfinite(isoValue) || !(isoValue > 0.0f) || !std::isfinite(halfWidth) ||
-        !(halfWidth >= 1.0f)) {
+        !(halfWidth >= 1.0f) || !std::isfinite(offset)) {
         std::ostringstream msg;
-        msg << "surface: isoValue " << isoValue << " must be > 0 and halfWidth " << halfWidth
-            << " >= 1";
+        msg << "surface: isoValue " << isoValue << " must be > 0, halfWidth " << halfWidth
+            << " >= 1 and offset " << offset << " finite";
         throw RasterError(msg.str());
     }
 }
@@ -78,17 +78,20 @@ struct MarkCrossings {
     }
 };
 
-/// Cuts the swept field to the band |phi| < band: active values beyond it become inactive
-/// +-band, and so do the inactive voxels, which fogToSdf left at +-FLT_MAX with the sign of
-/// their density against the iso value (NaN counts as outside).
+/// Moves the field's zero out by `offset` (phi - offset) and cuts it to the band
+/// |phi| < band: active values beyond it become inactive +-band, and so do the inactive
+/// voxels, which fogToSdf left at +-FLT_MAX with the sign of their density against the iso
+/// value (NaN counts as outside).
 struct CutToBand {
     float band;
+    float offset = 0.0f;
     void operator()(openvdb::FloatTree::LeafNodeType& leaf, std::size_t) const {
         for (openvdb::Index i = 0; i < openvdb::FloatTree::LeafNodeType::SIZE; ++i) {
-            const float v = leaf.getValue(i);
+            const float v = leaf.getValue(i) - offset;
             if (leaf.isValueOn(i) && std::abs(v) < band)
-                continue;
-            leaf.setValueOff(i, v < 0.0f ? -band : band);
+                leaf.setValueOnly(i, v);
+            else
+                leaf.setValueOff(i, v < 0.0f ? -band : band);
         }
     }
 };
@@ -103,10 +106,21 @@ struct LimitToMask {
     }
 };
 
-/// Fast sweeping on a narrow domain: the voxels within ceil(halfWidth) + 1 (in each axis) of
-/// a crossing. The sweep and the cut then visit only the band's leaves; marking the crossings
-/// and copying the density still visit every density voxel.
-openvdb::FloatGrid::Ptr sweep(const openvdb::FloatGrid& density, float isoValue, float halfWidth) {
+/// CutToBand{band, offset} over @a sdf's leaves, then the level set's background, the signs
+/// of the tiles between the leaves (inside or out) and pruning.
+void cutToBand(openvdb::FloatGrid& sdf, float band, float offset) {
+    openvdb::tree::LeafManager<openvdb::FloatTree>(sdf.tree()).foreach (CutToBand{band, offset});
+    openvdb::tools::changeLevelSetBackground(sdf.tree(), band);
+    openvdb::tools::signedFloodFill(sdf.tree());
+    openvdb::tools::pruneLevelSet(sdf.tree());
+}
+
+/// Fast sweeping on a narrow domain: the voxels within ceil(sweepWidth) + 1 (in each axis) of
+/// a crossing; then moved out by @a offset and cut to @a halfWidth. The sweep and the cut
+/// visit only the band's leaves; marking the crossings and copying the density still visit
+/// every density voxel.
+openvdb::FloatGrid::Ptr sweep(const openvdb::FloatGrid& density, float isoValue, float sweepWidth,
+                              float halfWidth, float offset) {
     using openvdb::FloatTree;
     using openvdb::MaskTree;
     const float band = halfWidth * static_cast<float>(density.voxelSize()[0]);
@@ -116,7 +130,7 @@ openvdb::FloatGrid::Ptr sweep(const openvdb::FloatGrid& density, float isoValue,
     openvdb::tree::LeafManager<MaskTree>(mask.tree()).foreach (MarkCrossings{&density, isoValue});
     if (mask.tree().activeVoxelCount() == 0) // no surface: nothing, or fluid below the iso value
         return openvdb::createLevelSet<openvdb::FloatGrid>(density.voxelSize()[0], halfWidth);
-    openvdb::tools::dilateActiveValues(mask.tree(), static_cast<int>(std::ceil(halfWidth)) + 1,
+    openvdb::tools::dilateActiveValues(mask.tree(), static_cast<int>(std::ceil(sweepWidth)) + 1,
                                        openvdb::tools::NN_FACE_EDGE_VERTEX,
                                        openvdb::tools::IGNORE_TILES);
     // The domain: the density's leaves (all of them, so the interior keeps its densities: the
@@ -127,10 +141,7 @@ openvdb::FloatGrid::Ptr sweep(const openvdb::FloatGrid& density, float isoValue,
     domain->tree().topologyUnion(mask.tree());
     openvdb::tree::LeafManager<FloatTree>(domain->tree()).foreach (LimitToMask{&mask.tree()});
     openvdb::FloatGrid::Ptr sdf = openvdb::tools::fogToSdf(*domain, isoValue, /*nIter=*/1);
-    openvdb::tree::LeafManager<FloatTree>(sdf->tree()).foreach (CutToBand{band});
-    openvdb::tools::changeLevelSetBackground(sdf->tree(), band);
-    openvdb::tools::signedFloodFill(sdf->tree()); // tiles between the leaves: inside or out
-    openvdb::tools::pruneLevelSet(sdf->tree());
+    cutToBand(*sdf, band, offset);
     return sdf;
 }
 
@@ -139,30 +150,18 @@ openvdb::FloatGrid::Ptr sweep(const openvdb::FloatGrid& density, float isoValue,
 openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, float isoValue,
                                            float halfWidth, SurfaceMethod method, float offset) {
     initializeOpenVdb();
-    validateSurface(isoValue, halfWidth);
-    if (!std::isfinite(offset)) {
-        std::ostringstream msg;
-        msg << "surface: offset " << offset << " is not finite";
-        throw RasterError(msg.str());
-    }
+    validateSurface(isoValue, halfWidth, offset);
     const float voxel = static_cast<float>(density.voxelSize()[0]);
     // Distances on a band wider by the offset: every voxel within halfWidth of the moved
     // surface is within halfWidth + |offset| of the iso surface, so its distance is known.
     const float wider = offset == 0.0f ? halfWidth : halfWidth + std::abs(offset) / voxel;
-    openvdb::FloatGrid::Ptr surface = method == SurfaceMethod::FastSweeping
-                                          ? sweep(density, isoValue, wider)
-                                          : rebuild(density, isoValue, wider);
-    if (offset != 0.0f) {
-        const float band = halfWidth * voxel;
-        openvdb::tree::LeafManager<openvdb::FloatTree>(surface->tree())
-            .foreach ([offset](openvdb::FloatTree::LeafNodeType& leaf, std::size_t) {
-                for (openvdb::Index i = 0; i < openvdb::FloatTree::LeafNodeType::SIZE; ++i)
-                    leaf.setValueOnly(i, leaf.getValue(i) - offset);
-            });
-        openvdb::tree::LeafManager<openvdb::FloatTree>(surface->tree()).foreach (CutToBand{band});
-        openvdb::tools::changeLevelSetBackground(surface->tree(), band);
-        openvdb::tools::signedFloodFill(surface->tree());
-        openvdb::tools::pruneLevelSet(surface->tree());
+    openvdb::FloatGrid::Ptr surface;
+    if (method == SurfaceMethod::FastSweeping) {
+        surface = sweep(density, isoValue, wider, halfWidth, offset);
+    } else {
+        surface = rebuild(density, isoValue, wider);
+        if (offset != 0.0f)
+            cutToBand(*surface, halfWidth * voxel, offset);
     }
     surface->setName("surface");
     surface->setGridClass(openvdb::GRID_LEVEL_SET);

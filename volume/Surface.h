@@ -9,8 +9,9 @@
 
 namespace sph::volume {
 
-/// Throws RasterError unless isoValue is finite and > 0 and halfWidth is finite and >= 1.
-void validateSurface(float isoValue, float halfWidth);
+/// Throws RasterError unless isoValue is finite and > 0, halfWidth is finite and >= 1 and
+/// offset is finite.
+void validateSurface(float isoValue, float halfWidth, float offset = 0.0f);
 
 /// How the distances of the level set are computed.
 enum class SurfaceMethod {

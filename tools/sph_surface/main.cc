@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -55,6 +56,20 @@ struct Options {
 };
 
 
+/// flatSurfaceShift() once for each set of a frame's constants (the anisotropy settings are
+/// the run's, --anisotropy-*): the frames of one run share them, and each shift rasterises a
+/// lattice twice.
+float cachedShift(const sph::volume::RasterSettings& s, float iso) {
+    static std::mutex mutex;
+    static std::map<std::array<float, 6>, float> shifts;
+    const std::array<float, 6> key{s.voxelSize,  s.supportRadius,   s.particleMass,
+                                   s.restDensity, s.particleSpacing, iso};
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = shifts.find(key);
+    return it != shifts.end() ? it->second
+                              : shifts.emplace(key, sph::volume::flatSurfaceShift(s, iso)).first->second;
+}
+
 /// --kernel anisotropic: the frame's density again, from its points file, with the
 /// anisotropic kernel and the frame's own voxel size, support, mass and rest density.
 openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
@@ -89,7 +104,7 @@ openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
         grid->insertMeta("surfaceKernel", openvdb::StringMetadata("anisotropic"));
         // Meshed as sph_sim's anisotropic `surface`: moved out by the flat-surface shift.
         grid->insertMeta("surfaceOffset",
-                         openvdb::FloatMetadata(sph::volume::flatSurfaceShift(s, iso)));
+                         openvdb::FloatMetadata(cachedShift(s, iso)));
         return grid;
     } catch (const sph::volume::IoError& e) {
         throw surf::FrameReadError("", e.what());
