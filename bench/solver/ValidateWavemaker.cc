@@ -2,12 +2,15 @@
 /// Biesel's H / S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh); prints a Markdown row for
 /// docs/validation.md and the per-gauge detail. The scene and the measurement are
 /// solver/validation/Wavemaker.h (the test TestPhysics.PistonWavemakerFollowsBiesel uses the
-/// same).
+/// same). Also the volume flux through sections from 0.1 h to 4 h against linear theory
+/// (where along the flume the wave is made or lost).
 ///   validate_wavemaker [PARTICLES_PER_DEPTH=10] [KH=1.5] [SPEED_OF_SOUND=0 (10 sqrt(g h))]
 ///   [H_OVER_DEPTH=0.1] [SLAB_PARTICLES=4] [SERIES.csv, - for none] [DELTA] [ALPHA=0.05]
 ///   [wcsph|dfsph] [VISCOSITY=0.01 Pa s] [CFL=0.4] [MAX_DENSITY_ERROR=0.01 %]
 ///   [MAX_TIME_STEP=1/240 s] [MAX_DIVERGENCE_ERROR=0.1 %]
 ///   [MAX_DIVERGENCE_ITERATIONS=100, 0 turns the divergence solve off]
+///   [KERNEL=mueller2003 (cubicSpline with dfsph) | cubicSpline | wendlandC2]
+///   [SUPPORT_FACTOR=2 (kernel.supportFactor)]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -39,7 +42,7 @@ int main(int argc, char** argv) {
                                  "[SLAB_PARTICLES>=1] [SERIES.csv|-] [DELTA in [0, 1]] "
                                  "[ALPHA>=0] [wcsph|dfsph] [VISCOSITY] [CFL] "
                                  "[MAX_DENSITY_ERROR] [MAX_TIME_STEP] [MAX_DIVERGENCE_ERROR] "
-                                 "[MAX_DIVERGENCE_ITERATIONS]\n");
+                                 "[MAX_DIVERGENCE_ITERATIONS] [KERNEL] [SUPPORT_FACTOR]\n");
             return 2;
         }
         const auto start = std::chrono::steady_clock::now();
@@ -60,6 +63,19 @@ int main(int argc, char** argv) {
             scene.pressure.solver = PressureSolverKind::Dfsph;
             scene.kernelType = KernelType::CubicSpline;
         }
+        if (argc > 16) {
+            const std::string kernel = argv[16];
+            if (kernel == "wendlandC2") scene.kernelType = KernelType::WendlandC2;
+            else if (kernel == "cubicSpline") scene.kernelType = KernelType::CubicSpline;
+            else if (kernel == "mueller2003") scene.kernelType = KernelType::Mueller2003;
+            else throw std::invalid_argument("KERNEL is none of mueller2003, cubicSpline, wendlandC2: " + kernel);
+        }
+        if (argc > 17) {
+            scene.kernelRadiusFactor = static_cast<float>(std::atof(argv[17]));
+            if (!(scene.kernelRadiusFactor >= 1.5f && scene.kernelRadiusFactor <= 4.0f))
+                throw std::invalid_argument("SUPPORT_FACTOR is not in [1.5, 4]");
+        }
+        std::printf("kernel %s, support %g d\n", kernelName(scene.kernelType), scene.kernelRadiusFactor);
         std::printf("density: %s, artificial viscosity %g, viscosity %g Pa s, solver %s (CFL %g, "
                     "max density error %g%%, max divergence error %g%% in at most %d iterations, max time step %g s)\n\n",
                     delta >= 0.0 ? ("continuity, delta " + std::to_string(delta)).c_str()
@@ -84,6 +100,13 @@ int main(int argc, char** argv) {
                     1e3 * setup.stroke, setup.kh, 1e3 * G.height, 1e3 * r.bieselHeight,
                     100.0 * (G.height / r.bieselHeight - 1.0), G.windowStart, G.windowEnd,
                     G.heights.size(), G.period, 100.0 * (G.period / r.period - 1.0), wall);
+        // Fluid behind the paddle's face at the end (leaked past its edges): there should be none.
+        const double face = setup.paddleFace + 0.5 * setup.stroke * std::sin(setup.omega * sim.time());
+        std::size_t behind = 0;
+        for (const Vec3& x : sim.fluid().x)
+            if (double(x.x()) < face)
+                ++behind;
+        std::printf("\nfluid particles behind the paddle's face at the end: %zu\n", behind);
         std::printf("\nflume: paddle face x = %.3f m, far wall %.3f m beyond it; c_g = %.4f m/s; "
                     "%zu boundary particles; simulated %.3f s; H/S Biesel = %.4f; window "
                     "a = %.3f m, F(ka) = %.4f\n",
@@ -103,6 +126,13 @@ int main(int argc, char** argv) {
                         1e3 * g.height, 1e3 * lo, 1e3 * hi, g.height / r.bieselHeight,
                         1e3 * g.fitHeight, g.fitHeight / r.bieselHeight, g.period);
         }
+        std::printf("\nvolume flux Q = int u dz through sections of the flume (first harmonic over "
+                    "the paddle's U h = %.3e m^2/s), against linear theory with the evanescent "
+                    "modes; and the progressive mode's part, int u cosh(k (z + h)) dz, over theory's (the same at every distance):\n| distance | Q measured | Q theory | measured / theory | progressive mode / theory |\n|---|---|---|---|---|\n",
+                    0.5 * setup.stroke * setup.omega * setup.depth);
+        for (const validation::FluxSection& F : r.flux)
+            std::printf("| %.2f h | %.3f | %.3f | %.3f | %.3f |\n", F.distance / setup.depth,
+                        F.amplitude, F.theory, F.amplitude / F.theory, F.progressive);
         std::printf("\nk theory %.3f 1/m, from the phase lag between the gauges %.3f 1/m "
                     "(%+.1f%%); decay of the first harmonic along the flume %.3f 1/m, its height "
                     "extrapolated to the paddle %.2f mm (%+.1f%% of Biesel)\n",

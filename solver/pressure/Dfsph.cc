@@ -14,8 +14,13 @@ namespace sph {
 namespace {
 
 /// Jacobi relaxation: the DFSPH factor is the diagonal of the operator, and a full step
-/// overshoots where neighbourhoods overlap.
+/// overshoots where neighbourhoods overlap (at most this; jacobiRelaxation()).
 constexpr float kRelaxation = 0.5f;
+/// The share of the lattice's stability limit that jacobiRelaxation() allows.
+constexpr double kRelaxationMargin = 0.8;
+/// Samples of the Brillouin zone's octant [0, pi / d]^3 per axis (the symbol is even in each
+/// component of k, as the lattice neighbourhood is symmetric).
+constexpr int kZoneSamples = 21;
 /// The share of the last sub-step's values a solve starts from, where the particle is
 /// compressed (or compressing) before the solve.
 constexpr float kWarmStart = 0.5f;
@@ -47,6 +52,38 @@ double fluidCount(const StepContext& ctx) {
 
 } // namespace
 
+float jacobiRelaxation(const Kernels& k, float spacing) {
+    // The lattice's neighbours within the support: r_j in spacings, and V grad W(r_j).
+    const int reach = static_cast<int>(std::ceil(k.h() / spacing));
+    std::vector<Eigen::Vector3d> offsets, grads;
+    double diagonal = 0.0;
+    for (int z = -reach; z <= reach; ++z)
+        for (int y = -reach; y <= reach; ++y)
+            for (int x = -reach; x <= reach; ++x) {
+                const Vec3 r = Vec3(x, y, z) * spacing;
+                const float rn = r.norm();
+                if (rn == 0.0f || !(rn < k.h())) continue;
+                const float volume = spacing * spacing * spacing;
+                const Eigen::Vector3d g = (r * (volume * k.gradFactor(rn))).cast<double>();
+                offsets.push_back(Eigen::Vector3d(x, y, z));
+                grads.push_back(g);
+                diagonal += g.squaredNorm();
+            }
+    double largest = 0.0;
+    for (int a = 0; a < kZoneSamples; ++a)
+        for (int b = 0; b < kZoneSamples; ++b)
+            for (int c = 0; c < kZoneSamples; ++c) {
+                const Eigen::Vector3d kd = Eigen::Vector3d(a, b, c) * (M_PI / (kZoneSamples - 1));
+                Eigen::Vector3d S = Eigen::Vector3d::Zero();
+                for (std::size_t j = 0; j < offsets.size(); ++j)
+                    S += std::sin(kd.dot(offsets[j])) * grads[j];
+                largest = std::max(largest, S.squaredNorm());
+            }
+    if (!(largest > 0.0)) return kRelaxation;
+    return static_cast<float>(
+        std::min<double>(kRelaxation, kRelaxationMargin * 2.0 * diagonal / largest));
+}
+
 Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
     : mRho0(scene.fluid.restDensity), mSpacing(scene.particleSpacing),
       mCfl(scene.pressure.cflNumber), mMaxDensityError(scene.pressure.maxDensityError / 100.0f),
@@ -70,6 +107,7 @@ Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
                 squares += (r * (volume * k.gradFactor(r.norm()))).squaredNorm();
             }
     mDiagonalScale = static_cast<float>(squares);
+    mRelaxation = jacobiRelaxation(k, d);
 }
 
 void Dfsph::findDensities(StepContext& ctx) {
@@ -316,7 +354,7 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
     while ((error > tolerance || iterations < minIterations) && iterations < maxIterations) {
         forEachParticle(n, [&](std::size_t i) {
             if (mDiagonal[i] > tiny)
-                y[i] = std::max(y[i] + kRelaxation * r[i] / mDiagonal[i], 0.0f);
+                y[i] = std::max(y[i] + mRelaxation * r[i] / mDiagonal[i], 0.0f);
         });
         ++iterations;
         residual(ctx);

@@ -36,6 +36,18 @@
 namespace sph {
 
 struct PressureSettings;
+class Kernels;
+
+/// The relaxation of the projected Jacobi iteration for @a kernels on a lattice of spacing
+/// @a spacing: Bender and Koschier's 1/2 where that is stable, less where the kernel's
+/// support holds so many neighbours that it is not. The iteration y += w r / D converges for
+/// w < 2 D / lambda_max, and on a lattice the operator's plane waves y = e^{i k.x} are its
+/// eigenvectors with eigenvalue |S(k)|^2, S(k) = sum_j sin(k . r_j) V grad W(r_j), against
+/// the diagonal D = sum_j |V grad W(r_j)|^2 (the sum of the gradients is 0 inside). The
+/// largest |S|^2 / D over the Brillouin zone is 2.8 for the cubic spline at a support of 2 d
+/// (so 1/2 is stable), 4.4 at 2.5 d and 7.5 at 3 d (where 1/2 diverges); returned is
+/// min(1/2, 0.8 x 2 D / max |S|^2), the 0.8 a margin for disordered particles.
+float jacobiRelaxation(const Kernels& kernels, float spacing);
 
 class Dfsph : public PressureSolver {
 public:
@@ -60,6 +72,7 @@ private:
     Vec3 mGravity;
     double mKinematicViscosity;
     float mDiagonalScale = 1; ///< mDiagonal of a particle inside the initial lattice
+    float mRelaxation = 0.5f; ///< of the projected Jacobi iteration (jacobiRelaxation)
     std::size_t mPressureField = 0, mDivergenceField = 0;
     SolverCounters mCounters;
 

@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <vector>
 
@@ -75,6 +76,47 @@ inline double groupVelocity(double k, double h, double g) {
 inline double pistonHeightOverStroke(double kh) {
     return 2.0 * (std::cosh(2.0 * kh) - 1.0) / (std::sinh(2.0 * kh) + 2.0 * kh);
 }
+
+/// The n-th evanescent wavenumber k_n (n >= 1) of frequency omega in depth h: the root of
+/// omega^2 = -g k_n tan(k_n h) in ((n - 1/2) pi / h, n pi / h), by bisection (to 1e-14 of
+/// the bracket; tan is monotone there).
+inline double evanescentWaveNumber(double omega, double h, double g, int n) {
+    double lo = (n - 0.5) * M_PI / h, hi = n * M_PI / h;
+    // f = omega^2 + g k tan(k h) rises from -infinity just above lo to omega^2 > 0 at hi.
+    auto f = [&](double k) { return omega * omega + g * k * std::tan(k * h); };
+    for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (f(mid) < 0.0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/// The amplitude of the depth-integrated horizontal volume flux Q(x, t) = int u dz at
+/// distance @a x from a piston's mean face, over the paddle's U h (U its velocity amplitude),
+/// from linear wavemaker theory with the evanescent modes (Dean and Dalrymple ch. 6): the
+/// uniform velocity at the face expanded in the depth eigenfunctions cosh(k (z + h)) and
+/// cos(k_n (z + h)) (orthogonal on [-h, 0]), each carried away by its own e^{-i k x} or
+/// e^{-k_n x}. 1 at the face (the series converges like 1 / modes there), Biesel's
+/// H / S / (k h) from a few depths on (a progressive wave carries Q = c eta). @a modes
+/// evanescent modes.
+inline double pistonFluxAmplitude(double kh, double x, double h = kWavemakerDepth,
+                                  double g = 9.81, int modes = 2000) {
+    const double k = kh / h, omega = waveOmega(k, h, g);
+    // Mode m's share of the flux at the face: (int m dz)^2 / (int m^2 dz) / h.
+    const double ip = std::sinh(kh) / k, ip2 = 0.5 * h + std::sinh(2.0 * kh) / (4.0 * k);
+    double re = ip * ip / ip2 / h * std::cos(k * x), im = -ip * ip / ip2 / h * std::sin(k * x);
+    for (int n = 1; n <= modes; ++n) {
+        const double kn = evanescentWaveNumber(omega, h, g, n);
+        const double in = std::sin(kn * h) / kn, in2 = 0.5 * h + std::sin(2.0 * kn * h) / (4.0 * kn);
+        re += in * in / in2 / h * std::exp(-kn * x);
+    }
+    return std::hypot(re, im);
+}
+
+/// Distances from the paddle's mean face, in depths h, of the sections at which
+/// measureWavemaker records the volume flux (the near field, where the evanescent modes
+/// live, then out to the farthest gauge).
+inline constexpr double kWavemakerFluxSections[] = {0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0};
 
 /// What a wavemaker scene is, beside the Scene itself.
 struct WavemakerSetup {
@@ -167,10 +209,27 @@ struct WaveGauge {
     double fitHeight = 0.0, fitPhase = 0.0;
 };
 
+/// The depth-integrated volume flux through one vertical section of the flume.
+struct FluxSection {
+    double distance = 0.0; ///< from the paddle's mean face, m
+    std::vector<double> q; ///< Q = int u dz at each frame, m^2/s (per unit width)
+    /// Its first harmonic's amplitude over the paddle's U h (fitted like a gauge's, over
+    /// [x / c_g + T, (2 L - x) / c_g - T]), and linear theory's (pistonFluxAmplitude).
+    double amplitude = 0.0, theory = 0.0;
+    /// The progressive mode's part: P = int u cosh(k (z + h)) dz at each frame, and its
+    /// first harmonic over linear theory's. The depth modes are orthogonal, so in linear
+    /// potential flow P's amplitude is the same at every distance, the face's uniform U
+    /// against the mode, U sinh(k h) / k: where it falls along the flume, the wave is lost
+    /// there; where it is low from the face on, the paddle made too little of it.
+    std::vector<double> p;
+    double progressive = 0.0;
+};
+
 struct WavemakerResult {
     WavemakerSetup setup;
     std::vector<double> t;            ///< frame times, s
     std::vector<WaveGauge> gauges;    ///< at kWavemakerGauges h
+    std::vector<FluxSection> flux;    ///< at kWavemakerFluxSections h
     double k = 0.0;                   ///< linear theory, 1/m
     double groupVelocity = 0.0;       ///< m/s
     double period = 0.0;              ///< the paddle's, s
@@ -187,6 +246,23 @@ struct WavemakerResult {
     /// wave decayed exponentially from there (a diagnostic, not the result).
     double extrapolatedHeight = 0.0;
 };
+
+/// Least squares over samples (tt, ee), by the normal equations (four unknowns, hundreds of
+/// samples; well conditioned): ee ~ c0 + c1 (t - tm) + c2 cos(omega t) + c3 sin(omega t),
+/// tm the middle of tt's span; returns c.
+inline Eigen::Vector4d fitFirstHarmonic(const std::vector<double>& tt,
+                                        const std::vector<double>& ee, double omega) {
+    const double tm = 0.5 * (tt.front() + tt.back());
+    Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+    for (std::size_t k = 0; k < tt.size(); ++k) {
+        const Eigen::Vector4d row(1.0, tt[k] - tm, std::cos(omega * tt[k]),
+                                  std::sin(omega * tt[k]));
+        N += row * row.transpose();
+        rhs += row * ee[k];
+    }
+    return N.ldlt().solve(rhs);
+}
 
 /// Runs @a sim (a wavemakerScene with @a setup) to setup.endTime (or @a seconds when > 0)
 /// and measures the waves.
@@ -243,16 +319,43 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
             v *= d * d * d / (a * width);
     };
     volumes(rest);
+    // The flux through a section: the particles within d/2 of it, each u_x d^3 over the
+    // section's thickness d and the slab's width.
+    r.flux.resize(std::size(kWavemakerFluxSections));
+    for (std::size_t j = 0; j < r.flux.size(); ++j) {
+        r.flux[j].distance = kWavemakerFluxSections[j] * h;
+        r.flux[j].theory = pistonFluxAmplitude(setup.kh, r.flux[j].distance, h, g);
+    }
+    const double kWave = setup.kh / h;
+    auto fluxes = [&]() {
+        std::vector<double> q(r.flux.size(), 0.0), pm(r.flux.size(), 0.0);
+        const FluidParticles& f = sim.fluid();
+        for (std::size_t i = 0; i < f.x.size(); ++i) {
+            const double x = static_cast<double>(f.x[i].x()) - setup.paddleFace;
+            for (std::size_t j = 0; j < q.size(); ++j)
+                if (std::abs(x - r.flux[j].distance) < 0.5 * d) {
+                    const double u = static_cast<double>(f.v[i].x());
+                    q[j] += u;
+                    pm[j] += u * std::cosh(kWave * static_cast<double>(f.x[i].y()));
+                }
+        }
+        for (std::size_t j = 0; j < q.size(); ++j) {
+            r.flux[j].q.push_back(q[j] * d * d / width);
+            r.flux[j].p.push_back(pm[j] * d * d / width);
+        }
+    };
     std::vector<double> now(nGauges);
     r.t.push_back(sim.time());
     for (std::size_t i = 0; i < nGauges; ++i)
         r.gauges[i].eta.push_back(0.0);
+    fluxes();
     while (sim.time() < end - 1e-9) {
         sim.advanceFrame();
         volumes(now);
         r.t.push_back(sim.time());
         for (std::size_t i = 0; i < nGauges; ++i)
             r.gauges[i].eta.push_back(now[i] - rest[i]);
+        fluxes();
     }
     const double T = r.period, cg = r.groupVelocity, L = setup.length;
     for (WaveGauge& G : r.gauges) {
@@ -268,18 +371,8 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
             }
         if (tt.size() < 8)
             continue;
-        // Least squares: eta ~ c0 + c1 (t - tm) + a cos(omega t) + b sin(omega t), by the
-        // normal equations (four unknowns, hundreds of samples; well conditioned).
         const double tm = 0.5 * (tt.front() + tt.back());
-        Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
-        Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
-        for (std::size_t k = 0; k < tt.size(); ++k) {
-            const Eigen::Vector4d row(1.0, tt[k] - tm, std::cos(setup.omega * tt[k]),
-                                      std::sin(setup.omega * tt[k]));
-            N += row * row.transpose();
-            rhs += row * ee[k];
-        }
-        const Eigen::Vector4d c = N.ldlt().solve(rhs);
+        const Eigen::Vector4d c = fitFirstHarmonic(tt, ee, setup.omega);
         G.fitHeight = 2.0 * std::hypot(c(2), c(3)) / r.windowFactor;
         G.fitPhase = std::atan2(c(3), c(2));
         for (std::size_t k = 0; k < tt.size(); ++k)
@@ -324,6 +417,25 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
                 sum += v;
             G.height = sum / static_cast<double>(G.heights.size());
         }
+    }
+    const double paddleFlux = 0.5 * setup.stroke * setup.omega * h; // U h
+    for (FluxSection& F : r.flux) {
+        const double from = F.distance / cg + T;
+        const double to = std::min((2.0 * L - F.distance) / cg - T, r.t.back());
+        std::vector<double> tt, qq, pp;
+        for (std::size_t k = 0; k < r.t.size(); ++k)
+            if (r.t[k] >= from && r.t[k] <= to) {
+                tt.push_back(r.t[k]);
+                qq.push_back(F.q[k]);
+                pp.push_back(F.p[k]);
+            }
+        if (tt.size() < 8)
+            continue;
+        const Eigen::Vector4d c = fitFirstHarmonic(tt, qq, setup.omega);
+        F.amplitude = std::hypot(c(2), c(3)) / paddleFlux;
+        const Eigen::Vector4d cp = fitFirstHarmonic(tt, pp, setup.omega);
+        F.progressive = std::hypot(cp(2), cp(3)) /
+                        (0.5 * setup.stroke * setup.omega * std::sinh(setup.kh) / kWave);
     }
     const WaveGauge &first = r.gauges.front(), &last = r.gauges.back();
     const double dx = last.distance - first.distance;

@@ -4,11 +4,13 @@
 // dam break, and the solver's counters reach the frame statistics.
 
 #include "solver/Simulation.h"
+#include "solver/pressure/Dfsph.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 using namespace sph;
@@ -147,4 +149,52 @@ TEST(Dfsph, WithoutTheDivergenceSolveNoneIsCounted) {
     const FrameStats st = sim.advanceFrame();
     EXPECT_GT(st.pressureIterations, 0u);
     EXPECT_EQ(st.divergenceIterations, 0u);
+}
+
+TEST(Dfsph, JacobiRelaxationIsHalfUnlessTheSupportMakesThatUnstable) {
+    // docs/physics.md, "DFSPH: the Jacobi relaxation and the kernel's support": the lattice's
+    // largest |S(k)|^2 / D is below 4 for every kernel at the default support of 2 d, so 1/2;
+    // 4.38 (cubic spline, 2.5 d), 7.47 (3 d) and 6.24 (Wendland C2, 3 d) ask for
+    // 0.8 x 2 / ratio.
+    for (KernelType type : {KernelType::Mueller2003, KernelType::CubicSpline, KernelType::WendlandC2})
+        EXPECT_EQ(jacobiRelaxation(Kernels(0.04f, type), 0.02f), 0.5f);
+    EXPECT_NEAR(jacobiRelaxation(Kernels(0.05f, KernelType::CubicSpline), 0.02f), 0.8 * 2 / 4.38, 0.005);
+    EXPECT_NEAR(jacobiRelaxation(Kernels(0.06f, KernelType::CubicSpline), 0.02f), 0.8 * 2 / 7.47, 0.005);
+    EXPECT_NEAR(jacobiRelaxation(Kernels(0.06f, KernelType::WendlandC2), 0.02f), 0.8 * 2 / 6.24, 0.005);
+    // A ratio of spacings: the same at another spacing.
+    EXPECT_NEAR(jacobiRelaxation(Kernels(0.025f, KernelType::CubicSpline), 0.01f),
+                jacobiRelaxation(Kernels(0.05f, KernelType::CubicSpline), 0.02f), 1e-5);
+}
+
+TEST(Dfsph, WideSupportsRunTheDamBreak) {
+    // With the relaxation of 1/2 these diverged in the first frame (speeds of 1e13 m/s, or
+    // every particle through the walls); now they meet the tolerance like the default support.
+    for (auto [type, factor] : {std::pair{KernelType::CubicSpline, 2.5f},
+                                std::pair{KernelType::CubicSpline, 3.0f},
+                                std::pair{KernelType::WendlandC2, 3.0f}}) {
+        // The dam break of scenes/dam_break.json, 20 x 40 x 20 particles: the conjugate
+        // gradients stop at their share of the iterations and leave the projected Jacobi
+        // iteration work to do.
+        Scene s = damBreak();
+        s.particleSpacing = 0.0075f;
+        s.container = Box{Vec3(0, 0, 0), Vec3(0.6f, 0.4f, 0.15f)};
+        s.fluidBlocks[0].shape.box = Box{Vec3(0, 0, 0), Vec3(0.15f, 0.3f, 0.15f)};
+        s.fluidBlocks[0].velocity = Vec3::Zero();
+        s.time.fps = 60.0;
+        s.kernelType = type;
+        s.kernelRadiusFactor = factor;
+        Simulation sim(s);
+        for (int f = 0; f < 2; ++f) {
+            FrameStats st;
+            ASSERT_NO_THROW(st = sim.advanceFrame()) << kernelName(type) << " " << factor;
+            // The smaller relaxation converges more slowly: a solve may stop at its limit
+            // (one of the 8 did with the cubic spline at 3 d), but the fluid stays
+            // incompressible (measured: largest error 0.4 to 0.9%, mean 0.01 to 0.02%) and
+            // moves as the collapse does (0.68 m/s after 1/30 s; diverged: 28,000 m/s).
+            EXPECT_LE(st.unconvergedSolves, 2u) << kernelName(type) << " " << factor;
+            EXPECT_LT(st.maxDensityError, 0.05f) << kernelName(type) << " " << factor;
+            EXPECT_LT(st.meanDensityError, 0.002f) << kernelName(type) << " " << factor;
+            EXPECT_LT(st.maxSpeed, 2.0f) << kernelName(type) << " " << factor;
+        }
+    }
 }

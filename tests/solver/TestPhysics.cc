@@ -309,6 +309,36 @@ TEST(Physics, WavemakerTheoryClosedForms) {
     EXPECT_NEAR(validation::groupVelocity(100.0 / 0.2, 0.2, 9.81) /
                     (validation::waveOmega(100.0 / 0.2, 0.2, 9.81) / (100.0 / 0.2)), 0.5, 1e-6);
     EXPECT_NEAR(validation::groupVelocity(0.01 / 0.2, 0.2, 9.81), std::sqrt(9.81 * 0.2), 1e-3);
+    // The evanescent wavenumbers solve omega^2 = -g k_n tan(k_n h) in their brackets; the
+    // first at k h = 1.5 and 0.8 is k_1 h = 2.67 and 2.96 (docs/validation.md).
+    for (double kh : {0.8, 1.5}) {
+        const double omega = validation::waveOmega(kh / 0.2, 0.2, 9.81);
+        for (int n : {1, 2, 10, 500}) {
+            const double kn = validation::evanescentWaveNumber(omega, 0.2, 9.81, n);
+            EXPECT_GT(kn * 0.2, (n - 0.5) * M_PI);
+            EXPECT_LT(kn * 0.2, n * M_PI);
+            // tan is steep near n pi: the residual of a root found to 1e-14 grows like n^2.
+            EXPECT_NEAR(9.81 * kn * std::tan(kn * 0.2) / (omega * omega), -1.0, 1e-12 * n * n);
+        }
+    }
+    EXPECT_NEAR(validation::evanescentWaveNumber(validation::waveOmega(7.5, 0.2, 9.81), 0.2,
+                                                 9.81, 1) * 0.2, 2.67, 0.005);
+    EXPECT_NEAR(validation::evanescentWaveNumber(validation::waveOmega(4.0, 0.2, 9.81), 0.2,
+                                                 9.81, 1) * 0.2, 2.96, 0.005);
+    // The piston's flux over U h: the uniform velocity at the face (the modal series sums to
+    // 1 there), and far away the progressive wave's c H / 2 = (omega / k) (H / S) (S / 2),
+    // i.e. Biesel's H / S over k h; in between it falls monotonically at k h = 1.5.
+    for (double kh : {0.8, 1.5}) {
+        EXPECT_NEAR(validation::pistonFluxAmplitude(kh, 0.0), 1.0, 2e-4);
+        EXPECT_NEAR(validation::pistonFluxAmplitude(kh, 5.0 * 0.2),
+                    validation::pistonHeightOverStroke(kh) / kh, 1e-6);
+    }
+    double previous = 1.0;
+    for (double x : {0.02, 0.05, 0.1, 0.2}) {
+        const double q = validation::pistonFluxAmplitude(1.5, x);
+        EXPECT_LT(q, previous) << "at x = " << x;
+        previous = q;
+    }
 }
 
 namespace {
@@ -354,6 +384,14 @@ TEST(Physics, PistonWavemakerFollowsBiesel) {
     // Regular waves: each full wave's height within 15% of their mean (measured 7.99..8.70 mm).
     for (double H : G.heights)
         EXPECT_NEAR(H / G.height, 1.0, 0.15);
+    // The paddle makes about Biesel's wave and the flume loses it: the progressive mode's part
+    // of the velocity profile 0.1 h from the face measured 0.94 of linear theory, the volume
+    // flux there 0.96; at 4 h the mode is down to 0.30 (docs/validation.md, "Where the wave is
+    // lost").
+    ASSERT_EQ(r.flux.size(), std::size(validation::kWavemakerFluxSections));
+    EXPECT_NEAR(r.flux.front().progressive, 1.0, 0.12);
+    EXPECT_NEAR(r.flux.front().amplitude / r.flux.front().theory, 1.0, 0.1);
+    EXPECT_LT(r.flux.back().progressive, 0.6 * r.flux.front().progressive);
 }
 
 TEST(Physics, PistonWavemakerWithTheContinuityDensity) {
@@ -375,6 +413,11 @@ TEST(Physics, PistonWavemakerWithTheContinuityDensity) {
     EXPECT_NEAR(r.extrapolatedHeight / r.bieselHeight, 1.0, 0.12);
     for (double H : G.heights)
         EXPECT_NEAR(H / G.height, 1.0, 0.15);
+    // The progressive mode 0.1 h from the face: measured 0.98 of theory; at 4 h 0.69, so
+    // less of it is lost than with the summed density (0.30).
+    EXPECT_NEAR(r.flux.front().progressive, 1.0, 0.08);
+    EXPECT_LT(r.flux.back().progressive, 0.85 * r.flux.front().progressive);
+    EXPECT_GT(r.flux.back().progressive, 0.5 * r.flux.front().progressive);
 }
 
 namespace {
