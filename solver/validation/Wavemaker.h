@@ -326,7 +326,7 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
         r.flux[j].distance = kWavemakerFluxSections[j] * h;
         r.flux[j].theory = pistonFluxAmplitude(setup.kh, r.flux[j].distance, h, g);
     }
-    const double kWave = setup.kh / h;
+    const double wavenumber = setup.kh / h;
     auto fluxes = [&]() {
         std::vector<double> q(r.flux.size(), 0.0), pm(r.flux.size(), 0.0);
         const FluidParticles& f = sim.fluid();
@@ -336,7 +336,7 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
                 if (std::abs(x - r.flux[j].distance) < 0.5 * d) {
                     const double u = static_cast<double>(f.v[i].x());
                     q[j] += u;
-                    pm[j] += u * std::cosh(kWave * static_cast<double>(f.x[i].y()));
+                    pm[j] += u * std::cosh(wavenumber * static_cast<double>(f.x[i].y()));
                 }
         }
         for (std::size_t j = 0; j < q.size(); ++j) {
@@ -435,7 +435,7 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
         F.amplitude = std::hypot(c(2), c(3)) / paddleFlux;
         const Eigen::Vector4d cp = fitFirstHarmonic(tt, pp, setup.omega);
         F.progressive = std::hypot(cp(2), cp(3)) /
-                        (0.5 * setup.stroke * setup.omega * std::sinh(setup.kh) / kWave);
+                        (0.5 * setup.stroke * setup.omega * std::sinh(setup.kh) / wavenumber);
     }
     const WaveGauge &first = r.gauges.front(), &last = r.gauges.back();
     const double dx = last.distance - first.distance;

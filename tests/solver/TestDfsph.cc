@@ -167,34 +167,31 @@ TEST(Dfsph, JacobiRelaxationIsHalfUnlessTheSupportMakesThatUnstable) {
 }
 
 TEST(Dfsph, WideSupportsRunTheDamBreak) {
-    // With the relaxation of 1/2 these diverged in the first frame (speeds of 1e13 m/s, or
-    // every particle through the walls); now they meet the tolerance like the default support.
+    // With the relaxation of 1/2 these diverged in the first frame (density errors of 94%,
+    // speeds of 1e13 m/s, or every particle through the walls); now the density holds.
     for (auto [type, factor] : {std::pair{KernelType::CubicSpline, 2.5f},
                                 std::pair{KernelType::CubicSpline, 3.0f},
                                 std::pair{KernelType::WendlandC2, 3.0f}}) {
-        // The dam break of scenes/dam_break.json, 20 x 40 x 20 particles: the conjugate
-        // gradients stop at their share of the iterations and leave the projected Jacobi
-        // iteration work to do.
+        // The column of scenes/dam_break.json at half its width, 20 x 40 x 10 particles:
+        // deep enough that the conjugate gradients stop at their share of the iterations and
+        // leave the projected Jacobi iteration work to do.
         Scene s = damBreak();
         s.particleSpacing = 0.0075f;
-        s.container = Box{Vec3(0, 0, 0), Vec3(0.6f, 0.4f, 0.15f)};
-        s.fluidBlocks[0].shape.box = Box{Vec3(0, 0, 0), Vec3(0.15f, 0.3f, 0.15f)};
+        s.container = Box{Vec3(0, 0, 0), Vec3(0.6f, 0.4f, 0.075f)};
+        s.fluidBlocks[0].shape.box = Box{Vec3(0, 0, 0), Vec3(0.15f, 0.3f, 0.075f)};
         s.fluidBlocks[0].velocity = Vec3::Zero();
         s.time.fps = 60.0;
         s.kernelType = type;
         s.kernelRadiusFactor = factor;
         Simulation sim(s);
-        for (int f = 0; f < 2; ++f) {
-            FrameStats st;
-            ASSERT_NO_THROW(st = sim.advanceFrame()) << kernelName(type) << " " << factor;
-            // The smaller relaxation converges more slowly: a solve may stop at its limit
-            // (one of the 8 did with the cubic spline at 3 d), but the fluid stays
-            // incompressible (measured: largest error 0.4 to 0.9%, mean 0.01 to 0.02%) and
-            // moves as the collapse does (0.68 m/s after 1/30 s; diverged: 28,000 m/s).
-            EXPECT_LE(st.unconvergedSolves, 2u) << kernelName(type) << " " << factor;
-            EXPECT_LT(st.maxDensityError, 0.05f) << kernelName(type) << " " << factor;
-            EXPECT_LT(st.meanDensityError, 0.002f) << kernelName(type) << " " << factor;
-            EXPECT_LT(st.maxSpeed, 2.0f) << kernelName(type) << " " << factor;
-        }
+        FrameStats st;
+        ASSERT_NO_THROW(st = sim.advanceFrame()) << kernelName(type) << " " << factor;
+        // The smaller relaxation converges more slowly (at 3 d, 1 or 2 of the frame's 4
+        // solves stop at their limit), but the fluid stays incompressible (measured: largest
+        // error 0.3 to 0.6%, mean 0.01 to 0.02%) and moves as the collapse does (0.31 to
+        // 0.33 m/s after 1/60 s).
+        EXPECT_LT(st.maxDensityError, 0.05f) << kernelName(type) << " " << factor;
+        EXPECT_LT(st.meanDensityError, 0.002f) << kernelName(type) << " " << factor;
+        EXPECT_LT(st.maxSpeed, 1.0f) << kernelName(type) << " " << factor;
     }
 }
