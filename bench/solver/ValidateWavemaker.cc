@@ -64,11 +64,9 @@ int main(int argc, char** argv) {
             scene.kernelType = KernelType::CubicSpline;
         }
         if (argc > 16) {
-            const std::string kernel = argv[16];
-            if (kernel == "wendlandC2") scene.kernelType = KernelType::WendlandC2;
-            else if (kernel == "cubicSpline") scene.kernelType = KernelType::CubicSpline;
-            else if (kernel == "mueller2003") scene.kernelType = KernelType::Mueller2003;
-            else throw std::invalid_argument("KERNEL is none of mueller2003, cubicSpline, wendlandC2: " + kernel);
+            if (!kernelNamed(argv[16], scene.kernelType))
+                throw std::invalid_argument(std::string("KERNEL is none of mueller2003, "
+                                                        "cubicSpline, wendlandC2: ") + argv[16]);
         }
         if (argc > 17) {
             scene.kernelRadiusFactor = static_cast<float>(std::atof(argv[17]));

@@ -50,33 +50,43 @@ double fluidCount(const StepContext& ctx) {
     return static_cast<double>(partitionOf(ctx).count(ctx.fluid.size()));
 }
 
-} // namespace
+/// A neighbour of a particle inside the lattice of spacing d: its offset in spacings and
+/// V grad W of it (V = d^3), for the lattice's neighbours whose gradient is not zero.
+struct LatticeNeighbour {
+    Eigen::Vector3d offset;
+    Vec3 grad;
+};
 
-float jacobiRelaxation(const Kernels& k, float spacing) {
-    // The lattice's neighbours within the support: r_j in spacings, and V grad W(r_j).
-    const int reach = static_cast<int>(std::ceil(k.h() / spacing));
-    std::vector<Eigen::Vector3d> offsets, grads;
-    double diagonal = 0.0;
+std::vector<LatticeNeighbour> latticeNeighbours(const Kernels& k, float d) {
+    const float volume = d * d * d;
+    const int reach = static_cast<int>(std::ceil(k.h() / d));
+    std::vector<LatticeNeighbour> out;
     for (int z = -reach; z <= reach; ++z)
         for (int y = -reach; y <= reach; ++y)
             for (int x = -reach; x <= reach; ++x) {
-                const Vec3 r = Vec3(x, y, z) * spacing;
-                const float rn = r.norm();
-                if (rn == 0.0f || !(rn < k.h())) continue;
-                const float volume = spacing * spacing * spacing;
-                const Eigen::Vector3d g = (r * (volume * k.gradFactor(rn))).cast<double>();
-                offsets.push_back(Eigen::Vector3d(x, y, z));
-                grads.push_back(g);
-                diagonal += g.squaredNorm();
+                const Vec3 r = Vec3(x, y, z) * d;
+                const Vec3 g = r * (volume * k.gradFactor(r.norm()));
+                if (g != Vec3::Zero())
+                    out.push_back({Eigen::Vector3d(x, y, z), g});
             }
+    return out;
+}
+
+} // namespace
+
+float jacobiRelaxation(const Kernels& k, float spacing) {
+    const std::vector<LatticeNeighbour> lattice = latticeNeighbours(k, spacing);
+    double diagonal = 0.0;
+    for (const LatticeNeighbour& n : lattice)
+        diagonal += static_cast<double>(n.grad.squaredNorm());
     double largest = 0.0;
     for (int a = 0; a < kZoneSamples; ++a)
         for (int b = 0; b < kZoneSamples; ++b)
             for (int c = 0; c < kZoneSamples; ++c) {
                 const Eigen::Vector3d kd = Eigen::Vector3d(a, b, c) * (M_PI / (kZoneSamples - 1));
                 Eigen::Vector3d S = Eigen::Vector3d::Zero();
-                for (std::size_t j = 0; j < offsets.size(); ++j)
-                    S += std::sin(kd.dot(offsets[j])) * grads[j];
+                for (const LatticeNeighbour& n : lattice)
+                    S += std::sin(kd.dot(n.offset)) * n.grad.cast<double>();
                 largest = std::max(largest, S.squaredNorm());
             }
     if (!(largest > 0.0)) return kRelaxation;
@@ -97,17 +107,11 @@ Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
     mDivergenceField = fluid.carried.add("dfsph.divergence", 0.0f);
     // The diagonal of a particle inside the initial lattice, the scale of kTinyDiagonal.
     const Kernels k(scene.supportRadius(), scene.kernelType);
-    const float d = scene.particleSpacing, volume = d * d * d;
-    const int reach = static_cast<int>(std::ceil(k.h() / d));
     double squares = 0.0;
-    for (int z = -reach; z <= reach; ++z)
-        for (int y = -reach; y <= reach; ++y)
-            for (int x = -reach; x <= reach; ++x) {
-                const Vec3 r = Vec3(x, y, z) * d;
-                squares += (r * (volume * k.gradFactor(r.norm()))).squaredNorm();
-            }
+    for (const LatticeNeighbour& n : latticeNeighbours(k, scene.particleSpacing))
+        squares += n.grad.squaredNorm();
     mDiagonalScale = static_cast<float>(squares);
-    mRelaxation = jacobiRelaxation(k, d);
+    mRelaxation = jacobiRelaxation(k, scene.particleSpacing);
 }
 
 void Dfsph::findDensities(StepContext& ctx) {
