@@ -91,7 +91,7 @@ FrameGrid frameGrid(const std::string& framePath, const SurfaceSettings& setting
         return out;
     try {
         openvdb::FloatGrid::Ptr surface = volume::surfaceFromDensity(
-            *out.grid, out.isoValue, 3.0f, volume::SurfaceMethod::FastSweeping, offset->value());
+            *out.grid, out.isoValue, 3.0f, volume::SurfaceMethod::Crossings, offset->value());
         for (auto it = out.grid->beginMeta(); it != out.grid->endMeta(); ++it)
             if (!(*surface)[it->first])
                 surface->insertMeta(it->first, *it->second);

@@ -16,6 +16,8 @@ add_library(sph_volume
     Rasterize.h
     Surface.cc
     Surface.h
+    SurfaceCrossings.cc
+    SurfaceCrossings.h
     VdbFile.cc
     VdbFile.h
     VdbStructure.cc
@@ -29,4 +31,4 @@ target_link_libraries(sph_volume
 # errno is never read; without it GCC can vectorise sqrt (Anisotropy.cc). Results are unchanged.
 target_compile_options(sph_volume PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 set_source_files_properties(Anisotropy.cc Collision.cc FrameWriter.cc Points.cc Rasterize.cc Surface.cc
-    VdbFile.cc VdbStructure.cc PROPERTIES HEADER_FILE_ONLY ON)
+    SurfaceCrossings.cc VdbFile.cc VdbStructure.cc PROPERTIES HEADER_FILE_ONLY ON)

@@ -108,7 +108,7 @@ FrameSummary writeFrame(const std::string& path, const ParticleView& view,
         } else {
             surface =
                 surfaceFromDensity(*grids.density, metadata.isoValue, options.surfaceHalfWidth,
-                                   SurfaceMethod::FastSweeping, options.surfaceOffset);
+                                   SurfaceMethod::Crossings, options.surfaceOffset);
         }
         surface->setSaveFloatAsHalf(options.half);
         describe(*surface, settings, metadata, view.count, options.surfaceOffset);

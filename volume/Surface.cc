@@ -4,10 +4,12 @@
 /// levelSetRebuild meshes the iso surface (volumeToMesh) and measures distances to it
 /// (meshToVolume); both classify "inside" as below the iso value, as in a level set, so the
 /// fog volume is first turned into phi = iso - density (background iso), surface phi = 0.
+/// The default method, distances to the iso crossings, is SurfaceCrossings.cc.
 
 #include "volume/Surface.h"
 
 #include "volume/Rasterize.h"
+#include "volume/SurfaceCrossings.h"
 
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/FastSweeping.h>
@@ -158,6 +160,8 @@ openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, fl
     openvdb::FloatGrid::Ptr surface;
     if (method == SurfaceMethod::FastSweeping) {
         surface = sweep(density, isoValue, wider, halfWidth, offset);
+    } else if (method == SurfaceMethod::Crossings) {
+        surface = crossingsSurface(density, isoValue, wider, halfWidth, offset);
     } else {
         surface = rebuild(density, isoValue, wider);
         if (offset != 0.0f)

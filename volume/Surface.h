@@ -17,12 +17,17 @@ void validateSurface(float isoValue, float halfWidth, float offset = 0.0f);
 enum class SurfaceMethod {
     /// Fast sweeping (openvdb::tools::fogToSdf: the Eikonal equation solved outwards from the
     /// voxels the iso surface passes through) on a band of voxels around those crossings,
-    /// then cut to the narrow band. The default: about 2x faster than MeshRebuild, see
-    /// docs/performance.md.
+    /// then cut to the narrow band. About 2.5x faster than MeshRebuild (docs/performance.md);
+    /// first-order distances.
     FastSweeping,
     /// openvdb::tools::levelSetRebuild: mesh the iso surface (volumeToMesh), then exact
     /// distances to that mesh (meshToVolume). The previous method, kept for comparison.
     MeshRebuild,
+    /// The distance to the tangent plane of the nearest iso crossing on a voxel edge (the
+    /// crossing by linear interpolation, the normal from the density's gradient), with the
+    /// sign of the voxel's own density (SurfaceCrossings.cc). The default: second-order
+    /// distances, and 3.5x faster than FastSweeping (docs/performance.md).
+    Crossings,
 };
 
 /// A narrow-band signed distance field (class GRID_LEVEL_SET, name `surface`, negative
@@ -32,7 +37,7 @@ enum class SurfaceMethod {
 /// @throw RasterError if isoValue is not in (0, inf), halfWidth < 1 or offset is not finite.
 openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, float isoValue,
                                            float halfWidth = 3.0f,
-                                           SurfaceMethod method = SurfaceMethod::FastSweeping,
+                                           SurfaceMethod method = SurfaceMethod::Crossings,
                                            float offset = 0.0f);
 
 } // namespace sph::volume

@@ -8,5 +8,6 @@
 #include "Points.cc"
 #include "Rasterize.cc"
 #include "Surface.cc"
+#include "SurfaceCrossings.cc"
 #include "VdbFile.cc"
 #include "VdbStructure.cc"

@@ -73,7 +73,7 @@ TriangleMesh mesh(const Particles& p, Kernel kernel) {
     const auto grid = volume::rasterizeDensity(view, s);
     if (kernel == Kernel::Shifted) {
         const auto surface = volume::surfaceFromDensity(
-            *grid, 0.5f, 3.0f, volume::SurfaceMethod::FastSweeping, volume::flatSurfaceShift(s));
+            *grid, 0.5f, 3.0f, volume::SurfaceMethod::Crossings, volume::flatSurfaceShift(s));
         return surfacing::marchingCubes(*surface, surfacing::settingsFor(*surface, 0.0f));
     }
     return surfacing::marchingCubes(*grid, surfacing::settingsFor(*grid, 0.5f));

@@ -13,8 +13,8 @@
 ///                                   far apart their distances are
 /// Options: --reps K (best of K runs; default 3, and 1 for cases of 500k particles or more),
 /// --no-ptls, --density-only (skip density + vel), --anisotropic (also the anisotropic
-/// density, output.surfaceKernel, alternating with the isotropic one rep by rep). Each case prints the load average (the machine
-/// may be shared) before it runs.
+/// density, output.surfaceKernel, alternating with the isotropic one rep by rep). Each case prints
+/// the load average (the machine may be shared) before it runs.
 
 #include "volume/FrameWriter.h"
 #include "volume/Rasterize.h"
@@ -242,15 +242,19 @@ void runFrames(const std::string& dir, int reps) {
     std::remove(points.c_str());
 }
 
-/// Times surfaceFromDensity by fast sweeping against levelSetRebuild on the density of the
-/// 100k block at voxel d/2 (the solver's default) and d/4, and compares the two fields on
-/// the voxels active in both.
+/// Times surfaceFromDensity by the crossings, by fast sweeping and by levelSetRebuild on the
+/// density of the 100k block at voxel d/2 (the solver's default) and d/4 (each method once a
+/// round, the rounds alternating), and compares the first two with the rebuild on the voxels
+/// active in both.
 void runSurface(int reps) {
     using sph::volume::SurfaceMethod;
     const Block block = makeBlock(100000, 0.02f);
     sph::volume::ParticleView view;
     view.count = block.count();
     view.positions = block.pos.data();
+    const SurfaceMethod methods[3] = {SurfaceMethod::Crossings, SurfaceMethod::FastSweeping,
+                                      SurfaceMethod::MeshRebuild};
+    const char* names[3] = {"crossings", "fast sweeping", "levelSetRebuild"};
     for (float voxel : {0.01f, 0.005f}) {
         sph::volume::RasterSettings s;
         s.voxelSize = voxel;
@@ -258,40 +262,45 @@ void runSurface(int reps) {
         s.particleSpacing = 0.02f;
         s.particleMass = 1000.0f * 0.02f * 0.02f * 0.02f;
         const openvdb::FloatGrid::Ptr density = sph::volume::rasterizeDensity(view, s);
-        openvdb::FloatGrid::Ptr fast, rebuilt;
-        const Timing tFast = measure(
-            [&] {
-                fast = sph::volume::surfaceFromDensity(*density, 0.5f, 3.0f,
-                                                       SurfaceMethod::FastSweeping);
-            },
-            reps);
-        const Timing tRebuild = measure(
-            [&] {
-                rebuilt = sph::volume::surfaceFromDensity(*density, 0.5f, 3.0f,
-                                                          SurfaceMethod::MeshRebuild);
-            },
-            reps);
-        double sum = 0.0, worst = 0.0;
-        std::size_t both = 0;
-        const auto& other = rebuilt->tree();
-        for (auto it = fast->cbeginValueOn(); it; ++it) {
-            if (!other.isValueOn(it.getCoord()))
-                continue;
-            const double e = std::abs(double(*it) - double(other.getValue(it.getCoord()))) / voxel;
-            sum += e;
-            worst = std::max(worst, e);
-            ++both;
+        openvdb::FloatGrid::Ptr out[3];
+        Timing best[3];
+        const double load = loadAverage();
+        for (int round = 0; round < std::max(1, reps); ++round)
+            for (int m = 0; m < 3; ++m) {
+                const Timing t = measure(
+                    [&] {
+                        out[m] = sph::volume::surfaceFromDensity(*density, 0.5f, 3.0f, methods[m]);
+                    },
+                    1);
+                if (round == 0 || t.wall < best[m].wall)
+                    best[m] = t;
+            }
+        std::printf("surface of %zu particles, voxel %.3f (%llu density voxels), half width 3, "
+                    "best of %d alternating rounds, load %.2f before:\n",
+                    view.count, voxel, (unsigned long long)density->activeVoxelCount(),
+                    std::max(1, reps), load);
+        const auto& other = out[2]->tree();
+        for (int m = 0; m < 3; ++m) {
+            double sum = 0.0, worst = 0.0;
+            std::size_t both = 0;
+            for (auto it = out[m]->cbeginValueOn(); it; ++it) {
+                if (!other.isValueOn(it.getCoord()))
+                    continue;
+                const double e =
+                    std::abs(double(*it) - double(other.getValue(it.getCoord()))) / voxel;
+                sum += e;
+                worst = std::max(worst, e);
+                ++both;
+            }
+            std::printf("    %-16s wall %7.3f s  cpu %7.3f s  (%llu voxels)", names[m],
+                        best[m].wall, best[m].cpu, (unsigned long long)out[m]->activeVoxelCount());
+            if (m < 2)
+                std::printf("  vs levelSetRebuild on %zu voxels: mean %.3f, max %.3f voxels; "
+                            "rebuild / this: wall %.1fx cpu %.1fx",
+                            both, both ? sum / double(both) : 0.0, worst,
+                            best[2].wall / best[m].wall, best[2].cpu / best[m].cpu);
+            std::printf("\n");
         }
-        std::printf(
-            "surface of %zu particles, voxel %.3f (%llu density voxels), half width 3:\n"
-            "    fast sweeping    wall %7.3f s  cpu %7.3f s  (%llu voxels)\n"
-            "    levelSetRebuild  wall %7.3f s  cpu %7.3f s  (%llu voxels)\n"
-            "    levelSetRebuild / fast sweeping: wall %.1fx cpu %.1fx\n"
-            "    |difference| on the %zu voxels active in both: mean %.3f, max %.3f voxels\n",
-            view.count, voxel, (unsigned long long)density->activeVoxelCount(), tFast.wall,
-            tFast.cpu, (unsigned long long)fast->activeVoxelCount(), tRebuild.wall, tRebuild.cpu,
-            (unsigned long long)rebuilt->activeVoxelCount(), tRebuild.wall / tFast.wall,
-            tRebuild.cpu / tFast.cpu, both, both ? sum / double(both) : 0.0, worst);
         std::fflush(stdout);
     }
 }

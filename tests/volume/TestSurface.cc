@@ -72,6 +72,38 @@ double insideVolume(const openvdb::FloatGrid& phi) {
     return sum * v * v * v;
 }
 
+/// A fog volume at voxel 0.01 whose iso surface 0.5 is exactly @a surface(x) = 0 for a
+/// signed function in metres (negative inside): density 0.5 - surface(x) / (4 voxels),
+/// clamped to [0, 1], active where above 0.
+template <class F> openvdb::FloatGrid::Ptr analyticDensity(F surface, int extent) {
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    auto acc = grid->getAccessor();
+    for (int i = -extent; i <= extent; ++i)
+        for (int j = -extent; j <= extent; ++j)
+            for (int k = -extent; k <= extent; ++k) {
+                const double x = 0.01 * i, y = 0.01 * j, z = 0.01 * k;
+                const double rho = std::clamp(0.5 - surface(x, y, z) / 0.04, 0.0, 1.0);
+                if (rho > 0.0)
+                    acc.setValue(openvdb::Coord(i, j, k), float(rho));
+            }
+    return grid;
+}
+
+/// The largest and the mean |phi - exact| over the active voxels of @a phi, in voxels.
+template <class F> std::pair<double, double> distanceError(const openvdb::FloatGrid& phi, F exact) {
+    double worst = 0.0, sum = 0.0;
+    std::size_t n = 0;
+    for (auto it = phi.cbeginValueOn(); it; ++it) {
+        const openvdb::Coord c = it.getCoord();
+        const double e = std::abs(double(*it) - exact(0.01 * c.x(), 0.01 * c.y(), 0.01 * c.z()));
+        worst = std::max(worst, e / 0.01);
+        sum += e / 0.01;
+        ++n;
+    }
+    return {worst, n ? sum / double(n) : 0.0};
+}
+
 } // namespace
 
 TEST(Surface, BallGivesANarrowBandLevelSetNegativeInside) {
@@ -154,6 +186,98 @@ TEST(Surface, FastSweepingAgreesWithTheMeshRebuild) {
             }
 }
 
+TEST(Surface, CrossingsGiveThePlaneDistanceExactly) {
+    // A tilted plane: its iso crossings and normals are exact, so are the distances.
+    const double nx = 0.6, ny = 0.8; // unit normal in x-y
+    auto plane = [&](double x, double y, double) { return nx * x + ny * y - 0.003; };
+    const auto density = analyticDensity(plane, 24);
+    const auto phi = surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::Crossings);
+    EXPECT_EQ(openvdb::GRID_LEVEL_SET, phi->getGridClass());
+    EXPECT_NEAR(0.03f, phi->background(), 1e-6f);
+    // Away from the block's faces (where the plane's density stops), a band 6 voxels thick.
+    std::size_t n = 0;
+    for (auto it = phi->cbeginValueOn(); it; ++it) {
+        const openvdb::Coord c = it.getCoord();
+        if (std::abs(c.x()) > 16 || std::abs(c.y()) > 16 || std::abs(c.z()) > 16)
+            continue;
+        ASSERT_NEAR(plane(0.01 * c.x(), 0.01 * c.y(), 0.01 * c.z()), *it, 1e-6) << c;
+        ++n;
+    }
+    EXPECT_GT(n, 33u * 33u * 5u);
+}
+
+TEST(Surface, CrossingsAreSecondOrderOnASphereWhereFastSweepingIsFirst) {
+    // A sphere of 10.3 voxels: distances r - R.
+    auto sphere = [](double x, double y, double z) {
+        return std::sqrt(x * x + y * y + z * z) - 0.103;
+    };
+    const auto density = analyticDensity(sphere, 18);
+    const auto crossings =
+        distanceError(*surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::Crossings), sphere);
+    const auto sweeping = distanceError(
+        *surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::FastSweeping), sphere);
+    // Measured: crossings at most 0.027 voxel, 0.006 on average; fast sweeping 0.19 and
+    // 0.066; levelSetRebuild (exact distances to its dual-contouring mesh) 0.44 and 0.038.
+    EXPECT_LT(crossings.first, 0.05) << crossings.second;
+    EXPECT_LT(crossings.second, 0.01);
+    EXPECT_GT(sweeping.second, 3.0 * crossings.second) << sweeping.first;
+}
+
+TEST(Surface, CrossingsKeepABoxsEdgesAndCorners) {
+    // A box 2 x 0.083 by 2 x 0.061 by 2 x 0.072 m: outside its edges and corners the nearest
+    // surface point is on the edge or the corner, not on a face's plane.
+    auto box = [](double x, double y, double z) {
+        const double q[3] = {std::abs(x) - 0.083, std::abs(y) - 0.061, std::abs(z) - 0.072};
+        double out = 0.0;
+        for (double v : q)
+            out += std::max(v, 0.0) * std::max(v, 0.0);
+        return std::sqrt(out) + std::min(std::max({q[0], q[1], q[2]}), 0.0);
+    };
+    const auto density = analyticDensity(box, 16);
+    const auto crossings =
+        distanceError(*surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::Crossings), box);
+    const auto sweeping =
+        distanceError(*surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::FastSweeping), box);
+    // Measured: crossings at most 0.26 voxel (beside the edges), 0.028 on average; fast
+    // sweeping 0.82 and 0.059.
+    EXPECT_LT(crossings.first, 0.35) << crossings.second;
+    EXPECT_LT(crossings.second, 0.04);
+    EXPECT_LT(crossings.first, sweeping.first);
+    EXPECT_LT(crossings.second, sweeping.second);
+}
+
+TEST(Surface, CrossingsAgreeWithTheMeshRebuild) {
+    const Ball ball;
+    const auto crossings = surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::Crossings);
+    const auto rebuilt = surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::MeshRebuild);
+    const auto& a = crossings->tree();
+    const auto& b = rebuilt->tree();
+    std::size_t both = 0;
+    double sum = 0.0;
+    for (auto it = a.cbeginValueOn(); it; ++it) {
+        ASSERT_LT(std::abs(*it), 0.03f);
+        if (!b.isValueOn(it.getCoord()))
+            continue;
+        const double e = std::abs(*it - b.getValue(it.getCoord()));
+        ASSERT_LT(e, 0.01) << it.getCoord();
+        sum += e;
+        ++both;
+    }
+    EXPECT_GT(both, 0.95 * double(b.activeVoxelCount()));
+    EXPECT_LT(double(a.activeVoxelCount()), 1.05 * double(b.activeVoxelCount()));
+    EXPECT_LT(sum / double(both), 0.1 * 0.01) << sum / double(both) / 0.01;
+    for (int i = -20; i <= 20; ++i)
+        for (int j = -20; j <= 20; ++j)
+            for (int k = -20; k <= 20; ++k) {
+                const openvdb::Coord c(i, j, k);
+                const float fa = a.getValue(c), fb = b.getValue(c);
+                if (std::abs(fb) > 0.01f) {
+                    ASSERT_EQ(fa < 0.0f, fb < 0.0f)
+                        << c << " crossings " << fa << " rebuilt " << fb;
+                }
+            }
+}
+
 /// A lattice cube of 24^3 particles (spacing 0.02, 0.48 m across) at voxel 0.01: about six
 /// leaves across, so leaves lie wholly inside the fluid, away from the band.
 static openvdb::FloatGrid::Ptr cubeDensity() {
@@ -169,45 +293,49 @@ static openvdb::FloatGrid::Ptr cubeDensity() {
     return rasterizeDensity(view, s);
 }
 
-TEST(Surface, FastSweepingOfALargeBodyHasNoInnerSurface) {
+TEST(Surface, FastSweepingAndCrossingsOfALargeBodyHaveNoInnerSurface) {
     const auto density = cubeDensity();
-    const auto fast = surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::FastSweeping);
-    const auto rebuilt = surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::MeshRebuild);
-    // The same band: no extra voxels (a false surface inside the fluid would add a layer).
-    EXPECT_LT(double(fast->activeVoxelCount()), 1.05 * double(rebuilt->activeVoxelCount()));
-    EXPECT_GT(double(fast->activeVoxelCount()), 0.95 * double(rebuilt->activeVoxelCount()));
-    // Deep inside (the centre, 24 voxels from every face) and along the axis to the surface.
-    const auto& a = fast->tree();
-    EXPECT_NEAR(-0.03f, a.getValue(openvdb::Coord(24, 24, 24)), 1e-6f);
-    EXPECT_FALSE(a.isValueOn(openvdb::Coord(24, 24, 24)));
-    for (int i = 24; i < 60; ++i) {
-        const openvdb::Coord c(i, 24, 24);
-        if (std::abs(rebuilt->tree().getValue(c)) > 0.01f) {
-            ASSERT_EQ(a.getValue(c) < 0.0f, rebuilt->tree().getValue(c) < 0.0f) << c;
+    for (SurfaceMethod m : {SurfaceMethod::FastSweeping, SurfaceMethod::Crossings}) {
+        const auto fast = surfaceFromDensity(*density, 0.5f, 3.0f, m);
+        const auto rebuilt = surfaceFromDensity(*density, 0.5f, 3.0f, SurfaceMethod::MeshRebuild);
+        // The same band: no extra voxels (a false surface inside the fluid would add a layer).
+        EXPECT_LT(double(fast->activeVoxelCount()), 1.05 * double(rebuilt->activeVoxelCount()));
+        EXPECT_GT(double(fast->activeVoxelCount()), 0.95 * double(rebuilt->activeVoxelCount()));
+        // Deep inside (the centre, 24 voxels from every face) and along the axis to the surface.
+        const auto& a = fast->tree();
+        EXPECT_NEAR(-0.03f, a.getValue(openvdb::Coord(24, 24, 24)), 1e-6f);
+        EXPECT_FALSE(a.isValueOn(openvdb::Coord(24, 24, 24)));
+        for (int i = 24; i < 60; ++i) {
+            const openvdb::Coord c(i, 24, 24);
+            if (std::abs(rebuilt->tree().getValue(c)) > 0.01f) {
+                ASSERT_EQ(a.getValue(c) < 0.0f, rebuilt->tree().getValue(c) < 0.0f) << c;
+            }
         }
     }
 }
 
-TEST(Surface, FastSweepingIsTheSameWithOneAndTwoThreads) {
+TEST(Surface, FastSweepingAndCrossingsAreTheSameWithOneAndTwoThreads) {
     const auto density = cubeDensity();
-    openvdb::FloatGrid::Ptr one, two;
-    {
-        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-        one = surfaceFromDensity(*density, 0.5f, 3.0f);
-    }
-    {
-        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-        two = surfaceFromDensity(*density, 0.5f, 3.0f);
-    }
-    ASSERT_EQ(one->tree().leafCount(), two->tree().leafCount());
-    ASSERT_EQ(one->activeVoxelCount(), two->activeVoxelCount());
-    for (auto leaf = one->tree().cbeginLeaf(); leaf; ++leaf) {
-        const auto* other = two->tree().probeConstLeaf(leaf->origin());
-        ASSERT_NE(nullptr, other) << leaf->origin();
-        ASSERT_EQ(leaf->getValueMask(), other->getValueMask()) << leaf->origin();
-        ASSERT_EQ(0, std::memcmp(leaf->buffer().data(), other->buffer().data(),
-                                 sizeof(float) * leaf->SIZE))
-            << leaf->origin();
+    for (SurfaceMethod m : {SurfaceMethod::FastSweeping, SurfaceMethod::Crossings}) {
+        openvdb::FloatGrid::Ptr one, two;
+        {
+            tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+            one = surfaceFromDensity(*density, 0.5f, 3.0f, m);
+        }
+        {
+            tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+            two = surfaceFromDensity(*density, 0.5f, 3.0f, m);
+        }
+        ASSERT_EQ(one->tree().leafCount(), two->tree().leafCount());
+        ASSERT_EQ(one->activeVoxelCount(), two->activeVoxelCount());
+        for (auto leaf = one->tree().cbeginLeaf(); leaf; ++leaf) {
+            const auto* other = two->tree().probeConstLeaf(leaf->origin());
+            ASSERT_NE(nullptr, other) << leaf->origin();
+            ASSERT_EQ(leaf->getValueMask(), other->getValueMask()) << leaf->origin();
+            ASSERT_EQ(0, std::memcmp(leaf->buffer().data(), other->buffer().data(),
+                                     sizeof(float) * leaf->SIZE))
+                << leaf->origin();
+        }
     }
 }
 
@@ -224,7 +352,8 @@ TEST(Surface, NoFluidAboveTheIsoValueGivesAnEmptyLevelSet) {
     view.positions = pos.data();
     const auto density = rasterizeDensity(view, s);
     ASSERT_GT(density->activeVoxelCount(), 0u);
-    for (SurfaceMethod m : {SurfaceMethod::FastSweeping, SurfaceMethod::MeshRebuild}) {
+    for (SurfaceMethod m :
+         {SurfaceMethod::FastSweeping, SurfaceMethod::MeshRebuild, SurfaceMethod::Crossings}) {
         const auto surface = surfaceFromDensity(*density, 0.5f, 3.0f, m);
         EXPECT_EQ(0u, surface->activeVoxelCount());
         EXPECT_NEAR(0.03f, surface->tree().getValue(openvdb::Coord(0, 0, 0)), 1e-6f);
@@ -233,33 +362,33 @@ TEST(Surface, NoFluidAboveTheIsoValueGivesAnEmptyLevelSet) {
 
 TEST(Surface, AnOffsetMovesTheZeroCrossingOutwardsByIt) {
     const Ball ball;
-    const auto plain = surfaceFromDensity(*ball.density, 0.5f, 3.0f);
-    const float offset = 0.015f; // 1.5 voxels
-    const auto moved =
-        surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, offset);
-    EXPECT_EQ(openvdb::GRID_LEVEL_SET, moved->getGridClass());
-    EXPECT_NEAR(0.03f, moved->background(), 1e-6f);
-    const auto acc = plain->getConstAccessor();
-    std::size_t compared = 0, inner = 0;
-    for (auto it = moved->cbeginValueOn(); it; ++it) {
-        ASSERT_LT(std::abs(*it), 0.03f + 1e-6f) << it.getCoord();
-        const float before = acc.getValue(it.getCoord());
-        if (std::abs(before) < 0.025f) { // where the plain band knows the distance
-            EXPECT_NEAR(before - offset, *it, 1e-4f) << it.getCoord();
-            ++compared;
+    for (SurfaceMethod m : {SurfaceMethod::Crossings, SurfaceMethod::FastSweeping}) {
+        const auto plain = surfaceFromDensity(*ball.density, 0.5f, 3.0f, m);
+        const float offset = 0.015f; // 1.5 voxels
+        const auto moved = surfaceFromDensity(*ball.density, 0.5f, 3.0f, m, offset);
+        EXPECT_EQ(openvdb::GRID_LEVEL_SET, moved->getGridClass());
+        EXPECT_NEAR(0.03f, moved->background(), 1e-6f);
+        const auto acc = plain->getConstAccessor();
+        std::size_t compared = 0, inner = 0;
+        for (auto it = moved->cbeginValueOn(); it; ++it) {
+            ASSERT_LT(std::abs(*it), 0.03f + 1e-6f) << it.getCoord();
+            const float before = acc.getValue(it.getCoord());
+            if (std::abs(before) < 0.025f) { // where the plain band knows the distance
+                EXPECT_NEAR(before - offset, *it, 1e-4f) << it.getCoord();
+                ++compared;
+            }
+            inner += *it < 0.0f && before > 0.0f; // outside the iso surface, inside the moved one
         }
-        inner += *it < 0.0f && before > 0.0f; // outside the iso surface, inside the moved one
+        EXPECT_GT(compared, 1000u);
+        EXPECT_GT(inner, 500u);
+        // Deep inside and far outside: the band's limits, as without an offset.
+        EXPECT_NEAR(-0.03f, moved->tree().getValue(openvdb::Coord(0, 0, 0)), 1e-6f);
+        EXPECT_NEAR(0.03f, moved->tree().getValue(openvdb::Coord(40, 0, 0)), 1e-6f);
+        // A negative offset moves it inwards.
+        const auto shrunk = surfaceFromDensity(*ball.density, 0.5f, 3.0f, m, -offset);
+        EXPECT_LT(insideVolume(*shrunk), insideVolume(*plain));
+        EXPECT_GT(insideVolume(*moved), insideVolume(*plain));
     }
-    EXPECT_GT(compared, 1000u);
-    EXPECT_GT(inner, 500u);
-    // Deep inside and far outside: the band's limits, as without an offset.
-    EXPECT_NEAR(-0.03f, moved->tree().getValue(openvdb::Coord(0, 0, 0)), 1e-6f);
-    EXPECT_NEAR(0.03f, moved->tree().getValue(openvdb::Coord(40, 0, 0)), 1e-6f);
-    // A negative offset moves it inwards.
-    const auto shrunk =
-        surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, -offset);
-    EXPECT_LT(insideVolume(*shrunk), insideVolume(*plain));
-    EXPECT_GT(insideVolume(*moved), insideVolume(*plain));
 }
 
 TEST(Surface, FlatSurfaceShiftIsNoneIsotropicAndAboutASpacingAnisotropic) {
@@ -282,18 +411,20 @@ TEST(Surface, FlatSurfaceShiftIsNoneIsotropicAndAboutASpacingAnisotropic) {
     EXPECT_THROW(flatSurfaceShift(s), RasterError);
 }
 
-TEST(Surface, TheShiftedAnisotropicBallKeepsTheIsotropicVolume) {
+TEST(Surface, TheShiftedAnisotropicBallGetsBackTheIsotropicVolumeAndSomeMore) {
     const Ball iso, aniso(SurfaceKernel::Anisotropic);
     const double reference = insideVolume(*surfaceFromDensity(*iso.density, 0.5f, 3.0f));
     const float shift = flatSurfaceShift(aniso.settings);
     const double raw = insideVolume(*surfaceFromDensity(*aniso.density, 0.5f, 3.0f));
     const double moved = insideVolume(
-        *surfaceFromDensity(*aniso.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping, shift));
-    // The anisotropic iso surface holds half the ball (0.53); moved out by the flat shift it
-    // holds it all, 2.4% more on this ball of 5 spacings (a curved surface gains by the move
-    // more than a flat one; +1.1% on measure_anisotropy's ball of 8, docs/surfacing.md).
+        *surfaceFromDensity(*aniso.density, 0.5f, 3.0f, SurfaceMethod::Crossings, shift));
+    // The anisotropic iso surface holds half the ball (0.53, its radius 0.81 of the
+    // isotropic one: moved in by 0.95 d); moved out by the flat shift (1.04 d) it holds 6.6%
+    // more than the isotropic ball of 5 spacings: a curved surface layer moves in by less
+    // than a flat one (+3.0% on measure_anisotropy's ball of 8, docs/surfacing.md). Fast
+    // sweeping's first-order distances, 0.1 voxel long at two voxels, gave +2.0% here.
     EXPECT_LT(raw, 0.6 * reference);
-    EXPECT_NEAR(1.0, moved / reference, 0.03) << raw / reference;
+    EXPECT_NEAR(1.066, moved / reference, 0.01) << raw / reference;
 }
 
 TEST(Surface, BadIsoValueOrBandIsRejected) {

@@ -1,0 +1,320 @@
+/// @file SurfaceCrossings.cc
+/// The `surface` level set by distances to the iso crossings (SurfaceMethod::Crossings).
+///
+/// 1. Every voxel edge the iso surface crosses (an inside voxel, density > iso, beside an
+///    outside one) gives a sample: the crossing point p by linear interpolation along the edge
+///    and the outward normal n = -grad(density) / |grad(density)| there (central differences
+///    at both ends of the edge, interpolated like p). The samples lie on the iso surface at
+///    most a voxel apart.
+/// 2. Every voxel within reach of a sample takes the sample nearest to it (Euclidean; the
+///    first in a fixed order on ties) and the distance to that sample's tangent plane,
+///    |n . (x - p)|, with the sign of its own density against the iso value. On a smooth
+///    surface this is the distance to the surface up to the curvature times the square of the
+///    sample's offset along it (at most about half a voxel): second order, where fast
+///    sweeping's is first order. Where the voxel lies off the sample along the surface by
+///    more than the samples' spacing allows on a smooth surface (t^2 > 1/2 voxel^2, t the
+///    part of x - p across n), it is beyond a convex edge or corner, whose nearest point is
+///    the sample itself: the distance is then sqrt(|x - p|^2 - 1/2), which meets the plane's
+///    distance where t^2 = 1/2.
+///
+/// Each leaf of the result is written by one task from the samples of the leaves around it,
+/// visited in a fixed order, so the values do not depend on the thread count.
+
+#include "volume/SurfaceCrossings.h"
+
+#include <openvdb/tools/ChangeBackground.h>
+#include <openvdb/tools/Prune.h>
+#include <openvdb/tools/SignedFloodFill.h>
+#include <openvdb/tree/LeafManager.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace sph::volume {
+
+// Named, not anonymous: sph_volume is one translation unit (VolumeUnit.cc).
+namespace crossings {
+
+using openvdb::Coord;
+using MaskLeaf = openvdb::MaskTree::LeafNodeType;
+using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+constexpr int kDim = int(FloatLeaf::DIM);
+
+struct Sample {
+    float p[3]; ///< crossing point, index space
+    float n[3]; ///< unit outward normal
+};
+
+/// The samples of the edges whose inside end lies in one leaf of the density's topology.
+struct LeafSamples {
+    Coord origin;
+    std::vector<Sample> samples;
+    float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f}; ///< the samples' bounds
+};
+
+std::uint64_t leafKey(const Coord& origin) {
+    constexpr std::int64_t bias = std::int64_t(1) << 20;
+    auto part = [&](int v) { return std::uint64_t(std::int64_t(v / kDim) + bias); };
+    return (part(origin.x()) << 42) | (part(origin.y()) << 21) | part(origin.z());
+}
+
+/// Central-difference gradient of the density at voxel c.
+std::array<float, 3> gradient(const openvdb::FloatGrid::ConstAccessor& acc, const Coord& c) {
+    std::array<float, 3> g;
+    for (int a = 0; a < 3; ++a) {
+        Coord lo = c, hi = c;
+        lo[a] -= 1;
+        hi[a] += 1;
+        g[std::size_t(a)] = 0.5f * (acc.getValue(hi) - acc.getValue(lo));
+    }
+    return g;
+}
+
+void collectSamples(const openvdb::FloatGrid& density, float iso, const MaskLeaf& leaf,
+                    LeafSamples& out) {
+    const openvdb::FloatGrid::ConstAccessor acc = density.getConstAccessor();
+    out.origin = leaf.origin();
+    // Values inside the leaf straight from the density's leaf (none where the mask's leaf
+    // came from an active tile); the six neighbours across its faces through the accessor.
+    const FloatLeaf* dl = density.tree().probeConstLeaf(leaf.origin());
+    for (auto it = leaf.cbeginValueOn(); it; ++it) {
+        const Coord c = it.getCoord();
+        const openvdb::Index offset = it.pos();
+        const float rc = dl ? dl->getValue(offset) : acc.getValue(c);
+        if (!(rc > iso))
+            continue;
+        const int local[3] = {int(offset >> (2 * FloatLeaf::LOG2DIM)),
+                              int((offset >> FloatLeaf::LOG2DIM) & (kDim - 1)),
+                              int(offset & (kDim - 1))};
+        const int stride[3] = {kDim * kDim, kDim, 1};
+        bool haveGradient = false;
+        std::array<float, 3> gc{};
+        for (int a = 0; a < 3; ++a)
+            for (int step : {-1, 1}) {
+                Coord nb = c;
+                nb[a] += step;
+                const int l = local[a] + step;
+                const float rn = dl && l >= 0 && l < kDim
+                                     ? dl->getValue(openvdb::Index(int(offset) + step * stride[a]))
+                                     : acc.getValue(nb);
+                if (rn > iso)
+                    continue;
+                if (!haveGradient) {
+                    gc = gradient(acc, c);
+                    haveGradient = true;
+                }
+                // NaN counts as outside: the crossing is then at the far end.
+                const float t = std::isfinite(rn) ? (rc - iso) / (rc - rn) : 1.0f;
+                const std::array<float, 3> gn = gradient(acc, nb);
+                Sample s;
+                float len2 = 0.0f;
+                for (int k = 0; k < 3; ++k) {
+                    s.p[k] = float(c[k]) + (k == a ? float(step) * t : 0.0f);
+                    s.n[k] = -((1.0f - t) * gc[std::size_t(k)] + t * gn[std::size_t(k)]);
+                    len2 += s.n[k] * s.n[k];
+                }
+                // The normal must point out of the edge's inside end; where the gradient
+                // does not (or is not finite), the edge's own direction is used.
+                if (!(len2 > 0.0f) || !std::isfinite(len2) || !(s.n[a] * float(step) > 0.0f)) {
+                    for (int k = 0; k < 3; ++k)
+                        s.n[k] = k == a ? float(step) : 0.0f;
+                } else {
+                    const float inv = 1.0f / std::sqrt(len2);
+                    for (float& v : s.n)
+                        v *= inv;
+                }
+                out.samples.push_back(s);
+            }
+    }
+    for (int k = 0; k < 3; ++k) {
+        out.lo[k] = std::numeric_limits<float>::max();
+        out.hi[k] = -std::numeric_limits<float>::max();
+        for (const Sample& s : out.samples) {
+            out.lo[k] = std::min(out.lo[k], s.p[k]);
+            out.hi[k] = std::max(out.hi[k], s.p[k]);
+        }
+    }
+}
+
+/// Writes the distances of one leaf of the result from the samples of the bins around it.
+struct Distances {
+    const openvdb::FloatGrid* density;
+    float iso;
+    const std::vector<LeafSamples>* bins;
+    const std::vector<std::pair<std::uint64_t, std::uint32_t>>* index; ///< key -> bin, sorted
+    int reachLeaves; ///< leaves per axis around a leaf whose samples can reach it
+    float reach;     ///< index units: samples farther than this are not looked at
+    float voxel;     ///< m
+    float band;      ///< m, the result's half width
+    float offset;    ///< m, subtracted from the distance
+
+    const LeafSamples* find(const Coord& origin) const {
+        const std::uint64_t key = leafKey(origin);
+        auto it =
+            std::lower_bound(index->begin(), index->end(), std::make_pair(key, std::uint32_t(0)));
+        if (it == index->end() || it->first != key)
+            return nullptr;
+        return &(*bins)[it->second];
+    }
+
+    void operator()(FloatLeaf& leaf, std::size_t) const {
+        std::array<float, FloatLeaf::SIZE> best2, plane;
+        best2.fill(std::numeric_limits<float>::infinity());
+        plane.fill(0.0f);
+        const Coord o = leaf.origin();
+        const float r2 = reach * reach;
+        for (int bx = -reachLeaves; bx <= reachLeaves; ++bx)
+            for (int by = -reachLeaves; by <= reachLeaves; ++by)
+                for (int bz = -reachLeaves; bz <= reachLeaves; ++bz) {
+                    const LeafSamples* bin = find(o.offsetBy(bx * kDim, by * kDim, bz * kDim));
+                    if (!bin || !near(*bin, o))
+                        continue;
+                    for (const Sample& s : bin->samples)
+                        splat(s, o, r2, best2, plane);
+                }
+        // The sign from the density's leaf at the same origin, or from its tile there.
+        const FloatLeaf* dl = density->tree().probeConstLeaf(o);
+        const float tile = dl ? 0.0f : density->tree().getValue(o);
+        for (openvdb::Index i = 0; i < FloatLeaf::SIZE; ++i) {
+            const bool inside = (dl ? dl->getValue(i) : tile) > iso;
+            float v;
+            if (best2[i] <= r2) {
+                // The plane's distance, unless the voxel lies off the sample along the
+                // surface by more than the samples' half diagonal (a voxel face's, 1/2 in
+                // square): beyond a convex edge or corner the sample itself is the nearest
+                // point, and its distance takes over.
+                const float magnitude =
+                    std::sqrt(std::max(plane[i] * plane[i], best2[i] - 0.5f)) * voxel;
+                v = (inside ? -magnitude : magnitude) - offset;
+            } else {
+                v = inside ? -std::numeric_limits<float>::max() : std::numeric_limits<float>::max();
+            }
+            if (std::abs(v) < band)
+                leaf.setValueOn(i, v);
+            else
+                leaf.setValueOff(i, v < 0.0f ? -band : band);
+        }
+    }
+
+    /// Whether some sample of @a bin may be within the reach of the leaf at @a o.
+    bool near(const LeafSamples& bin, const Coord& o) const {
+        for (int k = 0; k < 3; ++k)
+            if (bin.hi[k] + reach < float(o[k]) || bin.lo[k] - reach > float(o[k] + kDim - 1))
+                return false;
+        return true;
+    }
+
+    /// Offers sample s to the voxels of the leaf at @a o within the reach of it.
+    static void splat(const Sample& s, const Coord& o, float r2,
+                      std::array<float, FloatLeaf::SIZE>& best2,
+                      std::array<float, FloatLeaf::SIZE>& plane) {
+        const float lx = s.p[0] - float(o.x()), ly = s.p[1] - float(o.y()),
+                    lz = s.p[2] - float(o.z());
+        const float r = std::sqrt(r2);
+        auto range = [&](float u, int& lo, int& hi) {
+            lo = std::max(0, int(std::ceil(u - r)));
+            hi = std::min(kDim - 1, int(std::floor(u + r)));
+            return lo <= hi;
+        };
+        int x0, x1, y0, y1, z0, z1;
+        if (!range(lx, x0, x1) || !range(ly, y0, y1) || !range(lz, z0, z1))
+            return;
+        for (int x = x0; x <= x1; ++x) {
+            const float dx = float(x) - lx;
+            for (int y = y0; y <= y1; ++y) {
+                const float dy = float(y) - ly;
+                const float dxy2 = dx * dx + dy * dy;
+                if (dxy2 > r2)
+                    continue;
+                // The row's voxels within the reach.
+                const float half = std::sqrt(r2 - dxy2);
+                const int za = std::max(z0, int(std::ceil(lz - half))),
+                          zb = std::min(z1, int(std::floor(lz + half)));
+                const float pxy = s.n[0] * dx + s.n[1] * dy;
+                const std::size_t row =
+                    std::size_t((x << (2 * FloatLeaf::LOG2DIM)) + (y << FloatLeaf::LOG2DIM));
+                float* __restrict b = best2.data() + row;
+                float* __restrict q = plane.data() + row;
+                // The whole row, branch-free (vectorised), the reach as a mask.
+                for (int z = 0; z < kDim; ++z) {
+                    const float dz = float(z) - lz;
+                    const float e2 = dxy2 + dz * dz;
+                    const bool take = z >= za && z <= zb && e2 < b[z];
+                    b[z] = take ? e2 : b[z];
+                    q[z] = take ? pxy + s.n[2] * dz : q[z];
+                }
+            }
+        }
+    }
+};
+
+} // namespace crossings
+
+openvdb::FloatGrid::Ptr crossingsSurface(const openvdb::FloatGrid& density, float isoValue,
+                                         float sweepWidth, float halfWidth, float offset) {
+    using namespace crossings;
+    const float voxel = static_cast<float>(density.voxelSize()[0]);
+    const float band = halfWidth * voxel;
+
+    openvdb::MaskGrid mask(false);
+    mask.tree().topologyUnion(density.tree());
+    mask.tree().voxelizeActiveTiles(); // a surface through an active tile is found too
+    std::vector<const MaskLeaf*> leaves;
+    leaves.reserve(mask.tree().leafCount());
+    for (auto it = mask.tree().cbeginLeaf(); it; ++it)
+        leaves.push_back(&*it);
+    std::vector<LeafSamples> bins(leaves.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i < r.end(); ++i)
+                              collectSamples(density, isoValue, *leaves[i], bins[i]);
+                      });
+
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> index;
+    for (std::size_t i = 0; i < bins.size(); ++i)
+        if (!bins[i].samples.empty())
+            index.emplace_back(leafKey(bins[i].origin), std::uint32_t(i));
+    if (index.empty()) // no surface: nothing, or fluid below the iso value
+        return openvdb::createLevelSet<openvdb::FloatGrid>(voxel, halfWidth);
+    std::sort(index.begin(), index.end());
+
+    // A voxel within sweepWidth w of the surface has a sample within sqrt(w^2 + 3) voxels:
+    // the surface point nearest to it lies in a cell of 8 voxel centres that the surface
+    // divides, so on an edge of that cell, at most the cell's diagonal (sqrt 3) from the
+    // point, there is a sample.
+    const float reach = std::sqrt(sweepWidth * sweepWidth + 3.0f);
+    const int reachLeaves = int(std::ceil(reach / float(kDim)));
+
+    auto result = openvdb::FloatGrid::create(band);
+    {
+        openvdb::FloatGrid::Accessor acc = result->getAccessor();
+        for (const auto& [key, bin] : index) {
+            const Coord o = bins[bin].origin;
+            // The leaves that the bin's samples reach (their bounds grown by the reach).
+            int from[3], to[3];
+            for (int k = 0; k < 3; ++k) {
+                from[k] = int(std::floor((bins[bin].lo[k] - reach - float(o[k])) / float(kDim)));
+                to[k] = int(std::floor((bins[bin].hi[k] + reach - float(o[k])) / float(kDim)));
+            }
+            for (int bx = from[0]; bx <= to[0]; ++bx)
+                for (int by = from[1]; by <= to[1]; ++by)
+                    for (int bz = from[2]; bz <= to[2]; ++bz)
+                        acc.touchLeaf(o.offsetBy(bx * kDim, by * kDim, bz * kDim));
+        }
+    }
+    openvdb::tree::LeafManager<openvdb::FloatTree>(result->tree())
+        .foreach (
+            Distances{&density, isoValue, &bins, &index, reachLeaves, reach, voxel, band, offset});
+    openvdb::tools::signedFloodFill(result->tree());
+    openvdb::tools::pruneLevelSet(result->tree());
+    return result;
+}
+
+} // namespace sph::volume
