@@ -26,7 +26,7 @@ enum class SurfaceMethod {
     /// The distance to the tangent plane of the nearest iso crossing on a voxel edge (the
     /// crossing by linear interpolation, the normal from the density's gradient), with the
     /// sign of the voxel's own density (SurfaceCrossings.cc). The default: second-order
-    /// distances, and 3.5x faster than FastSweeping (docs/performance.md).
+    /// distances, and 6 to 10x faster than FastSweeping (docs/performance.md).
     Crossings,
 };
 

@@ -4,8 +4,8 @@
 /// 1. Every voxel edge the iso surface crosses (an inside voxel, density > iso, beside an
 ///    outside one) gives a sample: the crossing point p by linear interpolation along the edge
 ///    and the outward normal n = -grad(density) / |grad(density)| there (central differences
-///    at both ends of the edge, interpolated like p). The samples lie on the iso surface at
-///    most a voxel apart.
+///    at both ends of the edge, interpolated like p). Every point of the iso surface has a
+///    sample within a cell's diagonal (sqrt 3 voxels), on an edge of the cell it lies in.
 /// 2. Every voxel within reach of a sample takes the sample nearest to it (Euclidean; the
 ///    first in a fixed order on ties) and the distance to that sample's tangent plane,
 ///    |n . (x - p)|, with the sign of its own density against the iso value. On a smooth
@@ -34,6 +34,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -46,6 +47,17 @@ using openvdb::Coord;
 using MaskLeaf = openvdb::MaskTree::LeafNodeType;
 using FloatLeaf = openvdb::FloatTree::LeafNodeType;
 constexpr int kDim = int(FloatLeaf::DIM);
+
+/// A row of a leaf (8 voxels along z) as one vector (GCC and Clang vector extensions: AVX or
+/// SSE as the target has them).
+typedef float V8f __attribute__((vector_size(32), aligned(32)));
+typedef std::int32_t V8i __attribute__((vector_size(32), aligned(32)));
+static_assert(FloatLeaf::DIM == 8, "a leaf row is one V8f");
+const V8f kLanes = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
+inline V8f select(V8i mask, V8f yes, V8f no) {
+    return reinterpret_cast<V8f>((reinterpret_cast<V8i>(yes) & mask) |
+                                 (reinterpret_cast<V8i>(no) & ~mask));
+}
 
 struct Sample {
     float p[3]; ///< crossing point, index space
@@ -225,7 +237,7 @@ struct Distances {
         };
         int x0, x1, y0, y1, z0, z1;
         if (!range(lx, x0, x1) || !range(ly, y0, y1) || !range(lz, z0, z1))
-            return;
+            return; // z0, z1: whether the reach meets the leaf; its rows are masked
         for (int x = x0; x <= x1; ++x) {
             const float dx = float(x) - lx;
             for (int y = y0; y <= y1; ++y) {
@@ -233,23 +245,20 @@ struct Distances {
                 const float dxy2 = dx * dx + dy * dy;
                 if (dxy2 > r2)
                     continue;
-                // The row's voxels within the reach.
-                const float half = std::sqrt(r2 - dxy2);
-                const int za = std::max(z0, int(std::ceil(lz - half))),
-                          zb = std::min(z1, int(std::floor(lz + half)));
                 const float pxy = s.n[0] * dx + s.n[1] * dy;
                 const std::size_t row =
                     std::size_t((x << (2 * FloatLeaf::LOG2DIM)) + (y << FloatLeaf::LOG2DIM));
-                float* __restrict b = best2.data() + row;
-                float* __restrict q = plane.data() + row;
-                // The whole row, branch-free (vectorised), the reach as a mask.
-                for (int z = 0; z < kDim; ++z) {
-                    const float dz = float(z) - lz;
-                    const float e2 = dxy2 + dz * dz;
-                    const bool take = z >= za && z <= zb && e2 < b[z];
-                    b[z] = take ? e2 : b[z];
-                    q[z] = take ? pxy + s.n[2] * dz : q[z];
-                }
+                // The whole row of 8 voxels at once, the reach as a mask.
+                V8f b, q;
+                std::memcpy(&b, best2.data() + row, sizeof b);
+                std::memcpy(&q, plane.data() + row, sizeof q);
+                const V8f dz = kLanes - lz;
+                const V8f e2 = dxy2 + dz * dz;
+                const V8i take = (e2 <= r2) & (e2 < b);
+                b = select(take, e2, b);
+                q = select(take, pxy + s.n[2] * dz, q);
+                std::memcpy(best2.data() + row, &b, sizeof b);
+                std::memcpy(plane.data() + row, &q, sizeof q);
             }
         }
     }

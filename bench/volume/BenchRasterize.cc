@@ -8,9 +8,10 @@
 ///   bench_rasterize N d r voxel h   one custom case: N particles of spacing d, PTLS radius r,
 ///                                   voxel size, SPH support radius h (all m)
 ///   bench_rasterize --frame DIR     writeFrame of the 100k case into DIR, per option set
-///   bench_rasterize --surface       the `surface` level set of the 100k case: fast sweeping
-///                                   against levelSetRebuild (the previous method), and how
-///                                   far apart their distances are
+///   bench_rasterize --surface       the `surface` level set of the 100k case by the crossings,
+///                                   fast sweeping and levelSetRebuild, and how far apart
+///                                   their distances are
+///   bench_rasterize --surface-of F  the same for the `density` grid of frame file F
 /// Options: --reps K (best of K runs; default 3, and 1 for cases of 500k particles or more),
 /// --no-ptls, --density-only (skip density + vel), --anisotropic (also the anisotropic
 /// density, output.surfaceKernel, alternating with the isotropic one rep by rep). Each case prints
@@ -32,6 +33,7 @@
 #include <cstring>
 #include <ctime>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -246,15 +248,59 @@ void runFrames(const std::string& dir, int reps) {
 /// density of the 100k block at voxel d/2 (the solver's default) and d/4 (each method once a
 /// round, the rounds alternating), and compares the first two with the rebuild on the voxels
 /// active in both.
-void runSurface(int reps) {
+/// Times the three methods on @a density (each once a round, the rounds alternating) and
+/// compares the first two with levelSetRebuild on the voxels active in both.
+void timeSurfaces(const openvdb::FloatGrid& density, const char* what, int reps) {
     using sph::volume::SurfaceMethod;
+    const SurfaceMethod methods[3] = {SurfaceMethod::Crossings, SurfaceMethod::FastSweeping,
+                                      SurfaceMethod::MeshRebuild};
+    const char* names[3] = {"crossings", "fast sweeping", "levelSetRebuild"};
+    const double voxel = density.voxelSize()[0];
+    openvdb::FloatGrid::Ptr out[3];
+    Timing best[3];
+    const double load = loadAverage();
+    for (int round = 0; round < std::max(1, reps); ++round)
+        for (int m = 0; m < 3; ++m) {
+            const Timing t = measure(
+                [&] { out[m] = sph::volume::surfaceFromDensity(density, 0.5f, 3.0f, methods[m]); },
+                1);
+            if (round == 0 || t.wall < best[m].wall)
+                best[m] = t;
+        }
+    std::printf("surface of %s, voxel %.4f (%llu density voxels), half width 3, best of %d "
+                "alternating rounds, load %.2f before:\n",
+                what, voxel, (unsigned long long)density.activeVoxelCount(), std::max(1, reps),
+                load);
+    const auto& other = out[2]->tree();
+    for (int m = 0; m < 3; ++m) {
+        double sum = 0.0, worst = 0.0;
+        std::size_t both = 0;
+        for (auto it = out[m]->cbeginValueOn(); it; ++it) {
+            if (!other.isValueOn(it.getCoord()))
+                continue;
+            const double e = std::abs(double(*it) - double(other.getValue(it.getCoord()))) / voxel;
+            sum += e;
+            worst = std::max(worst, e);
+            ++both;
+        }
+        std::printf("    %-16s wall %7.3f s  cpu %7.3f s  (%llu voxels)", names[m], best[m].wall,
+                    best[m].cpu, (unsigned long long)out[m]->activeVoxelCount());
+        if (m < 2)
+            std::printf("  vs levelSetRebuild on %zu voxels: mean %.3f, max %.3f voxels; "
+                        "rebuild / this: wall %.1fx cpu %.1fx",
+                        both, both ? sum / double(both) : 0.0, worst, best[2].wall / best[m].wall,
+                        best[2].cpu / best[m].cpu);
+        std::printf("\n");
+    }
+    std::fflush(stdout);
+}
+
+/// timeSurfaces on the density of the 100k block at voxel d/2 (the solver's default) and d/4.
+void runSurface(int reps) {
     const Block block = makeBlock(100000, 0.02f);
     sph::volume::ParticleView view;
     view.count = block.count();
     view.positions = block.pos.data();
-    const SurfaceMethod methods[3] = {SurfaceMethod::Crossings, SurfaceMethod::FastSweeping,
-                                      SurfaceMethod::MeshRebuild};
-    const char* names[3] = {"crossings", "fast sweeping", "levelSetRebuild"};
     for (float voxel : {0.01f, 0.005f}) {
         sph::volume::RasterSettings s;
         s.voxelSize = voxel;
@@ -262,47 +308,21 @@ void runSurface(int reps) {
         s.particleSpacing = 0.02f;
         s.particleMass = 1000.0f * 0.02f * 0.02f * 0.02f;
         const openvdb::FloatGrid::Ptr density = sph::volume::rasterizeDensity(view, s);
-        openvdb::FloatGrid::Ptr out[3];
-        Timing best[3];
-        const double load = loadAverage();
-        for (int round = 0; round < std::max(1, reps); ++round)
-            for (int m = 0; m < 3; ++m) {
-                const Timing t = measure(
-                    [&] {
-                        out[m] = sph::volume::surfaceFromDensity(*density, 0.5f, 3.0f, methods[m]);
-                    },
-                    1);
-                if (round == 0 || t.wall < best[m].wall)
-                    best[m] = t;
-            }
-        std::printf("surface of %zu particles, voxel %.3f (%llu density voxels), half width 3, "
-                    "best of %d alternating rounds, load %.2f before:\n",
-                    view.count, voxel, (unsigned long long)density->activeVoxelCount(),
-                    std::max(1, reps), load);
-        const auto& other = out[2]->tree();
-        for (int m = 0; m < 3; ++m) {
-            double sum = 0.0, worst = 0.0;
-            std::size_t both = 0;
-            for (auto it = out[m]->cbeginValueOn(); it; ++it) {
-                if (!other.isValueOn(it.getCoord()))
-                    continue;
-                const double e =
-                    std::abs(double(*it) - double(other.getValue(it.getCoord()))) / voxel;
-                sum += e;
-                worst = std::max(worst, e);
-                ++both;
-            }
-            std::printf("    %-16s wall %7.3f s  cpu %7.3f s  (%llu voxels)", names[m],
-                        best[m].wall, best[m].cpu, (unsigned long long)out[m]->activeVoxelCount());
-            if (m < 2)
-                std::printf("  vs levelSetRebuild on %zu voxels: mean %.3f, max %.3f voxels; "
-                            "rebuild / this: wall %.1fx cpu %.1fx",
-                            both, both ? sum / double(both) : 0.0, worst,
-                            best[2].wall / best[m].wall, best[2].cpu / best[m].cpu);
-            std::printf("\n");
-        }
-        std::fflush(stdout);
+        const std::string what = std::to_string(view.count) + " particles";
+        timeSurfaces(*density, what.c_str(), reps);
     }
+}
+
+/// timeSurfaces on the `density` grid of a frame file.
+void runSurfaceOf(const std::string& path, int reps) {
+    openvdb::io::File file(path);
+    file.open();
+    const openvdb::FloatGrid::Ptr density =
+        openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+    file.close();
+    if (!density)
+        throw std::runtime_error(path + ": no float grid named density");
+    timeSurfaces(*density, path.c_str(), reps);
 }
 
 } // namespace
@@ -310,7 +330,7 @@ void runSurface(int reps) {
 int main(int argc, char** argv) {
     int reps = 0;
     bool ptls = true, smallOnly = false, surface = false;
-    std::string frameDir;
+    std::string frameDir, surfaceOf;
     std::vector<double> numbers;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
@@ -319,6 +339,8 @@ int main(int argc, char** argv) {
             gDensityOnly = true;
         else if (!std::strcmp(argv[i], "--surface"))
             surface = true;
+        else if (!std::strcmp(argv[i], "--surface-of") && i + 1 < argc)
+            surfaceOf = argv[++i];
         else if (!std::strcmp(argv[i], "--anisotropic"))
             gAnisotropic = true;
         else if (!std::strcmp(argv[i], "--no-ptls"))
@@ -339,6 +361,10 @@ int main(int argc, char** argv) {
     }
     if (surface) {
         runSurface(reps > 0 ? reps : 3);
+        return 0;
+    }
+    if (!surfaceOf.empty()) {
+        runSurfaceOf(surfaceOf, reps > 0 ? reps : 3);
         return 0;
     }
     if (numbers.size() == 5) {

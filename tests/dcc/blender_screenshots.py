@@ -143,6 +143,16 @@ def tick(what):
         fail("bake: " + bpy.context.scene.sphvdb.status)
 
 
+def shootWhileBaking():
+    """The screenshot of the panel's progress, at the first poll of either bake (before the
+    cancel, or after the resume) that finds it between 20% and 90%: with frames written in
+    well under a second each, the resumed bake alone can pass from its start to its end
+    between two polls."""
+    if not waited["shot"] and 20.0 <= bpy.context.scene.sphvdb.progress <= 90.0:
+        shoot("blender_baking.png")
+        waited["shot"] = True
+
+
 @step
 def inflowShot():
     shoot("blender_inflow.png")
@@ -155,6 +165,7 @@ def inflowShot():
 def cancelOnceStarted():
     """Esc (simulated: blender --enable-event-simulate) once a few frames are written."""
     tick("the first frames")
+    shootWhileBaking()
     if bpy.context.scene.sphvdb.progress < 10.0:
         return False
     bpy.context.window_manager.windows[0].event_simulate(type="ESC", value="PRESS")
@@ -180,9 +191,7 @@ def resumed():
     """Until the resumed bake has finished; a screenshot while it runs."""
     tick("the resumed bake")
     settings = bpy.context.scene.sphvdb
-    if not waited["shot"] and 20.0 <= settings.progress <= 90.0:
-        shoot("blender_baking.png")
-        waited["shot"] = True
+    shootWhileBaking()
     if not settings.status.startswith("baked"):
         return False
     if framesBaked() != [f"docs_tank_{i:04d}.vdb" for i in range(1, 25)]:
@@ -194,7 +203,7 @@ def resumed():
 @step
 def bakeDone():
     if not waited["shot"]:
-        fail("no screenshot while baking (progress never between 20% and 90%)")
+        fail("no screenshot while baking (no poll of either bake found its progress between 20% and 90%)")
     if bpy.ops.sphvdb.load() != {"FINISHED"}:
         fail("load")
     scene = bpy.context.scene
