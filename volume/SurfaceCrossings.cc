@@ -22,6 +22,8 @@
 
 #include "volume/SurfaceCrossings.h"
 
+#include "volume/Errors.h"
+
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tools/SignedFloodFill.h>
@@ -36,6 +38,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace sph::volume {
@@ -60,20 +63,24 @@ inline V8f select(V8i mask, V8f yes, V8f no) {
 }
 
 struct Sample {
-    float p[3]; ///< crossing point, index space
+    float p[3]; ///< crossing point, index space relative to its bin's origin
     float n[3]; ///< unit outward normal
 };
 
-/// The samples of the edges whose inside end lies in one leaf of the density's topology.
+/// The samples of the crossed edges found from one leaf of the density's topology, their
+/// points relative to the leaf's origin (so that they keep their precision far from the
+/// grid's origin).
 struct LeafSamples {
     Coord origin;
     std::vector<Sample> samples;
     float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f}; ///< the samples' bounds
 };
 
+/// Leaf indices (origin / 8) must stay below this in magnitude for leafKey.
+constexpr std::int64_t kLeafKeyBias = std::int64_t(1) << 20;
+
 std::uint64_t leafKey(const Coord& origin) {
-    constexpr std::int64_t bias = std::int64_t(1) << 20;
-    auto part = [&](int v) { return std::uint64_t(std::int64_t(v / kDim) + bias); };
+    auto part = [&](int v) { return std::uint64_t(std::int64_t(v / kDim) + kLeafKeyBias); };
     return (part(origin.x()) << 42) | (part(origin.y()) << 21) | part(origin.z());
 }
 
@@ -89,60 +96,84 @@ std::array<float, 3> gradient(const openvdb::FloatGrid::ConstAccessor& acc, cons
     return g;
 }
 
+/// Where along the edge from an inside value ri (> iso) to an outside one ro the iso value
+/// is crossed, in [0, 1]; NaN counts as outside (the crossing then at the far end), and
+/// infinite values as infinitely far in or out.
+float crossingAt(float ri, float ro, float iso) {
+    float t;
+    if (std::isfinite(ri) && std::isfinite(ro))
+        t = (ri - iso) / (ri - ro);
+    else if (std::isnan(ro))
+        t = 1.0f;
+    else if (std::isinf(ri) && std::isinf(ro))
+        t = 0.5f;
+    else
+        t = std::isinf(ri) ? 1.0f : 0.0f;
+    return std::isfinite(t) ? std::clamp(t, 0.0f, 1.0f) : 1.0f;
+}
+
+/// The sample of the edge from inside voxel ci (value ri) to its neighbour ci + step e_a
+/// (value ro), its point relative to @a origin.
+Sample edgeSample(const openvdb::FloatGrid::ConstAccessor& acc, const Coord& ci, float ri, float ro,
+                  int a, int step, float iso, const Coord& origin) {
+    const float t = crossingAt(ri, ro, iso);
+    Coord co = ci;
+    co[a] += step;
+    const std::array<float, 3> gi = gradient(acc, ci), go = gradient(acc, co);
+    Sample s;
+    float len2 = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        s.p[k] = float(ci[k] - origin[k]) + (k == a ? float(step) * t : 0.0f);
+        s.n[k] = -((1.0f - t) * gi[std::size_t(k)] + t * go[std::size_t(k)]);
+        len2 += s.n[k] * s.n[k];
+    }
+    // The normal must point out of the edge's inside end; where the gradient does not (or
+    // is not finite), the edge's own direction is used.
+    if (!(len2 > 0.0f) || !std::isfinite(len2) || !(s.n[a] * float(step) > 0.0f)) {
+        for (int k = 0; k < 3; ++k)
+            s.n[k] = k == a ? float(step) : 0.0f;
+    } else {
+        const float inv = 1.0f / std::sqrt(len2);
+        for (float& v : s.n)
+            v *= inv;
+    }
+    return s;
+}
+
+/// The samples of the crossed edges at the active voxels of @a leaf: from an inside voxel
+/// to any outside neighbour, and from an outside voxel to an inactive inside neighbour
+/// (which no active voxel would find: a background or tile above the iso value).
 void collectSamples(const openvdb::FloatGrid& density, float iso, const MaskLeaf& leaf,
                     LeafSamples& out) {
     const openvdb::FloatGrid::ConstAccessor acc = density.getConstAccessor();
-    out.origin = leaf.origin();
+    const Coord origin = leaf.origin();
+    out.origin = origin;
     // Values inside the leaf straight from the density's leaf (none where the mask's leaf
     // came from an active tile); the six neighbours across its faces through the accessor.
-    const FloatLeaf* dl = density.tree().probeConstLeaf(leaf.origin());
+    const FloatLeaf* dl = density.tree().probeConstLeaf(origin);
+    const int stride[3] = {kDim * kDim, kDim, 1};
     for (auto it = leaf.cbeginValueOn(); it; ++it) {
         const Coord c = it.getCoord();
         const openvdb::Index offset = it.pos();
         const float rc = dl ? dl->getValue(offset) : acc.getValue(c);
-        if (!(rc > iso))
-            continue;
+        const bool inside = rc > iso;
         const int local[3] = {int(offset >> (2 * FloatLeaf::LOG2DIM)),
                               int((offset >> FloatLeaf::LOG2DIM) & (kDim - 1)),
                               int(offset & (kDim - 1))};
-        const int stride[3] = {kDim * kDim, kDim, 1};
-        bool haveGradient = false;
-        std::array<float, 3> gc{};
         for (int a = 0; a < 3; ++a)
             for (int step : {-1, 1}) {
                 Coord nb = c;
                 nb[a] += step;
                 const int l = local[a] + step;
-                const float rn = dl && l >= 0 && l < kDim
+                const bool inLeaf = l >= 0 && l < kDim;
+                const float rn = dl && inLeaf
                                      ? dl->getValue(openvdb::Index(int(offset) + step * stride[a]))
                                      : acc.getValue(nb);
-                if (rn > iso)
-                    continue;
-                if (!haveGradient) {
-                    gc = gradient(acc, c);
-                    haveGradient = true;
+                if (inside && !(rn > iso)) {
+                    out.samples.push_back(edgeSample(acc, c, rc, rn, a, step, iso, origin));
+                } else if (!inside && rn > iso && !acc.isValueOn(nb)) {
+                    out.samples.push_back(edgeSample(acc, nb, rn, rc, a, -step, iso, origin));
                 }
-                // NaN counts as outside: the crossing is then at the far end.
-                const float t = std::isfinite(rn) ? (rc - iso) / (rc - rn) : 1.0f;
-                const std::array<float, 3> gn = gradient(acc, nb);
-                Sample s;
-                float len2 = 0.0f;
-                for (int k = 0; k < 3; ++k) {
-                    s.p[k] = float(c[k]) + (k == a ? float(step) * t : 0.0f);
-                    s.n[k] = -((1.0f - t) * gc[std::size_t(k)] + t * gn[std::size_t(k)]);
-                    len2 += s.n[k] * s.n[k];
-                }
-                // The normal must point out of the edge's inside end; where the gradient
-                // does not (or is not finite), the edge's own direction is used.
-                if (!(len2 > 0.0f) || !std::isfinite(len2) || !(s.n[a] * float(step) > 0.0f)) {
-                    for (int k = 0; k < 3; ++k)
-                        s.n[k] = k == a ? float(step) : 0.0f;
-                } else {
-                    const float inv = 1.0f / std::sqrt(len2);
-                    for (float& v : s.n)
-                        v *= inv;
-                }
-                out.samples.push_back(s);
             }
     }
     for (int k = 0; k < 3; ++k) {
@@ -186,10 +217,12 @@ struct Distances {
             for (int by = -reachLeaves; by <= reachLeaves; ++by)
                 for (int bz = -reachLeaves; bz <= reachLeaves; ++bz) {
                     const LeafSamples* bin = find(o.offsetBy(bx * kDim, by * kDim, bz * kDim));
-                    if (!bin || !near(*bin, o))
+                    // The bin's local coordinates in this leaf's: its origin's offset.
+                    const float shift[3] = {float(bx * kDim), float(by * kDim), float(bz * kDim)};
+                    if (!bin || !near(*bin, shift))
                         continue;
                     for (const Sample& s : bin->samples)
-                        splat(s, o, r2, best2, plane);
+                        splat(s, shift, r2, best2, plane);
                 }
         // The sign from the density's leaf at the same origin, or from its tile there.
         const FloatLeaf* dl = density->tree().probeConstLeaf(o);
@@ -215,20 +248,22 @@ struct Distances {
         }
     }
 
-    /// Whether some sample of @a bin may be within the reach of the leaf at @a o.
-    bool near(const LeafSamples& bin, const Coord& o) const {
+    /// Whether some sample of @a bin, its origin at @a shift in this leaf's coordinates, may
+    /// be within the reach of the leaf.
+    bool near(const LeafSamples& bin, const float* shift) const {
         for (int k = 0; k < 3; ++k)
-            if (bin.hi[k] + reach < float(o[k]) || bin.lo[k] - reach > float(o[k] + kDim - 1))
+            if (bin.hi[k] + shift[k] + reach < 0.0f ||
+                bin.lo[k] + shift[k] - reach > float(kDim - 1))
                 return false;
         return true;
     }
 
-    /// Offers sample s to the voxels of the leaf at @a o within the reach of it.
-    static void splat(const Sample& s, const Coord& o, float r2,
+    /// Offers sample s (of a bin whose origin is at @a shift in the leaf's coordinates) to the
+    /// voxels of the leaf within the reach of it.
+    static void splat(const Sample& s, const float* shift, float r2,
                       std::array<float, FloatLeaf::SIZE>& best2,
                       std::array<float, FloatLeaf::SIZE>& plane) {
-        const float lx = s.p[0] - float(o.x()), ly = s.p[1] - float(o.y()),
-                    lz = s.p[2] - float(o.z());
+        const float lx = s.p[0] + shift[0], ly = s.p[1] + shift[1], lz = s.p[2] + shift[2];
         const float r = std::sqrt(r2);
         auto range = [&](float u, int& lo, int& hi) {
             lo = std::max(0, int(std::ceil(u - r)));
@@ -286,20 +321,30 @@ openvdb::FloatGrid::Ptr crossingsSurface(const openvdb::FloatGrid& density, floa
                               collectSamples(density, isoValue, *leaves[i], bins[i]);
                       });
 
+    // The reach in leaves (below), and the leaf keys' range: every leaf looked up lies
+    // within reachLeaves + 1 leaves of a bin.
+    const float reach = std::sqrt(sweepWidth * sweepWidth + 3.0f);
+    const int reachLeaves = int(std::ceil(reach / float(kDim)));
     std::vector<std::pair<std::uint64_t, std::uint32_t>> index;
-    for (std::size_t i = 0; i < bins.size(); ++i)
-        if (!bins[i].samples.empty())
-            index.emplace_back(leafKey(bins[i].origin), std::uint32_t(i));
+    for (std::size_t i = 0; i < bins.size(); ++i) {
+        if (bins[i].samples.empty())
+            continue;
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(std::int64_t(bins[i].origin[k] / kDim)) >=
+                kLeafKeyBias - std::int64_t(reachLeaves) - 2)
+                throw RasterError("surface: the density has voxels more than " +
+                                  std::to_string((kLeafKeyBias - reachLeaves - 2) * kDim) +
+                                  " voxels from the origin along an axis");
+        index.emplace_back(leafKey(bins[i].origin), std::uint32_t(i));
+    }
     if (index.empty()) // no surface: nothing, or fluid below the iso value
         return openvdb::createLevelSet<openvdb::FloatGrid>(voxel, halfWidth);
     std::sort(index.begin(), index.end());
 
-    // A voxel within sweepWidth w of the surface has a sample within sqrt(w^2 + 3) voxels:
-    // the surface point nearest to it lies in a cell of 8 voxel centres that the surface
-    // divides, so on an edge of that cell, at most the cell's diagonal (sqrt 3) from the
-    // point, there is a sample.
-    const float reach = std::sqrt(sweepWidth * sweepWidth + 3.0f);
-    const int reachLeaves = int(std::ceil(reach / float(kDim)));
+    // The reach (above): a voxel within sweepWidth w of the surface has a sample within
+    // sqrt(w^2 + 3) voxels: the surface point nearest to it lies in a cell of 8 voxel
+    // centres that the surface divides, so on an edge of that cell, at most the cell's
+    // diagonal (sqrt 3) from the point, there is a sample.
 
     auto result = openvdb::FloatGrid::create(band);
     {
@@ -309,8 +354,8 @@ openvdb::FloatGrid::Ptr crossingsSurface(const openvdb::FloatGrid& density, floa
             // The leaves that the bin's samples reach (their bounds grown by the reach).
             int from[3], to[3];
             for (int k = 0; k < 3; ++k) {
-                from[k] = int(std::floor((bins[bin].lo[k] - reach - float(o[k])) / float(kDim)));
-                to[k] = int(std::floor((bins[bin].hi[k] + reach - float(o[k])) / float(kDim)));
+                from[k] = int(std::floor((bins[bin].lo[k] - reach) / float(kDim)));
+                to[k] = int(std::floor((bins[bin].hi[k] + reach) / float(kDim)));
             }
             for (int bx = from[0]; bx <= to[0]; ++bx)
                 for (int by = from[1]; by <= to[1]; ++by)
@@ -321,7 +366,11 @@ openvdb::FloatGrid::Ptr crossingsSurface(const openvdb::FloatGrid& density, floa
     openvdb::tree::LeafManager<openvdb::FloatTree>(result->tree())
         .foreach (
             Distances{&density, isoValue, &bins, &index, reachLeaves, reach, voxel, band, offset});
-    openvdb::tools::signedFloodFill(result->tree());
+    // The tiles between the leaves take their sign from the leaves around them; the leaves
+    // keep theirs (minLevel 1): every voxel of a leaf has the sign of its own density
+    // already, where filling a leaf from its active values would follow the scan order.
+    openvdb::tools::signedFloodFill(result->tree(), /*threaded=*/true, /*grainSize=*/1,
+                                    /*minLevel=*/1);
     openvdb::tools::pruneLevelSet(result->tree());
     return result;
 }

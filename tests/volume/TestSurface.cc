@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace {
@@ -244,6 +245,102 @@ TEST(Surface, CrossingsKeepABoxsEdgesAndCorners) {
     EXPECT_LT(crossings.second, 0.04);
     EXPECT_LT(crossings.first, sweeping.first);
     EXPECT_LT(crossings.second, sweeping.second);
+}
+
+TEST(Surface, CrossingsTakeInfiniteAndNaNDensitiesAndAOneVoxelBand) {
+    // Along z: +inf below the surface's voxel, the iso value exactly at the voxel above a
+    // crossing (t = 1), NaN above that; a half width of 1 voxel.
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    auto acc = grid->getAccessor();
+    for (int i = -12; i <= 12; ++i)
+        for (int j = -12; j <= 12; ++j)
+            for (int k = -12; k <= 12; ++k) {
+                float v = 0.0f;
+                if (k <= -2)
+                    v = std::numeric_limits<float>::infinity();
+                else if (k <= 0)
+                    v = 2.0f;
+                else if (k == 1)
+                    v = 1.0f; // the iso value: outside, the crossing exactly here
+                else if (k == 2)
+                    v = std::numeric_limits<float>::quiet_NaN();
+                acc.setValue(openvdb::Coord(i, j, k), v);
+            }
+    for (float halfWidth : {1.0f, 3.0f}) {
+        const auto phi = surfaceFromDensity(*grid, 1.0f, halfWidth, SurfaceMethod::Crossings);
+        const auto& tree = phi->tree();
+        for (int k = -12; k <= 12; ++k) {
+            const float v = tree.getValue(openvdb::Coord(3, -4, k));
+            ASSERT_TRUE(std::isfinite(v)) << k;
+            // Every voxel on its density's side (NaN outside), inside the band or not.
+            if (k <= 0) {
+                ASSERT_LT(v, 0.0f) << "k " << k << " half width " << halfWidth;
+            } else {
+                ASSERT_GE(v, 0.0f) << "k " << k << " half width " << halfWidth;
+            }
+        }
+        // The surface at z = 1 voxel: distances k - 1 voxels where the band has them.
+        EXPECT_NEAR(0.0f, tree.getValue(openvdb::Coord(3, -4, 1)), 1e-6f);
+        if (halfWidth == 3.0f) {
+            EXPECT_NEAR(-0.01f, tree.getValue(openvdb::Coord(3, -4, 0)), 1e-6f);
+            EXPECT_NEAR(-0.02f, tree.getValue(openvdb::Coord(3, -4, -1)), 1e-6f);
+            EXPECT_NEAR(0.01f, tree.getValue(openvdb::Coord(3, -4, 2)), 1e-6f);
+        }
+    }
+}
+
+TEST(Surface, CrossingsKeepTheirPrecisionFarFromTheOriginAndRefuseBeyondTheirKeys) {
+    // The tilted plane of CrossingsGiveThePlaneDistanceExactly, 2 million voxels (20 km) out.
+    const int far = 2000000;
+    const double nx = 0.6, ny = 0.8;
+    auto plane = [&](double x, double y, double) { return nx * x + ny * y - 0.003; };
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    auto acc = grid->getAccessor();
+    for (int i = -16; i <= 16; ++i)
+        for (int j = -16; j <= 16; ++j)
+            for (int k = -16; k <= 16; ++k) {
+                const double rho =
+                    std::clamp(0.5 - plane(0.01 * i, 0.01 * j, 0.0) / 0.04, 0.0, 1.0);
+                if (rho > 0.0)
+                    acc.setValue(openvdb::Coord(far + i, j, k), float(rho));
+            }
+    const auto phi = surfaceFromDensity(*grid, 0.5f, 3.0f, SurfaceMethod::Crossings);
+    std::size_t n = 0;
+    for (auto it = phi->cbeginValueOn(); it; ++it) {
+        const openvdb::Coord c = it.getCoord();
+        if (std::abs(c.x() - far) > 10 || std::abs(c.y()) > 10 || std::abs(c.z()) > 10)
+            continue;
+        ASSERT_NEAR(plane(0.01 * (c.x() - far), 0.01 * c.y(), 0.0), *it, 1e-6) << c;
+        ++n;
+    }
+    EXPECT_GT(n, 21u * 21u * 5u);
+    // Beyond 2^23 voxels the leaves' keys would overflow: refused, not wrong.
+    auto beyond = openvdb::FloatGrid::create(0.0f);
+    beyond->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    beyond->tree().setValue(openvdb::Coord(0, 0, 9000000), 1.0f);
+    EXPECT_THROW(surfaceFromDensity(*beyond, 0.5f, 3.0f, SurfaceMethod::Crossings), RasterError);
+}
+
+TEST(Surface, CrossingsFindASurfaceWhoseInsideIsTheBackground) {
+    // Background 2 (inside) around an active box of zeros (outside), iso 1: the box's faces.
+    auto grid = openvdb::FloatGrid::create(2.0f);
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    auto acc = grid->getAccessor();
+    for (int i = -5; i <= 5; ++i)
+        for (int j = -5; j <= 5; ++j)
+            for (int k = -5; k <= 5; ++k)
+                acc.setValue(openvdb::Coord(i, j, k), 0.0f);
+    const auto phi = surfaceFromDensity(*grid, 1.0f, 3.0f, SurfaceMethod::Crossings);
+    const auto& tree = phi->tree();
+    EXPECT_GT(phi->activeVoxelCount(), 500u);
+    // Along +x from the centre: outside (positive) to x = 5, the surface half way to 6.
+    EXPECT_NEAR(0.03f, tree.getValue(openvdb::Coord(0, 0, 0)), 1e-6f);
+    EXPECT_NEAR(0.015f, tree.getValue(openvdb::Coord(4, 0, 0)), 1e-6f);
+    EXPECT_NEAR(0.005f, tree.getValue(openvdb::Coord(5, 0, 0)), 1e-6f);
+    EXPECT_NEAR(-0.005f, tree.getValue(openvdb::Coord(6, 0, 0)), 1e-6f);
+    EXPECT_NEAR(-0.015f, tree.getValue(openvdb::Coord(7, 0, 0)), 1e-6f);
 }
 
 TEST(Surface, CrossingsAgreeWithTheMeshRebuild) {
