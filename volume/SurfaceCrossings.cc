@@ -113,13 +113,14 @@ float crossingAt(float ri, float ro, float iso) {
 }
 
 /// The sample of the edge from inside voxel ci (value ri) to its neighbour ci + step e_a
-/// (value ro), its point relative to @a origin.
-Sample edgeSample(const openvdb::FloatGrid::ConstAccessor& acc, const Coord& ci, float ri, float ro,
-                  int a, int step, float iso, const Coord& origin) {
+/// (value ro), its point relative to @a origin; gi is the density's gradient at ci.
+Sample edgeSample(const openvdb::FloatGrid::ConstAccessor& acc, const Coord& ci, float ri,
+                  const std::array<float, 3>& gi, float ro, int a, int step, float iso,
+                  const Coord& origin) {
     const float t = crossingAt(ri, ro, iso);
     Coord co = ci;
     co[a] += step;
-    const std::array<float, 3> gi = gradient(acc, ci), go = gradient(acc, co);
+    const std::array<float, 3> go = gradient(acc, co);
     Sample s;
     float len2 = 0.0f;
     for (int k = 0; k < 3; ++k) {
@@ -160,19 +161,32 @@ void collectSamples(const openvdb::FloatGrid& density, float iso, const MaskLeaf
         const int local[3] = {int(offset >> (2 * FloatLeaf::LOG2DIM)),
                               int((offset >> FloatLeaf::LOG2DIM) & (kDim - 1)),
                               int(offset & (kDim - 1))};
+        bool haveGradient = false;
+        std::array<float, 3> gc{};
         for (int a = 0; a < 3; ++a)
             for (int step : {-1, 1}) {
                 Coord nb = c;
                 nb[a] += step;
                 const int l = local[a] + step;
-                const bool inLeaf = l >= 0 && l < kDim;
-                const float rn = dl && inLeaf
-                                     ? dl->getValue(openvdb::Index(int(offset) + step * stride[a]))
-                                     : acc.getValue(nb);
-                if (inside && !(rn > iso)) {
-                    out.samples.push_back(edgeSample(acc, c, rc, rn, a, step, iso, origin));
-                } else if (!inside && rn > iso && !acc.isValueOn(nb)) {
-                    out.samples.push_back(edgeSample(acc, nb, rn, rc, a, -step, iso, origin));
+                const bool inLeaf = dl && l >= 0 && l < kDim;
+                const openvdb::Index at = openvdb::Index(int(offset) + step * stride[a]);
+                if (inside) {
+                    const float rn = inLeaf ? dl->getValue(at) : acc.getValue(nb);
+                    if (rn > iso)
+                        continue;
+                    if (!haveGradient) {
+                        gc = gradient(acc, c);
+                        haveGradient = true;
+                    }
+                    out.samples.push_back(edgeSample(acc, c, rc, gc, rn, a, step, iso, origin));
+                } else {
+                    // Only an inactive inside neighbour: an active one finds the edge itself.
+                    if (inLeaf ? dl->isValueOn(at) : acc.isValueOn(nb))
+                        continue;
+                    const float rn = inLeaf ? dl->getValue(at) : acc.getValue(nb);
+                    if (rn > iso)
+                        out.samples.push_back(
+                            edgeSample(acc, nb, rn, gradient(acc, nb), rc, a, -step, iso, origin));
                 }
             }
     }
