@@ -9,6 +9,7 @@ add_library(sph_volume
     Errors.h
     FrameWriter.cc
     FrameWriter.h
+    LeafKey.h
     ParticleView.h
     Points.cc
     Points.h

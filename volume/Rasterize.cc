@@ -14,6 +14,7 @@
 #include "volume/Rasterize.h"
 
 #include "volume/Anisotropy.h"
+#include "volume/LeafKey.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -90,26 +91,10 @@ using Vec3fLeaf = openvdb::Vec3fTree::LeafNodeType;
 constexpr int kLeafLog2 = 3;
 constexpr int kLeafDim = 1 << kLeafLog2;
 constexpr int kLeafSize = kLeafDim * kLeafDim * kLeafDim;
-/// Block coordinates are packed 21 bits an axis, biased to be non-negative.
-constexpr int kKeyBits = 21;
-constexpr std::int64_t kKeyBias = std::int64_t(1) << (kKeyBits - 1);
-constexpr std::uint64_t kKeyMask = (std::uint64_t(1) << kKeyBits) - 1;
-/// Positions must lie within this many voxels of the origin (keeps block keys in range).
+/// Positions must lie within this many voxels of the origin (keeps LeafKey.h's keys in range).
 constexpr double kMaxVoxelCoord = double(1 << 22);
 /// Below this many elements sorts run serially.
 constexpr std::size_t kParallelSortMin = 1 << 14;
-
-std::uint64_t packKey(std::int64_t bx, std::int64_t by, std::int64_t bz) {
-    return (std::uint64_t(bx + kKeyBias) << (2 * kKeyBits)) |
-           (std::uint64_t(by + kKeyBias) << kKeyBits) | std::uint64_t(bz + kKeyBias);
-}
-
-Coord leafOrigin(std::uint64_t key) {
-    const auto axis = [key](int shift) {
-        return int(std::int64_t((key >> shift) & kKeyMask) - kKeyBias) * kLeafDim;
-    };
-    return Coord(axis(2 * kKeyBits), axis(kKeyBits), axis(0));
-}
 
 template <typename T> void sortVector(std::vector<T>& v) {
     if (v.size() >= kParallelSortMin)

@@ -23,6 +23,7 @@
 #include "volume/SurfaceCrossings.h"
 
 #include "volume/Errors.h"
+#include "volume/LeafKey.h"
 
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/Prune.h>
@@ -75,14 +76,6 @@ struct LeafSamples {
     std::vector<Sample> samples;
     float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f}; ///< the samples' bounds
 };
-
-/// Leaf indices (origin / 8) must stay below this in magnitude for leafKey.
-constexpr std::int64_t kLeafKeyBias = std::int64_t(1) << 20;
-
-std::uint64_t leafKey(const Coord& origin) {
-    auto part = [&](int v) { return std::uint64_t(std::int64_t(v / kDim) + kLeafKeyBias); };
-    return (part(origin.x()) << 42) | (part(origin.y()) << 21) | part(origin.z());
-}
 
 /// Central-difference gradient of the density at voxel c.
 std::array<float, 3> gradient(const openvdb::FloatGrid::ConstAccessor& acc, const Coord& c) {
@@ -345,9 +338,9 @@ openvdb::FloatGrid::Ptr crossingsSurface(const openvdb::FloatGrid& density, floa
             continue;
         for (int k = 0; k < 3; ++k)
             if (std::abs(std::int64_t(bins[i].origin[k] / kDim)) >=
-                kLeafKeyBias - std::int64_t(reachLeaves) - 2)
+                kKeyBias - std::int64_t(reachLeaves) - 2)
                 throw RasterError("surface: the density has voxels more than " +
-                                  std::to_string((kLeafKeyBias - reachLeaves - 2) * kDim) +
+                                  std::to_string((kKeyBias - reachLeaves - 2) * kDim) +
                                   " voxels from the origin along an axis");
         index.emplace_back(leafKey(bins[i].origin), std::uint32_t(i));
     }

@@ -151,40 +151,44 @@ TEST(Surface, BallGivesANarrowBandLevelSetNegativeInside) {
     EXPECT_NEAR(densityCrossing, surfaceCrossing, 0.01f);
 }
 
-TEST(Surface, FastSweepingAgreesWithTheMeshRebuild) {
+TEST(Surface, FastSweepingAndCrossingsAgreeWithTheMeshRebuild) {
     const Ball ball;
-    const auto fast = surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::FastSweeping);
     const auto rebuilt = surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::MeshRebuild);
-    EXPECT_EQ(openvdb::GRID_LEVEL_SET, fast->getGridClass());
-    EXPECT_NEAR(0.03f, fast->background(), 1e-6f);
-    // Distances within a voxel of the exact distances to the rebuild's mesh, wherever both
-    // have a value in the band; the same side everywhere more than a voxel from the surface,
-    // inside the band or not (inactive values carry the sign).
-    const auto& a = fast->tree();
     const auto& b = rebuilt->tree();
-    std::size_t both = 0;
-    double sum = 0.0;
-    for (auto it = a.cbeginValueOn(); it; ++it) {
-        ASSERT_LT(std::abs(*it), 0.03f);
-        if (!b.isValueOn(it.getCoord()))
-            continue;
-        const double e = std::abs(*it - b.getValue(it.getCoord()));
-        ASSERT_LT(e, 0.01) << it.getCoord();
-        sum += e;
-        ++both;
-    }
-    EXPECT_GT(both, 0.95 * double(b.activeVoxelCount()));
-    EXPECT_LT(double(a.activeVoxelCount()), 1.05 * double(b.activeVoxelCount()));
-    EXPECT_LT(sum / double(both), 0.1 * 0.01); // mean under a tenth of a voxel
-    for (int i = -20; i <= 20; ++i)
-        for (int j = -20; j <= 20; ++j)
-            for (int k = -20; k <= 20; ++k) {
-                const openvdb::Coord c(i, j, k);
-                const float fa = a.getValue(c), fb = b.getValue(c);
-                if (std::abs(fb) > 0.01f) {
-                    ASSERT_EQ(fa < 0.0f, fb < 0.0f) << c << " fast " << fa << " rebuilt " << fb;
+    for (SurfaceMethod m : {SurfaceMethod::FastSweeping, SurfaceMethod::Crossings}) {
+        const auto surface = surfaceFromDensity(*ball.density, 0.5f, 3.0f, m);
+        EXPECT_EQ(openvdb::GRID_LEVEL_SET, surface->getGridClass());
+        EXPECT_NEAR(0.03f, surface->background(), 1e-6f);
+        // Distances within a voxel of the exact distances to the rebuild's mesh, wherever
+        // both have a value in the band; the same side everywhere more than a voxel from the
+        // surface, inside the band or not (inactive values carry the sign).
+        const auto& a = surface->tree();
+        std::size_t both = 0;
+        double sum = 0.0;
+        for (auto it = a.cbeginValueOn(); it; ++it) {
+            ASSERT_LT(std::abs(*it), 0.03f);
+            if (!b.isValueOn(it.getCoord()))
+                continue;
+            const double e = std::abs(*it - b.getValue(it.getCoord()));
+            ASSERT_LT(e, 0.01) << it.getCoord();
+            sum += e;
+            ++both;
+        }
+        EXPECT_GT(both, 0.95 * double(b.activeVoxelCount()));
+        EXPECT_LT(double(a.activeVoxelCount()), 1.05 * double(b.activeVoxelCount()));
+        // Mean under a tenth of a voxel (0.026 and 0.054 voxels measured).
+        EXPECT_LT(sum / double(both), 0.1 * 0.01) << sum / double(both) / 0.01;
+        for (int i = -20; i <= 20; ++i)
+            for (int j = -20; j <= 20; ++j)
+                for (int k = -20; k <= 20; ++k) {
+                    const openvdb::Coord c(i, j, k);
+                    const float fa = a.getValue(c), fb = b.getValue(c);
+                    if (std::abs(fb) > 0.01f) {
+                        ASSERT_EQ(fa < 0.0f, fb < 0.0f)
+                            << c << " method " << int(m) << ": " << fa << " rebuilt " << fb;
+                    }
                 }
-            }
+    }
 }
 
 TEST(Surface, CrossingsGiveThePlaneDistanceExactly) {
@@ -341,38 +345,6 @@ TEST(Surface, CrossingsFindASurfaceWhoseInsideIsTheBackground) {
     EXPECT_NEAR(0.005f, tree.getValue(openvdb::Coord(5, 0, 0)), 1e-6f);
     EXPECT_NEAR(-0.005f, tree.getValue(openvdb::Coord(6, 0, 0)), 1e-6f);
     EXPECT_NEAR(-0.015f, tree.getValue(openvdb::Coord(7, 0, 0)), 1e-6f);
-}
-
-TEST(Surface, CrossingsAgreeWithTheMeshRebuild) {
-    const Ball ball;
-    const auto crossings = surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::Crossings);
-    const auto rebuilt = surfaceFromDensity(*ball.density, 0.5f, 3.0f, SurfaceMethod::MeshRebuild);
-    const auto& a = crossings->tree();
-    const auto& b = rebuilt->tree();
-    std::size_t both = 0;
-    double sum = 0.0;
-    for (auto it = a.cbeginValueOn(); it; ++it) {
-        ASSERT_LT(std::abs(*it), 0.03f);
-        if (!b.isValueOn(it.getCoord()))
-            continue;
-        const double e = std::abs(*it - b.getValue(it.getCoord()));
-        ASSERT_LT(e, 0.01) << it.getCoord();
-        sum += e;
-        ++both;
-    }
-    EXPECT_GT(both, 0.95 * double(b.activeVoxelCount()));
-    EXPECT_LT(double(a.activeVoxelCount()), 1.05 * double(b.activeVoxelCount()));
-    EXPECT_LT(sum / double(both), 0.1 * 0.01) << sum / double(both) / 0.01;
-    for (int i = -20; i <= 20; ++i)
-        for (int j = -20; j <= 20; ++j)
-            for (int k = -20; k <= 20; ++k) {
-                const openvdb::Coord c(i, j, k);
-                const float fa = a.getValue(c), fb = b.getValue(c);
-                if (std::abs(fb) > 0.01f) {
-                    ASSERT_EQ(fa < 0.0f, fb < 0.0f)
-                        << c << " crossings " << fa << " rebuilt " << fb;
-                }
-            }
 }
 
 /// A lattice cube of 24^3 particles (spacing 0.02, 0.48 m across) at voxel 0.01: about six
