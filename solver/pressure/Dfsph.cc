@@ -214,13 +214,13 @@ void Dfsph::densityRates(const StepContext& ctx) {
     });
 }
 
-void Dfsph::moves(const StepContext& ctx, std::vector<float>& y) {
+void Dfsph::moves(const StepContext& ctx, std::vector<float>& y, std::vector<Vec3>& out) {
     // What values y do: m_i = -sum_j (y_i + y_j) V grad W_ij - y_i sum_b k_b V_b grad W_ib,
     // the symmetric pressure gradient, against the walls with the pairs' factors k_b.
     const std::size_t n = ctx.fluid.size();
     const std::vector<Vec3>& x = ctx.fluid.x;
     refreshHalo(ctx, y); // the halo's values from their owners: the sums read them
-    mMove.resize(n);
+    out.resize(n);
     forEachParticle(n, [&](std::size_t i) {
         const float yi = y[i];
         const Vec3 xi = x[i];
@@ -231,27 +231,28 @@ void Dfsph::moves(const StepContext& ctx, std::vector<float>& y) {
             const std::uint32_t j = nb[c];
             m -= (xi - x[j]) * ((yi + y[j]) * w[c]);
         }
-        mMove[i] = m;
+        out[i] = m;
     });
-    refreshHalo(ctx, mMove);
+    refreshHalo(ctx, out);
 }
 
-void Dfsph::apply(const StepContext& ctx, std::vector<float>& y, std::vector<float>& out) {
+void Dfsph::apply(const StepContext& ctx, std::vector<float>& y, std::vector<float>& out,
+                  std::vector<Vec3>& move) {
     // (A y)_i = sum_j V (m_i - m_j) . grad W_ij + m_i . sum_b k_b V_b grad W_ib, the density
     // change (or its rate) that the moves m of y make. A = -G^T G with G the moves: symmetric
     // and negative semi-definite, its diagonal -mDiagonal.
-    moves(ctx, y);
+    moves(ctx, y, move);
     const std::size_t n = ctx.fluid.size();
     out.resize(n);
     const std::vector<Vec3>& x = ctx.fluid.x;
     forEachParticle(n, [&](std::size_t i) {
-        const Vec3 mi = mMove[i], xi = x[i];
+        const Vec3 mi = move[i], xi = x[i];
         float change = mi.dot(mWallPush[i]);
         const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
         const float* w = mFluidFactor.data() + mFluidBegin[i];
         for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
             const std::uint32_t j = nb[c];
-            change += (mi - mMove[j]).dot(xi - x[j]) * w[c];
+            change += (mi - move[j]).dot(xi - x[j]) * w[c];
         }
         out[i] = change;
     });
@@ -268,17 +269,18 @@ double Dfsph::compressionError(const StepContext& ctx, bool fullOnly) {
 }
 
 void Dfsph::residual(const StepContext& ctx) {
-    apply(ctx, mValue, mResidual);
+    apply(ctx, mValue, mResidual, mMove);
     forEachParticle(mResidual.size(), [&](std::size_t i) { mResidual[i] += mSource[i]; });
 }
 
 void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
                   bool fullOnly, std::uint64_t& solves, std::uint64_t& iterationCount) {
     // y >= 0 with r(y) = s + A y <= 0 and y r = 0 (a linear complementarity problem).
-    // 1. Conjugate gradients, preconditioned by the diagonal, on a primal-dual active set:
-    //    the particles that a full Jacobi step would leave a positive value push, A y = -s
-    //    there, y = 0 elsewhere (so the under-dense particles of a free surface do not);
-    //    up to kActiveSetRounds sets. They take the pressure's smooth part (its hydrostatic
+    // 1. Conjugate gradients, preconditioned by the diagonal, on an active set: first the
+    //    particles compressed before the solve, then (primal-dual) those that a full Jacobi
+    //    step from the last values would leave a positive value; they push, A y = -s there,
+    //    y = 0 elsewhere (so the under-dense particles of a free surface do not); up to
+    //    kActiveSetRounds sets. They take the pressure's smooth part (its hydrostatic
     //    slope), which a Jacobi iteration corrects only a little per sweep.
     // 2. Projected Jacobi (Bender and Koschier's iteration, relaxed) for what is left:
     //    values that came out negative are zero, particles still compressed get one.
@@ -288,6 +290,7 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
     std::vector<float>& y = mValue;
     std::vector<float>& r = mResidual;
     mError.resize(n);
+    mDot.resize(n);
     mActive.resize(n);
     mDirection.resize(n);
     mPreconditioned.resize(n);
@@ -295,64 +298,88 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         forEachParticle(n, [&](std::size_t i) { mError[i] = mActive[i] ? a[i] * b[i] : 0.0f; });
         return fluidSum(ctx, mError);
     };
+    const Partition& part = partitionOf(ctx);
+    const std::size_t ownFirst = part.begin(), ownLast = part.end(n);
+    // How many of this process's own particles pass @a test, over the whole fluid, so that
+    // every process takes the same branch.
+    auto countOwned = [&](const auto& test) {
+        std::atomic<std::uint64_t> here{0};
+        forEachParticle(n, [&](std::size_t i) {
+            if (test(i) && i >= ownFirst && i < ownLast)
+                here.fetch_add(1, std::memory_order_relaxed);
+        });
+        return part.sum(here.load());
+    };
+    // The first set: the compressed particles (where a full Jacobi step from no values would
+    // leave a positive one; the callers' warm starts lie there).
+    forEachParticle(n, [&](std::size_t i) {
+        mActive[i] = mDiagonal[i] > tiny && mSource[i] > 0.0f;
+        if (!mActive[i]) y[i] = 0.0f;
+    });
     int iterations = 0;
-    residual(ctx);
+    if (countOwned([&](std::size_t i) { return y[i] != 0.0f; }) > 0) {
+        residual(ctx);
+    } else { // no values: r = s, and they move nothing
+        r = mSource;
+        mMove.assign(n, Vec3::Zero());
+    }
     const int cgLimit = maxIterations / 2;
     for (int round = 0; round < kActiveSetRounds && iterations < cgLimit; ++round) {
         if (compressionError(ctx, fullOnly) <= tolerance && iterations >= minIterations) break;
-        // The new active set in one pass, with how many of this process's own particles
-        // changed and were zeroed, counted over the whole fluid so that every process takes
-        // the same branch.
-        const Partition& part = partitionOf(ctx);
-        const std::size_t ownFirst = part.begin(), ownLast = part.end(n);
-        std::atomic<std::uint64_t> changedHere{0}, zeroedHere{0};
-        forEachParticle(n, [&](std::size_t i) {
-            const bool active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
-            if (i >= ownFirst && i < ownLast) {
-                if (round == 0 || active != static_cast<bool>(mActive[i]))
-                    changedHere.fetch_add(1, std::memory_order_relaxed);
-                if (!active && y[i] != 0.0f) zeroedHere.fetch_add(1, std::memory_order_relaxed);
-            }
-            mActive[i] = active;
-            if (!active) y[i] = 0.0f;
-        });
-        const std::uint64_t changed = part.sum(changedHere.load());
-        const std::uint64_t zeroed = part.sum(zeroedHere.load());
-        if (changed == 0) break;
-        if (zeroed > 0) residual(ctx); // else r is still that of y
         forEachParticle(n, [&](std::size_t i) {
             mPreconditioned[i] = mActive[i] ? r[i] / mDiagonal[i] : 0.0f;
             mDirection[i] = mPreconditioned[i];
         });
-        // M = -A on the set, M y = s: r = s + A y is its residual.
+        // M = -A on the set, M y = s: r = s + A y is its residual. A p is computed for every
+        // particle, so r (and the moves of y) follow y everywhere, off the set too.
         double rz = dot(r, mPreconditioned);
         while (iterations < cgLimit && rz > 0.0) {
-            apply(ctx, mDirection, mProduct); // A p; M p = -A p
+            apply(ctx, mDirection, mProduct, mDirectionMove); // A p; M p = -A p
             const double pMp = -dot(mDirection, mProduct);
             if (!(pMp > 0.0)) break;
             const float alpha = static_cast<float>(rz / pMp);
             forEachParticle(n, [&](std::size_t i) {
-                if (!mActive[i]) return;
-                y[i] += alpha * mDirection[i];
                 r[i] += alpha * mProduct[i];
+                mMove[i] += alpha * mDirectionMove[i];
+                if (!mActive[i]) {
+                    mError[i] = mDot[i] = 0.0f;
+                    return;
+                }
+                y[i] += alpha * mDirection[i];
                 mPreconditioned[i] = r[i] / mDiagonal[i];
+                mError[i] = (!fullOnly || mFull[i]) ? std::abs(r[i]) : 0.0f;
+                mDot[i] = r[i] * mPreconditioned[i];
             });
             ++iterations;
-            forEachParticle(n, [&](std::size_t i) {
-                mError[i] = mActive[i] && (!fullOnly || mFull[i]) ? std::abs(r[i]) : 0.0f;
-            });
             if (fluidSum(ctx, mError) <= 0.5 * tolerance * fluidCount(ctx)) break;
-            const double rzNew = dot(r, mPreconditioned);
+            const double rzNew = fluidSum(ctx, mDot);
             const float beta = static_cast<float>(rzNew / rz);
             rz = rzNew;
             forEachParticle(n, [&](std::size_t i) {
                 mDirection[i] = mActive[i] ? mPreconditioned[i] + beta * mDirection[i] : 0.0f;
             });
         }
-        // The conjugate gradients kept r on the set only; off it (and where values are
-        // clamped) it changed too.
-        forEachParticle(n, [&](std::size_t i) { y[i] = std::max(y[i], 0.0f); });
-        residual(ctx);
+        // Values that came out negative are zero, and unless this was the last round, the
+        // next set (primal-dual: the particles that a full Jacobi step from these values
+        // would leave a positive value, judged before the clamp) is zero off it; then one
+        // residual for both changes.
+        const bool last = round + 1 == kActiveSetRounds || iterations >= cgLimit;
+        std::atomic<std::uint64_t> changedHere{0}, zeroedHere{0};
+        forEachParticle(n, [&](std::size_t i) {
+            bool active = mActive[i];
+            if (!last) {
+                active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
+                if (active != static_cast<bool>(mActive[i]) && i >= ownFirst && i < ownLast)
+                    changedHere.fetch_add(1, std::memory_order_relaxed);
+                mActive[i] = active;
+            }
+            if ((!active || y[i] < 0.0f) && y[i] != 0.0f) {
+                y[i] = 0.0f;
+                if (i >= ownFirst && i < ownLast) zeroedHere.fetch_add(1, std::memory_order_relaxed);
+            }
+        });
+        if (part.sum(zeroedHere.load()) > 0) residual(ctx);
+        if (part.sum(changedHere.load()) == 0) break; // the set stays: on to Jacobi
     }
     double error = compressionError(ctx, fullOnly);
     while ((error > tolerance || iterations < minIterations) && iterations < maxIterations) {
@@ -364,7 +391,7 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         residual(ctx);
         error = compressionError(ctx, fullOnly);
     }
-    // mMove is that of y: the last residual() computed it.
+    // mMove is that of y: residual() computed it, or the conjugate gradients followed it.
     solves += 1;
     iterationCount += static_cast<std::uint64_t>(iterations);
     mCounters.unconverged += error > tolerance ? 1 : 0;

@@ -89,9 +89,11 @@ private:
     std::vector<float> mDiagonal;    ///< |sum_j G_ij + mWallPush_i|^2 + sum_j |G_ij|^2, G = V grad W
     std::vector<std::uint8_t> mFull; ///< a full neighbourhood (the divergence error counts)
     // Scratch of the solves:
-    std::vector<float> mSource, mResidual, mError, mValue, mDirection, mPreconditioned, mProduct;
+    std::vector<float> mSource, mResidual, mError, mDot, mValue, mDirection, mPreconditioned,
+        mProduct;
     std::vector<std::uint8_t> mActive;
-    std::vector<Vec3> mMove;
+    std::vector<Vec3> mMove;          ///< the moves of mValue
+    std::vector<Vec3> mDirectionMove; ///< the moves of the conjugate gradients' direction
 
     /// D rho~_i / Dt (rho~ = rho / rho0) of the current velocities into mSource.
     void densityRates(const StepContext& ctx);
@@ -102,11 +104,12 @@ private:
     /// into @a iterations, and into mCounters.unconverged when it stops short of tolerance.
     void solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
                bool fullOnly, std::uint64_t& solves, std::uint64_t& iterations);
-    /// mMove of values @a y.
-    void moves(const StepContext& ctx, std::vector<float>& y);
-    /// @a out = A y (and mMove of y).
-    void apply(const StepContext& ctx, std::vector<float>& y, std::vector<float>& out);
-    /// mResidual = mSource + A mValue.
+    /// @a out = the moves of values @a y.
+    void moves(const StepContext& ctx, std::vector<float>& y, std::vector<Vec3>& out);
+    /// @a out = A y, and @a move the moves of y.
+    void apply(const StepContext& ctx, std::vector<float>& y, std::vector<float>& out,
+               std::vector<Vec3>& move);
+    /// mResidual = mSource + A mValue, mMove the moves of mValue.
     void residual(const StepContext& ctx);
     /// The mean of max(mResidual, 0) over the particles that count, divided by all.
     double compressionError(const StepContext& ctx, bool fullOnly);
