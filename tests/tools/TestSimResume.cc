@@ -1,6 +1,6 @@
 // sph_sim --resume: a run killed with kill -9 at arbitrary moments and resumed each time
-// produces frames bit-identical to an uninterrupted run (tools/sph_sim/main.cc, RunFolder,
-// solver/Checkpoint).
+// produces frames bit-identical to an uninterrupted run (tools/sph_sim/SimRun, RunStart,
+// RunFolder, solver/Checkpoint).
 
 #include "SimTestSupport.h"
 
