@@ -1,6 +1,5 @@
 #include "Dfsph.h"
 
-#include "../Density.h"
 #include "../Scene.h"
 
 #include <tbb/parallel_reduce.h>
@@ -115,9 +114,10 @@ Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
 }
 
 void Dfsph::findDensities(StepContext& ctx) {
-    sumDensities(ctx);
+    // The summed densities (the sums of sumDensities(), Density.h; the compiler's rounding
+    // of them can differ in the last bit) in the same pass as the kernel gradients of every
+    // pair, which need the same distances.
     FluidParticles& f = ctx.fluid;
-    refreshHalo(ctx, f.rho); // the viscosity and surface tension read the neighbours'.
     const BoundaryParticles& bd = ctx.boundary;
     const std::size_t n = f.size();
     const float volume = ctx.mass / mRho0, invRho0 = 1.0f / mRho0;
@@ -136,20 +136,24 @@ void Dfsph::findDensities(StepContext& ctx) {
     mFull.resize(n);
     const std::vector<float>& pi = f.carried[mPressureField];
     const bool moving = ctx.boundaryMoves;
-    ctx.kernels.visit([&](auto, auto gradFactor) {
+    const float mass = ctx.mass;
+    ctx.kernels.visit([&](auto W, auto gradFactor) {
         forEachParticle(n, [&](std::size_t i) {
             const Vec3 xi = f.x[i];
             Vec3 sum = Vec3::Zero();
-            float squares = 0.0f;
+            float squares = 0.0f, rho = 0.0f, rhoB = 0.0f;
             const std::uint32_t* nb = ctx.fluidNeighbors.data(i);
             float* w = mFluidFactor.data() + mFluidBegin[i];
             for (std::uint32_t c = 0, e = ctx.fluidNeighbors.count(i); c < e; ++c) {
                 const Vec3 r = xi - f.x[nb[c]];
-                w[c] = volume * gradFactor(r.norm());
+                const float r2 = r.squaredNorm();
+                rho += W(r2);
+                w[c] = volume * gradFactor(std::sqrt(r2));
                 const Vec3 g = r * w[c];
                 sum += g;
                 squares += g.squaredNorm();
             }
+            rho *= mass;
             // Walls mirror the fluid (Adami et al. 2012): a wall particle's pressure is the
             // particle's own plus the hydrostatic difference, pi_b = pi_i + (g - a_b) .
             // (x_b - x_i), where that is positive with the last solve's pi_i; there the pair
@@ -164,7 +168,9 @@ void Dfsph::findDensities(StepContext& ctx) {
             for (std::uint32_t c = 0, e = ctx.boundaryNeighbors.count(i); c < e; ++c) {
                 const std::uint32_t b = bn[c];
                 const Vec3 r = xi - bd.x[b];
-                const Vec3 grad = r * (bd.psi[b] * invRho0 * gradFactor(r.norm()));
+                const float r2 = r.squaredNorm();
+                rhoB += bd.psi[b] * W(r2);
+                const Vec3 grad = r * (bd.psi[b] * invRho0 * gradFactor(std::sqrt(r2)));
                 const Vec3 load = moving ? Vec3(mGravity - bd.a[b]) : mGravity;
                 const float dp = -load.dot(r); // (g - a_b) . (x_b - x_i)
                 if (pi[i] + dp > 0.0f) {
@@ -180,10 +186,12 @@ void Dfsph::findDensities(StepContext& ctx) {
             mDiagonal[i] = (sum + push).squaredNorm() + squares;
             mFull[i] = ctx.fluidNeighbors.count(i) - 1 + ctx.boundaryNeighbors.count(i) >=
                        kFullNeighbourhood;
-            // p = pi rho^2 / rho0 with the last solve's pi (for the frames and statistics).
-            f.p[i] = pi[i] * f.rho[i] * f.rho[i] * invRho0;
+            f.rho[i] = rho + rhoB;
         });
     });
+    refreshHalo(ctx, f.rho); // the viscosity and surface tension read the neighbours'.
+    // p = pi rho^2 / rho0 with the last solve's pi (for the frames and statistics).
+    forEachParticle(n, [&](std::size_t i) { f.p[i] = pi[i] * f.rho[i] * f.rho[i] * invRho0; });
 }
 
 void Dfsph::densityRates(const StepContext& ctx) {
