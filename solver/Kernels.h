@@ -17,6 +17,7 @@
 /// @see N. Akinci, G. Akinci, M. Teschner, "Versatile surface tension and adhesion for SPH
 ///      fluids", ACM TOG 32(6), 2013.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -104,22 +105,24 @@ public:
 
     /// Cubic spline: 8 / (pi h^3) (6 q^3 - 6 q^2 + 1) for q <= 1/2, 16 / (pi h^3) (1 - q)^3
     /// up to q = 1.
+    /// (Both pieces are computed and one is chosen: neighbours come at random distances, and
+    /// a branch on q would be mispredicted for about one pair in eight.)
     float cubic(float r) const {
         const float q = r * mInvH;
-        if (q >= 1.0f) return 0.0f;
-        if (q <= 0.5f) return mCubic * (6.0f * q * q * (q - 1.0f) + 1.0f);
-        const float d = 1.0f - q;
-        return 2.0f * mCubic * d * d * d;
+        const float d = std::max(1.0f - q, 0.0f); // 0 from q = 1 on
+        const float inner = mCubic * (6.0f * q * q * (q - 1.0f) + 1.0f);
+        const float outer = 2.0f * mCubic * d * d * d;
+        return q <= 0.5f ? inner : outer;
     }
     /// (1/r) dW/dr of the cubic spline: 8 / (pi h^3) (18 q - 12) / h^2 for q <= 1/2,
     /// -48 / (pi h^3) (1 - q)^2 / (q h^2) up to q = 1; finite at r = 0.
     float cubicGradFactor(float r) const {
         const float q = r * mInvH;
-        if (q >= 1.0f) return 0.0f;
         const float s = mCubic * mInvH * mInvH;
-        if (q <= 0.5f) return s * (18.0f * q - 12.0f);
-        const float d = 1.0f - q;
-        return -6.0f * s * d * d / q;
+        const float d = std::max(1.0f - q, 0.0f);
+        const float inner = s * (18.0f * q - 12.0f);
+        const float outer = -6.0f * s * d * d / std::max(q, 0.5f); // q > 0.5 where it counts
+        return q <= 0.5f ? inner : (q < 1.0f ? outer : 0.0f); // +0 beyond the support
     }
     /// Wendland C2: 21 / (2 pi h^3) (1 - q)^4 (1 + 4 q).
     float wendland(float r) const {
