@@ -284,11 +284,10 @@ void Dfsph::residual(const StepContext& ctx) {
 void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, int maxIterations,
                   bool fullOnly, std::uint64_t& solves, std::uint64_t& iterationCount) {
     // y >= 0 with r(y) = s + A y <= 0 and y r = 0 (a linear complementarity problem).
-    // 1. Conjugate gradients, preconditioned by the diagonal, on an active set: first the
-    //    particles compressed before the solve, then (primal-dual) those that a full Jacobi
-    //    step from the last values would leave a positive value; they push, A y = -s there,
-    //    y = 0 elsewhere (so the under-dense particles of a free surface do not); up to
-    //    kActiveSetRounds sets. They take the pressure's smooth part (its hydrostatic
+    // 1. Conjugate gradients, preconditioned by the diagonal, on a primal-dual active set:
+    //    the particles that a full Jacobi step would leave a positive value push, A y = -s
+    //    there, y = 0 elsewhere (so the under-dense particles of a free surface do not);
+    //    up to kActiveSetRounds sets. They take the pressure's smooth part (its hydrostatic
     //    slope), which a Jacobi iteration corrects only a little per sweep.
     // 2. Projected Jacobi (Bender and Koschier's iteration, relaxed) for what is left:
     //    values that came out negative are zero, particles still compressed get one.
@@ -318,12 +317,6 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         });
         return part.sum(here.load());
     };
-    // The first set: the compressed particles (where a full Jacobi step from no values would
-    // leave a positive one; the callers' warm starts lie there).
-    forEachParticle(n, [&](std::size_t i) {
-        mActive[i] = mDiagonal[i] > tiny && mSource[i] > 0.0f;
-        if (!mActive[i]) y[i] = 0.0f;
-    });
     int iterations = 0;
     if (countOwned([&](std::size_t i) { return y[i] != 0.0f; }) > 0) {
         residual(ctx);
@@ -331,6 +324,12 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         r = mSource;
         mMove.assign(n, Vec3::Zero());
     }
+    // The first set (primal-dual, as every set: where a full Jacobi step would leave a
+    // positive value). The values off it keep theirs through the first round's gradients and
+    // become zero with the next set: zeroing them now would cost one more residual.
+    forEachParticle(n, [&](std::size_t i) {
+        mActive[i] = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
+    });
     const int cgLimit = maxIterations / 2;
     for (int round = 0; round < kActiveSetRounds && iterations < cgLimit; ++round) {
         if (compressionError(ctx, fullOnly) <= tolerance && iterations >= minIterations) break;
