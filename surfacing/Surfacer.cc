@@ -92,9 +92,7 @@ FrameGrid frameGrid(const std::string& framePath, const SurfaceSettings& setting
     try {
         openvdb::FloatGrid::Ptr surface = volume::surfaceFromDensity(
             *out.grid, out.isoValue, 3.0f, volume::SurfaceMethod::Crossings, offset->value());
-        for (auto it = out.grid->beginMeta(); it != out.grid->endMeta(); ++it)
-            if (!(*surface)[it->first])
-                surface->insertMeta(it->first, *it->second);
+        copyMissingMetadata(*out.grid, *surface);
         out.grid = std::move(surface);
     } catch (const volume::RasterError& e) {
         throw SettingsError(framePath, std::string("surfaceOffset: ") + e.what());

@@ -25,4 +25,11 @@ constexpr openvdb::Index64 kMaxActiveTileVoxels = openvdb::Index64(1) << 28;
 ///        empty) or fails the checks above.
 openvdb::FloatGrid::Ptr readFloatGrid(const std::string& path, const std::string& gridName);
 
+/// The metadata of @a from that @a to has no entry of, copied into @a to (a grid made from a
+/// frame's grid keeps what the frame says of itself).
+inline void copyMissingMetadata(const openvdb::GridBase& from, openvdb::GridBase& to) {
+    for (auto it = from.beginMeta(); it != from.endMeta(); ++it)
+        if (!to[it->first]) to.insertMeta(it->first, *it->second);
+}
+
 } // namespace sph::surfacing

@@ -98,9 +98,7 @@ openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
     try {
         const sph::volume::PointsFile particles = sph::volume::readPointsFile(points);
         openvdb::FloatGrid::Ptr grid = sph::volume::rasterizeDensity(particles.view(), s);
-        for (auto it = density->beginMeta(); it != density->endMeta(); ++it)
-            if (!(*grid)[it->first])
-                grid->insertMeta(it->first, *it->second);
+        sph::surfacing::copyMissingMetadata(*density, *grid);
         grid->insertMeta("surfaceKernel", openvdb::StringMetadata("anisotropic"));
         // Meshed as sph_sim's anisotropic `surface`: moved out by the flat-surface shift.
         grid->insertMeta("surfaceOffset",
