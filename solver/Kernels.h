@@ -122,7 +122,7 @@ public:
         const float d = std::max(1.0f - q, 0.0f);
         const float inner = s * (18.0f * q - 12.0f);
         const float outer = -6.0f * s * d * d / std::max(q, 0.5f); // q > 0.5 where it counts
-        return q <= 0.5f ? inner : (q < 1.0f ? outer : 0.0f); // +0 beyond the support
+        return q <= 0.5f ? inner : (q >= 1.0f ? 0.0f : outer); // +0 beyond, NaN stays NaN
     }
     /// Wendland C2: 21 / (2 pi h^3) (1 - q)^4 (1 + 4 q).
     float wendland(float r) const {

@@ -371,18 +371,23 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         // would leave a positive value, judged before the clamp) is zero off it; then one
         // residual for both changes.
         const bool last = round + 1 == kActiveSetRounds || iterations >= cgLimit;
+        // changed also counts values off the set that this round kept and that now become
+        // zero: the set's system is then no longer solved, even if the set stays.
         std::atomic<std::uint64_t> changedHere{0}, zeroedHere{0};
         forEachParticle(n, [&](std::size_t i) {
+            const bool owned = i >= ownFirst && i < ownLast;
+            if (owned && !mActive[i] && y[i] != 0.0f)
+                changedHere.fetch_add(1, std::memory_order_relaxed);
             bool active = mActive[i];
             if (!last) {
                 active = mDiagonal[i] > tiny && y[i] + r[i] / mDiagonal[i] > 0.0f;
-                if (active != static_cast<bool>(mActive[i]) && i >= ownFirst && i < ownLast)
+                if (active != static_cast<bool>(mActive[i]) && owned)
                     changedHere.fetch_add(1, std::memory_order_relaxed);
                 mActive[i] = active;
             }
             if ((!active || y[i] < 0.0f) && y[i] != 0.0f) {
                 y[i] = 0.0f;
-                if (i >= ownFirst && i < ownLast) zeroedHere.fetch_add(1, std::memory_order_relaxed);
+                if (owned) zeroedHere.fetch_add(1, std::memory_order_relaxed);
             }
         });
         if (part.sum(zeroedHere.load()) > 0) residual(ctx);
@@ -399,6 +404,8 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
         error = compressionError(ctx, fullOnly);
     }
     // mMove is that of y: residual() computed it, or the conjugate gradients followed it.
+    // (The halo's y may then differ from its owners' in the last bits: the next sub-step's
+    // distribution fetches the halo's carried values afresh.)
     solves += 1;
     iterationCount += static_cast<std::uint64_t>(iterations);
     mCounters.unconverged += error > tolerance ? 1 : 0;

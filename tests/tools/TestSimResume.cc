@@ -164,6 +164,36 @@ TEST(SimResume, NoValidStateIsRefusedAndNothingIsDeleted) {
     EXPECT_EQ(listFiles(out), before);
 }
 
+// A kill after the first frame's files and before its restart state (found by the kill
+// test above, about one start in eight) leaves frame 1 without a state: --resume starts
+// again, since there is nothing it could keep.
+TEST(SimResume, KilledBeforeTheFirstRestartStateStartsAgain) {
+    const fs::path dir = scratchDir("firststate");
+    const fs::path scene = writeSmallScene(dir, "small", kFrames);
+    const fs::path out = dir / "out";
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--frames", "1"})
+                  .exitCode, 0);
+    ASSERT_TRUE(fs::remove(out / "small_0001.state"));
+    const SimRun r = runSim({scene.string(), "-o", out.string(), "--no-surface", "--resume"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("stopped before its first restart state; starting at frame 1"),
+              std::string::npos) << r.err;
+    expectSameFrames(out, 1, kFrames);
+    // With restart states every 2 frames, frames 1 and 2 without one are the same case; frame
+    // 3 without one is not (a state should have come before it) and is refused.
+    fs::remove_all(out);
+    ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--frames", "3",
+                      "--checkpoint-every", "0"}).exitCode, 0);
+    EXPECT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume",
+                      "--checkpoint-every", "2"}).exitCode, 2);
+    ASSERT_TRUE(fs::remove(out / frameName(3)));
+    ASSERT_TRUE(fs::remove(out / "points" / frameName(3)));
+    const SimRun two = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface",
+                               "--resume", "--checkpoint-every", "2"});
+    EXPECT_EQ(two.exitCode, 0) << two.err;
+    expectSameFrames(out, 1, kFrames);
+}
+
 TEST(SimResume, AChangedSceneIsRefusedUnlessForced) {
     const fs::path dir = scratchDir("changed");
     const fs::path scene = writeSmallScene(dir, "small", kFrames);

@@ -125,6 +125,13 @@ std::string RunFolder::obstaclesPath(int frame) const {
     return numbered(mDir, mStem + "_obstacles", frame, ".ply");
 }
 
+int RunFolder::lastOutputFrame() const {
+    int last = 0;
+    for (const std::vector<int>* v : {&mFrames, &mPointFrames, &mObstacleFrames})
+        if (!v->empty()) last = std::max(last, v->back());
+    return last;
+}
+
 std::string RunFolder::describe() const {
     std::vector<std::string> parts;
     if (!mFrames.empty()) parts.push_back("frames " + ranges(mFrames));

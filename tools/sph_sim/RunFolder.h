@@ -45,6 +45,8 @@ public:
     }
     /// "frames 1-40, restart states 39-40, statistics" (what empty() looks at).
     std::string describe() const;
+    /// The last frame with a frame, points or obstacle file (0 when there is none).
+    int lastOutputFrame() const;
     /// Frame numbers in 1 .. @a upTo without a frame file.
     std::vector<int> missingFrames(int upTo) const;
 

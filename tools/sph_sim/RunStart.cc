@@ -55,6 +55,19 @@ RunStart resumeStart(RunFolder& folder, const SimOptions& o, const std::string& 
         start.resumeState = folder.statePath(*it);
         return start;
     }
+    // A run killed after writing the files of its first checkpointed frame (or of frames
+    // before it) and before that frame's restart state: starting again loses nothing that
+    // resuming would keep, since that state was its first.
+    if (!folder.empty() && states.empty() && o.checkpointEvery > 0 &&
+        folder.lastOutputFrame() <= o.checkpointEvery) {
+        if (!o.quiet)
+            std::fprintf(stderr,
+                         "sph_sim: %s holds %s of %s from a run stopped before its first restart "
+                         "state; starting at frame 1\n",
+                         o.outDir.c_str(), folder.describe().c_str(), stem.c_str());
+        folder.removeOutputs();
+        return {};
+    }
     if (!folder.empty())
         return refused("cannot resume: " + o.outDir + " holds " + folder.describe() + " of " +
                        stem + " but no valid restart state; --overwrite starts again");

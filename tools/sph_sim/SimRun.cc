@@ -31,6 +31,32 @@ extern "C" void requestStop(int sig) {
     std::signal(sig, SIG_DFL);
 }
 
+/// From install() until it is destroyed, SIGINT and SIGTERM ask the run to stop
+/// (requestStop); then the handlers from before come back, so that a second run in the same
+/// process starts with no stop requested and a caller's own handlers are its again.
+class StopOnSignal {
+public:
+    StopOnSignal() = default;
+    StopOnSignal(const StopOnSignal&) = delete;
+    StopOnSignal& operator=(const StopOnSignal&) = delete;
+    void install() {
+        gStopRequested = 0;
+        mInt = std::signal(SIGINT, requestStop);
+        mTerm = std::signal(SIGTERM, requestStop);
+        mInstalled = true;
+    }
+    ~StopOnSignal() {
+        if (!mInstalled) return;
+        if (mInt != SIG_ERR) std::signal(SIGINT, mInt);
+        if (mTerm != SIG_ERR) std::signal(SIGTERM, mTerm);
+    }
+
+private:
+    bool mInstalled = false;
+    void (*mInt)(int) = SIG_DFL;
+    void (*mTerm)(int) = SIG_DFL;
+};
+
 } // namespace
 
 /// What run() holds while it runs (the folder's on the first process alone), destroyed in
@@ -83,13 +109,13 @@ SimRun::Outcome SimRun::run() {
     if (!mSimulation)
         throw std::logic_error("SimRun::run() before setUp()");
     const auto start = std::chrono::steady_clock::now();
+    StopOnSignal signals; // outlives out: a signal while its threads are waited for still asks
     Output out;
     out.sceneJson = checkpointSceneJson(mScene);
     if (!openFolder(out))
         return Outcome::NothingToDo;
     prepareOutput(out);
-    std::signal(SIGINT, requestStop);
-    std::signal(SIGTERM, requestStop);
+    signals.install();
     for (int f = out.firstFrame; f <= mScene.time.frames; ++f)
         if (const int stopped = computeFrame(out, f))
             return interrupted(out, stopped);
