@@ -208,6 +208,12 @@ enum class PressureSolverKind {
     Dfsph, ///< divergence-free SPH of Bender and Koschier 2017 (pressure/Dfsph.h)
 };
 
+/// How DFSPH's constant-density solve corrects a density error (docs/physics.md, "DFSPH").
+enum class DensityCorrection {
+    Velocity, ///< Bender and Koschier: the correcting velocity stays the particles' velocity
+    Position, ///< post-stabilisation: it moves the particles; their velocity is projected
+};
+
 struct PressureSettings {
     PressureSolverKind solver = PressureSolverKind::Wcsph;
     float maxDensityError = 0.01f;     ///< DFSPH: mean compression left, percent
@@ -216,6 +222,7 @@ struct PressureSettings {
     int maxIterations = 100;           ///< DFSPH: of the constant-density solve
     int maxDivergenceIterations = 100; ///< DFSPH; 0 turns the divergence solve off
     float cflNumber = 0.4f;            ///< DFSPH: largest displacement per sub-step, spacings
+    DensityCorrection densityCorrection = DensityCorrection::Velocity; ///< DFSPH
 };
 
 struct TimeSettings {

@@ -616,6 +616,19 @@ std::vector<Param> buildTable() {
                       "`time.maxTimeStep`.",
                       [](S& s, int) -> float& { return s.pressure.cflNumber; })
             .only({"dfsph"}));
+    add(choice<DensityCorrection>(
+            "pressure.densityCorrection",
+            "DFSPH: what the constant-density solve's correction of a density error becomes. "
+            "`velocity` (Bender and Koschier): the particles keep the velocity that moved them "
+            "back to rest density, and the divergence solve takes it out at the next sub-step; "
+            "`position` (post-stabilisation, Cline and Pai 2003): the correction moves the "
+            "particles, and their velocity is that of a second solve, of the compression rate "
+            "alone, which replaces the divergence solve (the same number of solves). `position` "
+            "does not feed the density errors of every sub-step into the motion: water at rest "
+            "settles (docs/physics.md, \"DFSPH\").",
+            {{"velocity", DensityCorrection::Velocity}, {"position", DensityCorrection::Position}},
+            [](S& s, int) -> DensityCorrection& { return s.pressure.densityCorrection; })
+            .only({"dfsph"}));
 
     add(array<FluidBlock>("fluidBlocks",
                           "The initial fluid: the union of these shapes, sampled on the lattice of "

@@ -457,6 +457,7 @@ double Simulation::step(double remaining) {
     refreshHalo(ctx, f.v); // advance() may read the neighbours' new velocities
     mPressure->advance(ctx, dt); // with the new velocities at the old positions
     forEachParticle(owned, [&](std::size_t k) { f.x[first + k] += f.v[first + k] * h; });
+    mPressure->endMove(ctx);
     resolveCollisions(mTime + dt);
     const double before = mTime;
     mTime += dt;

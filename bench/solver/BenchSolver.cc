@@ -4,6 +4,7 @@
 ///   bench_solver [--spacing D] [--cube L] [--steps N] [--simulate SECONDS] [--surface-tension G]
 ///                [--solver wcsph|dfsph] [--kernel mueller2003|cubicSpline|wendlandC2]
 ///                [--max-density-error PERCENT] [--placement corner|peer] [--trace N]
+///                [--density-correction velocity|position]
 /// `--trace N` prints every N-th sub-step's time, length and fastest particle to stderr.
 /// `--placement peer` stands the cube where SPlisHSPlasH's DamBreakModel has it (BenchScene.h);
 /// the default is the corner of the figures in docs/performance.md before 2026-12-24.
@@ -26,13 +27,18 @@
 int main(int argc, char** argv) {
     double spacing = 0.025, cube = 1.0, simulate = 0.0, gamma = 0.0, maxDensityError = 0.0;
     int steps = 50, threads = 0, trace = 0;
-    std::string solver = "wcsph", kernel = "mueller2003", placement = "corner";
+    std::string solver = "wcsph", kernel = "mueller2003", placement = "corner",
+                correction = "velocity";
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
         const double v = std::atof(argv[i + 1]);
         if (a == "--solver") { solver = argv[i + 1]; continue; }
         if (a == "--kernel") { kernel = argv[i + 1]; continue; }
         if (a == "--placement") { placement = argv[i + 1]; continue; }
+        if (a == "--density-correction") {
+            correction = argv[i + 1];
+            continue;
+        }
         if (a == "--spacing") spacing = v;
         else if (a == "--cube") cube = v;
         else if (a == "--steps") steps = static_cast<int>(v);
@@ -53,6 +59,13 @@ int main(int argc, char** argv) {
         s.pressure.solver = sph::PressureSolverKind::Dfsph;
         s.time.maxTimeStep = 0.005f; // SPlisHSPlasH's cflMaxTimeStepSize in its DamBreakModel
         if (maxDensityError > 0) s.pressure.maxDensityError = static_cast<float>(maxDensityError);
+        if (correction == "position")
+            s.pressure.densityCorrection = sph::DensityCorrection::Position;
+        else if (correction != "velocity") {
+            std::fprintf(stderr, "bench_solver: unknown density correction %s\n",
+                         correction.c_str());
+            return 2;
+        }
     }
     else if (solver != "wcsph") { std::fprintf(stderr, "bench_solver: unknown solver %s\n", solver.c_str()); return 2; }
     if (!sph::kernelNamed(kernel, s.kernelType)) { std::fprintf(stderr, "bench_solver: unknown kernel %s\n", kernel.c_str()); return 2; }
@@ -84,10 +97,11 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     const sph::SolverCounters c = sim.pressureCounters();
-    std::printf("{\"solver\":\"%s\",\"placement\":\"%s\",\"kernel\":\"%s\",\"pressureIterations\":%.3g,"
-                "\"divergenceIterations\":%.3g,",
-                solver.c_str(), placement.c_str(), kernel.c_str(), c.meanPressureIterations(),
-                c.meanDivergenceIterations());
+    std::printf(
+        "{\"solver\":\"%s\",\"placement\":\"%s\",\"kernel\":\"%s\",\"densityCorrection\":\"%s\","
+        "\"pressureIterations\":%.3g,\"divergenceIterations\":%.3g,",
+        solver.c_str(), placement.c_str(), kernel.c_str(), correction.c_str(),
+        c.meanPressureIterations(), c.meanDivergenceIterations());
     std::printf("\"fluidParticles\":%zu,\"boundaryParticles\":%zu,\"spacing\":%g,"
                 "\"surfaceTension\":%g,\"threads\":%d,\"steps\":%ld,\"simulatedSeconds\":%.6g,"
                 "\"wallSeconds\":%.4g,\"setupSeconds\":%.3g,\"particleStepsPerSecond\":%.4g,"

@@ -87,6 +87,29 @@ int main(int argc, char** argv) {
                     const int k = std::min(63, static_cast<int>((p.x[i].y() - c.min.y()) / d));
                     vy[k] += p.v[i].y(); pp[k] += p.p[i]; rr[k] += p.rho[i] / rho0; cnt[k] += 1;
                 }
+                // Where the motion is: rms speed by depth below the top particle (in layers
+                // of d) and by distance to the nearest side wall (within 1.5 d or not).
+                double e2[4][2] = {}, en[4][2] = {};
+                for (std::size_t i = 0; i < p.size(); ++i) {
+                    const Vec3& x = p.x[i];
+                    const float wall = std::min({x.x() - c.min.x(), c.max.x() - x.x(),
+                                                 x.z() - c.min.z(), c.max.z() - x.z()});
+                    const int k = std::min(3, static_cast<int>((top - x.y()) / d + 0.5f));
+                    const int w = wall < 1.5f * d ? 0 : 1;
+                    e2[k][w] += p.v[i].squaredNorm();
+                    en[k][w] += 1;
+                }
+                layers << "\nAt the last frame, rms speed / sqrt(2gH) by depth and wall "
+                          "distance:\n\n| layer from the top | within 1.5 d of a side wall | "
+                          "farther |\n|---|---|---|\n";
+                for (int k = 0; k < 4; ++k) {
+                    char row[160];
+                    std::snprintf(row, sizeof row, "| %s | %.4f (%g) | %.4f (%g) |\n",
+                                  k < 3 ? std::to_string(k).c_str() : "3 and below",
+                                  en[k][0] ? std::sqrt(e2[k][0] / en[k][0]) / vff : 0.0, en[k][0],
+                                  en[k][1] ? std::sqrt(e2[k][1] / en[k][1]) / vff : 0.0, en[k][1]);
+                    layers << row;
+                }
                 layers << "\nAt the last frame, per layer of height d above the floor:\n\n"
                        << "| layer | particles | mean v_y / sqrt(2gH) | mean p / (rho0 g d) | "
                           "mean rho / rho0 |\n|---|---|---|---|---|\n";

@@ -99,6 +99,7 @@ Dfsph::Dfsph(const Scene& scene, FluidParticles& fluid)
       mMaxDivergenceError(scene.pressure.maxDivergenceError / 100.0f),
       mMinIterations(scene.pressure.minIterations), mMaxIterations(scene.pressure.maxIterations),
       mMaxDivergenceIterations(scene.pressure.maxDivergenceIterations),
+      mPositionCorrection(scene.pressure.densityCorrection == DensityCorrection::Position),
       mMaxDt(scene.time.maxTimeStep), mGravity(scene.gravity),
       mKinematicViscosity(std::max(scene.fluid.viscosity, scene.fluid.boundaryViscosity) /
                           scene.fluid.restDensity) {
@@ -412,7 +413,10 @@ void Dfsph::solve(const StepContext& ctx, float tolerance, int minIterations, in
 }
 
 void Dfsph::beginStep(StepContext& ctx) {
-    if (mMaxDivergenceIterations <= 0) return;
+    // With the position correction, advance()'s velocity solve takes the divergence solve's
+    // place: the same projection, after the non-pressure forces instead of before them.
+    if (mMaxDivergenceIterations <= 0 || mPositionCorrection)
+        return;
     // The divergence solve: D rho~ / Dt + A psi = 0 where compressing, psi >= 0, with the
     // error tolerance eta_v / dt of a sub-step at the current speeds.
     FluidParticles& f = ctx.fluid;
@@ -443,7 +447,11 @@ void Dfsph::advance(StepContext& ctx, double dt) {
     densityRates(ctx);
     std::vector<float>& pi = f.carried[mPressureField];
     mValue.resize(n);
+    if (mPositionCorrection)
+        mRate.resize(n);
     forEachParticle(n, [&](std::size_t i) {
+        if (mPositionCorrection)
+            mRate[i] = h * mSource[i];
         mSource[i] = f.rho[i] * invRho0 + h * mSource[i] - 1.0f;
         mValue[i] = mSource[i] > 0.0f ? kWarmStart * h2 * pi[i] : 0.0f;
     });
@@ -451,10 +459,40 @@ void Dfsph::advance(StepContext& ctx, double dt) {
           mCounters.pressureIterations);
     const float invH = 1.0f / h, invH2 = 1.0f / h2;
     forEachParticle(n, [&](std::size_t i) {
-        f.v[i] += mMove[i] * invH;
         pi[i] = mValue[i] * invH2;
         f.p[i] = pi[i] * f.rho[i] * f.rho[i] * invRho0;
     });
+    if (!mPositionCorrection) {
+        forEachParticle(n, [&](std::size_t i) { f.v[i] += mMove[i] * invH; });
+        return;
+    }
+    // Post-stabilisation (Cline and Pai 2003): the particles move by the constant-density
+    // solve's moves, but keep only the velocity of the compression rate's projection, the
+    // same problem with the source dt D rho~ / Dt alone (from the first solve's values, which
+    // differ from its solution only by the density error's part). The correction of the
+    // density error, which the velocity form keeps as motion, then adds no kinetic energy.
+    mCorrection.resize(n);
+    forEachParticle(n, [&](std::size_t i) {
+        mCorrection[i] = mMove[i];
+        mSource[i] = mRate[i];
+    });
+    solve(ctx, mMaxDensityError, 1, mMaxIterations, false, mCounters.divergenceSolves,
+          mCounters.divergenceIterations);
+    forEachParticle(n, [&](std::size_t i) {
+        const Vec3 kept = mMove[i] * invH;
+        mCorrection[i] = mCorrection[i] * invH - kept;
+        f.v[i] += kept + mCorrection[i];
+    });
+}
+
+void Dfsph::endMove(StepContext& ctx) {
+    if (!mPositionCorrection)
+        return;
+    FluidParticles& f = ctx.fluid;
+    const Partition& part = partitionOf(ctx);
+    const std::size_t first = part.begin();
+    forEachParticle(part.end(f.size()) - first,
+                    [&](std::size_t k) { f.v[first + k] -= mCorrection[first + k]; });
 }
 
 double Dfsph::cflStep(const StepContext& ctx, float maxAcceleration) const {

@@ -59,6 +59,8 @@ public:
     void beginStep(StepContext& ctx) override;
     void addAccelerations(StepContext&) override {}
     void advance(StepContext& ctx, double dt) override;
+    /// With the position correction: the velocities of the velocity solve.
+    void endMove(StepContext& ctx) override;
     double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const override;
     /// Its solves run over the halo too (their values are refreshed, their moves and the
     /// walls' push of the halo computed here).
@@ -68,6 +70,7 @@ public:
 private:
     float mRho0, mSpacing, mCfl, mMaxDensityError, mMaxDivergenceError;
     int mMinIterations, mMaxIterations, mMaxDivergenceIterations; ///< 0: no divergence solve
+    bool mPositionCorrection; ///< pressure.densityCorrection "position"
     double mMaxDt;            ///< time.maxTimeStep, s
     Vec3 mGravity;
     double mKinematicViscosity;
@@ -94,6 +97,9 @@ private:
     std::vector<std::uint8_t> mActive;
     std::vector<Vec3> mMove;          ///< the moves of mValue
     std::vector<Vec3> mDirectionMove; ///< the moves of the conjugate gradients' direction
+    /// Position correction: the velocity the particles moved with beyond what they keep
+    std::vector<Vec3> mCorrection;
+    std::vector<float> mRate; ///< position correction: dt D rho~ / Dt before the solves
 
     /// D rho~_i / Dt (rho~ = rho / rho0) of the current velocities into mSource.
     void densityRates(const StepContext& ctx);

@@ -57,6 +57,10 @@ public:
     /// Advances what the solver carries (ctx.fluid.carried) over a sub-step of length @a dt,
     /// called with the new velocities at the old positions (what moves the particles).
     virtual void advance(StepContext& ctx, double dt) {}
+    /// After the owned particles moved by dt v (before the collisions): may set the
+    /// velocities they end the sub-step with (DFSPH's position correction moves them by
+    /// more than the velocity they keep).
+    virtual void endMove(StepContext& ctx) {}
     /// The sub-step length for the accelerations in ctx.fluid.a (the largest |a| is
     /// @a maxAcceleration), at most @a maxDt.
     virtual double timeStep(const StepContext& ctx, float maxAcceleration, double maxDt) const = 0;

@@ -110,32 +110,40 @@ INSTANTIATE_TEST_SUITE_P(Density, CheckpointContinues, ::testing::Values(false, 
 // DFSPH carries its warm starts ("dfsph.pressure", "dfsph.divergence"): a restored run
 // continues bit-identically, and a state without them is refused.
 TEST(Checkpoint, DfsphRestoredSimulationContinuesBitIdentically) {
-    Scene scene = smallScene();
-    scene.pressure.solver = PressureSolverKind::Dfsph;
-    scene.kernelType = KernelType::CubicSpline;
-    Simulation straight(scene);
-    for (int f = 0; f < 6; ++f) straight.advanceFrame();
-    Simulation first(scene);
-    for (int f = 0; f < 3; ++f) first.advanceFrame();
-    const fs::path dir = sph::test::scratchDir("dfsph");
-    const std::string path = (dir / "s.state").string();
-    writeCheckpoint(path, Checkpoint{first.state(), checkpointSceneJson(first.scene()), "test"});
-    const Checkpoint stored = readCheckpoint(path);
-    ASSERT_EQ(stored.state.fields.size(), 2u);
-    EXPECT_EQ(stored.state.fields[0].name, "dfsph.pressure");
-    EXPECT_EQ(stored.state.fields[1].name, "dfsph.divergence");
-    Simulation resumed(scene);
-    resumed.restore(stored.state);
-    ASSERT_EQ(resumed.fluid().rho, first.fluid().rho);
-    ASSERT_EQ(resumed.fluid().p, first.fluid().p);
-    for (int f = 0; f < 3; ++f) resumed.advanceFrame();
-    EXPECT_EQ(resumed.time(), straight.time());
-    EXPECT_TRUE(sameBits(resumed.fluid().x, straight.fluid().x));
-    EXPECT_TRUE(sameBits(resumed.fluid().v, straight.fluid().v));
-    fs::remove_all(dir);
-    SimulationState bare = stored.state;
-    bare.fields.clear();
-    EXPECT_THROW(Simulation(scene).restore(bare), std::invalid_argument);
+    for (DensityCorrection form : {DensityCorrection::Velocity, DensityCorrection::Position}) {
+        SCOPED_TRACE(form == DensityCorrection::Position ? "position correction" : "velocity");
+        Scene scene = smallScene();
+        scene.pressure.solver = PressureSolverKind::Dfsph;
+        scene.pressure.densityCorrection = form;
+        scene.kernelType = KernelType::CubicSpline;
+        Simulation straight(scene);
+        for (int f = 0; f < 6; ++f)
+            straight.advanceFrame();
+        Simulation first(scene);
+        for (int f = 0; f < 3; ++f)
+            first.advanceFrame();
+        const fs::path dir = sph::test::scratchDir("dfsph");
+        const std::string path = (dir / "s.state").string();
+        writeCheckpoint(path,
+                        Checkpoint{first.state(), checkpointSceneJson(first.scene()), "test"});
+        const Checkpoint stored = readCheckpoint(path);
+        ASSERT_EQ(stored.state.fields.size(), 2u);
+        EXPECT_EQ(stored.state.fields[0].name, "dfsph.pressure");
+        EXPECT_EQ(stored.state.fields[1].name, "dfsph.divergence");
+        Simulation resumed(scene);
+        resumed.restore(stored.state);
+        ASSERT_EQ(resumed.fluid().rho, first.fluid().rho);
+        ASSERT_EQ(resumed.fluid().p, first.fluid().p);
+        for (int f = 0; f < 3; ++f)
+            resumed.advanceFrame();
+        EXPECT_EQ(resumed.time(), straight.time());
+        EXPECT_TRUE(sameBits(resumed.fluid().x, straight.fluid().x));
+        EXPECT_TRUE(sameBits(resumed.fluid().v, straight.fluid().v));
+        fs::remove_all(dir);
+        SimulationState bare = stored.state;
+        bare.fields.clear();
+        EXPECT_THROW(Simulation(scene).restore(bare), std::invalid_argument);
+    }
 }
 
 TEST(Checkpoint, FileRoundTripsExactly) {

@@ -134,3 +134,14 @@ TEST(Determinism, DfsphOneAndTwoThreadsBitIdentical) {
     // Not the weakly compressible run: fewer sub-steps.
     EXPECT_LT(one.substeps, runWith(2, 3).substeps);
 }
+
+// The position correction's second solve and its velocities after the move, the same way.
+TEST(Determinism, DfsphPositionCorrectionOneAndTwoThreadsBitIdentical) {
+    Scene s = damBreak();
+    s.pressure.solver = PressureSolverKind::Dfsph;
+    s.pressure.densityCorrection = DensityCorrection::Position;
+    s.kernelType = KernelType::CubicSpline;
+    const State one = runWith(1, 3, s);
+    ASSERT_EQ(one.x.size(), 1728u);
+    expectIdentical(one, runWith(2, 3, s));
+}

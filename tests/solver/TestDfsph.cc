@@ -195,3 +195,55 @@ TEST(Dfsph, WideSupportsRunTheDamBreak) {
         EXPECT_LT(st.maxSpeed, 1.0f) << kernelName(type) << " " << factor;
     }
 }
+
+namespace {
+
+/// The kinetic plus potential energy per unit mass summed over the fluid, J/kg.
+double mechanicalEnergy(const Simulation& sim, const Scene& s) {
+    double e = 0.0;
+    const FluidParticles& f = sim.fluid();
+    for (std::size_t i = 0; i < f.size(); ++i)
+        e += 0.5 * f.v[i].squaredNorm() - s.gravity.dot(f.x[i]);
+    return e;
+}
+
+double rmsSpeed(const Simulation& sim) {
+    double s = 0.0;
+    for (const Vec3& v : sim.fluid().v)
+        s += v.squaredNorm();
+    return std::sqrt(s / sim.fluid().size());
+}
+
+} // namespace
+
+TEST(Dfsph, PositionCorrectionDoesNotFeedTheDensityErrorIntoTheMotion) {
+    // A closed tank full of water (no free surface), 10 x 15 x 10 particles from the lattice.
+    // With the velocity form the density error that each constant-density solve corrects
+    // stays in the particles' velocities, and the water at rest gains energy; with
+    // `pressure.densityCorrection: "position"` it only moves them, and the energy the first
+    // frames release (the lattice settling under its own weight) decays.
+    for (DensityCorrection form : {DensityCorrection::Velocity, DensityCorrection::Position}) {
+        Scene s = pool();
+        s.container = Box{Vec3(0, 0, 0), Vec3(0.2f, 0.3f, 0.2f)};
+        s.pressure.densityCorrection = form;
+        Simulation sim(s);
+        ASSERT_EQ(sim.fluid().size(), 1500u);
+        std::vector<double> energy, speed;
+        for (int f = 0; f < 45; ++f) {
+            sim.advanceFrame();
+            energy.push_back(mechanicalEnergy(sim, s));
+            speed.push_back(rmsSpeed(sim));
+        }
+        // Measured (J/kg summed over the particles, from 0.5 s to 1.5 s): velocity +13.2,
+        // rms speed 0.074 -> 0.148 m/s; position -2.7, 0.054 -> 0.045 m/s.
+        const char* name = form == DensityCorrection::Position ? "position" : "velocity";
+        if (form == DensityCorrection::Position) {
+            EXPECT_LT(energy[44], energy[14]) << name;
+            EXPECT_LT(speed[44], speed[14]) << name;
+            EXPECT_LT(speed[44], 0.08) << name;
+        } else {
+            // The weakness the position form removes (docs/physics.md, "DFSPH").
+            EXPECT_GT(energy[44], energy[14] + 5.0) << name;
+        }
+    }
+}
