@@ -10,7 +10,7 @@
 ///   [MAX_TIME_STEP=1/240 s] [MAX_DIVERGENCE_ERROR=0.1 %]
 ///   [MAX_DIVERGENCE_ITERATIONS=100, 0 turns the divergence solve off]
 ///   [KERNEL=mueller2003 (cubicSpline with dfsph) | cubicSpline | wendlandC2]
-///   [SUPPORT_FACTOR=2 (kernel.supportFactor)]
+///   [SUPPORT_FACTOR=2 (kernel.supportFactor)] [DENSITY_CORRECTION=velocity|position]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -73,7 +73,16 @@ int main(int argc, char** argv) {
             if (!(scene.kernelRadiusFactor >= 1.5f && scene.kernelRadiusFactor <= 4.0f))
                 throw std::invalid_argument("SUPPORT_FACTOR is not in [1.5, 4]");
         }
-        std::printf("kernel %s, support %g d\n", kernelName(scene.kernelType), scene.kernelRadiusFactor);
+        if (argc > 18) {
+            const std::string form = argv[18];
+            if (form == "position") scene.pressure.densityCorrection = DensityCorrection::Position;
+            else if (form != "velocity")
+                throw std::invalid_argument("DENSITY_CORRECTION is neither velocity nor position: " + form);
+        }
+        std::printf("kernel %s, support %g d, density correction %s\n", kernelName(scene.kernelType),
+                    scene.kernelRadiusFactor,
+                    scene.pressure.densityCorrection == DensityCorrection::Position ? "position"
+                                                                                    : "velocity");
         std::printf("density: %s, artificial viscosity %g, viscosity %g Pa s, solver %s (CFL %g, "
                     "max density error %g%%, max divergence error %g%% in at most %d iterations, max time step %g s)\n\n",
                     delta >= 0.0 ? ("continuity, delta " + std::to_string(delta)).c_str()
