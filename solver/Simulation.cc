@@ -511,10 +511,12 @@ void Simulation::checkStability(const char* where) {
     const std::size_t fast = health.supersonic;
     const float vmax2 = health.maxSpeed2;
     if (fast > 0) {
-        msg << at << fast << " of " << count
-            << " particles move faster than the speed of sound " << cs << " m/s (the fastest "
-            << std::sqrt(vmax2) << " m/s, " << where
-            << "); the weakly compressible model no longer holds" << hint;
+        msg << at << fast << " of " << count << " particles move faster than the speed of sound "
+            << cs << " m/s (the fastest " << std::sqrt(vmax2) << " m/s, " << where
+            << (mScene.pressure.solver == PressureSolverKind::Dfsph
+                    ? "); the solves no longer hold the fluid together"
+                    : "); the weakly compressible model no longer holds")
+            << hint;
         throw SimulationError(msg.str());
     }
     if (mStepMaxDensityError > 1.0f) {

@@ -4,7 +4,7 @@
 ///   bench_solver [--spacing D] [--cube L] [--steps N] [--simulate SECONDS] [--surface-tension G]
 ///                [--solver wcsph|dfsph] [--kernel mueller2003|cubicSpline|wendlandC2]
 ///                [--max-density-error PERCENT] [--placement corner|peer] [--trace N]
-///                [--density-correction velocity|position]
+///                [--density-correction velocity|position] [--viscosity PA_S]
 /// `--trace N` prints every N-th sub-step's time, length and fastest particle to stderr.
 /// `--placement peer` stands the cube where SPlisHSPlasH's DamBreakModel has it (BenchScene.h);
 /// the default is the corner of the figures in docs/performance.md before 2026-12-24.
@@ -25,7 +25,8 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-    double spacing = 0.025, cube = 1.0, simulate = 0.0, gamma = 0.0, maxDensityError = 0.0;
+    double spacing = 0.025, cube = 1.0, simulate = 0.0, gamma = 0.0, maxDensityError = 0.0,
+           viscosity = -1.0;
     int steps = 50, threads = 0, trace = 0;
     std::string solver = "wcsph", kernel = "mueller2003", placement = "corner",
                 correction = "velocity";
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
         else if (a == "--threads") threads = static_cast<int>(v);
         else if (a == "--trace") trace = static_cast<int>(v);
         else if (a == "--max-density-error") maxDensityError = v;
+        else if (a == "--viscosity")
+            viscosity = v;
         else { std::fprintf(stderr, "bench_solver: unknown option %s\n", argv[i]); return 2; }
     }
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
@@ -69,6 +72,8 @@ int main(int argc, char** argv) {
     }
     else if (solver != "wcsph") { std::fprintf(stderr, "bench_solver: unknown solver %s\n", solver.c_str()); return 2; }
     if (!sph::kernelNamed(kernel, s.kernelType)) { std::fprintf(stderr, "bench_solver: unknown kernel %s\n", kernel.c_str()); return 2; }
+    if (viscosity >= 0)
+        s.fluid.viscosity = static_cast<float>(viscosity);
     if (gamma > 0) {
         s.fluid.surfaceTensionModel = sph::SurfaceTensionModel::Akinci2013;
         s.fluid.surfaceTension = static_cast<float>(gamma);

@@ -4,7 +4,7 @@
 /// are solver/validation/DamBreak.h (the test TestPhysics.DamBreakFrontFollowsKoshizukaOka1996
 /// uses the same).
 ///   validate_dam_break [PARTICLES_PER_COLUMN_WIDTH=20] [SPEED_OF_SOUND=30] [zero|hydrostatic]
-///                      [noslip|slip] [summation|continuity] [wcsph|dfsph]
+///                      [noslip|slip] [summation|continuity] [wcsph|dfsph] [velocity|position]
 /// `zero` starts from the uncompressed lattice (fluid.initialPressure = zero); `continuity`
 /// is fluid.densityEquation with its default diffusion; `dfsph` is pressure.solver (with the
 /// cubic spline kernel, its recommended one; SPEED_OF_SOUND then only bounds the stability check).
@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
         if (argc > 6 && std::strcmp(argv[6], "dfsph") == 0) {
             s.pressure.solver = PressureSolverKind::Dfsph;
             s.kernelType = KernelType::CubicSpline;
+            if (argc > 7 && std::strcmp(argv[7], "position") == 0)
+                s.pressure.densityCorrection = DensityCorrection::Position;
         }
         const std::string data = SPH_VALIDATION_DATA;
         const validation::FrontSeries ko =

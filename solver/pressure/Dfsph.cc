@@ -27,6 +27,9 @@ constexpr float kWarmStart = 0.5f;
 /// divergence does not count towards the divergence solve's error: at a free surface the
 /// velocity field of an incomplete neighbourhood is not meant to be divergence-free.
 constexpr std::uint32_t kFullNeighbourhood = 20;
+/// Fewer neighbours than this (a fifth of a full neighbourhood) and a particle is a splash:
+/// the position correction's velocity solve leaves it alone.
+constexpr std::uint32_t kSplashNeighbourhood = 7;
 /// A diagonal below this share of a full neighbourhood's is an isolated particle: no value.
 constexpr float kTinyDiagonal = 1e-6f;
 /// Rounds of the active set (each with its conjugate gradients) before projected Jacobi.
@@ -471,10 +474,16 @@ void Dfsph::advance(StepContext& ctx, double dt) {
     // same problem with the source dt D rho~ / Dt alone (from the first solve's values, which
     // differ from its solution only by the density error's part). The correction of the
     // density error, which the velocity form keeps as motion, then adds no kinetic energy.
+    // Splash particles (fewer than kSplashNeighbourhood neighbours) stay off the second
+    // solve's sets (the source -1, expanding by their whole volume in the sub-step, keeps
+    // them off): a pair of them closing in on each other is a nearly singular block of its
+    // own, which the conjugate gradients' global steps can leave at tens of metres a second.
     mCorrection.resize(n);
     forEachParticle(n, [&](std::size_t i) {
         mCorrection[i] = mMove[i];
-        mSource[i] = mRate[i];
+        const bool splash =
+            ctx.fluidNeighbors.count(i) - 1 + ctx.boundaryNeighbors.count(i) < kSplashNeighbourhood;
+        mSource[i] = splash ? -1.0f : mRate[i];
     });
     solve(ctx, mMaxDensityError, 1, mMaxIterations, false, mCounters.divergenceSolves,
           mCounters.divergenceIterations);

@@ -21,7 +21,8 @@ target_link_libraries(test_solver_shapes PRIVATE sph::test_support)
 # --- physics against analytic results and experiments (lead) ---
 add_executable(test_solver_physics TestPhysics.cc)
 target_link_libraries(test_solver_physics PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
-target_compile_definitions(test_solver_physics PRIVATE SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+target_compile_definitions(test_solver_physics PRIVATE SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+    SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Label `physics`: validation runs of seconds to minutes each (release: up to 20 s; under
 # ASan up to 200 s); the sanitizer builds run the same code paths in the shorter solver tests.
 gtest_discover_tests(test_solver_physics DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics)

@@ -5,6 +5,7 @@
 /// sloshing mode of a tank against linear water-wave theory, and a pool resting in a mesh glass. Resolutions are coarse so the suite
 /// stays fast; docs/validation.md has the same checks (bench/solver/validate_*, which share the
 /// scenes and measurements of solver/validation/) at finer resolution.
+#include "solver/SceneReader.h"
 #include "solver/Simulation.h"
 #include "solver/validation/DamBreak.h"
 #include "solver/validation/RestingColumn.h"
@@ -509,4 +510,22 @@ TEST(Physics, AGlassOneSpacingThickHoldsWaterWithSurfaceSampling) {
     // Measured: 0.2% in the last frame, 4.2% at worst (the first frames, while the pool
     // settles on the thin floor).
     EXPECT_LT(last.maxDensityError, 0.01f);
+}
+
+// DFSPH's position correction (pressure.densityCorrection "position", docs/physics.md "DFSPH")
+// in scenes/glass.json: water falling into a mesh glass throws splashes, and a pair of splash
+// particles closing in on each other once made the second solve's conjugate gradients leave
+// a particle at 100 m/s (the run stopped at 0.38 s). Splashes now stay off that solve.
+TEST(Physics, DfsphPositionCorrectionKeepsTheGlassSplashesFinite) {
+    const std::vector<std::string> sets = {"pressure.solver=dfsph", "kernel.type=cubicSpline",
+                                           "pressure.densityCorrection=position"};
+    const Scene s = readScene(std::string(SPH_SOURCE_DIR) + "/scenes/glass.json", sets);
+    Simulation sim(s);
+    for (int f = 0; f < 24; ++f) { // 0.4 s at 60 fps
+        FrameStats st;
+        ASSERT_NO_THROW(st = sim.advanceFrame()) << "frame " << f + 1;
+        // The impact's fastest particles are at 3.8 to 4.8 m/s (the velocity form's 4.4 to
+        // 4.9); free fall from the column's top is 2.3 m/s.
+        EXPECT_LT(st.maxSpeed, 8.0f) << "frame " << f + 1;
+    }
 }
