@@ -625,7 +625,7 @@ std::vector<Param> buildTable() {
             "particles, and their velocity is that of a second solve, of the compression rate "
             "alone, which replaces the divergence solve (the same number of solves). `position` "
             "does not feed the density errors of every sub-step into the motion: water at rest "
-            "settles (docs/physics.md, \"DFSPH\").",
+            "settles (docs/physics.md, \"DFSPH\"); one process only (docs/parallel.md).",
             {{"velocity", DensityCorrection::Velocity}, {"position", DensityCorrection::Position}},
             [](S& s, int) -> DensityCorrection& { return s.pressure.densityCorrection; })
             .only({"dfsph"}));

@@ -101,6 +101,17 @@ for n in 2 4; do
     run_mpi "$n" "$sim" dam.json -o "dfsph$n" -q --set pressure.solver=dfsph >/dev/null
     same_run dfsph1 "dfsph$n" "DFSPH on $n processes"
 done
+# Its position form is refused on several processes (not bit-identical to one yet), with
+# exit 2 and the key named, and nothing written.
+set +e
+run_mpi 2 "$sim" dam.json -o dfsphpos2 -q --set pressure.solver=dfsph \
+    --set pressure.densityCorrection=position >dfsphpos2.log 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "the position form on 2 processes: exit $rc, not 2: $(cat dfsphpos2.log)"
+grep -q '/pressure/densityCorrection: "position" runs on one process only' dfsphpos2.log ||
+    fail "the position form on 2 processes: $(cat dfsphpos2.log)"
+! ls dfsphpos2/*.vdb >/dev/null 2>&1 || fail "the refused position form wrote frames"
 
 # Each process rasterises its slab's leaves from its particles and halo: the anisotropic
 # kernel's halo reaches the furthest (its neighbourhoods, and with inflation theirs).
