@@ -105,13 +105,8 @@ Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
       mBoundaryGrid(gridDomain(scene), scene.supportRadius(), slabAxis(scene)),
       mForces(makeForces(scene)), mPressure(makePressureSolver(scene, mFluid)), mFlow(scene) {
     if (processes && processes->distributed()) {
-        // Not bit-identical to one process yet (last-bit differences from the first frame,
-        // not found; docs/parallel.md), so refused rather than run.
-        if (scene.pressure.solver == PressureSolverKind::Dfsph &&
-            scene.pressure.densityCorrection == DensityCorrection::Position)
-            throw std::invalid_argument(
-                "/pressure/densityCorrection: \"position\" runs on one process only (on several "
-                "its frames differ in the last bits from one process's; docs/parallel.md)");
+        if (const std::string why = mPressure->notDistributable(); !why.empty())
+            throw std::invalid_argument(why);
         mSlabs = std::make_unique<Slabs>(*processes, mGrid.layers());
     }
     for (const Shape& o : scene.obstacles) {

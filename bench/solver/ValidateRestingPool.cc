@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
         const float d = s.particleSpacing, g = -s.gravity.y(), rho0 = s.fluid.restDensity;
         const float h = s.supportRadius();
         const Box& c = s.container;
+        // The distance to the nearest side wall (not the floor).
+        auto sideWall = [&](const Vec3& x) {
+            return std::min(
+                {x.x() - c.min.x(), c.max.x() - x.x(), x.z() - c.min.z(), c.max.z() - x.z()});
+        };
         float depth = 0.0f;
         for (const Vec3& x : sim.fluid().x) depth = std::max(depth, x.y() + 0.5f * d);
         const double vff = std::sqrt(2.0 * g * (depth - c.min.y()));
@@ -58,8 +63,7 @@ int main(int argc, char** argv) {
             for (std::size_t i = 0; i < p.size(); ++i) {
                 const Vec3& x = p.x[i];
                 if (p.v[i].squaredNorm() > p.v[fastest].squaredNorm()) fastest = i;
-                const float wall = std::min({x.x() - c.min.x(), c.max.x() - x.x(),
-                                             x.z() - c.min.z(), c.max.z() - x.z()});
+                const float wall = sideWall(x);
                 if (top - x.y() < 1.5f * d) {
                     rhoTop += p.rho[i] / rho0;
                     ++nTop;
@@ -92,8 +96,7 @@ int main(int argc, char** argv) {
                 double e2[4][2] = {}, en[4][2] = {};
                 for (std::size_t i = 0; i < p.size(); ++i) {
                     const Vec3& x = p.x[i];
-                    const float wall = std::min({x.x() - c.min.x(), c.max.x() - x.x(),
-                                                 x.z() - c.min.z(), c.max.z() - x.z()});
+                    const float wall = sideWall(x);
                     const int k = std::min(3, static_cast<int>((top - x.y()) / d + 0.5f));
                     const int w = wall < 1.5f * d ? 0 : 1;
                     e2[k][w] += p.v[i].squaredNorm();
@@ -124,8 +127,7 @@ int main(int argc, char** argv) {
             }
             const double slope = n > 1 ? (n * syp - sy * sp) / (n * syy - sy * sy) : 0.0;
             const Vec3& xf = p.x[fastest];
-            const float wall = std::min({xf.x() - c.min.x(), c.max.x() - xf.x(),
-                                         xf.z() - c.min.z(), c.max.z() - xf.z()});
+            const float wall = sideWall(xf);
             std::printf("| %d | %.3f | %.4f | %.1f | %.1f | %.4f | %.4f | %.4f | %d | %.4f | %.4f |\n",
                         st.frame, st.time, p.v[fastest].norm() / vff, (xf.y() - c.min.y()) / d,
                         wall / d, -slope / (rho0 * g), nTop ? rhoTop / nTop : 0.0,

@@ -35,6 +35,11 @@ constexpr float kTinyDiagonal = 1e-6f;
 /// Rounds of the active set (each with its conjugate gradients) before projected Jacobi.
 constexpr int kActiveSetRounds = 3;
 
+/// A particle's neighbours, fluid and boundary, itself not counted.
+std::uint32_t neighbourCount(const StepContext& ctx, std::size_t i) {
+    return ctx.fluidNeighbors.count(i) - 1 + ctx.boundaryNeighbors.count(i);
+}
+
 /// What the solver sees of the processes (Partition.h): alone when the context has none.
 const Partition& partitionOf(const StepContext& ctx) {
     static const Partition alone;
@@ -188,8 +193,7 @@ void Dfsph::findDensities(StepContext& ctx) {
             mWallPush[i] = push;
             mWallHydro[i] = hydro;
             mDiagonal[i] = (sum + push).squaredNorm() + squares;
-            mFull[i] = ctx.fluidNeighbors.count(i) - 1 + ctx.boundaryNeighbors.count(i) >=
-                       kFullNeighbourhood;
+            mFull[i] = neighbourCount(ctx, i) >= kFullNeighbourhood;
             f.rho[i] = rho + rhoB;
         });
     });
@@ -462,13 +466,13 @@ void Dfsph::advance(StepContext& ctx, double dt) {
           mCounters.pressureIterations);
     const float invH = 1.0f / h, invH2 = 1.0f / h2;
     forEachParticle(n, [&](std::size_t i) {
+        if (!mPositionCorrection)
+            f.v[i] += mMove[i] * invH;
         pi[i] = mValue[i] * invH2;
         f.p[i] = pi[i] * f.rho[i] * f.rho[i] * invRho0;
     });
-    if (!mPositionCorrection) {
-        forEachParticle(n, [&](std::size_t i) { f.v[i] += mMove[i] * invH; });
+    if (!mPositionCorrection)
         return;
-    }
     // Post-stabilisation (Cline and Pai 2003): the particles move by the constant-density
     // solve's moves, but keep only the velocity of the compression rate's projection, the
     // same problem with the source dt D rho~ / Dt alone (from the first solve's values, which
@@ -481,9 +485,7 @@ void Dfsph::advance(StepContext& ctx, double dt) {
     mCorrection.resize(n);
     forEachParticle(n, [&](std::size_t i) {
         mCorrection[i] = mMove[i];
-        const bool splash =
-            ctx.fluidNeighbors.count(i) - 1 + ctx.boundaryNeighbors.count(i) < kSplashNeighbourhood;
-        mSource[i] = splash ? -1.0f : mRate[i];
+        mSource[i] = neighbourCount(ctx, i) < kSplashNeighbourhood ? -1.0f : mRate[i];
     });
     solve(ctx, mMaxDensityError, 1, mMaxIterations, false, mCounters.divergenceSolves,
           mCounters.divergenceIterations);
@@ -492,6 +494,15 @@ void Dfsph::advance(StepContext& ctx, double dt) {
         mCorrection[i] = mCorrection[i] * invH - kept;
         f.v[i] += kept + mCorrection[i];
     });
+}
+
+std::string Dfsph::notDistributable() const {
+    // Not bit-identical to one process once (last-bit differences from the first frame, not
+    // reproduced since, not explained), so refused rather than run.
+    if (!mPositionCorrection)
+        return {};
+    return "/pressure/densityCorrection: \"position\" runs on one process only (on several "
+           "its frames differ in the last bits from one process's; docs/parallel.md)";
 }
 
 void Dfsph::endMove(StepContext& ctx) {

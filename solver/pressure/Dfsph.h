@@ -65,6 +65,8 @@ public:
     /// Its solves run over the halo too (their values are refreshed, their moves and the
     /// walls' push of the halo computed here).
     bool needsHaloNeighbours() const override { return true; }
+    /// The position form is not, yet (docs/parallel.md, "Not yet").
+    std::string notDistributable() const override;
     SolverCounters counters() const override { return mCounters; }
 
 private:

@@ -67,6 +67,9 @@ public:
     /// Whether its passes need the halo particles' own neighbour lists (on several
     /// processes, Slabs.h); without, only the owned particles get lists.
     virtual bool needsHaloNeighbours() const { return false; }
+    /// Empty when it runs on several processes as on one; else why not (an error message,
+    /// naming the scene key), and the Simulation refuses to run distributed.
+    virtual std::string notDistributable() const { return {}; }
     /// Iterations and solves so far.
     virtual SolverCounters counters() const { return {}; }
 };
