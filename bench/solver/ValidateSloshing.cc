@@ -3,15 +3,20 @@
 /// The scene and the measurement are solver/validation/Sloshing.h (the test
 /// TestPhysics.SloshingTankFollowsLinearTheory uses the same).
 ///   validate_sloshing [PARTICLES_PER_DEPTH=20] [SPEED_OF_SOUND=20] [PUSH=2] [SECONDS=3.5]
-///   [SLAB_PARTICLES=4] [SERIES.csv]
+///   [SLAB_PARTICLES=4] [SERIES.csv, - for none] [KEY=VALUE ...]
+/// Each KEY=VALUE sets a scene key as `sph_sim --set` does (e.g. pressure.solver=dfsph
+/// kernel.type=cubicSpline): the scene goes through the scene format and back.
+#include "solver/SceneReader.h"
 #include "solver/validation/Sloshing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
     using namespace sph;
@@ -28,7 +33,11 @@ int main(int argc, char** argv) {
             return 2;
         }
         const auto start = std::chrono::steady_clock::now();
-        Simulation sim(validation::sloshingScene(per, cs, push, 0.1f, slab));
+        Scene scene = validation::sloshingScene(per, cs, push, 0.1f, slab);
+        const std::vector<std::string> sets(argv + std::min(argc, 7), argv + argc);
+        if (!sets.empty())
+            scene = readSceneText(sceneToJsonText(scene), "sloshing.json", sets);
+        Simulation sim(scene);
         const validation::SloshingResult r = validation::measureSloshing(sim, seconds);
         if (r.halfCycles < 2) {
             std::fprintf(stderr, "validate_sloshing: fewer than two half periods in %g s\n",
@@ -47,7 +56,7 @@ int main(int argc, char** argv) {
                     per, slab, sim.fluid().size(), cs, push, r.halfCycles, r.period, r.theoryPeriod,
                     100.0 * (r.period / r.theoryPeriod - 1.0), 1e3 * r.firstAmplitude,
                     1e3 * r.lastAmplitude, wall);
-        if (argc > 6) {
+        if (argc > 6 && std::string(argv[6]) != "-") {
             std::FILE* out = std::fopen(argv[6], "w");
             if (!out)
                 throw std::runtime_error(std::string(argv[6]) + ": cannot write");

@@ -11,6 +11,7 @@
 ///   [MAX_DIVERGENCE_ITERATIONS=100, 0 turns the divergence solve off]
 ///   [KERNEL=mueller2003 (cubicSpline with dfsph) | cubicSpline | wendlandC2]
 ///   [SUPPORT_FACTOR=2 (kernel.supportFactor)] [DENSITY_CORRECTION=velocity|position]
+///   [PADDLE_SAMPLING=lattice|surface (the paddle's boundary particles, Shape::Sampling)]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -78,6 +79,12 @@ int main(int argc, char** argv) {
             if (form == "position") scene.pressure.densityCorrection = DensityCorrection::Position;
             else if (form != "velocity")
                 throw std::invalid_argument("DENSITY_CORRECTION is neither velocity nor position: " + form);
+        }
+        if (argc > 19) {
+            const std::string sampling = argv[19];
+            if (sampling == "surface") scene.obstacles.at(0).sampling = Shape::Sampling::Surface;
+            else if (sampling != "lattice")
+                throw std::invalid_argument("PADDLE_SAMPLING is neither lattice nor surface: " + sampling);
         }
         std::printf("kernel %s, support %g d, density correction %s\n", kernelName(scene.kernelType),
                     scene.kernelRadiusFactor,
