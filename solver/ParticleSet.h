@@ -48,6 +48,10 @@ struct BoundaryParticles {
     std::vector<Vec3> v;   ///< velocity, m/s
     std::vector<Vec3> a;   ///< acceleration, m/s^2
     std::vector<float> psi;
+    /// The unit normal of the one wall surface the particle stands for (a container face's,
+    /// or the obstacle's surface nearest it, as its pose turns it), or zero where it stands
+    /// for no single surface (the container's edges and corners): boundaryNormals().
+    std::vector<Vec3> n;
     std::size_t size() const { return x.size(); }
 };
 

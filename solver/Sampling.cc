@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
@@ -191,6 +192,39 @@ double estimateFluidParticles(const Scene& scene) {
 
 int boundaryLayers(const Scene& scene) {
     return std::max(1, static_cast<int>(std::ceil(scene.kernelRadiusFactor - 1e-4f)));
+}
+
+std::vector<Vec3> boundaryNormals(const Scene& scene, const std::vector<Vec3>& boundary,
+                                  const std::vector<int>& obstacleOf) {
+    if (obstacleOf.size() != boundary.size())
+        throw std::invalid_argument("boundaryNormals: one obstacle index per particle");
+    const Box& c = scene.container;
+    std::vector<geometry::SolidPtr> solids;
+    for (const Shape& o : scene.obstacles)
+        solids.push_back(solidOf(o));
+    std::vector<Vec3> n(boundary.size(), Vec3::Zero());
+    forEachParticle(boundary.size(), [&](std::size_t k) {
+        const Vec3& x = boundary[k];
+        const int o = obstacleOf[k];
+        if (o >= 0) {
+            n[k] = solids[static_cast<std::size_t>(o)]->closest(x).normal;
+            return;
+        }
+        int beyond = 0;
+        Vec3 normal = Vec3::Zero();
+        for (int a = 0; a < 3; ++a) {
+            if (x[a] < c.min[a]) {
+                normal[a] = 1.0f;
+                ++beyond;
+            } else if (x[a] > c.max[a]) {
+                normal[a] = -1.0f;
+                ++beyond;
+            }
+        }
+        if (beyond == 1)
+            n[k] = normal;
+    });
+    return n;
 }
 
 std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleOf) {

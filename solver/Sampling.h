@@ -42,6 +42,17 @@ int boundaryLayers(const Scene& scene);
 /// With @a obstacleOf, also the index of each particle's obstacle (-1: the container).
 std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleOf = nullptr);
 
+/// The normal of the wall surface each boundary particle of sampleBoundary() stands for
+/// (@a obstacleOf its obstacles, -1 the container), pointing into the fluid's side: for a
+/// container particle beyond exactly one face of the container, that face's inward normal,
+/// zero beyond two or three (an edge or corner stands for several walls); for an obstacle's
+/// particle, the normal at the closest point of its solid as the scene places it. A flat
+/// wall's kernel gradients, summed over its lattice of particles, point along this normal
+/// only in the continuum; pressure solvers use it to keep the lattice's cell-to-cell
+/// tangential part out of the wall's push (docs/physics.md, "Free-slip walls").
+std::vector<Vec3> boundaryNormals(const Scene& scene, const std::vector<Vec3>& boundary,
+                                  const std::vector<int>& obstacleOf);
+
 /// Boundary points that follow the surface of @a solid (after Akinci et al. 2012): each
 /// triangle of solid.surfaceMesh(d) on a barycentric grid of at most d, put on the solid's own
 /// surface (closest()), then @a layers layers (k + 1/2) d inside it along the normal (a point

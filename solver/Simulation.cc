@@ -146,22 +146,26 @@ Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
             if (owner[k] >= 0 && scene.obstacles[owner[k]].sampling == Shape::Sampling::Surface)
                 psi[k] = gamma * scene.fluid.restDensity * volume[k];
     }
+    std::vector<Vec3> normals = boundaryNormals(scene, placed, owner);
     if (mBoundaryMoves) {
         mBoundaryBody = std::move(placed);
         mBoundaryObstacle = std::move(owner);
         mBoundaryPsi = std::move(psi);
+        mBoundaryBodyNormal = std::move(normals);
     } else {
         mBoundary.x = std::move(placed);
         std::vector<std::uint32_t> order;
         mBoundaryGrid.sort(mBoundary.x, order);
-        std::vector<Vec3> sorted(order.size());
+        std::vector<Vec3> sorted(order.size()), sortedNormals(order.size());
         std::vector<float> sortedPsi(order.size());
         for (std::size_t i = 0; i < order.size(); ++i) {
             sorted[i] = mBoundary.x[order[i]];
             sortedPsi[i] = psi[order[i]];
+            sortedNormals[i] = normals[order[i]];
         }
         mBoundary.x.swap(sorted);
         mBoundary.psi.swap(sortedPsi);
+        mBoundary.n.swap(sortedNormals);
         mBoundary.v.assign(mBoundary.x.size(), Vec3::Zero());
         mBoundary.a.assign(mBoundary.x.size(), Vec3::Zero());
     }
@@ -190,19 +194,23 @@ void Simulation::placeBoundary(double t) {
     std::vector<Vec3>& x = mPlaced.x;
     std::vector<Vec3>& v = mPlaced.v;
     std::vector<Vec3>& a = mPlaced.a;
+    std::vector<Vec3>& normal = mPlaced.n;
     x.resize(n);
     v.resize(n);
     a.resize(n);
+    normal.resize(n);
     forEachParticle(n, [&](std::size_t k) {
         const int o = mBoundaryObstacle[k];
         if (o < 0 || !mMotions[o].moves()) {
             x[k] = mBoundaryBody[k];
             v[k] = a[k] = Vec3::Zero();
+            normal[k] = mBoundaryBodyNormal[k];
             return;
         }
         x[k] = poses[o].apply(mBoundaryBody[k]);
         v[k] = rates[o].velocity(x[k]);
         a[k] = rates[o].acceleration(x[k]);
+        normal[k] = poses[o].turn(mBoundaryBodyNormal[k]);
     });
     std::vector<std::uint32_t>& order = mPlaced.order;
     mBoundaryGrid.sort(x, order);
@@ -210,12 +218,14 @@ void Simulation::placeBoundary(double t) {
     mBoundary.v.resize(n);
     mBoundary.a.resize(n);
     mBoundary.psi.resize(n);
+    mBoundary.n.resize(n);
     forEachParticle(n, [&](std::size_t i) {
         const std::uint32_t k = order[i];
         mBoundary.x[i] = x[k];
         mBoundary.v[i] = v[k];
         mBoundary.a[i] = a[k];
         mBoundary.psi[i] = mBoundaryPsi[k];
+        mBoundary.n[i] = normal[k];
     });
     mBoundaryTime = t;
 }

@@ -173,14 +173,16 @@ private:
     double mFrameEnd = std::numeric_limits<double>::infinity();
     bool mBoundaryMoves = false;
     /// With moving obstacles, the boundary in the sampler's order: positions (a moving
-    /// obstacle's in its body frame), the obstacle of each (-1: the container) and psi.
+    /// obstacle's in its body frame), the obstacle of each (-1: the container), psi and the
+    /// wall normal (a moving obstacle's in its body frame).
     std::vector<Vec3> mBoundaryBody;
     std::vector<int> mBoundaryObstacle;
     std::vector<float> mBoundaryPsi;
+    std::vector<Vec3> mBoundaryBodyNormal;
     double mBoundaryTime = -1.0; ///< the time the boundary was last placed at
     /// placeBoundary()'s buffers, kept to spare the allocations (and page faults) each step.
     struct {
-        std::vector<Vec3> x, v, a;
+        std::vector<Vec3> x, v, a, n;
         std::vector<std::uint32_t> order;
     } mPlaced;
     std::vector<std::uint32_t> mOrder;

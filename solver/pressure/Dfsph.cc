@@ -180,13 +180,20 @@ void Dfsph::findDensities(StepContext& ctx) {
                 const float r2 = r.squaredNorm();
                 rhoB += bd.psi[b] * W(r2);
                 const Vec3 grad = r * (bd.psi[b] * invRho0 * gradFactor(std::sqrt(r2)));
+                // The solves see the wall along its normal only (free slip: a flat wall's
+                // gradients sum to its normal in the continuum; what a lattice adds along
+                // the wall changes sign from cell to cell and resisted sliding past it).
+                // The hydrostatic part keeps the whole gradient: the mirrored fluid's
+                // pressure does rise along a wall, and holds up the water beside it.
+                const Vec3& nb = bd.n[b];
+                const Vec3 slip = nb.squaredNorm() > 0.0f ? Vec3(nb * nb.dot(grad)) : grad;
                 const Vec3 load = moving ? Vec3(mGravity - bd.a[b]) : mGravity;
                 const float dp = -load.dot(r); // (g - a_b) . (x_b - x_i)
                 if (pi[i] + dp > 0.0f) {
-                    gb[c] = 2.0f * grad;
+                    gb[c] = 2.0f * slip;
                     hydro -= grad * dp;
                 } else {
-                    gb[c] = grad;
+                    gb[c] = slip;
                 }
                 push += gb[c];
             }

@@ -219,9 +219,11 @@ double rmsSpeed(const Simulation& sim) {
 TEST(Dfsph, PositionCorrectionDoesNotFeedTheDensityErrorIntoTheMotion) {
     // A closed tank full of water (no free surface), 10 x 15 x 10 particles from the lattice.
     // With the velocity form the density error that each constant-density solve corrects
-    // stays in the particles' velocities, and the water at rest gains energy; with
-    // `pressure.densityCorrection: "position"` it only moves them, and the energy the first
-    // frames release (the lattice settling under its own weight) decays.
+    // stays in the particles' velocities; with `pressure.densityCorrection: "position"` it
+    // only moves them, and the tank stays far calmer. Since the walls are free-slip for the
+    // solves (docs/physics.md, "Free-slip walls"), both lose energy from 0.5 s to 1.5 s;
+    // before, the velocity form gained 13.2 J/kg there (rms speed 0.074 -> 0.148 m/s).
+    std::vector<double> last;
     for (DensityCorrection form : {DensityCorrection::Velocity, DensityCorrection::Position}) {
         Scene s = pool();
         s.container = Box{Vec3(0, 0, 0), Vec3(0.2f, 0.3f, 0.2f)};
@@ -234,16 +236,16 @@ TEST(Dfsph, PositionCorrectionDoesNotFeedTheDensityErrorIntoTheMotion) {
             energy.push_back(mechanicalEnergy(sim, s));
             speed.push_back(rmsSpeed(sim));
         }
-        // Measured (J/kg summed over the particles, from 0.5 s to 1.5 s): velocity +13.2,
-        // rms speed 0.074 -> 0.148 m/s; position -2.7, 0.054 -> 0.045 m/s.
+        // Measured (J/kg summed over the particles, and the rms speed, at 0.5 s and 1.5 s):
+        // velocity 2260.3 -> 2217.3, 0.266 -> 0.117 m/s; position 2209.4 -> 2208.3,
+        // 0.037 -> 0.033 m/s.
         const char* name = form == DensityCorrection::Position ? "position" : "velocity";
-        if (form == DensityCorrection::Position) {
-            EXPECT_LT(energy[44], energy[14]) << name;
-            EXPECT_LT(speed[44], speed[14]) << name;
+        EXPECT_LT(energy[44], energy[14]) << name;
+        EXPECT_LT(speed[44], speed[14]) << name;
+        if (form == DensityCorrection::Position)
             EXPECT_LT(speed[44], 0.08) << name;
-        } else {
-            // The weakness the position form removes (docs/physics.md, "DFSPH").
-            EXPECT_GT(energy[44], energy[14] + 5.0) << name;
-        }
+        last.push_back(speed[44]);
     }
+    // The position form keeps the density error's correction out of the motion.
+    EXPECT_LT(last[1], 0.5 * last[0]);
 }

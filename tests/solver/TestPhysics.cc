@@ -295,6 +295,23 @@ TEST(Physics, SloshingTankFollowsLinearTheory) {
     EXPECT_GT(r.lastAmplitude, 0.05 * r.firstAmplitude);
 }
 
+TEST(Physics, DfsphSloshingTankKeepsItsPeriodBesideFreeSlipWalls) {
+    // The same tank with DFSPH, 8 particles across. Its walls are free-slip for the solves
+    // (docs/physics.md, "Free-slip walls"): before, the sum of a wall lattice's kernel
+    // gradients along the wall resisted the water sliding past it, and the period was 6.4%
+    // long with the wave down to 0.22 of its height in 3.5 periods (9.34 -> 2.07 mm).
+    // Measured now: +1.67%, 10.12 -> 6.78 mm (docs/validation.md, "Sloshing tank").
+    Scene s = validation::sloshingScene(10, 20.0f, 2.0f, 0.1f, 8);
+    s.pressure.solver = PressureSolverKind::Dfsph;
+    s.kernelType = KernelType::CubicSpline;
+    Simulation sim(s);
+    const validation::SloshingResult r = validation::measureSloshing(sim, 3.5);
+    ASSERT_GE(r.halfCycles, 8);
+    EXPECT_NEAR(r.period / r.theoryPeriod, 1.0, 0.03);
+    EXPECT_LT(r.lastAmplitude, r.firstAmplitude);
+    EXPECT_GT(r.lastAmplitude, 0.5 * r.firstAmplitude);
+}
+
 TEST(Physics, WavemakerTheoryClosedForms) {
     // Newton's k satisfies the dispersion relation and inverts waveOmega.
     for (double kh : {0.3, 0.8, 1.5, 3.0}) {

@@ -240,6 +240,47 @@ TEST(Sampling, ObstacleBoundaryShell) {
     EXPECT_GE(estimateBoundaryParticles(s), double(y.size()));
 }
 
+TEST(Sampling, BoundaryNormalsAreTheWallsTheParticlesStandFor) {
+    // A container face's particles: its inward normal; beyond two or three faces (edges and
+    // corners): none. A sphere obstacle's: outward and radial, into the fluid.
+    const float d = 0.05f;
+    Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+    s.obstacles = {sphereShape(Vec3(0.5f, 0.5f, 0.5f), 0.2f)};
+    std::vector<int> owner;
+    const std::vector<Vec3> x = sampleBoundary(s, &owner);
+    const std::vector<Vec3> n = boundaryNormals(s, x, owner);
+    ASSERT_EQ(n.size(), x.size());
+    std::size_t faces = 0, edges = 0, ball = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        if (owner[k] >= 0) {
+            const Vec3 radial = (x[k] - s.obstacles[0].center).normalized();
+            EXPECT_NEAR(n[k].dot(radial), 1.0f, 1e-4f) << k;
+            ++ball;
+            continue;
+        }
+        int beyond = 0;
+        for (int a = 0; a < 3; ++a)
+            beyond += (x[k][a] < 0.0f || x[k][a] > 1.0f) ? 1 : 0;
+        if (beyond == 1) {
+            ++faces;
+            EXPECT_FLOAT_EQ(n[k].norm(), 1.0f) << k;
+            // Inward: from the particle towards the container's inside.
+            const Vec3 in = x[k] + d * n[k];
+            EXPECT_LT((in - Vec3::Constant(0.5f)).cwiseAbs().maxCoeff(),
+                      (x[k] - Vec3::Constant(0.5f)).cwiseAbs().maxCoeff())
+                << k;
+        } else {
+            ++edges;
+            EXPECT_EQ(n[k], Vec3::Zero()) << k;
+        }
+    }
+    // 20 x 20 cells a face, 2 layers (support 2 d), six faces.
+    EXPECT_EQ(faces, 6u * 400u * 2u);
+    EXPECT_GT(edges, 0u);
+    EXPECT_GT(ball, 0u);
+    EXPECT_THROW(boundaryNormals(s, x, std::vector<int>(3, -1)), std::invalid_argument);
+}
+
 TEST(Sampling, EstimatesAreUpperBounds) {
     // Random small scenes (fixed seed): blocks and obstacles of random shape, size and
     // position, also on lattice-aligned coordinates and partly outside the container.
