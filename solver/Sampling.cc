@@ -207,7 +207,18 @@ std::vector<Vec3> boundaryNormals(const Scene& scene, const std::vector<Vec3>& b
         const Vec3& x = boundary[k];
         const int o = obstacleOf[k];
         if (o >= 0) {
-            n[k] = solids[static_cast<std::size_t>(o)]->closest(x).normal;
+            // The solid's face nearest the particle, if the fluid can touch it: just outside
+            // it must be inside the container and no other obstacle (a paddle's faces
+            // against the floor and the side walls, which the fluid never sees, give none).
+            const geometry::SurfacePoint p = solids[static_cast<std::size_t>(o)]->closest(x);
+            const Vec3 out = p.point + 0.25f * scene.particleSpacing * p.normal;
+            bool exposed = true;
+            for (int a = 0; a < 3 && exposed; ++a)
+                exposed = out[a] > c.min[a] && out[a] < c.max[a];
+            for (std::size_t q = 0; q < solids.size() && exposed; ++q)
+                exposed = static_cast<int>(q) == o || !solids[q]->inside(out);
+            if (exposed)
+                n[k] = p.normal;
             return;
         }
         int beyond = 0;

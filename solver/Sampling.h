@@ -46,7 +46,9 @@ std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleO
 /// (@a obstacleOf its obstacles, -1 the container), pointing into the fluid's side: for a
 /// container particle beyond exactly one face of the container, that face's inward normal,
 /// zero beyond two or three (an edge or corner stands for several walls); for an obstacle's
-/// particle, the normal at the closest point of its solid as the scene places it. A flat
+/// particle, the normal at the closest point of its solid as the scene places it, if the
+/// fluid can reach that face (a quarter spacing outside it is strictly inside the container
+/// and in no other obstacle), else zero. A flat
 /// wall's kernel gradients, summed over its lattice of particles, point along this normal
 /// only in the continuum; pressure solvers use it to keep the lattice's cell-to-cell
 /// tangential part out of the wall's push (docs/physics.md, "Free-slip walls").

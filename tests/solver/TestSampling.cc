@@ -279,6 +279,29 @@ TEST(Sampling, BoundaryNormalsAreTheWallsTheParticlesStandFor) {
     EXPECT_GT(edges, 0u);
     EXPECT_GT(ball, 0u);
     EXPECT_THROW(boundaryNormals(s, x, std::vector<int>(3, -1)), std::invalid_argument);
+
+    // A box standing on the floor: the particles whose nearest face is its bottom (which the
+    // fluid cannot reach) have none; those nearest its top, the top's normal.
+    s.obstacles = {boxShape(Vec3(0.3f, 0.0f, 0.3f), Vec3(0.7f, 0.4f, 0.7f))};
+    const std::vector<Vec3> y = sampleBoundary(s, &owner);
+    const std::vector<Vec3> m = boundaryNormals(s, y, owner);
+    std::size_t bottom = 0, top = 0;
+    for (std::size_t k = 0; k < y.size(); ++k) {
+        if (owner[k] < 0)
+            continue;
+        const float below = y[k].y(), above = 0.4f - y[k].y();
+        const float side =
+            std::min({y[k].x() - 0.3f, 0.7f - y[k].x(), y[k].z() - 0.3f, 0.7f - y[k].z()});
+        if (below < side && below < above) {
+            ++bottom;
+            EXPECT_EQ(m[k], Vec3::Zero()) << k;
+        } else if (above < side && above < below) {
+            ++top;
+            EXPECT_EQ(m[k], Vec3(0, 1, 0)) << k;
+        }
+    }
+    EXPECT_GT(bottom, 0u);
+    EXPECT_GT(top, 0u);
 }
 
 TEST(Sampling, EstimatesAreUpperBounds) {
