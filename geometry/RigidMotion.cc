@@ -58,14 +58,25 @@ RigidMotion RigidMotion::rotation(const Vec3& center, const Vec3& axis, double d
 }
 
 RigidMotion RigidMotion::oscillation(const Vec3& direction, double amplitude, double frequency,
-                                     double phase) {
+                                     double phase, double ramp) {
     RigidMotion m;
     m.mKind = Kind::Oscillation;
     m.mAxis = direction.normalized();
     m.mRate = amplitude;
     m.mFrequency = frequency;
     m.mPhase = phase;
+    m.mRamp = ramp > 0.0 ? ramp : 0.0;
     return m;
+}
+
+Eigen::Vector3d RigidMotion::ramp(double t) const {
+    if (!(mRamp > 0.0) || t >= mRamp)
+        return Eigen::Vector3d(1.0, 0.0, 0.0);
+    if (t <= 0.0)
+        return Eigen::Vector3d::Zero();
+    const double a = kPi / mRamp;
+    return Eigen::Vector3d(0.5 * (1.0 - std::cos(a * t)), 0.5 * a * std::sin(a * t),
+                           0.5 * a * a * std::cos(a * t));
 }
 
 Eigen::Vector3d RigidMotion::tangent(std::size_t i) const {
@@ -94,7 +105,7 @@ Pose RigidMotion::pose(double t) const {
         p.rotation = Eigen::Quaternionf(Eigen::AngleAxisf(float(mRate * t), mAxis));
         break;
     case Kind::Oscillation:
-        p.offset = mAxis * float(mRate * std::sin(2 * kPi * mFrequency * t + mPhase));
+        p.offset = mAxis * float(ramp(t)(0) * mRate * std::sin(2 * kPi * mFrequency * t + mPhase));
         break;
     case Kind::Keyframes: {
         if (t <= mKeys.front().time || mKeys.size() == 1) {
@@ -138,10 +149,12 @@ void RigidMotion::rates(double t, Eigen::Vector3d& linear, Eigen::Vector3d& angu
     case Kind::Rotation:
         angular = mAxis.cast<double>() * mRate;
         return;
-    case Kind::Oscillation:
-        linear = mAxis.cast<double>() *
-                 (mRate * 2 * kPi * mFrequency * std::cos(2 * kPi * mFrequency * t + mPhase));
+    case Kind::Oscillation: {
+        const double w = 2 * kPi * mFrequency, arg = w * t + mPhase;
+        const Eigen::Vector3d r = ramp(t);
+        linear = mAxis.cast<double>() * (mRate * (r(1) * std::sin(arg) + r(0) * w * std::cos(arg)));
         return;
+    }
     case Kind::Keyframes: {
         if (mKeys.size() == 1 || t < mKeys.front().time || t >= mKeys.back().time)
             return;
@@ -184,8 +197,11 @@ Eigen::Vector3d RigidMotion::linearAcceleration(double t) const {
     case Kind::Rotation:
         break;
     case Kind::Oscillation: {
-        const double w = 2 * kPi * mFrequency;
-        return mAxis.cast<double>() * (-mRate * w * w * std::sin(w * t + mPhase));
+        const double w = 2 * kPi * mFrequency, arg = w * t + mPhase;
+        const Eigen::Vector3d r = ramp(t);
+        return mAxis.cast<double>() *
+               (mRate * (r(2) * std::sin(arg) + 2.0 * r(1) * w * std::cos(arg) -
+                         r(0) * w * w * std::sin(arg)));
     }
     case Kind::Keyframes: {
         if (mInterpolation == Interpolation::Linear || mKeys.size() == 1 ||

@@ -67,9 +67,11 @@ public:
                                  const Vec3& pivot);
     /// Turning at @a degreesPerSecond about the line through @a center along @a axis.
     static RigidMotion rotation(const Vec3& center, const Vec3& axis, double degreesPerSecond);
-    /// d(t) = direction amplitude sin(2 pi frequency t + phase), direction made unit.
+    /// d(t) = direction amplitude r(t) sin(2 pi frequency t + phase), direction made unit;
+    /// r(t) = (1 - cos(pi t / ramp)) / 2 for 0 <= t < @a ramp (s), 1 after (0: no ramp), so
+    /// that a wave paddle starts from rest and reaches its full stroke smoothly.
     static RigidMotion oscillation(const Vec3& direction, double amplitude, double frequency,
-                                   double phase);
+                                   double phase, double ramp = 0.0);
 
     Kind kind() const { return mKind; }
     bool moves() const { return mKind != Kind::Still; }
@@ -102,6 +104,9 @@ private:
     Vec3 mAxis = Vec3(0, 1, 0); ///< Rotation, Oscillation (unit)
     double mRate = 0;           ///< Rotation: rad/s; Oscillation: amplitude, m
     double mFrequency = 0, mPhase = 0;
+    double mRamp = 0; ///< Oscillation: the amplitude's rise time, s (0: none)
+    /// Oscillation: r(t), r'(t), r''(t) of the ramp.
+    Eigen::Vector3d ramp(double t) const;
 };
 
 } // namespace sph::geometry

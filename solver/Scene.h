@@ -49,6 +49,9 @@ struct Motion {
     float amplitude = 0.0f;           ///< Oscillation, m
     float frequency = 0.0f;           ///< Oscillation, Hz
     float phaseDegrees = 0.0f;        ///< Oscillation: d(t) = A sin(2 pi f t + phase)
+    /// Oscillation: the amplitude rises from 0 to A over this long, as (1 - cos(pi t / ramp))
+    /// / 2 (s; 0: full amplitude from t = 0).
+    float rampTime = 0.0f;
 
     bool moves() const { return kind != Kind::Still; }
 };

@@ -336,6 +336,13 @@ void addMotion(std::vector<Param>& t, const std::string& prefix, Ref<Shape> shap
                               })
                     .only({"oscillation"})
                     .p);
+    t.push_back(number<float>(m + ".rampTime", "s", closed(0, 1e6),
+                              "The amplitude rises from 0 to `amplitude` over this long, as "
+                              "(1 - cos(pi t / rampTime)) / 2: a wave paddle that starts "
+                              "from rest instead of at full speed (0: no ramp).",
+                              [motion](Scene& s, int i) -> float& { return motion(s, i).rampTime; })
+                    .only({"oscillation"})
+                    .p);
 }
 
 const std::vector<std::pair<std::string, Shape::Kind>> kShapes = {

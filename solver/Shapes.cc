@@ -49,7 +49,8 @@ geometry::RigidMotion motionOf(const Motion& m) {
         return RigidMotion::rotation(m.pivot, m.axis, m.degreesPerSecond);
     case Motion::Kind::Oscillation:
         return RigidMotion::oscillation(m.direction, m.amplitude, m.frequency,
-                                        m.phaseDegrees * (3.14159265358979323846 / 180.0));
+                                        m.phaseDegrees * (3.14159265358979323846 / 180.0),
+                                        m.rampTime);
     }
     return RigidMotion();
 }

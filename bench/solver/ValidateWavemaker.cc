@@ -12,6 +12,7 @@
 ///   [KERNEL=mueller2003 (cubicSpline with dfsph) | cubicSpline | wendlandC2]
 ///   [SUPPORT_FACTOR=2 (kernel.supportFactor)] [DENSITY_CORRECTION=velocity|position]
 ///   [PADDLE_SAMPLING=lattice|surface (the paddle's boundary particles, Shape::Sampling)]
+///   [RAMP_PERIODS=0 (the paddle's amplitude rises over that many periods; a longer flume)]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -48,7 +49,10 @@ int main(int argc, char** argv) {
         }
         const auto start = std::chrono::steady_clock::now();
         validation::WavemakerSetup setup;
-        Scene scene = validation::wavemakerScene(per, kh, cs, hOverDepth, slab, &setup);
+        const double ramp = argc > 20 ? std::atof(argv[20]) : 0.0;
+        if (!(ramp >= 0.0))
+            throw std::invalid_argument("RAMP_PERIODS must be at least 0");
+        Scene scene = validation::wavemakerScene(per, kh, cs, hOverDepth, slab, &setup, ramp);
         if (delta >= 0.0) {
             scene.fluid.densityEquation = DensityEquation::Continuity;
             scene.fluid.densityDiffusion = static_cast<float>(delta);

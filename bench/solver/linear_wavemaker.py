@@ -12,7 +12,10 @@ harmonic by least squares (with a linear trend) and the mean crest-to-trough hei
 full waves, both divided by F(k_omega a). What it prints is the measure's own error on an
 exact linear wave: how close to Biesel a perfect solver could read.
 
-  /usr/bin/python3 bench/solver/linear_wavemaker.py [H/D=15]
+  /usr/bin/python3 bench/solver/linear_wavemaker.py [H/D=15] [RAMP_PERIODS=0]
+RAMP_PERIODS > 0: the paddle's amplitude rises over that many periods as (1 - cos(pi t /
+ramp)) / 2, the windows open the ramp's time later and the flume is longer by half the
+ramp's run at c_g (as validate_wavemaker's RAMP_PERIODS).
 (needs Debian's python3-numpy; the system python, not a pyenv one.)
 """
 import sys
@@ -41,19 +44,23 @@ def window_response(ka):
     return np.sinc(ka / np.pi) * np.pi ** 2 / (np.pi ** 2 - ka ** 2)
 
 
-def measure(kh, per_depth, reflect):
+def measure(kh, per_depth, reflect, ramp_periods=0.0):
     h = DEPTH
     k = kh / h
     w = np.sqrt(G * k * np.tanh(kh))
     T = 2.0 * np.pi / w
     cg = 0.5 * w / k * (1.0 + 2.0 * kh / np.sinh(2.0 * kh))
     d = h / per_depth
-    L = np.ceil((4.0 * h + 2.5 * T * cg) / d - 1e-6) * d  # wavemakerScene's flume
+    ramp = ramp_periods * T
+    # wavemakerScene's flume (longer by half the ramp's run, so the last gauge keeps 3 T)
+    L = np.ceil((4.0 * h + (2.5 * T + 0.5 * ramp) * cg) / d - 1e-6) * d
     amplitude = 0.5 * 0.1 * h / biesel(kh)  # H = 0.1 h
     dt, span = 0.01, 400.0  # frames of 1/100 s; a long span so nothing wraps around
     t = np.arange(int(span / dt)) * dt
     end = (2.0 * L - 2.0 * h) / cg - T
     X = amplitude * np.sin(w * t)
+    if ramp > 0.0:  # the amplitude rises as (1 - cos(pi t / ramp)) / 2
+        X *= np.where(t < ramp, 0.5 * (1.0 - np.cos(np.pi * t / ramp)), 1.0)
     X[t > end + 20.0] = 0.0  # stops long after the last window closes
     spectrum = np.fft.rfft(X)
     sigma = 2.0 * np.pi * np.fft.rfftfreq(t.size, dt)
@@ -67,7 +74,7 @@ def measure(kh, per_depth, reflect):
         if reflect:
             travel = travel + np.exp(-1j * ks * (2.0 * L - x))
         eta = np.fft.irfft(1j * transfer * spectrum * travel * window_response(ks * a), t.size)
-        lo, hi = x / cg + T, min((2.0 * L - x) / cg - T, end)
+        lo, hi = x / cg + T + ramp, min((2.0 * L - x) / cg - T, end)
         m = (t >= lo) & (t <= hi)
         tt, ee = t[m], eta[m]
         tm = 0.5 * (tt[0] + tt[-1])
@@ -86,11 +93,12 @@ def measure(kh, per_depth, reflect):
 
 def main():
     per_depth = int(sys.argv[1]) if len(sys.argv) > 1 else 15
+    ramp_periods = float(sys.argv[2]) if len(sys.argv) > 2 else 0.0
     print("| k h | far wall | gauge | window | full waves | first harmonic / Biesel | "
           "mean height / Biesel |\n|---|---|---|---|---|---|---|")
     for kh in (1.5, 0.8):
         for reflect in (False, True):
-            for x, fit, mean, n, lo, hi in measure(kh, per_depth, reflect):
+            for x, fit, mean, n, lo, hi in measure(kh, per_depth, reflect, ramp_periods):
                 print(f"| {kh} | {'reflects' if reflect else 'absorbs'} | {x:.0f} h | "
                       f"{lo:.2f}-{hi:.2f} s | {n} | {fit:.3f} | {mean:.3f} |")
 

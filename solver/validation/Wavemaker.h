@@ -127,6 +127,9 @@ struct WavemakerSetup {
     double paddleFace = 0.0;        ///< x of the paddle's front face at rest, m
     double length = 0.0;            ///< L: from the paddle's face to the far wall, m
     double endTime = 0.0;           ///< when the last gauge window closes, s
+    /// The paddle's amplitude rises over this long (motion.rampTime, s; 0: it starts at
+    /// full speed). The gauges' and sections' windows open that much later.
+    double ramp = 0.0;
 };
 
 /// The wavemaker scene. The paddle's period is the one of the wave with k h = @a kh in depth
@@ -143,10 +146,18 @@ struct WavemakerSetup {
 /// of 3 T, so at least two full waves whatever their phase. @a speedOfSound 0 means
 /// 10 sqrt(g h) (density variations of about 1%). The fluid's other settings are the
 /// solver's defaults (viscosity 0.01 Pa s, artificial viscosity 0.05). Frames of 1/100 s.
+/// @a rampPeriods > 0: the paddle's amplitude rises over that many periods
+/// (motion.rampTime), the windows open that much later and the flume is longer by half the
+/// ramp's run at c_g (so that the farthest gauge still gets 3 T). A start at full speed sends
+/// a transient of every frequency whose fast part comes back from the far wall into the
+/// windows: linear theory's own record, measured this way, reads 0.96 to 1.08 of Biesel at
+/// k h = 1.5 without a ramp and 0.98 to 1.02 with two periods of it
+/// (bench/solver/linear_wavemaker.py).
 inline Scene wavemakerScene(int particlesPerDepth, double kh, float speedOfSound = 0.0f,
                             double heightOverDepth = 0.1, int slabParticles = 4,
-                            WavemakerSetup* setup = nullptr) {
-    if (particlesPerDepth < 4 || !(kh > 0.0) || !(heightOverDepth > 0.0) || slabParticles < 1)
+                            WavemakerSetup* setup = nullptr, double rampPeriods = 0.0) {
+    if (particlesPerDepth < 4 || !(kh > 0.0) || !(heightOverDepth > 0.0) || slabParticles < 1 ||
+        !(rampPeriods >= 0.0))
         throw std::invalid_argument("wavemakerScene: bad parameters");
     Scene s;
     s.name = "wavemaker_validation";
@@ -164,10 +175,11 @@ inline Scene wavemakerScene(int particlesPerDepth, double kh, float speedOfSound
     const float amplitude = static_cast<float>(0.5 * heightOverDepth * h / pistonHeightOverStroke(kh));
     w.stroke = 2.0 * static_cast<double>(amplitude);
     const double T = 2.0 * M_PI / w.omega, cg = groupVelocity(w.kh / h, h, g);
+    w.ramp = rampPeriods * T;
     auto cells = [&](double x) { return std::ceil(x / d - 1e-6) * d; }; // up to a cell face
     const double back = cells(amplitude + d);
     w.paddleFace = back + cells(std::max(0.25 * h, 3.0 * d));
-    w.length = cells(4.0 * h + 2.5 * T * cg);
+    w.length = cells(4.0 * h + (2.5 * T + 0.5 * w.ramp) * cg);
     const double top = 1.5 * h, width = slabParticles * d;
     const double gauge0 = kWavemakerGauges[0] * h;
     w.endTime = (2.0 * w.length - gauge0) / cg - T;
@@ -182,6 +194,7 @@ inline Scene wavemakerScene(int particlesPerDepth, double kh, float speedOfSound
     paddle.motion.amplitude = amplitude;
     paddle.motion.frequency = frequency;
     paddle.motion.phaseDegrees = 0.0f;
+    paddle.motion.rampTime = static_cast<float>(w.ramp);
     s.obstacles.push_back(paddle);
     FluidBlock b;
     b.shape.box = {Vec3(static_cast<float>(w.paddleFace), 0, 0),
@@ -359,7 +372,7 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
     }
     const double T = r.period, cg = r.groupVelocity, L = setup.length;
     for (WaveGauge& G : r.gauges) {
-        G.windowStart = G.distance / cg + T;
+        G.windowStart = G.distance / cg + T + setup.ramp;
         G.windowEnd = std::min((2.0 * L - G.distance) / cg - T, r.t.back());
         // Samples in the window, the elevation's linear trend over it removed (the mean level
         // may drift slowly: set-down, return flow), so crossings are of the oscillation.
@@ -420,7 +433,7 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
     }
     const double paddleFlux = 0.5 * setup.stroke * setup.omega * h; // U h
     for (FluxSection& F : r.flux) {
-        const double from = F.distance / cg + T;
+        const double from = F.distance / cg + T + setup.ramp;
         const double to = std::min((2.0 * L - F.distance) / cg - T, r.t.back());
         std::vector<double> tt, qq, pp;
         for (std::size_t k = 0; k < r.t.size(); ++k)

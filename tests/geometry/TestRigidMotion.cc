@@ -126,6 +126,24 @@ void expectAccelerationsMatchPaths(const RigidMotion& m, double t0, double t1, f
 
 } // namespace
 
+TEST(RigidMotion, ARampedOscillationStartsAtRestAndReachesItsStroke) {
+    // Amplitude 0.1 m at 2 Hz rising over 0.75 s as (1 - cos(pi t / 0.75)) / 2.
+    const RigidMotion m = RigidMotion::oscillation(Vec3(0, 0, 3), 0.1, 2.0, 0.0, 0.75);
+    EXPECT_EQ(m.pose(0.0).offset, Vec3::Zero());
+    EXPECT_NEAR(m.velocityAt(Vec3::Zero(), 0.0).norm(), 0.0f, 1e-7f); // from rest
+    // At 0.375 s, half the ramp: r = 1/2, sin(2 pi 2 0.375) = -1.
+    EXPECT_NEAR(m.pose(0.375).offset.z(), -0.05f, 1e-6f);
+    // From the ramp's end on, the plain oscillation (a quarter period after 1 s: +A).
+    EXPECT_TRUE(m.pose(1.125).offset.isApprox(Vec3(0, 0, 0.1f), 1e-6f));
+    const RigidMotion plain = RigidMotion::oscillation(Vec3(0, 0, 3), 0.1, 2.0, 0.0);
+    for (double t : {0.75, 0.9, 1.3})
+        EXPECT_TRUE(
+            m.velocityAt(Vec3::Zero(), t).isApprox(plain.velocityAt(Vec3::Zero(), t), 1e-5f));
+    // Velocities and accelerations are the derivatives of the path, through the ramp too.
+    expectVelocitiesMatchPaths(m, 0, 1.49);
+    expectAccelerationsMatchPaths(m, 0.01, 1.5, 2e-3f);
+}
+
 TEST(RigidMotion, AccelerationsMatchTheDifferenceOfVelocities) {
     // Turning: the centripetal omega^2 r towards the axis.
     const RigidMotion spin = RigidMotion::rotation(Vec3(0.1f, 0, 0), Vec3(0, 0, 1), 90);
