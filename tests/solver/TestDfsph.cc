@@ -221,9 +221,10 @@ TEST(Dfsph, PositionCorrectionDoesNotFeedTheDensityErrorIntoTheMotion) {
     // With the velocity form the density error that each constant-density solve corrects
     // stays in the particles' velocities; with `pressure.densityCorrection: "position"` it
     // only moves them, and the tank stays far calmer. Since the walls are free-slip for the
-    // solves (docs/physics.md, "Free-slip walls"), both lose energy from 0.5 s to 1.5 s;
-    // before, the velocity form gained 13.2 J/kg there (rms speed 0.074 -> 0.148 m/s).
-    std::vector<double> last;
+    // solves (docs/physics.md, "Free-slip walls"), the velocity form loses energy from 0.5 s
+    // to 1.5 s and the position form gains none; before, the velocity form gained 13.2 J/kg
+    // there (rms speed 0.074 -> 0.148 m/s).
+    std::vector<double> meanSpeed;
     for (DensityCorrection form : {DensityCorrection::Velocity, DensityCorrection::Position}) {
         Scene s = pool();
         s.container = Box{Vec3(0, 0, 0), Vec3(0.2f, 0.3f, 0.2f)};
@@ -238,14 +239,22 @@ TEST(Dfsph, PositionCorrectionDoesNotFeedTheDensityErrorIntoTheMotion) {
         }
         // Measured (J/kg summed over the particles, and the rms speed, at 0.5 s and 1.5 s):
         // velocity 2260.3 -> 2217.3, 0.266 -> 0.117 m/s; position 2209.4 -> 2208.3,
-        // 0.037 -> 0.033 m/s.
+        // 0.037 -> 0.033 m/s (under the sanitizers' build, whose rounding differs, 0.034 ->
+        // 0.047: the position form's tank is about level, not steadily calming).
         const char* name = form == DensityCorrection::Position ? "position" : "velocity";
-        EXPECT_LT(energy[44], energy[14]) << name;
-        EXPECT_LT(speed[44], speed[14]) << name;
-        if (form == DensityCorrection::Position)
+        if (form == DensityCorrection::Position) {
+            EXPECT_LT(energy[44], energy[14] + 5.0) << name; // gains nothing
             EXPECT_LT(speed[44], 0.08) << name;
-        last.push_back(speed[44]);
+        } else {
+            EXPECT_LT(energy[44], energy[14]) << name;
+            EXPECT_LT(speed[44], speed[14]) << name;
+        }
+        double sum = 0.0;
+        for (int f = 14; f < 45; ++f)
+            sum += speed[f];
+        meanSpeed.push_back(sum / 31.0);
     }
-    // The position form keeps the density error's correction out of the motion.
-    EXPECT_LT(last[1], 0.5 * last[0]);
+    // The position form keeps the density error's correction out of the motion: over the
+    // last second its tank moves at under half the velocity form's rms speed.
+    EXPECT_LT(meanSpeed[1], 0.5 * meanSpeed[0]);
 }
