@@ -212,9 +212,8 @@ std::vector<Vec3> boundaryNormals(const Scene& scene, const std::vector<Vec3>& b
             // against the floor and the side walls, which the fluid never sees, give none).
             const geometry::SurfacePoint p = solids[static_cast<std::size_t>(o)]->closest(x);
             const Vec3 out = p.point + 0.25f * scene.particleSpacing * p.normal;
-            bool exposed = true;
-            for (int a = 0; a < 3 && exposed; ++a)
-                exposed = out[a] > c.min[a] && out[a] < c.max[a];
+            bool exposed =
+                (out.array() > c.min.array()).all() && (out.array() < c.max.array()).all();
             for (std::size_t q = 0; q < solids.size() && exposed; ++q)
                 exposed = static_cast<int>(q) == o || !solids[q]->inside(out);
             if (exposed)

@@ -371,9 +371,13 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
         fluxes();
     }
     const double T = r.period, cg = r.groupVelocity, L = setup.length;
+    // The window at distance x: from one period after the train's front (and the ramp) has
+    // passed to one period before the front reflected from the far wall can be back.
+    auto windowStart = [&](double x) { return x / cg + T + setup.ramp; };
+    auto windowEnd = [&](double x) { return std::min((2.0 * L - x) / cg - T, r.t.back()); };
     for (WaveGauge& G : r.gauges) {
-        G.windowStart = G.distance / cg + T + setup.ramp;
-        G.windowEnd = std::min((2.0 * L - G.distance) / cg - T, r.t.back());
+        G.windowStart = windowStart(G.distance);
+        G.windowEnd = windowEnd(G.distance);
         // Samples in the window, the elevation's linear trend over it removed (the mean level
         // may drift slowly: set-down, return flow), so crossings are of the oscillation.
         std::vector<double> tt, ee;
@@ -433,8 +437,7 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
     }
     const double paddleFlux = 0.5 * setup.stroke * setup.omega * h; // U h
     for (FluxSection& F : r.flux) {
-        const double from = F.distance / cg + T + setup.ramp;
-        const double to = std::min((2.0 * L - F.distance) / cg - T, r.t.back());
+        const double from = windowStart(F.distance), to = windowEnd(F.distance);
         std::vector<double> tt, qq, pp;
         for (std::size_t k = 0; k < r.t.size(); ++k)
             if (r.t[k] >= from && r.t[k] <= to) {
