@@ -153,21 +153,8 @@ Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
         mBoundaryPsi = std::move(psi);
         mBoundaryBodyNormal = std::move(normals);
     } else {
-        mBoundary.x = std::move(placed);
-        std::vector<std::uint32_t> order;
-        mBoundaryGrid.sort(mBoundary.x, order);
-        std::vector<Vec3> sorted(order.size()), sortedNormals(order.size());
-        std::vector<float> sortedPsi(order.size());
-        for (std::size_t i = 0; i < order.size(); ++i) {
-            sorted[i] = mBoundary.x[order[i]];
-            sortedPsi[i] = psi[order[i]];
-            sortedNormals[i] = normals[order[i]];
-        }
-        mBoundary.x.swap(sorted);
-        mBoundary.psi.swap(sortedPsi);
-        mBoundary.n.swap(sortedNormals);
-        mBoundary.v.assign(mBoundary.x.size(), Vec3::Zero());
-        mBoundary.a.assign(mBoundary.x.size(), Vec3::Zero());
+        const std::vector<Vec3> still(placed.size(), Vec3::Zero());
+        storeBoundary(placed, still, still, psi, normals);
     }
     updateDensities();
 }
@@ -212,8 +199,16 @@ void Simulation::placeBoundary(double t) {
         a[k] = rates[o].acceleration(x[k]);
         normal[k] = poses[o].turn(mBoundaryBodyNormal[k]);
     });
+    storeBoundary(x, v, a, mBoundaryPsi, normal);
+    mBoundaryTime = t;
+}
+
+void Simulation::storeBoundary(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+                               const std::vector<Vec3>& a, const std::vector<float>& psi,
+                               const std::vector<Vec3>& normal) {
     std::vector<std::uint32_t>& order = mPlaced.order;
     mBoundaryGrid.sort(x, order);
+    const std::size_t n = x.size();
     mBoundary.x.resize(n);
     mBoundary.v.resize(n);
     mBoundary.a.resize(n);
@@ -224,10 +219,9 @@ void Simulation::placeBoundary(double t) {
         mBoundary.x[i] = x[k];
         mBoundary.v[i] = v[k];
         mBoundary.a[i] = a[k];
-        mBoundary.psi[i] = mBoundaryPsi[k];
+        mBoundary.psi[i] = psi[k];
         mBoundary.n[i] = normal[k];
     });
-    mBoundaryTime = t;
 }
 
 SimulationState Simulation::state() const {

@@ -135,6 +135,11 @@ private:
     /// Places the moving obstacles' boundary particles at time @a t (positions, velocities,
     /// accelerations) and sorts the boundary again; nothing when no obstacle moves.
     void placeBoundary(double t);
+    /// Sorts the boundary particles @a x (with their velocities, accelerations, psi and wall
+    /// normals, in the sampler's order) into the boundary grid's order as mBoundary.
+    void storeBoundary(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+                       const std::vector<Vec3>& a, const std::vector<float>& psi,
+                       const std::vector<Vec3>& normal);
     /// Puts particles that got into a solid back on its surface, the obstacles where they
     /// are at time @a t.
     void resolveCollisions(double t);

@@ -185,8 +185,9 @@ void Dfsph::findDensities(StepContext& ctx) {
                 // the wall changes sign from cell to cell and resisted sliding past it).
                 // The hydrostatic part keeps the whole gradient: the mirrored fluid's
                 // pressure does rise along a wall, and holds up the water beside it.
-                const Vec3& nb = bd.n[b];
-                const Vec3 slip = nb.squaredNorm() > 0.0f ? Vec3(nb * nb.dot(grad)) : grad;
+                const Vec3& normal = bd.n[b];
+                const Vec3 slip =
+                    normal.squaredNorm() > 0.0f ? Vec3(normal * normal.dot(grad)) : grad;
                 const Vec3 load = moving ? Vec3(mGravity - bd.a[b]) : mGravity;
                 const float dp = -load.dot(r); // (g - a_b) . (x_b - x_i)
                 if (pi[i] + dp > 0.0f) {
