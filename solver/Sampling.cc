@@ -199,27 +199,15 @@ std::vector<Vec3> boundaryNormals(const Scene& scene, const std::vector<Vec3>& b
     if (obstacleOf.size() != boundary.size())
         throw std::invalid_argument("boundaryNormals: one obstacle index per particle");
     const Box& c = scene.container;
-    std::vector<geometry::SolidPtr> solids;
-    for (const Shape& o : scene.obstacles)
-        solids.push_back(solidOf(o));
     std::vector<Vec3> n(boundary.size(), Vec3::Zero());
     forEachParticle(boundary.size(), [&](std::size_t k) {
-        const Vec3& x = boundary[k];
-        const int o = obstacleOf[k];
-        if (o >= 0) {
-            // The solid's face nearest the particle, if the fluid can touch it: just outside
-            // it must be inside the container and no other obstacle (a paddle's faces
-            // against the floor and the side walls, which the fluid never sees, give none).
-            const geometry::SurfacePoint p = solids[static_cast<std::size_t>(o)]->closest(x);
-            const Vec3 out = p.point + 0.25f * scene.particleSpacing * p.normal;
-            bool exposed =
-                (out.array() > c.min.array()).all() && (out.array() < c.max.array()).all();
-            for (std::size_t q = 0; q < solids.size() && exposed; ++q)
-                exposed = static_cast<int>(q) == o || !solids[q]->inside(out);
-            if (exposed)
-                n[k] = p.normal;
+        // Obstacles carry none: where one meets the container (a paddle's faces against the
+        // floor and the side walls) its particles stood for faces the fluid never sees, and
+        // the mixture of projected and whole gradients pushed the fluid along its face
+        // (docs/physics.md, "Free-slip walls").
+        if (obstacleOf[k] >= 0)
             return;
-        }
+        const Vec3& x = boundary[k];
         int beyond = 0;
         Vec3 normal = Vec3::Zero();
         for (int a = 0; a < 3; ++a) {

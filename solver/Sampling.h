@@ -44,13 +44,12 @@ std::vector<Vec3> sampleBoundary(const Scene& scene, std::vector<int>* obstacleO
 
 /// The normal of the wall surface each boundary particle of sampleBoundary() stands for
 /// (@a obstacleOf its obstacles, -1 the container), pointing into the fluid's side: for a
-/// container particle beyond exactly one face of the container, that face's inward normal,
-/// zero beyond two or three (an edge or corner stands for several walls); for an obstacle's
-/// particle, the normal at the closest point of its solid as the scene places it, if the
-/// fluid can reach that face (a quarter spacing outside it is strictly inside the container
-/// and in no other obstacle), else zero. A flat wall's kernel gradients, summed over its
-/// lattice of particles, point along this normal only in the continuum; pressure solvers use
-/// it to keep the lattice's cell-to-cell tangential part out of the wall's push
+/// container particle beyond exactly one face of the container, that face's inward normal;
+/// zero beyond two or three (an edge or corner stands for several walls) and for every
+/// obstacle's particle (its faces against the container would mix projected and whole
+/// gradients, which measured noisier than either). A flat wall's kernel gradients, summed
+/// over its lattice of particles, point along this normal only in the continuum; pressure
+/// solvers use it to keep the lattice's cell-to-cell tangential part out of the wall's push
 /// (docs/physics.md, "Free-slip walls").
 std::vector<Vec3> boundaryNormals(const Scene& scene, const std::vector<Vec3>& boundary,
                                   const std::vector<int>& obstacleOf);

@@ -188,16 +188,15 @@ void Simulation::placeBoundary(double t) {
     normal.resize(n);
     forEachParticle(n, [&](std::size_t k) {
         const int o = mBoundaryObstacle[k];
+        normal[k] = mBoundaryBodyNormal[k]; // the container's alone (boundaryNormals())
         if (o < 0 || !mMotions[o].moves()) {
             x[k] = mBoundaryBody[k];
             v[k] = a[k] = Vec3::Zero();
-            normal[k] = mBoundaryBodyNormal[k];
             return;
         }
         x[k] = poses[o].apply(mBoundaryBody[k]);
         v[k] = rates[o].velocity(x[k]);
         a[k] = rates[o].acceleration(x[k]);
-        normal[k] = poses[o].turn(mBoundaryBodyNormal[k]);
     });
     storeBoundary(x, v, a, mBoundaryPsi, normal);
     mBoundaryTime = t;

@@ -179,7 +179,7 @@ private:
     bool mBoundaryMoves = false;
     /// With moving obstacles, the boundary in the sampler's order: positions (a moving
     /// obstacle's in its body frame), the obstacle of each (-1: the container), psi and the
-    /// wall normal (a moving obstacle's in its body frame).
+    /// wall normal (the container's; obstacles have none, boundaryNormals()).
     std::vector<Vec3> mBoundaryBody;
     std::vector<int> mBoundaryObstacle;
     std::vector<float> mBoundaryPsi;

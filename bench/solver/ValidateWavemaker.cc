@@ -13,6 +13,8 @@
 ///   [SUPPORT_FACTOR=2 (kernel.supportFactor)] [DENSITY_CORRECTION=velocity|position]
 ///   [PADDLE_SAMPLING=lattice|surface (the paddle's boundary particles, Shape::Sampling)]
 ///   [RAMP_PERIODS=0 (the paddle's amplitude rises over that many periods; a longer flume)]
+///   [NOISE.csv: per frame, the rms of the velocity across the slab (a two-dimensional flow
+///    has none) in bands of the flume, 0-1 h, 1-2 h, 2-4 h and beyond, from the paddle's face]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -23,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -104,7 +107,33 @@ int main(int argc, char** argv) {
                     scene.pressure.maxDivergenceError, scene.pressure.maxDivergenceIterations,
                     scene.time.maxTimeStep);
         Simulation sim(scene);
-        const validation::WavemakerResult r = validation::measureWavemaker(sim, setup);
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, std::fclose);
+        if (argc > 21) {
+            file.reset(std::fopen(argv[21], "w"));
+            if (!file)
+                throw std::runtime_error(std::string(argv[21]) + ": cannot write");
+            std::fprintf(file.get(), "t,vz_0_1h,vz_1_2h,vz_2_4h,vz_beyond\n");
+        }
+        std::FILE* noise = file.get();
+        auto onFrame = [&](const Simulation& now) {
+            if (!noise)
+                return;
+            double sum[4] = {}, count[4] = {};
+            const FluidParticles& f = now.fluid();
+            for (std::size_t i = 0; i < f.size(); ++i) {
+                const double x = (double(f.x[i].x()) - setup.paddleFace) / setup.depth;
+                const int band = x < 1.0 ? 0 : x < 2.0 ? 1 : x < 4.0 ? 2 : 3;
+                sum[band] += double(f.v[i].z()) * double(f.v[i].z());
+                count[band] += 1.0;
+            }
+            std::fprintf(noise, "%.4f", now.time());
+            for (int b = 0; b < 4; ++b)
+                std::fprintf(noise, ",%.6e", count[b] > 0.0 ? std::sqrt(sum[b] / count[b]) : 0.0);
+            std::fprintf(noise, "\n");
+        };
+        const validation::WavemakerResult r =
+            validation::measureWavemaker(sim, setup, 0.0, onFrame);
+        file.reset();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const validation::WaveGauge& G = r.gauges[validation::kWavemakerMainGauge];

@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <stdexcept>
 #include <vector>
@@ -278,7 +279,7 @@ inline Eigen::Vector4d fitFirstHarmonic(const std::vector<double>& tt,
 }
 
 /// Runs @a sim (a wavemakerScene with @a setup) to setup.endTime (or @a seconds when > 0)
-/// and measures the waves.
+/// and measures the waves; @a onFrame, when given, sees the simulation after every frame.
 ///
 /// eta(x_g, t) = d^3 (N_w(t) - N_w(0)) / (a w), N_w = sum_i cos^2(pi (x_i - x_g) / (2 a)) over
 /// the particles with |x_i - x_g| < a, a = h / 4, w the slab's width: the water's volume in a
@@ -293,8 +294,9 @@ inline Eigen::Vector4d fitFirstHarmonic(const std::vector<double>& tt,
 /// 0.5% at 20 m/s). The window's
 /// response to a wave cos(k x) is F = sin(k a) / (k a) pi^2 / (pi^2 - (k a)^2) (0.998 at
 /// k h = 0.8, 0.991 at 1.5); heights are divided by it.
-inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& setup,
-                                        double seconds = 0.0) {
+inline WavemakerResult
+measureWavemaker(Simulation& sim, const WavemakerSetup& setup, double seconds = 0.0,
+                 const std::function<void(const Simulation&)>& onFrame = {}) {
     const Scene& s = sim.scene();
     const double h = setup.depth, g = -s.gravity.y();
     const double d = s.particleSpacing;
@@ -364,6 +366,8 @@ inline WavemakerResult measureWavemaker(Simulation& sim, const WavemakerSetup& s
     fluxes();
     while (sim.time() < end - 1e-9) {
         sim.advanceFrame();
+        if (onFrame)
+            onFrame(sim);
         volumes(now);
         r.t.push_back(sim.time());
         for (std::size_t i = 0; i < nGauges; ++i)

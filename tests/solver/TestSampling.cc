@@ -242,20 +242,21 @@ TEST(Sampling, ObstacleBoundaryShell) {
 
 TEST(Sampling, BoundaryNormalsAreTheWallsTheParticlesStandFor) {
     // A container face's particles: its inward normal; beyond two or three faces (edges and
-    // corners): none. A sphere obstacle's: outward and radial, into the fluid.
+    // corners): none. An obstacle's particles: none (the whole gradient), a sphere in the
+    // middle as much as a box standing on the floor.
     const float d = 0.05f;
     Scene s = makeScene(d, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)});
-    s.obstacles = {sphereShape(Vec3(0.5f, 0.5f, 0.5f), 0.2f)};
+    s.obstacles = {sphereShape(Vec3(0.5f, 0.5f, 0.5f), 0.2f),
+                   boxShape(Vec3(0.1f, 0.0f, 0.1f), Vec3(0.3f, 0.2f, 0.3f))};
     std::vector<int> owner;
     const std::vector<Vec3> x = sampleBoundary(s, &owner);
     const std::vector<Vec3> n = boundaryNormals(s, x, owner);
     ASSERT_EQ(n.size(), x.size());
-    std::size_t faces = 0, edges = 0, ball = 0;
+    std::size_t faces = 0, edges = 0, ball = 0, box = 0;
     for (std::size_t k = 0; k < x.size(); ++k) {
         if (owner[k] >= 0) {
-            const Vec3 radial = (x[k] - s.obstacles[0].center).normalized();
-            EXPECT_NEAR(n[k].dot(radial), 1.0f, 1e-4f) << k;
-            ++ball;
+            EXPECT_EQ(n[k], Vec3::Zero()) << k;
+            ++(owner[k] == 0 ? ball : box);
             continue;
         }
         int beyond = 0;
@@ -278,30 +279,8 @@ TEST(Sampling, BoundaryNormalsAreTheWallsTheParticlesStandFor) {
     EXPECT_EQ(faces, 6u * 400u * 2u);
     EXPECT_GT(edges, 0u);
     EXPECT_GT(ball, 0u);
+    EXPECT_GT(box, 0u);
     EXPECT_THROW(boundaryNormals(s, x, std::vector<int>(3, -1)), std::invalid_argument);
-
-    // A box standing on the floor: the particles whose nearest face is its bottom (which the
-    // fluid cannot reach) have none; those nearest its top, the top's normal.
-    s.obstacles = {boxShape(Vec3(0.3f, 0.0f, 0.3f), Vec3(0.7f, 0.4f, 0.7f))};
-    const std::vector<Vec3> y = sampleBoundary(s, &owner);
-    const std::vector<Vec3> m = boundaryNormals(s, y, owner);
-    std::size_t bottom = 0, top = 0;
-    for (std::size_t k = 0; k < y.size(); ++k) {
-        if (owner[k] < 0)
-            continue;
-        const float below = y[k].y(), above = 0.4f - y[k].y();
-        const float side =
-            std::min({y[k].x() - 0.3f, 0.7f - y[k].x(), y[k].z() - 0.3f, 0.7f - y[k].z()});
-        if (below < side && below < above) {
-            ++bottom;
-            EXPECT_EQ(m[k], Vec3::Zero()) << k;
-        } else if (above < side && above < below) {
-            ++top;
-            EXPECT_EQ(m[k], Vec3(0, 1, 0)) << k;
-        }
-    }
-    EXPECT_GT(bottom, 0u);
-    EXPECT_GT(top, 0u);
 }
 
 TEST(Sampling, EstimatesAreUpperBounds) {
