@@ -151,7 +151,7 @@ Simulation::Simulation(const Scene& scene, const cluster::Processes* processes)
         mBoundaryBody = std::move(placed);
         mBoundaryObstacle = std::move(owner);
         mBoundaryPsi = std::move(psi);
-        mBoundaryBodyNormal = std::move(normals);
+        mBoundaryNormal = std::move(normals);
     } else {
         const std::vector<Vec3> still(placed.size(), Vec3::Zero());
         storeBoundary(placed, still, still, psi, normals);
@@ -181,14 +181,11 @@ void Simulation::placeBoundary(double t) {
     std::vector<Vec3>& x = mPlaced.x;
     std::vector<Vec3>& v = mPlaced.v;
     std::vector<Vec3>& a = mPlaced.a;
-    std::vector<Vec3>& normal = mPlaced.n;
     x.resize(n);
     v.resize(n);
     a.resize(n);
-    normal.resize(n);
     forEachParticle(n, [&](std::size_t k) {
         const int o = mBoundaryObstacle[k];
-        normal[k] = mBoundaryBodyNormal[k]; // the container's alone (boundaryNormals())
         if (o < 0 || !mMotions[o].moves()) {
             x[k] = mBoundaryBody[k];
             v[k] = a[k] = Vec3::Zero();
@@ -198,7 +195,8 @@ void Simulation::placeBoundary(double t) {
         v[k] = rates[o].velocity(x[k]);
         a[k] = rates[o].acceleration(x[k]);
     });
-    storeBoundary(x, v, a, mBoundaryPsi, normal);
+    // The wall normals are the container's alone (boundaryNormals()), which never moves.
+    storeBoundary(x, v, a, mBoundaryPsi, mBoundaryNormal);
     mBoundaryTime = t;
 }
 

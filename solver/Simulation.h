@@ -183,11 +183,11 @@ private:
     std::vector<Vec3> mBoundaryBody;
     std::vector<int> mBoundaryObstacle;
     std::vector<float> mBoundaryPsi;
-    std::vector<Vec3> mBoundaryBodyNormal;
+    std::vector<Vec3> mBoundaryNormal;
     double mBoundaryTime = -1.0; ///< the time the boundary was last placed at
     /// placeBoundary()'s buffers, kept to spare the allocations (and page faults) each step.
     struct {
-        std::vector<Vec3> x, v, a, n;
+        std::vector<Vec3> x, v, a;
         std::vector<std::uint32_t> order;
     } mPlaced;
     std::vector<std::uint32_t> mOrder;
