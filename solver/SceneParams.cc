@@ -801,7 +801,12 @@ std::vector<Param> buildTable() {
     add(number<float>("time.timeStepScale", "", leftOpen(0, 1),
                       "Factor on the sub-step rule dt = min(0.4 h / c_s, 0.25 sqrt(h m / max|F|)).",
                       [](S& s, int) -> float& { return s.time.timeStepScale; }));
-    add(number<float>("time.maxTimeStep", "s", leftOpen(0, 1), "Upper bound on a sub-step.",
+    add(number<float>("time.maxTimeStep", "s", leftOpen(0, 1),
+                      "Upper bound on a sub-step. With `pressure.solver` `dfsph` a shorter bound "
+                      "is not more accurate: beside the walls the velocity form turns the density "
+                      "error each solve leaves into motion of e d / dt, so a resting pool gets "
+                      "noisier and waves lose more (docs/physics.md, \"Where the velocity form's "
+                      "pump sits\").",
                       [](S& s, int) -> float& { return s.time.maxTimeStep; }));
 
     add(object("output", "What is written per frame."));
