@@ -48,9 +48,9 @@ struct BoundaryParticles {
     std::vector<Vec3> v;   ///< velocity, m/s
     std::vector<Vec3> a;   ///< acceleration, m/s^2
     std::vector<float> psi;
-    /// The unit normal of the one wall surface the particle stands for (a container face's,
-    /// or the obstacle's surface nearest it, as its pose turns it), or zero where it stands
-    /// for no single surface (the container's edges and corners): boundaryNormals().
+    /// The unit normal of the one container face the particle stands for, or zero where it
+    /// stands for no single face (the container's edges and corners) and for every
+    /// obstacle's particle (they keep their whole gradients): boundaryNormals().
     std::vector<Vec3> n;
     std::size_t size() const { return x.size(); }
 };
