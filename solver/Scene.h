@@ -233,6 +233,10 @@ struct TimeSettings {
     int frames = 120;                 ///< number of frames to write
     float timeStepScale = 1.0f;       ///< factor on the sub-step rule (4.1.2), in (0, 1]
     float maxTimeStep = 1.0f / 240.0f;///< upper bound on a sub-step, s
+    /// Before frame 1, the fluid relaxes this long with its velocities damped (s; 0: not);
+    /// Simulation::settle().
+    double settle = 0.0;
+    double settleDamping = 0.05; ///< the damping's time constant while settling, s
 };
 
 /// The kernel the frames' density grid is rasterised with (sph::volume::SurfaceKernel).

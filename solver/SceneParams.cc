@@ -808,6 +808,21 @@ std::vector<Param> buildTable() {
                       "noisier and waves lose more (docs/physics.md, \"Where the velocity form's "
                       "pump sits\").",
                       [](S& s, int) -> float& { return s.time.maxTimeStep; }));
+    add(number<double>("time.settle", "s", closed(0, 3600),
+                       "Before frame 1, the fluid relaxes this long with its velocities damped "
+                       "(dynamic relaxation: obstacles still where they start, no source, sink or "
+                       "open face at work), then starts at rest at t = 0 from the positions the "
+                       "discrete model holds still: a resting pool or a flume stays calm where "
+                       "the sampled lattice would first slosh and ring (docs/physics.md, "
+                       "\"Settling before the first frame\"). 0: start from the sampled "
+                       "lattice. A resumed run does not settle again.",
+                       [](S& s, int) -> double& { return s.time.settle; }));
+    add(number<double>("time.settleDamping", "s", leftOpen(0, 100),
+                       "Time constant of the damping while settling: every sub-step multiplies "
+                       "the velocities by exp(-dt / settleDamping). Motions slower than about "
+                       "1 / (2 settleDamping) rad/s are overdamped and creep to rest at omega^2 "
+                       "settleDamping; faster ones decay at 1 / (2 settleDamping) per second.",
+                       [](S& s, int) -> double& { return s.time.settleDamping; }));
 
     add(object("output", "What is written per frame."));
     add(number<float>("output.voxelSize", "m", atLeast(0),

@@ -167,7 +167,13 @@ std::vector<geometry::Pose> Simulation::obstaclePoses() const {
 }
 
 void Simulation::placeBoundary(double t) {
-    if (!mBoundaryMoves || t == mBoundaryTime)
+    if (!mBoundaryMoves)
+        return;
+    // While settling, the obstacles stand still where they start.
+    const bool still = mSettling;
+    if (still)
+        t = 0.0;
+    if (t == mBoundaryTime && still == mBoundaryStill)
         return;
     // From the sampler's order every time, so the boundary's order (and every sum over it)
     // depends on the time alone, not on the history: a restored run places it the same way.
@@ -192,12 +198,13 @@ void Simulation::placeBoundary(double t) {
             return;
         }
         x[k] = poses[o].apply(mBoundaryBody[k]);
-        v[k] = rates[o].velocity(x[k]);
-        a[k] = rates[o].acceleration(x[k]);
+        v[k] = still ? Vec3::Zero() : rates[o].velocity(x[k]);
+        a[k] = still ? Vec3::Zero() : rates[o].acceleration(x[k]);
     });
     // The wall normals are the container's alone (boundaryNormals()), which never moves.
     storeBoundary(x, v, a, mBoundaryPsi, mBoundaryNormal);
     mBoundaryTime = t;
+    mBoundaryStill = still;
 }
 
 void Simulation::storeBoundary(const std::vector<Vec3>& x, const std::vector<Vec3>& v,
@@ -364,7 +371,7 @@ std::vector<geometry::SolidPtr> Simulation::obstaclesAt(double t) const {
 }
 
 bool Simulation::exchangeParticles(double before, double after) {
-    if (!mFlow.active())
+    if (!mFlow.active() || mSettling)
         return false;
     if (mSlabs) {
         // Each process removes from its own particles and the first one adds the emitted
@@ -402,6 +409,8 @@ void Simulation::resolveCollisions(double t) {
     FluidParticles& f = mFluid;
     const Box& c = mScene.container;
     // The obstacles where they are at t, and their bounds, once per sub-step.
+    if (mSettling) // the obstacles stand still where they start
+        t = 0.0;
     const std::vector<geometry::SolidPtr> obstacles = obstaclesAt(t);
     std::vector<Box> bounds;
     for (const geometry::SolidPtr& o : obstacles)
@@ -436,7 +445,8 @@ void Simulation::resolveCollisions(double t) {
                 continue;
             const geometry::SurfacePoint surface = obstacles[o]->closest(x);
             x = surface.point;
-            const Vec3 vWall = mMotions[o].moves() ? mMotions[o].velocityAt(x, t) : Vec3::Zero();
+            const Vec3 vWall =
+                mMotions[o].moves() && !mSettling ? mMotions[o].velocityAt(x, t) : Vec3::Zero();
             const float vn = (v - vWall).dot(surface.normal);
             if (vn < 0.0f)
                 v -= vn * surface.normal;
@@ -461,6 +471,10 @@ double Simulation::step(double remaining) {
     mPressure->advance(ctx, dt); // with the new velocities at the old positions
     forEachParticle(owned, [&](std::size_t k) { f.x[first + k] += f.v[first + k] * h; });
     mPressure->endMove(ctx);
+    if (mSettling) {
+        const float keep = static_cast<float>(std::exp(-dt / mScene.time.settleDamping));
+        forEachParticle(owned, [&](std::size_t k) { f.v[first + k] *= keep; });
+    }
     resolveCollisions(mTime + dt);
     const double before = mTime;
     mTime += dt;
@@ -528,6 +542,38 @@ void Simulation::checkStability(const char* where) {
             << dense << " of " << count << " particles (" << where << ")" << hint;
         throw SimulationError(msg.str());
     }
+}
+
+Simulation::SettleStats Simulation::settle() {
+    SettleStats s;
+    const double length = mScene.time.settle;
+    if (!(length > 0.0))
+        return s;
+    if (mFrame != 0 || mTime != 0.0)
+        throw std::logic_error("Simulation::settle() after the run has started");
+    mSettling = true;
+    try {
+        updateDensities(); // the obstacles placed still
+        while (length - mTime > 1e-9 * length) {
+            step(length - mTime);
+            if (++s.substeps % 16 == 0)
+                checkStability("while settling");
+        }
+        checkStability("at the end of the settling");
+    } catch (...) {
+        mSettling = false;
+        throw;
+    }
+    mSettling = false;
+    const FluidParticles& f = mFluid;
+    float vmax2 = 0.0f;
+    for (std::size_t i = ownBegin(); i < ownEnd(); ++i)
+        vmax2 = std::max(vmax2, f.v[i].squaredNorm());
+    s.maxSpeed = std::sqrt(largest(vmax2));
+    std::fill(mFluid.v.begin(), mFluid.v.end(), Vec3::Zero());
+    mTime = 0.0;
+    updateDensities(); // the obstacles where their motion starts
+    return s;
 }
 
 FrameStats Simulation::advanceFrame() {

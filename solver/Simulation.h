@@ -60,6 +60,20 @@ public:
     /// bits whatever their number.
     explicit Simulation(const Scene& scene, const cluster::Processes* processes = nullptr);
 
+    /// What settle() did: its sub-steps and the fastest particle when it was let go.
+    struct SettleStats {
+        int substeps = 0;
+        float maxSpeed = 0.0f; ///< m/s, before the velocities were set to zero
+    };
+    /// Dynamic relaxation before the first frame (time.settle, time.settleDamping): the
+    /// fluid runs for time.settle seconds with every velocity damped by
+    /// exp(-dt / time.settleDamping) each sub-step, the obstacles still where they are at
+    /// t = 0 and no source, sink or open face exchanging particles; then every velocity is
+    /// zero and the time and frame are 0 again, so frame 1 starts at rest from the
+    /// positions (and pressures) the discrete model balances. Nothing when time.settle is
+    /// 0. Called once, before the first advanceFrame() of a run that is not restored.
+    SettleStats settle();
+
     /// Advances to the next frame time (frame + 1) / fps exactly.
     FrameStats advanceFrame();
 
@@ -185,6 +199,8 @@ private:
     std::vector<float> mBoundaryPsi;
     std::vector<Vec3> mBoundaryNormal;
     double mBoundaryTime = -1.0; ///< the time the boundary was last placed at
+    bool mBoundaryStill = false; ///< whether it was placed still (while settling)
+    bool mSettling = false;      ///< within settle()
     /// placeBoundary()'s buffers, kept to spare the allocations (and page faults) each step.
     struct {
         std::vector<Vec3> x, v, a;

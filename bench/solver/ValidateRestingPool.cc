@@ -35,6 +35,13 @@ int main(int argc, char** argv) {
         const int frames = std::atoi(argv[2]);
         if (frames < 1) throw std::invalid_argument("FRAMES must be at least 1");
         Simulation sim(s);
+        // time.settle: the run relaxes first and its frame 1 starts at rest (t = 0).
+        if (s.time.settle > 0.0) {
+            const Simulation::SettleStats settled = sim.settle();
+            std::printf("settled %g s (damping time %g s) in %d sub-steps; the fastest particle "
+                        "%.3g m/s when let go\n",
+                        s.time.settle, s.time.settleDamping, settled.substeps, settled.maxSpeed);
+        }
         const float d = s.particleSpacing, g = -s.gravity.y(), rho0 = s.fluid.restDensity;
         const float h = s.supportRadius();
         const Box& c = s.container;

@@ -8,7 +8,7 @@ target_compile_definitions(test_scene_reader PRIVATE
 gtest_discover_tests(test_scene_reader)
 # --- solver unit tests: kernels, neighbour grid, sampling, time step, forces, conservation,
 # determinism (one executable per file) ---
-foreach(unit Kernels ParticleFields NeighborGrid Partition Sampling Shapes MovingObstacles Flow TimeStep Forces Conservation Determinism Dfsph
+foreach(unit Kernels ParticleFields NeighborGrid Partition Sampling Shapes MovingObstacles Flow TimeStep Forces Conservation Determinism Dfsph Settle
              Checkpoint)
     string(TOLOWER "${unit}" lower)
     set(target "test_solver_${lower}")

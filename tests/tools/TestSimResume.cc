@@ -277,3 +277,32 @@ TEST(SimResume, DfsphWithMovingObstacleAndFlowResumesBitIdentically) {
             << "frame " << f;
     }
 }
+
+// time.settle relaxes the fluid before frame 1 of a fresh run; a resumed run continues from
+// its restart state and does not settle again, so its frames are those of the straight run.
+TEST(SimResume, ASettledRunResumesWithoutSettlingAgain) {
+    const fs::path dir = scratchDir("settle");
+    const fs::path scene = writeSmallScene(dir, "small", 6);
+    auto args = [&](const fs::path& out, std::vector<std::string> more) {
+        std::vector<std::string> a = {scene.string(), "-o",    out.string(),
+                                      "--no-surface", "--set", "time.settle=0.1"};
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    const SimRun straight = runSim(args(dir / "straight", {}));
+    ASSERT_EQ(straight.exitCode, 0) << straight.err;
+    EXPECT_NE(straight.err.find("settling 0.1 s before frame 1"), std::string::npos)
+        << straight.err;
+    EXPECT_NE(straight.err.find("settled in"), std::string::npos) << straight.err;
+    // The settled run starts elsewhere than the sampled one.
+    EXPECT_NE(compareVdbFiles(referenceRun() / frameName(1), dir / "straight" / frameName(1)), "");
+    const SimRun first = runSim(args(dir / "resumed", {"--frames", "3"}));
+    ASSERT_EQ(first.exitCode, 0) << first.err;
+    const SimRun resumed = runSim(args(dir / "resumed", {"--resume"}));
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+    EXPECT_EQ(resumed.err.find("settling"), std::string::npos) << resumed.err;
+    for (int f = 1; f <= 6; ++f)
+        EXPECT_EQ(compareVdbFiles(dir / "straight" / frameName(f), dir / "resumed" / frameName(f)),
+                  "")
+            << "frame " << f;
+}

@@ -114,6 +114,8 @@ SimRun::Outcome SimRun::run() {
     out.sceneJson = checkpointSceneJson(mScene);
     if (!openFolder(out))
         return Outcome::NothingToDo;
+    if (out.firstFrame == 1)
+        settle();
     prepareOutput(out);
     signals.install();
     for (int f = out.firstFrame; f <= mScene.time.frames; ++f)
@@ -129,6 +131,26 @@ SimRun::Outcome SimRun::run() {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report(out, wall, waited);
     return Outcome::Complete;
+}
+
+/// time.settle before frame 1 of a run that starts afresh (a resumed one has settled).
+void SimRun::settle() {
+    const double length = mScene.time.settle;
+    if (!(length > 0.0))
+        return;
+    const bool say = mLead && !mOptions.quiet;
+    if (say)
+        std::fprintf(stderr, "sph_sim: settling %g s before frame 1 (damping time %g s)\n", length,
+                     mScene.time.settleDamping);
+    const auto start = std::chrono::steady_clock::now();
+    const Simulation::SettleStats s = mSimulation->settle();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (say)
+        std::fprintf(stderr,
+                     "sph_sim: settled in %d sub-steps, %.1f s (the fastest particle %.3g m/s "
+                     "when let go, then at rest)\n",
+                     s.substeps, wall, s.maxSpeed);
 }
 
 /// The first process opens the folder and decides where the run starts (RunStart.h); every

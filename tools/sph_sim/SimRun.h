@@ -78,6 +78,7 @@ public:
 private:
     struct Output;
     bool openFolder(Output& out);
+    void settle();
     void restore(Output& out, const std::string& resumeState);
     volume::RasterSettings rasterSettings() const;
     void announce() const;
