@@ -28,6 +28,7 @@ void describe(openvdb::MetaMap& m, const RasterSettings& s, const FrameMetadata&
     m.insertMeta("particleCount", openvdb::Int64Metadata(openvdb::Int64(particleCount)));
     m.insertMeta("isoValue", openvdb::FloatMetadata(f.isoValue));
     m.insertMeta("surfaceKernel", openvdb::StringMetadata(surfaceKernelName(s.kernel)));
+    m.insertMeta("densityKernel", openvdb::StringMetadata(densityKernelName(s.densityKernel)));
     m.insertMeta("surfaceOffset", openvdb::FloatMetadata(surfaceOffset));
     m.insertMeta("lengthUnit", openvdb::StringMetadata("m"));
     m.insertMeta("timeUnit", openvdb::StringMetadata("s"));

@@ -28,6 +28,8 @@
 /// | particleCount   | int64  | number of particles rasterised                   |
 /// | isoValue        | float  | suggested iso value of `density` for meshing     |
 /// | surfaceKernel   | string | "isotropic" or "anisotropic" (RasterSettings)    |
+/// | densityKernel   | string | "poly6", "cubicSpline" or "wendlandC2": the      |
+/// |                 |        | isotropic kernel (RasterSettings::densityKernel) |
 /// | surfaceOffset   | float  | how far `surface` lies outside the density's iso |
 /// |                 |        | surface, m (WriteOptions::surfaceOffset)         |
 /// | lengthUnit      | string | "m"                                              |

@@ -29,6 +29,33 @@ enum class SurfaceKernel {
     Anisotropic,
 };
 
+/// The isotropic kernel's radial shape: the solver's density kernel (kernel.type), so that
+/// the `density` grid is the solver's density interpolated (solver/Kernels.h defines the
+/// same three; the rasteriser evaluates them on its voxel rows, Rasterize.cc).
+enum class DensityKernel {
+    Poly6,       ///< 315 / (64 pi h^3) (1 - q^2)^3, q = r / h: kernel.type mueller2003
+    CubicSpline, ///< 8 / (pi h^3) (6 q^3 - 6 q^2 + 1) for q <= 1/2, 16 / (pi h^3) (1 - q)^3
+    WendlandC2,  ///< 21 / (2 pi h^3) (1 - q)^4 (1 + 4 q)
+};
+
+/// "poly6", "cubicSpline" or "wendlandC2" (the frame metadata `densityKernel`).
+inline const char* densityKernelName(DensityKernel k) {
+    return k == DensityKernel::CubicSpline  ? "cubicSpline"
+           : k == DensityKernel::WendlandC2 ? "wendlandC2"
+                                            : "poly6";
+}
+
+/// The kernel named @a name by densityKernelName(); false (and @a k unchanged) for another.
+inline bool densityKernelNamed(const std::string& name, DensityKernel& k) {
+    for (DensityKernel c :
+         {DensityKernel::Poly6, DensityKernel::CubicSpline, DensityKernel::WendlandC2})
+        if (name == densityKernelName(c)) {
+            k = c;
+            return true;
+        }
+    return false;
+}
+
 /// The knobs of the anisotropic kernel (Yu and Turk 2013, section 5; their names in brackets).
 struct AnisotropySettings {
     /// Radius of the neighbourhood whose weighted covariance shapes a particle's kernel, in
@@ -52,7 +79,8 @@ struct AnisotropySettings {
 };
 
 /// How the particles are turned into grids: the solver's own kernel and constants, so the
-/// `density` grid is the SPH interpolation rho(x) / rho0 = sum_j m W_poly6(x - x_j, h) / rho0.
+/// `density` grid is the SPH interpolation rho(x) / rho0 = sum_j m W(x - x_j, h) / rho0 with
+/// W the run's density kernel (densityKernel; the anisotropic kernel is poly6's ellipsoid).
 struct RasterSettings {
     float voxelSize = 0.01f;       ///< m
     float supportRadius = 0.04f;   ///< kernel support h, m
@@ -63,6 +91,9 @@ struct RasterSettings {
     /// voxels), so files stay small; 0 keeps every voxel within h of a particle. In [0, 1).
     float pruneBelow = 0.0f;
     SurfaceKernel kernel = SurfaceKernel::Isotropic;
+    /// The isotropic kernel's shape (poly6 has the fastest rows: one multiply and one fused
+    /// multiply-add a voxel; the others take a square root and a few more).
+    DensityKernel densityKernel = DensityKernel::Poly6;
     AnisotropySettings anisotropy; ///< used with SurfaceKernel::Anisotropic
     /// One share of the work among processes (sph_sim under mpirun): with shareAxis 0, 1 or
     /// 2, only the leaves whose origin's coordinate along that axis (m) lies in

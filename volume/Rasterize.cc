@@ -60,6 +60,10 @@ void validate(const RasterSettings& s) {
     check("restDensity", s.restDensity);
     if (s.kernel != SurfaceKernel::Isotropic && s.kernel != SurfaceKernel::Anisotropic)
         throw RasterError("raster settings: kernel is neither isotropic nor anisotropic");
+    if (s.densityKernel != DensityKernel::Poly6 && s.densityKernel != DensityKernel::CubicSpline &&
+        s.densityKernel != DensityKernel::WendlandC2)
+        throw RasterError("raster settings: densityKernel is none of poly6, cubicSpline, "
+                          "wendlandC2");
     if (s.kernel == SurfaceKernel::Anisotropic)
         validate(s.anisotropy);
     if (!(s.pruneBelow >= 0.0f && s.pruneBelow < 1.0f)) {
@@ -336,19 +340,32 @@ struct KernelConstants {
     /// The kernel is evaluated as (c (1 - r^2/h^2))^3 with c^3 = 315 / (64 pi h^3) m / rho0,
     /// i.e. m W_poly6 / rho0, so that a voxel costs one multiply and one fused multiply-add
     /// after the clamp; `cube` is c, `cubeOverH2` is c (voxel / h)^2 (r in voxels).
+    /// The other kernels: `cube` is 1 and `cubeOverH2` (voxel / h)^2, so that the same rows
+    /// give s = 1 - r^2/h^2 (clamped at 0), and the weight is `scale` K(q), q = sqrt(1 - s),
+    /// with `scale` their normalisation / h^3 times m / rho0.
     float cube, cubeOverH2;
+    float scale = 1.0f;
+    DensityKernel shape;
     float prune;
 
-    explicit KernelConstants(const RasterSettings& s) {
+    explicit KernelConstants(const RasterSettings& s) : shape(s.densityKernel) {
         const double ratio = double(s.supportRadius) / double(s.voxelSize);
         reachVoxels = float(ratio * (1.0 + 1e-5) + 1e-3);
-        // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
-        const double scale =
-            315.0 / (64.0 * openvdb::math::pi<double>() * std::pow(double(s.supportRadius), 3.0)) *
-            double(s.particleMass) / double(s.restDensity);
-        cube = float(std::cbrt(scale));
-        cubeOverH2 = float(std::cbrt(scale) / (ratio * ratio));
+        const double pi = openvdb::math::pi<double>();
+        const double perVolume =
+            double(s.particleMass) / double(s.restDensity) / std::pow(double(s.supportRadius), 3.0);
         prune = s.pruneBelow;
+        if (shape == DensityKernel::Poly6) {
+            // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
+            const double poly6 = 315.0 / (64.0 * pi) * perVolume;
+            cube = float(std::cbrt(poly6));
+            cubeOverH2 = float(std::cbrt(poly6) / (ratio * ratio));
+            return;
+        }
+        cube = 1.0f;
+        cubeOverH2 = float(1.0 / (ratio * ratio));
+        scale =
+            float((shape == DensityKernel::CubicSpline ? 8.0 / pi : 21.0 / (2.0 * pi)) * perVolume);
     }
 
     /// Blocks (per axis) around a particle's block that its support can reach: its nearest
@@ -370,6 +387,33 @@ F16 maxZero(F16 q) {
 #else
     return q > 0.0f ? q : F16{};
 #endif
+}
+
+F16 sqrt16(F16 q) {
+#if defined(__AVX512F__)
+    return F16(_mm512_sqrt_ps(__m512(q)));
+#else
+    for (int lane = 0; lane < 16; ++lane)
+        q[lane] = std::sqrt(q[lane]);
+    return q;
+#endif
+}
+
+/// K(q) of the cubic spline and of Wendland C2 (their value at r = q h times h^3 over their
+/// normalisation), from s = 1 - q^2 in [0, 1]: 0 at s = 0 (q = 1, the support's edge and
+/// beyond, which the rows clamp to s = 0).
+template <DensityKernel K> F16 shapeOf(F16 s) {
+    const F16 q = sqrt16(1.0f - s);
+    const F16 rest = 1.0f - q;
+    if constexpr (K == DensityKernel::CubicSpline) {
+        // 6 q^3 - 6 q^2 + 1 for q <= 1/2, 2 (1 - q)^3 above: both, then the lanes' own.
+        const F16 inner = (6.0f * q - 6.0f) * (q * q) + 1.0f;
+        const F16 outer = 2.0f * (rest * rest * rest);
+        return q <= 0.5f ? inner : outer;
+    } else {
+        const F16 r2 = rest * rest;
+        return (r2 * r2) * (4.0f * q + 1.0f);
+    }
 }
 
 /// Lanes 0..7 all v[A], lanes 8..15 all v[B] (GCC's and clang's builtins differ).
@@ -440,10 +484,20 @@ public:
                             splatEllipse<true>(p, nb.ox, nb.oy, oz);
                         else
                             splatEllipse<false>(p, nb.ox, nb.oy, oz);
+                    } else if (mK.shape == DensityKernel::CubicSpline) {
+                        if (mVelocity)
+                            splat<true, DensityKernel::CubicSpline>(p, nb.ox, nb.oy, oz);
+                        else
+                            splat<false, DensityKernel::CubicSpline>(p, nb.ox, nb.oy, oz);
+                    } else if (mK.shape == DensityKernel::WendlandC2) {
+                        if (mVelocity)
+                            splat<true, DensityKernel::WendlandC2>(p, nb.ox, nb.oy, oz);
+                        else
+                            splat<false, DensityKernel::WendlandC2>(p, nb.ox, nb.oy, oz);
                     } else if (mVelocity)
-                        splat<true>(p, nb.ox, nb.oy, oz);
+                        splat<true, DensityKernel::Poly6>(p, nb.ox, nb.oy, oz);
                     else
-                        splat<false>(p, nb.ox, nb.oy, oz);
+                        splat<false, DensityKernel::Poly6>(p, nb.ox, nb.oy, oz);
                 }
             }
         }
@@ -528,7 +582,8 @@ private:
     }
 
     /// Adds sorted particle p, whose block lies (ox, oy, oz) voxels from the leaf's origin.
-    template <bool Velocity> void splat(std::uint32_t p, int ox, int oy, int oz) {
+    template <bool Velocity, DensityKernel Shape>
+    void splat(std::uint32_t p, int ox, int oy, int oz) {
         const Local& l = mBins.local[p];
         const int i0 = std::max(0, l.first[0] + ox), i1 = std::min(kLeafDim - 1, l.last[0] + ox);
         const int j0 = std::max(0, l.first[1] + oy), j1 = std::min(kLeafDim - 1, l.last[1] + oy);
@@ -559,7 +614,11 @@ private:
                 // Voxels outside the support get q = +0 and add exactly +0, which keeps the
                 // rows branch-free without changing any sum.
                 const F16 q = maxZero(a[i] - dyz[jp]);
-                const F16 w = q * q * q;
+                F16 w;
+                if constexpr (Shape == DensityKernel::Poly6)
+                    w = q * q * q;
+                else
+                    w = mK.scale * shapeOf<Shape>(q);
                 add<Velocity>((i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1)), w, v);
             }
         }

@@ -14,4 +14,4 @@ target_link_libraries(validate_sloshing PRIVATE sph::solver TBB::tbb sph::warnin
 add_executable(validate_wavemaker ValidateWavemaker.cc)
 target_link_libraries(validate_wavemaker PRIVATE sph::solver TBB::tbb sph::warnings)
 add_executable(validate_resting_pool ValidateRestingPool.cc)
-target_link_libraries(validate_resting_pool PRIVATE sph::solver TBB::tbb sph::warnings)
+target_link_libraries(validate_resting_pool PRIVATE sph::solver sph::volume TBB::tbb sph::warnings)

@@ -7,19 +7,30 @@
 ///     divided by rho0 g;
 ///   - the mean density / rho0 of the top two layers and of the bulk below them;
 ///   - the rms and 99th-percentile speeds / sqrt(2 g H);
+///   - from the frame's `density` grid as sph_sim rasterises it (the run's density kernel,
+///     voxel output.voxelSize), averaged over the voxel rows 4 cm or more from the side
+///     walls: the vertical gradient of the pressure the equation of state gives its values
+///     (p = B ((rho/rho0)^gamma - 1), rows more than a support from the floor and the
+///     surface) over rho0 g, and the densest row within 3 cm of the surface (the highest row
+///     at or above 0.5) over the rows 5 to 7 cm below it;
 /// and at the last frame a table per layer of height d: mean vertical velocity, pressure and
 /// density (an odd-even pattern there is the lattice's pressure mode, docs/physics.md).
 ///   validate_resting_pool SCENE FRAMES [KEY=VALUE ...]
 #include "solver/SceneReader.h"
 #include "solver/Simulation.h"
+#include "volume/Rasterize.h"
+
+#include <openvdb/openvdb.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <stdexcept>
+#include <limits>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -56,8 +67,66 @@ int main(int argc, char** argv) {
         std::printf("%zu particles, H = %.3f m, sqrt(2 g H) = %.3f m/s, solver %s\n",
                     sim.fluid().size(), depth - c.min.y(), vff, sim.pressureSolverName().c_str());
         std::printf("| frame | t | max speed / sqrt(2gH) | at height / d | from wall / d | "
-                    "dp/dy / (rho0 g) | top 2 layers rho/rho0 | bulk rho/rho0 | sub-steps | rms speed / sqrt(2gH) | 99th percentile |\n"
-                    "|---|---|---|---|---|---|---|---|---|---|---|\n");
+                    "dp/dy / (rho0 g) | top 2 layers rho/rho0 | bulk rho/rho0 | sub-steps | rms "
+                    "speed / sqrt(2gH) | 99th percentile | grid: EOS dp/dy / (rho0 g) | grid: "
+                    "densest row near the top / bulk |\n"
+                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        openvdb::initialize();
+        volume::RasterSettings raster;
+        raster.voxelSize = s.voxelSize();
+        raster.supportRadius = sim.supportRadius();
+        raster.particleMass = sim.particleMass();
+        raster.restDensity = rho0;
+        raster.particleSpacing = d;
+        raster.densityKernel =
+            s.kernelType == KernelType::CubicSpline  ? volume::DensityKernel::CubicSpline
+            : s.kernelType == KernelType::WendlandC2 ? volume::DensityKernel::WendlandC2
+                                                     : volume::DensityKernel::Poly6;
+        // The grid's rows: EOS slope and the densest row near the top over the bulk.
+        auto gridProfile = [&](const FluidParticles& p) {
+            volume::ParticleView view;
+            view.count = p.size();
+            view.positions = reinterpret_cast<const float*>(p.x.data());
+            const openvdb::FloatGrid::Ptr grid = volume::rasterizeDensity(view, raster);
+            const double vox = raster.voxelSize;
+            std::map<int, std::pair<double, double>> rows; // j -> (sum, count)
+            for (auto it = grid->cbeginValueOn(); it; ++it) {
+                const openvdb::Vec3d w = grid->indexToWorld(it.getCoord());
+                const double wall = std::min(
+                    {w.x() - c.min.x(), c.max.x() - w.x(), w.z() - c.min.z(), c.max.z() - w.z()});
+                if (wall < 0.04)
+                    continue;
+                auto& r = rows[it.getCoord().y()];
+                r.first += *it;
+                r.second += 1;
+            }
+            int topRow = std::numeric_limits<int>::min();
+            for (const auto& [j, r] : rows)
+                if (r.first / r.second >= 0.5)
+                    topRow = std::max(topRow, j);
+            const double B = rho0 * s.fluid.speedOfSound * s.fluid.speedOfSound / s.fluid.taitGamma;
+            double sy = 0, sp = 0, syy = 0, syp = 0, n = 0, densest = 0, bulk = 0, nb = 0;
+            for (const auto& [j, r] : rows) {
+                const double y = j * vox, rho = r.first / r.second;
+                const double below = (topRow - j) * vox;
+                if (y - c.min.y() > h && below > h) {
+                    const double pe = B * (std::pow(rho, double(s.fluid.taitGamma)) - 1.0);
+                    sy += y;
+                    sp += pe;
+                    syy += y * y;
+                    syp += y * pe;
+                    ++n;
+                }
+                if (below >= 0.0 && below <= 0.03)
+                    densest = std::max(densest, rho);
+                if (below >= 0.05 && below <= 0.07) {
+                    bulk += rho;
+                    ++nb;
+                }
+            }
+            const double slope = n > 1 ? (n * syp - sy * sp) / (n * syy - sy * sy) : 0.0;
+            return std::make_pair(-slope / (rho0 * g), nb > 0 ? densest / (bulk / nb) : 0.0);
+        };
         std::ostringstream layers;
         for (int f = 0; f < frames; ++f) {
             const FrameStats st = sim.advanceFrame();
@@ -135,10 +204,13 @@ int main(int argc, char** argv) {
             const double slope = n > 1 ? (n * syp - sy * sp) / (n * syy - sy * sy) : 0.0;
             const Vec3& xf = p.x[fastest];
             const float wall = sideWall(xf);
-            std::printf("| %d | %.3f | %.4f | %.1f | %.1f | %.4f | %.4f | %.4f | %d | %.4f | %.4f |\n",
+            const auto [gridSlope, packing] = gridProfile(p);
+            std::printf("| %d | %.3f | %.4f | %.1f | %.1f | %.4f | %.4f | %.4f | %d | %.4f | %.4f "
+                        "| %.4f | %.4f |\n",
                         st.frame, st.time, p.v[fastest].norm() / vff, (xf.y() - c.min.y()) / d,
                         wall / d, -slope / (rho0 * g), nTop ? rhoTop / nTop : 0.0,
-                        nBulk ? rhoBulk / nBulk : 0.0, st.substeps, rms / vff, p99 / vff);
+                        nBulk ? rhoBulk / nBulk : 0.0, st.substeps, rms / vff, p99 / vff, gridSlope,
+                        packing);
         }
         std::printf("%s", layers.str().c_str());
     } catch (const std::exception& e) {

@@ -15,7 +15,9 @@
 /// Options: --reps K (best of K runs; default 3, and 1 for cases of 500k particles or more),
 /// --no-ptls, --density-only (skip density + vel), --anisotropic (also the anisotropic
 /// density, output.surfaceKernel, alternating with the isotropic one rep by rep). Each case prints
-/// the load average (the machine may be shared) before it runs.
+/// the load average (the machine may be shared) before it runs. --kernels: also the density
+/// with the cubic spline and Wendland C2 (RasterSettings::densityKernel, the run's
+/// kernel.type), alternating with poly6 rep by rep.
 
 #include "volume/FrameWriter.h"
 #include "volume/Rasterize.h"
@@ -118,6 +120,7 @@ Timing measure(const std::function<void()>& f, int reps) {
 bool gDensityOnly = false;
 /// --anisotropic: time the anisotropic density too, alternating with the isotropic one.
 bool gAnisotropic = false;
+bool gKernels = false;
 
 /// The 1-minute load average, or -1 if /proc/loadavg cannot be read.
 double loadAverage() {
@@ -148,7 +151,7 @@ void run(const Case& c, int reps, bool ptls) {
     s.particleMass = 1000.0f * c.spacing * c.spacing * c.spacing;
 
     openvdb::Index64 densityVoxels = 0, ptlsVoxels = 0, anisoVoxels = 0;
-    Timing tDensity, tAniso;
+    Timing tDensity, tAniso, tKernel[2];
     sph::volume::RasterSettings anisotropic = s;
     anisotropic.kernel = sph::volume::SurfaceKernel::Anisotropic;
     for (int r = 0; r < reps; ++r) {
@@ -156,6 +159,14 @@ void run(const Case& c, int reps, bool ptls) {
             [&] { densityVoxels = sph::volume::rasterizeDensity(view, s)->activeVoxelCount(); }, 1);
         tDensity.wall = std::min(tDensity.wall, t.wall);
         tDensity.cpu = std::min(tDensity.cpu, t.cpu);
+        for (int k = 0; gKernels && k < 2; ++k) {
+            sph::volume::RasterSettings other = s;
+            other.densityKernel = k == 0 ? sph::volume::DensityKernel::CubicSpline
+                                         : sph::volume::DensityKernel::WendlandC2;
+            const Timing o = measure([&] { sph::volume::rasterizeDensity(view, other); }, 1);
+            tKernel[k].wall = std::min(tKernel[k].wall, o.wall);
+            tKernel[k].cpu = std::min(tKernel[k].cpu, o.cpu);
+        }
         if (!gAnisotropic)
             continue;
         const Timing a = measure(
@@ -173,6 +184,10 @@ void run(const Case& c, int reps, bool ptls) {
                 "    density      wall %7.3f s  cpu %7.3f s\n",
                 view.count, c.spacing, c.voxel, c.support, (unsigned long long)densityVoxels,
                 tDensity.wall, tDensity.cpu);
+    for (int k = 0; gKernels && k < 2; ++k)
+        std::printf("    density, %s  wall %7.3f s  cpu %7.3f s (%.2fx poly6's wall)\n",
+                    k == 0 ? "cubicSpline" : "wendlandC2", tKernel[k].wall, tKernel[k].cpu,
+                    tKernel[k].wall / tDensity.wall);
     if (!gDensityOnly)
         std::printf("    density+vel  wall %7.3f s  cpu %7.3f s\n", tBoth.wall, tBoth.cpu);
     if (gAnisotropic)
@@ -343,6 +358,8 @@ int main(int argc, char** argv) {
             surfaceOf = argv[++i];
         else if (!std::strcmp(argv[i], "--anisotropic"))
             gAnisotropic = true;
+        else if (!std::strcmp(argv[i], "--kernels"))
+            gKernels = true;
         else if (!std::strcmp(argv[i], "--no-ptls"))
             ptls = false;
         else if (!std::strcmp(argv[i], "--frame") && i + 1 < argc)

@@ -39,7 +39,7 @@ SOURCE = os.path.dirname(os.path.dirname(HERE))
 LEAF_DIM = 8  # OpenVDB leaf nodes are 8^3 voxels (Tree_*_5_4_3)
 METADATA_KEYS = ["frame", "time", "fps", "sceneName", "voxelSize", "supportRadius",
                  "particleMass", "restDensity", "particleSpacing", "particleCount", "isoValue",
-                 "surfaceKernel", "lengthUnit", "timeUnit", "creator"]
+                 "surfaceKernel", "densityKernel", "lengthUnit", "timeUnit", "creator"]
 
 
 def fail(message):

@@ -167,6 +167,7 @@ TEST_F(FrameWriterTest, RoundTripKeepsGridsValuesAndMetadata) {
         EXPECT_EQ(2000, m->metaValue<openvdb::Int64>("particleCount"));
         EXPECT_EQ(0.45f, m->metaValue<float>("isoValue"));
         EXPECT_EQ("isotropic", m->metaValue<std::string>("surfaceKernel"));
+        EXPECT_EQ("poly6", m->metaValue<std::string>("densityKernel"));
         EXPECT_EQ("m", m->metaValue<std::string>("lengthUnit"));
         EXPECT_EQ("s", m->metaValue<std::string>("timeUnit"));
         EXPECT_EQ(sph::kCreator, m->metaValue<std::string>("creator"));

@@ -552,3 +552,77 @@ TEST(Rasterize, AShareTooNarrowInItsParticlesDiffers) {
     const sph::volume::RasterGrids cut = sph::volume::rasterize(viewOf(inside), s);
     EXPECT_FALSE(sameLeafBytes(all.density->tree(), cut.density->tree()));
 }
+
+namespace {
+
+/// m W(r, h) / rho0 of the cubic spline and of Wendland C2 (support h), by hand, in double.
+double expectedOf(sph::volume::DensityKernel k, double r2, const RasterSettings& s) {
+    const double h = s.supportRadius, q = std::sqrt(r2) / h;
+    if (q >= 1.0)
+        return 0.0;
+    const double perVolume = s.particleMass / s.restDensity / (h * h * h);
+    if (k == sph::volume::DensityKernel::CubicSpline)
+        return perVolume * 8.0 / kPi *
+               (q <= 0.5 ? 6.0 * q * q * q - 6.0 * q * q + 1.0 : 2.0 * std::pow(1.0 - q, 3.0));
+    return perVolume * 21.0 / (2.0 * kPi) * std::pow(1.0 - q, 4.0) * (1.0 + 4.0 * q);
+}
+
+} // namespace
+
+// The run's own kernel (kernel.type; RasterSettings::densityKernel): one particle gives the
+// kernel at every voxel centre within its support, none beyond.
+TEST(Rasterize, TheCubicSplineAndWendlandKernelsAtEveryVoxelCentre) {
+    for (const auto k :
+         {sph::volume::DensityKernel::CubicSpline, sph::volume::DensityKernel::WendlandC2}) {
+        SCOPED_TRACE(sph::volume::densityKernelName(k));
+        RasterSettings s = settings(0.01f, 0.04f);
+        s.densityKernel = k;
+        const std::vector<float> pos = {0.013f, -0.021f, 0.004f};
+        const auto grid = sph::volume::rasterizeDensity(viewOf(pos), s);
+        // (1, -2, 0): r^2 = 2.6e-5, q = 0.1274755; the cubic spline's inner piece
+        // 8 / (pi 0.04^3) (6 q^3 - 6 q^2 + 1) = 39788.74 x 0.914929 = 36403.9 per m^3, times
+        // m / rho0 = 8e-6: 0.291231; Wendland's 21 / (2 pi 0.04^3) (1 - q)^4 (1 + 4 q)
+        // = 52222.72 x 0.579576 x 1.509902 = 45700.3, times 8e-6: 0.365602.
+        const float v = grid->tree().getValue(openvdb::Coord(1, -2, 0));
+        EXPECT_NEAR(k == sph::volume::DensityKernel::CubicSpline ? 0.291231 : 0.365602, v, 2e-6);
+        std::size_t checked = 0, inner = 0;
+        for (auto it = grid->cbeginValueOn(); it; ++it) {
+            const double r2 = dist2(it.getCoord(), 0.01, pos.data());
+            const double want = expectedOf(k, r2, s);
+            ASSERT_NEAR(want, *it, 1e-5 * std::max(want, 0.01)) << it.getCoord();
+            inner += r2 < 0.02 * 0.02;
+            ++checked;
+        }
+        EXPECT_GT(inner, 0u); // both of the cubic spline's pieces are checked
+        std::size_t expected = 0;
+        for (int i = -10; i <= 10; ++i)
+            for (int j = -10; j <= 10; ++j)
+                for (int kk = -10; kk <= 10; ++kk)
+                    expected += dist2(openvdb::Coord(i, j, kk), 0.01, pos.data()) < 0.04 * 0.04;
+        EXPECT_EQ(expected, checked);
+    }
+}
+
+// With the solver's lattice mass for its kernel (Simulation::latticeMass), the grid of a
+// lattice is 1 at its sites with that kernel, and the poly6 grid of the same particles is not.
+TEST(Rasterize, TheRunsKernelGivesOneAtTheLatticeSites) {
+    const float d = 0.02f, h = 0.04f;
+    for (const auto k :
+         {sph::volume::DensityKernel::CubicSpline, sph::volume::DensityKernel::WendlandC2}) {
+        SCOPED_TRACE(sph::volume::densityKernelName(k));
+        double kernelSum = 0.0;
+        for (int i = -2; i <= 2; ++i)
+            for (int j = -2; j <= 2; ++j)
+                for (int kk = -2; kk <= 2; ++kk)
+                    kernelSum += expectedOf(k, d * d * double(i * i + j * j + kk * kk),
+                                            settings(0.01f, h, 1000.0f));
+        RasterSettings s = settings(0.005f, h, float(1000.0 / kernelSum));
+        s.densityKernel = k;
+        const std::vector<float> pos = lattice(12, d, -0.11f);
+        const auto grid = sph::volume::rasterizeDensity(viewOf(pos), s);
+        EXPECT_NEAR(1.0, grid->tree().getValue(openvdb::Coord(-2, -2, -2)), 1e-5);
+        s.densityKernel = sph::volume::DensityKernel::Poly6;
+        const auto poly6 = sph::volume::rasterizeDensity(viewOf(pos), s);
+        EXPECT_GT(std::abs(poly6->tree().getValue(openvdb::Coord(-2, -2, -2)) - 1.0f), 0.005f);
+    }
+}

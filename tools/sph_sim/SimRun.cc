@@ -207,6 +207,11 @@ volume::RasterSettings SimRun::rasterSettings() const {
     raster.restDensity = mScene.fluid.restDensity;
     raster.particleSpacing = mScene.particleSpacing;
     raster.pruneBelow = mOptions.prune;
+    // The density grid with the solver's own density kernel (kernel.type).
+    raster.densityKernel =
+        mScene.kernelType == KernelType::CubicSpline  ? volume::DensityKernel::CubicSpline
+        : mScene.kernelType == KernelType::WendlandC2 ? volume::DensityKernel::WendlandC2
+                                                      : volume::DensityKernel::Poly6;
     raster.kernel = mScene.output.surfaceKernel == SurfaceKernel::Anisotropic
                         ? volume::SurfaceKernel::Anisotropic
                         : volume::SurfaceKernel::Isotropic;

@@ -61,9 +61,14 @@ struct Options {
 /// lattice twice.
 float cachedShift(const sph::volume::RasterSettings& s, float iso) {
     static std::mutex mutex;
-    static std::map<std::array<float, 6>, float> shifts;
-    const std::array<float, 6> key{s.voxelSize,  s.supportRadius,   s.particleMass,
-                                   s.restDensity, s.particleSpacing, iso};
+    static std::map<std::array<float, 7>, float> shifts;
+    const std::array<float, 7> key{s.voxelSize,
+                                   s.supportRadius,
+                                   s.particleMass,
+                                   s.restDensity,
+                                   s.particleSpacing,
+                                   iso,
+                                   float(static_cast<int>(s.densityKernel))};
     std::lock_guard<std::mutex> lock(mutex);
     const auto it = shifts.find(key);
     return it != shifts.end() ? it->second
@@ -83,6 +88,14 @@ openvdb::FloatGrid::Ptr anisotropicGrid(const std::string& frame,
         s.particleMass = density->metaValue<float>("particleMass");
         s.restDensity = density->metaValue<float>("restDensity");
         s.particleSpacing = density->metaValue<float>("particleSpacing");
+        // The isotropic kernel the flat-surface shift is measured against: the run's
+        // (frames written before sph_sim named it used poly6).
+        if (const auto named = density->getMetadata<openvdb::StringMetadata>("densityKernel"))
+            if (!sph::volume::densityKernelNamed(named->value(), s.densityKernel))
+                throw surf::FrameReadError(frame, "its density grid's densityKernel \"" +
+                                                      named->value() +
+                                                      "\" is none of poly6, cubicSpline, "
+                                                      "wendlandC2");
     } catch (const openvdb::Exception& e) {
         throw surf::FrameReadError(frame, std::string("--kernel anisotropic needs the metadata "
                                                       "of a frame of sph_sim: ") + e.what());
