@@ -4,7 +4,7 @@
 # states on 1 to 4 processes as one process alone, with either pressure solver; a run on 3
 # processes continued on 2 (--resume) too; a killed process stops the run, leaves only complete
 # files, and --resume finishes it with the same frames; the anisotropic surface kernel, sources,
-# sinks and open faces too.
+# sinks and open faces too; and a run that settles first (time.settle).
 #   mpi_sim.sh SPH_SIM WORKDIR SCENES
 set -euo pipefail
 sim=$1 work=$2 scenes=$3
@@ -144,4 +144,10 @@ for run in "sink.json --frames 24" "$scenes/faucet.json --frames 10" \
         same_run "flow1_$name" "flow${n}_$name" "$name on $n processes"
     done
 done
+# Settling before frame 1 (time.settle) with the paddle standing still: the same on 2
+# processes as alone.
+settle=(--set time.settle=0.05 --set fluid.densityEquation=continuity --frames 6)
+"$sim" dam.json -o settle1 -q "${settle[@]}" >/dev/null
+run_mpi 2 "$sim" dam.json -o settle2 -q "${settle[@]}" >/dev/null
+same_run settle1 settle2 "time.settle on 2 processes"
 echo "mpi_sim: passed"
