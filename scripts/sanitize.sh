@@ -117,8 +117,12 @@ log_path=$reports/ubsan"
     # ChangingCount.OneAndTwoThreadsBitIdentical (34 s under ASan) runs the flow scene twice to
     # compare thread counts, which is TSan's part; ASan sees the same code in the other flow
     # tests.
-    log "asan: ctest (all but labels dcc and physics, the GL tests and the flow's thread test)"
-    run_ctest "$build" "$reports" -LE 'dcc|physics' -E "$gl_tests|^ChangingCount\.OneAndTwoThreads"
+    # Dfsph.PositionCorrectionDoesNotFeed... runs a closed tank for seconds: 10 s in the
+    # release suite, 250 s under ASan (2026-12-24); the position form's code is instrumented
+    # by Determinism.DfsphPositionCorrectionOneAndTwoThreadsBitIdentical here.
+    log "asan: ctest (all but labels dcc and physics, the GL tests, the flow's thread test and the position form's closed tank)"
+    run_ctest "$build" "$reports" -LE 'dcc|physics' \
+        -E "$gl_tests|^ChangingCount\.OneAndTwoThreads|^Dfsph\.PositionCorrectionDoesNotFeed"
     # The tests that make a GL context (Mesa llvmpipe through EGL) again without LeakSanitizer:
     # every such process has two indirect leaks of 56 bytes allocated by uninstrumented code
     # (the frame-pointer unwinder stops at once, the caller's address lies in no loaded
