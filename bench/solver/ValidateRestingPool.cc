@@ -20,6 +20,8 @@
 #include "solver/Simulation.h"
 #include "volume/Rasterize.h"
 
+#include <SimRun.h>
+
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
@@ -72,16 +74,7 @@ int main(int argc, char** argv) {
                     "densest row near the top / bulk |\n"
                     "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         openvdb::initialize();
-        volume::RasterSettings raster;
-        raster.voxelSize = s.voxelSize();
-        raster.supportRadius = sim.supportRadius();
-        raster.particleMass = sim.particleMass();
-        raster.restDensity = rho0;
-        raster.particleSpacing = d;
-        raster.densityKernel =
-            s.kernelType == KernelType::CubicSpline  ? volume::DensityKernel::CubicSpline
-            : s.kernelType == KernelType::WendlandC2 ? volume::DensityKernel::WendlandC2
-                                                     : volume::DensityKernel::Poly6;
+        const volume::RasterSettings raster = tools::frameRasterSettings(s, sim);
         // The grid's rows: EOS slope and the densest row near the top over the bulk.
         auto gridProfile = [&](const FluidParticles& p) {
             volume::ParticleView view;

@@ -4,6 +4,11 @@
 
 #include "SimTestSupport.h"
 
+#include <SimRun.h>
+#include <solver/SceneReader.h>
+
+#include <openvdb/openvdb.h>
+
 #include <SmallTmpfs.h>
 
 #include <gtest/gtest.h>
@@ -193,4 +198,31 @@ TEST(SimOutputs, AnUnstableSceneStopsWithTheCheckAndKeepsTheLastGoodFrame) {
         EXPECT_EQ(lastState, lastFrame);
         EXPECT_LT(lastFrame, 30);
     }
+}
+
+// The frames' density grid is rasterised with the run's density kernel (kernel.type), and
+// the frame says which (issue 13): frameRasterSettings() for each kernel, and a frame of a
+// cubic-spline run read back.
+TEST(SimOutputs, TheDensityGridIsRasterisedWithTheRunsKernel) {
+    const std::pair<sph::KernelType, sph::volume::DensityKernel> kernels[] = {
+        {sph::KernelType::Mueller2003, sph::volume::DensityKernel::Poly6},
+        {sph::KernelType::CubicSpline, sph::volume::DensityKernel::CubicSpline},
+        {sph::KernelType::WendlandC2, sph::volume::DensityKernel::WendlandC2}};
+    const fs::path dir = scratchDir("density_kernel");
+    const fs::path scene = writeSmallScene(dir, "small", 1);
+    for (const auto& [type, shape] : kernels) {
+        sph::Scene s = sph::readScene(scene.string(), {});
+        s.kernelType = type;
+        const sph::Simulation sim(s);
+        EXPECT_EQ(shape, sph::tools::frameRasterSettings(s, sim).densityKernel)
+            << sph::kernelName(type);
+    }
+    const SimRun r = runSim({scene.string(), "-o", (dir / "out").string(), "-q", "--no-surface",
+                             "--set", "kernel.type=cubicSpline"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    openvdb::initialize();
+    openvdb::io::File file((dir / "out" / "small_0001.vdb").string());
+    file.open();
+    const openvdb::GridBase::Ptr density = file.readGrid("density");
+    EXPECT_EQ("cubicSpline", density->metaValue<std::string>("densityKernel"));
 }

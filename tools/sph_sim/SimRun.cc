@@ -198,21 +198,20 @@ void SimRun::restore(Output& out, const std::string& resumeState) {
                      out.firstFrame, sim.time());
 }
 
-volume::RasterSettings SimRun::rasterSettings() const {
-    const Simulation& sim = *mSimulation;
+volume::RasterSettings frameRasterSettings(const Scene& scene, const Simulation& sim, float prune) {
     volume::RasterSettings raster;
-    raster.voxelSize = mScene.voxelSize();
+    raster.voxelSize = scene.voxelSize();
     raster.supportRadius = sim.supportRadius();
     raster.particleMass = sim.particleMass();
-    raster.restDensity = mScene.fluid.restDensity;
-    raster.particleSpacing = mScene.particleSpacing;
-    raster.pruneBelow = mOptions.prune;
+    raster.restDensity = scene.fluid.restDensity;
+    raster.particleSpacing = scene.particleSpacing;
+    raster.pruneBelow = prune;
     // The density grid with the solver's own density kernel (kernel.type).
     raster.densityKernel =
-        mScene.kernelType == KernelType::CubicSpline  ? volume::DensityKernel::CubicSpline
-        : mScene.kernelType == KernelType::WendlandC2 ? volume::DensityKernel::WendlandC2
-                                                      : volume::DensityKernel::Poly6;
-    raster.kernel = mScene.output.surfaceKernel == SurfaceKernel::Anisotropic
+        scene.kernelType == KernelType::CubicSpline  ? volume::DensityKernel::CubicSpline
+        : scene.kernelType == KernelType::WendlandC2 ? volume::DensityKernel::WendlandC2
+                                                     : volume::DensityKernel::Poly6;
+    raster.kernel = scene.output.surfaceKernel == SurfaceKernel::Anisotropic
                         ? volume::SurfaceKernel::Anisotropic
                         : volume::SurfaceKernel::Isotropic;
     // The scene table's defaults (solver/, which cannot see volume/) are the library's.
@@ -222,11 +221,15 @@ volume::RasterSettings SimRun::rasterSettings() const {
             OutputSettings{}.anisotropyInflation == volume::AnisotropySettings{}.inflation &&
             OutputSettings{}.anisotropyMaxStretch == volume::AnisotropySettings{}.maxStretch,
         "output.anisotropy* defaults differ from volume::AnisotropySettings");
-    raster.anisotropy.radiusFactor = mScene.output.anisotropyRadius;
-    raster.anisotropy.smoothing = mScene.output.anisotropySmoothing;
-    raster.anisotropy.inflation = mScene.output.anisotropyInflation;
-    raster.anisotropy.maxStretch = mScene.output.anisotropyMaxStretch;
+    raster.anisotropy.radiusFactor = scene.output.anisotropyRadius;
+    raster.anisotropy.smoothing = scene.output.anisotropySmoothing;
+    raster.anisotropy.inflation = scene.output.anisotropyInflation;
+    raster.anisotropy.maxStretch = scene.output.anisotropyMaxStretch;
     return raster;
+}
+
+volume::RasterSettings SimRun::rasterSettings() const {
+    return frameRasterSettings(mScene, *mSimulation, mOptions.prune);
 }
 
 /// What runs: particles, frames, processes, forces, pressure solver, kernels.

@@ -39,6 +39,13 @@ struct SimOptions {
     float prune = 1e-3f;
 };
 
+/// How the frames of @a sim (a run of @a scene) are rasterised: its support, mass and density
+/// kernel (kernel.type), output.voxelSize, output.surfaceKernel and its anisotropy, voxels at
+/// or below @a prune inactive (--prune). The `density` grid sph_sim writes is
+/// volume::rasterize() of the particles with these.
+volume::RasterSettings frameRasterSettings(const Scene& scene, const Simulation& sim,
+                                           float prune = SimOptions{}.prune);
+
 /// The run refuses to start or to go on: the folder holds another run, or a restart state of
 /// a changed scene or one that cannot be restored. what() is the reason as the first process
 /// says it after "sph_sim: SCENE: " (only the first looks at the folder: the others' is
