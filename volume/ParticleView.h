@@ -117,13 +117,15 @@ ShareReach shareReach(const RasterSettings& settings);
 
 /// How far inside the isotropic kernel's iso surface the kernel of @a settings puts a flat
 /// free surface (m; 0 for the isotropic kernel): both kernels rasterise the same lattice
-/// half-space (spacing settings.particleSpacing, deep and wide enough that its edges do not
-/// reach the middle), and this is the difference of their iso crossings at @a isoValue,
-/// averaged over one lattice cell of columns at the middle of the top. The anisotropic
-/// kernel's centres move inwards where a neighbourhood is one-sided (about 0.9 d at a flat
-/// surface) and its flattened kernels reach less far; offsetting its `surface` by this
-/// gives a flat surface back the isotropic kernel's place, and so the fluid its volume,
-/// while the smoothing stays (docs/surfacing.md).
+/// half-spaces (spacing settings.particleSpacing, deep and wide enough that their edges do not
+/// reach the measured patch), and this is the difference of their iso crossings at
+/// @a isoValue over a patch of 4 x 4 spacings at the middle of the top, averaged over 32
+/// orientations and offsets of the lattice against the cutting plane (a Halton sequence
+/// through Shoemake's uniform rotations): a fluid's surface cuts its particles at any angle,
+/// not only along a lattice plane (where the shift is 10% larger). The anisotropic kernel's
+/// centres move inwards where a neighbourhood is one-sided (about 0.9 d at a flat surface);
+/// offsetting its `surface` by this gives a flat surface back the isotropic kernel's place,
+/// and so the fluid its volume, while the smoothing stays (docs/surfacing.md).
 /// @throw RasterError for bad settings.
 float flatSurfaceShift(const RasterSettings& settings, float isoValue = 0.5f); // Surface.cc
 

@@ -19,11 +19,12 @@
 #include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tree/LeafManager.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
-#include <sstream>
 
 namespace sph::volume {
 
@@ -173,6 +174,35 @@ openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, fl
     return surface;
 }
 
+namespace {
+
+/// The radical inverse of @a i in @a base (Halton's sequence): deterministic, the same on every
+/// platform, and evenly spread for few samples.
+double radicalInverse(unsigned i, unsigned base) {
+    double result = 0.0, scale = 1.0 / base;
+    for (; i > 0; i /= base, scale /= base)
+        result += scale * double(i % base);
+    return result;
+}
+
+/// Rotation @a sample of kSurfaceShiftOrientations: Shoemake's uniform rotation (1992) of
+/// three Halton coordinates, as a row-major 3x3 matrix.
+std::array<double, 9> orientation(unsigned sample) {
+    const double u1 = radicalInverse(sample, 2), u2 = radicalInverse(sample, 3),
+                 u3 = radicalInverse(sample, 5), twoPi = 2.0 * 3.14159265358979323846;
+    const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+    const double x = a * std::sin(twoPi * u2), y = a * std::cos(twoPi * u2),
+                 z = b * std::sin(twoPi * u3), w = b * std::cos(twoPi * u3);
+    return {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
+            2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+            2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
+}
+
+constexpr unsigned kSurfaceShiftOrientations = 32;
+constexpr double kSurfaceShiftPatch = 4.0; ///< the measured patch's side, spacings
+
+} // namespace
+
 float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
     if (settings.kernel == SurfaceKernel::Isotropic)
         return 0.0f;
@@ -181,44 +211,36 @@ float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
         throw RasterError("surface shift: particleSpacing and supportRadius must be > 0 (and "
                           "h at most 100 d)");
     // What a particle's grid values depend on reaches (2 neighbourhood radii with the
-    // inflating step) + h; the lattice extends that far beyond the measured columns.
+    // inflating step) + h; the lattice extends that far beyond the measured patch, sideways
+    // and downwards.
     const double reach = 2.0 * double(settings.anisotropy.radiusFactor) * h + h;
-    const int side = 2 * int(std::ceil(reach / d)) + 3;
-    const int depth = int(std::ceil(reach / d)) + 2;
-    std::vector<float> positions;
-    positions.reserve(std::size_t(side) * std::size_t(side) * std::size_t(depth) * 3);
-    for (int i = 0; i < side; ++i)
-        for (int j = 0; j < depth; ++j)
-            for (int k = 0; k < side; ++k)
-                for (double c : {i * d, j * d, k * d})
-                    positions.push_back(static_cast<float>(c));
-    ParticleView view;
-    view.count = positions.size() / 3;
-    view.positions = positions.data();
+    const double patch = kSurfaceShiftPatch * d, halfWidth = 0.5 * patch + reach + d,
+                 depth = reach + 2.0 * d;
+    const int extent =
+        int(std::ceil(std::sqrt(2.0 * halfWidth * halfWidth + depth * depth) / d)) + 1;
     RasterSettings s = settings;
     s.pruneBelow = 0.0f;
     s.shareAxis = -1;
     s.shareFrom = -std::numeric_limits<double>::infinity();
     s.shareTo = std::numeric_limits<double>::infinity();
-    const double middle = 0.5 * (side - 1) * d, top = (depth - 1) * d;
-    // The mean iso crossing below the top over the voxel columns whose centres lie in the
-    // lattice cell at the middle (so the lattice's phase against the voxels averages out).
-    auto crossing = [&](SurfaceKernel kernel) {
+    std::vector<float> positions;
+    // The mean iso crossing over the voxel columns whose centres lie in the patch, the top
+    // at y = 0.
+    auto crossing = [&](const ParticleView& view, SurfaceKernel kernel) {
         s.kernel = kernel;
         const openvdb::FloatGrid::Ptr grid = rasterizeDensity(view, s);
         const openvdb::FloatGrid::ConstAccessor acc = grid->getConstAccessor();
         const openvdb::math::Transform& xf = grid->transform();
         const openvdb::Coord lo = xf.worldToIndexCellCentered(
-                                 openvdb::Vec3d(middle - 0.5 * d, top, middle - 0.5 * d)),
+                                 openvdb::Vec3d(-0.5 * patch, -depth, -0.5 * patch)),
                              hi = xf.worldToIndexCellCentered(
-                                 openvdb::Vec3d(middle + 0.5 * d, top + h, middle + 0.5 * d));
-        const int below = lo.y() - int(std::ceil(h / s.voxelSize)) - 1;
+                                 openvdb::Vec3d(0.5 * patch, h + d, 0.5 * patch));
         double sum = 0.0;
         int columns = 0;
         for (int x = lo.x(); x < hi.x(); ++x)
             for (int z = lo.z(); z < hi.z(); ++z) {
                 // Down from above the kernel's reach to the first voxel inside.
-                for (int y = hi.y() + 1; y > below; --y) {
+                for (int y = hi.y() + 1; y > lo.y(); --y) {
                     const float a = acc.getValue(openvdb::Coord(x, y - 1, z)),
                                 b = acc.getValue(openvdb::Coord(x, y, z));
                     if (a > isoValue && b <= isoValue) {
@@ -234,7 +256,33 @@ float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
                               std::to_string(isoValue));
         return sum / columns;
     };
-    return static_cast<float>(crossing(SurfaceKernel::Isotropic) - crossing(settings.kernel));
+    double total = 0.0;
+    for (unsigned sample = 1; sample <= kSurfaceShiftOrientations; ++sample) {
+        // The lattice turned by a rotation of the sample and moved by a fraction of a cell,
+        // cut by the plane y = 0.
+        const std::array<double, 9> r = orientation(sample);
+        const double o[3] = {radicalInverse(sample, 7) * d, radicalInverse(sample, 11) * d,
+                             radicalInverse(sample, 13) * d};
+        positions.clear();
+        for (int i = -extent; i <= extent; ++i)
+            for (int j = -extent; j <= extent; ++j)
+                for (int k = -extent; k <= extent; ++k) {
+                    const double l[3] = {i * d + o[0], j * d + o[1], k * d + o[2]};
+                    double p[3];
+                    for (int a = 0; a < 3; ++a)
+                        p[a] = r[3 * a] * l[0] + r[3 * a + 1] * l[1] + r[3 * a + 2] * l[2];
+                    if (p[1] > 0.0 || p[1] < -depth || std::abs(p[0]) > halfWidth ||
+                        std::abs(p[2]) > halfWidth)
+                        continue;
+                    for (double c : p)
+                        positions.push_back(static_cast<float>(c));
+                }
+        ParticleView view;
+        view.count = positions.size() / 3;
+        view.positions = positions.data();
+        total += crossing(view, SurfaceKernel::Isotropic) - crossing(view, settings.kernel);
+    }
+    return static_cast<float>(total / kSurfaceShiftOrientations);
 }
 
 } // namespace sph::volume

@@ -466,21 +466,22 @@ TEST(Surface, FlatSurfaceShiftIsNoneIsotropicAndAboutASpacingAnisotropic) {
     EXPECT_EQ(0.0f, flatSurfaceShift(s));
     s.kernel = SurfaceKernel::Anisotropic;
     const float shift = flatSurfaceShift(s);
-    // Yu and Turk's centres move a flat surface layer in by lambda x 1.006 d (0.9 d) and the
-    // flattened kernels reach less far out: about a spacing in all (1.04 d measured).
+    // Yu and Turk's centres move a flat surface layer in by lambda x about a spacing: 0.94 d
+    // measured, averaged over the lattice's orientations to the surface (1.04 d where the
+    // top layer is a lattice plane).
     EXPECT_GT(shift, 0.9f * 0.02f);
-    EXPECT_LT(shift, 1.2f * 0.02f);
-    EXPECT_EQ(shift, flatSurfaceShift(s)); // the same lattice, the same bits
-    // Without moving the centres, only the flattened kernels' shorter reach is left.
+    EXPECT_LT(shift, 1.0f * 0.02f);
+    EXPECT_EQ(shift, flatSurfaceShift(s)); // the same lattices, the same bits
+    // Without moving the centres, the flattened kernels alone hardly move a surface that cuts
+    // the lattice at any angle (they reach less far above a lattice plane, but not on average).
     s.anisotropy.smoothing = 0.0f;
     const float flatOnly = flatSurfaceShift(s);
-    EXPECT_GT(flatOnly, 0.0f);
-    EXPECT_LT(flatOnly, 0.5f * shift);
+    EXPECT_LT(std::abs(flatOnly), 0.05f * shift);
     s.particleSpacing = 0.0f;
     EXPECT_THROW(flatSurfaceShift(s), RasterError);
 }
 
-TEST(Surface, TheShiftedAnisotropicBallGetsBackTheIsotropicVolumeAndSomeMore) {
+TEST(Surface, TheShiftedAnisotropicBallGetsBackTheIsotropicVolume) {
     const Ball iso, aniso(SurfaceKernel::Anisotropic);
     const double reference = insideVolume(*surfaceFromDensity(*iso.density, 0.5f, 3.0f));
     const float shift = flatSurfaceShift(aniso.settings);
@@ -488,12 +489,11 @@ TEST(Surface, TheShiftedAnisotropicBallGetsBackTheIsotropicVolumeAndSomeMore) {
     const double moved = insideVolume(
         *surfaceFromDensity(*aniso.density, 0.5f, 3.0f, SurfaceMethod::Crossings, shift));
     // The anisotropic iso surface holds half the ball (0.53, its radius 0.81 of the
-    // isotropic one: moved in by 0.95 d); moved out by the flat shift (1.04 d) it holds 6.6%
-    // more than the isotropic ball of 5 spacings: a curved surface layer moves in by less
-    // than a flat one (+3.0% on measure_anisotropy's ball of 8, docs/surfacing.md). Fast
-    // sweeping's first-order distances, 0.1 voxel long at two voxels, gave +2.0% here.
+    // isotropic one: moved in by 0.95 d); moved out by the shift averaged over the lattice's
+    // orientations (0.94 d) it holds the isotropic ball's volume (1.005 measured); the shift
+    // of a lattice plane's top (1.04 d) gave 1.066.
     EXPECT_LT(raw, 0.6 * reference);
-    EXPECT_NEAR(1.066, moved / reference, 0.01) << raw / reference;
+    EXPECT_NEAR(1.005, moved / reference, 0.005) << raw / reference;
 }
 
 TEST(Surface, BadIsoValueOrBandIsRejected) {
