@@ -390,8 +390,12 @@ F16 maxZero(F16 q) {
 }
 
 F16 sqrt16(F16 q) {
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__clang__)
     return F16(_mm512_sqrt_ps(__m512(q)));
+#elif defined(__AVX512F__)
+    // _mm512_sqrt_ps spelt out, as _mm512_max_ps above (GCC 12 warns on its undefined vector).
+    return F16(__builtin_ia32_sqrtps512_mask(__m512(q), _mm512_set1_ps(0.0f), __mmask16(0xffff),
+                                             _MM_FROUND_CUR_DIRECTION));
 #else
     for (int lane = 0; lane < 16; ++lane)
         q[lane] = std::sqrt(q[lane]);
