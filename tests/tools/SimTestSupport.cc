@@ -60,7 +60,7 @@ fs::path writeFlowScene(const fs::path& dir, const std::string& stem, int frames
     return path;
 }
 
-SimRun runSim(const std::vector<std::string>& args) {
+CommandResult runSim(const std::vector<std::string>& args) {
     return runProgram(simCommand(args));
 }
 

@@ -28,11 +28,9 @@ fs::path writeSmallScene(const fs::path& dir, const std::string& stem, int frame
 /// `<stem>.json` in @a dir with @a frames frames (60 fps).
 fs::path writeFlowScene(const fs::path& dir, const std::string& stem, int frames);
 
-/// A finished sph_sim run: exit status (-1 when killed by a signal), stdout and stderr.
-using SimRun = CommandResult;
-
-/// Runs sph_sim with @a args and waits for it.
-SimRun runSim(const std::vector<std::string>& args);
+/// Runs sph_sim with @a args and waits for it: exit status (-1 when killed by a signal),
+/// stdout and stderr.
+CommandResult runSim(const std::vector<std::string>& args);
 
 /// Starts sph_sim with @a args (output discarded); returns its pid.
 pid_t startSim(const std::vector<std::string>& args);

@@ -43,7 +43,7 @@ TEST(SimObstacles, AMovingObstacleIsWrittenWhereItIsEachFrame) {
     const fs::path dir = scratchDir("moving_obstacle");
     const fs::path scene = writeSmallScene(dir, "small", 6, SmallObstacle::Moving);
     const fs::path out = dir / "out";
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_FALSE(fs::exists(out / "small_obstacles.ply"));
     for (int f = 1; f <= 6; ++f) {
@@ -61,7 +61,7 @@ TEST(SimObstacles, AMovingObstacleIsWrittenWhereItIsEachFrame) {
     }
     // A rerun over it is refused and names the meshes; --overwrite with fewer frames leaves
     // none of the longer run's.
-    const SimRun again = runSim({scene.string(), "-o", out.string(), "-q"});
+    const CommandResult again = runSim({scene.string(), "-o", out.string(), "-q"});
     EXPECT_EQ(again.exitCode, 2);
     EXPECT_NE(again.err.find("obstacle meshes 1-6"), std::string::npos) << again.err;
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--overwrite",
@@ -120,7 +120,7 @@ void expectKilledAndResumedRunIsTheSame(const fs::path& dir, const fs::path& sce
         ::waitpid(pid, &status, 0);
         kills += WIFSIGNALED(status);
     }
-    const SimRun last = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface",
+    const CommandResult last = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface",
                                 "--resume", "--threads", "2"});
     ASSERT_EQ(last.exitCode, 0) << last.err;
     EXPECT_GE(kills, 1);

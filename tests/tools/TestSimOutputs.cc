@@ -74,7 +74,7 @@ TEST(SimOutputs, ARunOverAnExistingRunIsRefusedUntouched) {
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q"}).exitCode, 0);
     const auto before = listFiles(out);
     const std::string frame2 = slurp(out / "small_0002.vdb");
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("already holds frames 1-3, points 1-3, restart states 2-3, small.stats.jsonl of small"),
               std::string::npos) << r.err;
@@ -93,7 +93,7 @@ TEST(SimOutputs, OverwriteStartsAgainWithoutLeftovers) {
     const fs::path out = dir / "out";
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q"}).exitCode, 0);
     // A shorter run with --overwrite leaves no frame of the longer one behind.
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--overwrite", "--frames", "2"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--overwrite", "--frames", "2"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(listFiles(out), (std::vector<std::string>{".small.lock", "points",
                                                         "small.stats.jsonl",
@@ -112,7 +112,7 @@ TEST(SimOutputs, TwoRunsCannotWriteOneFolderAtOnce) {
     // Wait until the first run holds the lock (its first frame exists).
     for (int i = 0; i < 200 && !fs::exists(out / "small_0001.vdb"); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    const SimRun second = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
+    const CommandResult second = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
     ::kill(first, SIGKILL);
     ::waitpid(first, nullptr, 0);
     EXPECT_EQ(second.exitCode, 1);
@@ -137,7 +137,7 @@ TEST_P(SimOutputsOnASmallDisk, AFullDiskStopsTheRunAndLosesNothing) {
     // equal an uninterrupted run's.
     const fs::path resumed = run.dir / "resumed";
     fs::copy(out, resumed);
-    const SimRun r = runSim({run.scene.string(), "-o", resumed.string(), "-q", "--no-surface",
+    const CommandResult r = runSim({run.scene.string(), "-o", resumed.string(), "-q", "--no-surface",
                              "--resume", "--frames", "12"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const fs::path ref = run.dir / "ref";
@@ -178,7 +178,7 @@ TEST(SimOutputs, AnUnstableSceneStopsWithTheCheckAndKeepsTheLastGoodFrame) {
     const fs::path out = dir / "out";
     // A speed of sound below the free-fall speed the column reaches (2 m/s): the weakly
     // compressible model breaks down after a few frames (measured: in frame 5).
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--set",
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--set",
                           "fluid.speedOfSound=1"});
     EXPECT_EQ(r.exitCode, 3) << r.err;
     EXPECT_NE(r.err.find("simulation unstable: frame "), std::string::npos) << r.err;
@@ -217,7 +217,7 @@ TEST(SimOutputs, TheDensityGridIsRasterisedWithTheRunsKernel) {
         EXPECT_EQ(shape, sph::tools::frameRasterSettings(s, sim).densityKernel)
             << sph::kernelName(type);
     }
-    const SimRun r = runSim({scene.string(), "-o", (dir / "out").string(), "-q", "--no-surface",
+    const CommandResult r = runSim({scene.string(), "-o", (dir / "out").string(), "-q", "--no-surface",
                              "--set", "kernel.type=cubicSpline"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     openvdb::initialize();

@@ -33,7 +33,7 @@ const fs::path& referenceRun(bool surface = false) {
         std::vector<std::string> args = {scene.string(), "-o", (d / "out").string(), "-q",
                                          "--threads", "2"};
         if (!surface) args.push_back("--no-surface");
-        const SimRun r = runSim(args);
+        const CommandResult r = runSim(args);
         if (r.exitCode != 0) ADD_FAILURE() << "reference run failed: " << r.err;
         dir = d / "out";
     }
@@ -102,7 +102,7 @@ TEST(SimResume, KilledAtRandomMomentsAndResumedMatchesAnUninterruptedRun) {
         }
     }
     if (!finished) {
-        const SimRun last = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
+        const CommandResult last = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
         ASSERT_EQ(last.exitCode, 0) << last.err;
     }
     EXPECT_GE(kills, 3) << "the run was hardly interrupted; the test proves little";
@@ -117,7 +117,7 @@ TEST(SimResume, KilledAtRandomMomentsAndResumedMatchesAnUninterruptedRun) {
     EXPECT_FALSE(fs::exists(out / "small_0010.state"));
 
     // Resuming a complete run does nothing and says so.
-    const SimRun again = runSim({scene.string(), "-o", out.string(), "--resume"});
+    const CommandResult again = runSim({scene.string(), "-o", out.string(), "--resume"});
     EXPECT_EQ(again.exitCode, 0);
     EXPECT_NE(again.out.find("nothing to do"), std::string::npos) << again.out;
 }
@@ -127,7 +127,7 @@ TEST(SimResume, ExtendingARunWithMoreFramesContinuesIt) {
     const fs::path scene = writeSmallScene(dir, "small", kFrames);
     const fs::path out = dir / "out";
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--frames", "6"}).exitCode, 0);
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     expectSameFrames(out, 1, kFrames);
 }
@@ -144,7 +144,7 @@ TEST(SimResume, ACorruptNewestStateFallsBackToTheOlderOne) {
         bytes[bytes.size() / 2] ^= 0x10;
         std::ofstream(state, std::ios::binary | std::ios::trunc) << bytes;
     }
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("small_0006.state: corrupt restart state: checksum mismatch"),
               std::string::npos) << r.err;
@@ -158,7 +158,7 @@ TEST(SimResume, NoValidStateIsRefusedAndNothingIsDeleted) {
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--frames", "3",
                       "--checkpoint-every", "0"}).exitCode, 0);
     const auto before = listFiles(out);
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--resume"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("no valid restart state"), std::string::npos) << r.err;
     EXPECT_EQ(listFiles(out), before);
@@ -174,7 +174,7 @@ TEST(SimResume, KilledBeforeTheFirstRestartStateStartsAgain) {
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--frames", "1"})
                   .exitCode, 0);
     ASSERT_TRUE(fs::remove(out / "small_0001.state"));
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "--no-surface", "--resume"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "--no-surface", "--resume"});
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("stopped before its first restart state; starting at frame 1"),
               std::string::npos) << r.err;
@@ -188,7 +188,7 @@ TEST(SimResume, KilledBeforeTheFirstRestartStateStartsAgain) {
                       "--checkpoint-every", "2"}).exitCode, 2);
     ASSERT_TRUE(fs::remove(out / frameName(3)));
     ASSERT_TRUE(fs::remove(out / "points" / frameName(3)));
-    const SimRun two = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface",
+    const CommandResult two = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface",
                                "--resume", "--checkpoint-every", "2"});
     EXPECT_EQ(two.exitCode, 0) << two.err;
     expectSameFrames(out, 1, kFrames);
@@ -201,7 +201,7 @@ TEST(SimResume, AChangedSceneIsRefusedUnlessForced) {
     ASSERT_EQ(runSim({scene.string(), "-o", out.string(), "-q", "--frames", "3"}).exitCode, 0);
     const auto before = listFiles(out);
     const std::string frame3 = slurp(out / "small_0003.vdb");
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--set",
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--set",
                           "fluid.viscosity=0.02"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("the scene changed"), std::string::npos) << r.err;
@@ -210,11 +210,11 @@ TEST(SimResume, AChangedSceneIsRefusedUnlessForced) {
     EXPECT_EQ(listFiles(out), before);
     EXPECT_EQ(slurp(out / "small_0003.vdb"), frame3);
     // A description change or more frames is not a change of the simulation.
-    const SimRun more = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--frames",
+    const CommandResult more = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--frames",
                              "4", "--set", "description=\"another text\""});
     EXPECT_EQ(more.exitCode, 0) << more.err;
     // Forced: continues from frame 5 with the new viscosity.
-    const SimRun forced = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--force",
+    const CommandResult forced = runSim({scene.string(), "-o", out.string(), "-q", "--resume", "--force",
                                "--frames", "5", "--set", "fluid.viscosity=0.02"});
     EXPECT_EQ(forced.exitCode, 0) << forced.err;
     EXPECT_TRUE(fs::exists(out / "small_0005.vdb"));
@@ -241,7 +241,7 @@ TEST(SimResume, CtrlCStopsAfterTheFrameWithItsStateAndResumes) {
     std::snprintf(state, sizeof state, "small_%04d.state", last);
     EXPECT_TRUE(fs::exists(out / state));
     for (const std::string& name : listFiles(out)) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
-    const SimRun r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
+    const CommandResult r = runSim({scene.string(), "-o", out.string(), "-q", "--no-surface", "--resume"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     expectSameFrames(out, 1, kFrames);
 }
@@ -261,14 +261,14 @@ TEST(SimResume, DfsphWithMovingObstacleAndFlowResumesBitIdentically) {
         a.insert(a.end(), more.begin(), more.end());
         return a;
     };
-    const SimRun straight = runSim(args(dir / "straight", {"--threads", "2"}));
+    const CommandResult straight = runSim(args(dir / "straight", {"--threads", "2"}));
     ASSERT_EQ(straight.exitCode, 0) << straight.err;
     EXPECT_NE(straight.out.find("pressure and"), std::string::npos) << straight.out;
     const std::string stats = slurp(dir / "straight" / "flow.stats.jsonl");
     EXPECT_NE(stats.find("\"pressureIterations\":"), std::string::npos);
     EXPECT_NE(stats.find("\"unconvergedSolves\":0"), std::string::npos);
     ASSERT_EQ(runSim(args(dir / "resumed", {"--frames", "4", "--threads", "1"})).exitCode, 0);
-    const SimRun resumed = runSim(args(dir / "resumed", {"--resume", "--threads", "1"}));
+    const CommandResult resumed = runSim(args(dir / "resumed", {"--resume", "--threads", "1"}));
     ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
     for (int f = 1; f <= 8; ++f) {
         char name[32];
@@ -289,16 +289,16 @@ TEST(SimResume, ASettledRunResumesWithoutSettlingAgain) {
         a.insert(a.end(), more.begin(), more.end());
         return a;
     };
-    const SimRun straight = runSim(args(dir / "straight", {}));
+    const CommandResult straight = runSim(args(dir / "straight", {}));
     ASSERT_EQ(straight.exitCode, 0) << straight.err;
     EXPECT_NE(straight.err.find("settling 0.1 s before frame 1"), std::string::npos)
         << straight.err;
     EXPECT_NE(straight.err.find("settled in"), std::string::npos) << straight.err;
     // The settled run starts elsewhere than the sampled one.
     EXPECT_NE(compareVdbFiles(referenceRun() / frameName(1), dir / "straight" / frameName(1)), "");
-    const SimRun first = runSim(args(dir / "resumed", {"--frames", "3"}));
+    const CommandResult first = runSim(args(dir / "resumed", {"--frames", "3"}));
     ASSERT_EQ(first.exitCode, 0) << first.err;
-    const SimRun resumed = runSim(args(dir / "resumed", {"--resume"}));
+    const CommandResult resumed = runSim(args(dir / "resumed", {"--resume"}));
     ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
     EXPECT_EQ(resumed.err.find("settling"), std::string::npos) << resumed.err;
     for (int f = 1; f <= 6; ++f)

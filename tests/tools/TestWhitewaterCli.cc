@@ -38,7 +38,7 @@ fs::path frames() {
     static const fs::path dir = [] {
         const fs::path d = scratchDir("whitewater_cli");
         const fs::path scene = writeSmallScene(d, "ww", 8);
-        const SimRun run = runSim({scene.string(), "-o", (d / "frames").string(), "-q"});
+        const CommandResult run = runSim({scene.string(), "-o", (d / "frames").string(), "-q"});
         EXPECT_EQ(0, run.exitCode) << run.err;
         return d;
     }();
