@@ -1,9 +1,11 @@
 #pragma once
 /// @file Kernels.h
-/// The smoothing kernels, each defined once: the seed model's pair (section 2.3, after
+/// The smoothing kernels of the solver: the seed model's pair (section 2.3, after
 /// Mueller et al. 2003: poly6 for densities, spiky for pressure gradients), the cubic spline
 /// and the Wendland C2 kernel (one kernel for both), and the cohesion and adhesion splines of
-/// Akinci et al. 2013. All take the support radius h and vanish for r >= h. Functions of r
+/// Akinci et al. 2013. All take the support radius h and vanish for r >= h; all but Akinci's
+/// splines are the shapes and normalisations of geometry/KernelShapes.h (the rasteriser's
+/// too), in float with constants for one h. Functions of r
 /// take the distance; `...GradFactor` return dW/dr * (1 / r) so that
 /// grad W(r_ij) = r_ij * gradFactor(r) without a division by r. The scene's `kernel.type`
 /// picks what density() and gradFactor() are.
@@ -16,6 +18,8 @@
 ///      applications", SCA 2003.
 /// @see N. Akinci, G. Akinci, M. Teschner, "Versatile surface tension and adhesion for SPH
 ///      fluids", ACM TOG 32(6), 2013.
+
+#include "geometry/KernelShapes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -58,12 +62,12 @@ class Kernels {
 public:
     explicit Kernels(float h, KernelType type = KernelType::Mueller2003)
         : mType(type), mH(h), mH2(h * h), mInvH(1.0f / h),
-          mCubic(8.0f / (kPi * h * h * h)), mWendland(21.0f / (2.0f * kPi * h * h * h)),
-          mPoly6(315.0f / (64.0f * kPi * std::pow(h, 9.0f))),
-          mSpikyGrad(-45.0f / (kPi * std::pow(h, 6.0f))),
-          mViscLap(45.0f / (kPi * std::pow(h, 6.0f))),
-          mCohesion(32.0f / (kPi * std::pow(h, 9.0f))),
-          mCohesionOffset(std::pow(h, 6.0f) / 64.0f),
+          mCubic(float(kernel::kCubicNorm / std::pow(double(h), 3.0))),
+          mWendland(float(kernel::kWendlandNorm / std::pow(double(h), 3.0))),
+          mPoly6(float(kernel::kPoly6Norm / std::pow(double(h), 9.0))),
+          mSpiky(float(kernel::kSpikyNorm / std::pow(double(h), 6.0))),
+          mViscLap(float(kernel::kViscosityLaplacianNorm / std::pow(double(h), 6.0))),
+          mCohesion(32.0f / (kPi * std::pow(h, 9.0f))), mCohesionOffset(std::pow(h, 6.0f) / 64.0f),
           mAdhesion(0.007f / std::pow(h, 3.25f)) {}
 
     float h() const { return mH; }
@@ -110,8 +114,8 @@ public:
     float cubic(float r) const {
         const float q = r * mInvH;
         const float d = std::max(1.0f - q, 0.0f); // 0 from q = 1 on
-        const float inner = mCubic * (6.0f * q * q * (q - 1.0f) + 1.0f);
-        const float outer = 2.0f * mCubic * d * d * d;
+        const float inner = mCubic * kernel::cubicInner(q);
+        const float outer = mCubic * kernel::cubicOuter(d);
         return q <= 0.5f ? inner : outer;
     }
     /// (1/r) dW/dr of the cubic spline: 8 / (pi h^3) (18 q - 12) / h^2 for q <= 1/2,
@@ -120,48 +124,43 @@ public:
         const float q = r * mInvH;
         const float s = mCubic * mInvH * mInvH;
         const float d = std::max(1.0f - q, 0.0f);
-        const float inner = s * (18.0f * q - 12.0f);
-        const float outer = -6.0f * s * d * d / std::max(q, 0.5f); // q > 0.5 where it counts
+        const float inner = s * kernel::cubicInnerGrad(q);
+        const float outer =
+            s * kernel::cubicOuterGrad(d, std::max(q, 0.5f));  // q > 0.5 where it counts
         return q <= 0.5f ? inner : (q >= 1.0f ? 0.0f : outer); // +0 beyond, NaN stays NaN
     }
     /// Wendland C2: 21 / (2 pi h^3) (1 - q)^4 (1 + 4 q).
     float wendland(float r) const {
         const float q = r * mInvH;
         if (q >= 1.0f) return 0.0f;
-        const float d = 1.0f - q, d2 = d * d;
-        return mWendland * d2 * d2 * (1.0f + 4.0f * q);
+        return mWendland * kernel::wendlandShape(q, 1.0f - q);
     }
     /// (1/r) dW/dr of Wendland C2: -20 * 21 / (2 pi h^5) (1 - q)^3; finite at r = 0.
     float wendlandGradFactor(float r) const {
         const float q = r * mInvH;
         if (q >= 1.0f) return 0.0f;
-        const float d = 1.0f - q;
-        return -20.0f * mWendland * mInvH * mInvH * d * d * d;
+        return mWendland * mInvH * mInvH * kernel::wendlandGrad(1.0f - q);
     }
 
     /// Eq. (6): W_poly6 = 315 / (64 pi h^9) (h^2 - r^2)^3, taking r^2.
     float poly6(float r2) const {
         if (r2 >= mH2) return 0.0f;
-        const float d = mH2 - r2;
-        return mPoly6 * d * d * d;
+        return mPoly6 * kernel::poly6Shape(mH2 - r2);
     }
     /// (1/r) dW_poly6/dr = -6 * 315 / (64 pi h^9) (h^2 - r^2)^2, taking r^2.
     float poly6GradFactor(float r2) const {
         if (r2 >= mH2) return 0.0f;
-        const float d = mH2 - r2;
-        return -6.0f * mPoly6 * d * d;
+        return mPoly6 * kernel::poly6Grad(mH2 - r2);
     }
     /// Eq. (7): W_spiky = 15 / (pi h^6) (h - r)^3.
     float spiky(float r) const {
         if (r >= mH) return 0.0f;
-        const float d = mH - r;
-        return (-mSpikyGrad / 3.0f) * d * d * d;
+        return mSpiky * kernel::spikyShape(mH - r);
     }
     /// (1/r) dW_spiky/dr = -45 / (pi h^6) (h - r)^2 / r; 0 at r = 0 (no direction).
     float spikyGradFactor(float r) const {
         if (r >= mH || r <= 0.0f) return 0.0f;
-        const float d = mH - r;
-        return mSpikyGrad * d * d / r;
+        return mSpiky * kernel::spikyGrad(mH - r, r);
     }
     /// Laplacian of Mueller's viscosity kernel: 45 / (pi h^6) (h - r). Used in eq. (12).
     float viscosityLaplacian(float r) const {
@@ -185,7 +184,8 @@ public:
 
 private:
     KernelType mType;
-    float mH, mH2, mInvH, mCubic, mWendland, mPoly6, mSpikyGrad, mViscLap, mCohesion, mCohesionOffset, mAdhesion;
+    float mH, mH2, mInvH, mCubic, mWendland, mPoly6, mSpiky, mViscLap, mCohesion, mCohesionOffset,
+        mAdhesion;
 };
 
 } // namespace sph

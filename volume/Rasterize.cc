@@ -13,6 +13,8 @@
 
 #include "volume/Rasterize.h"
 
+#include "geometry/KernelShapes.h"
+
 #include "volume/Anisotropy.h"
 #include "volume/LeafKey.h"
 
@@ -270,8 +272,7 @@ Bins binParticles(const ParticleView& view, const RasterSettings& s, float reach
         bins.ellipse.resize(n);
     const double hVoxels = double(s.supportRadius) / double(s.voxelSize);
     // m W_poly6(0) / rho0, as in KernelConstants.
-    const double peak = 315.0 / (64.0 * openvdb::math::pi<double>() *
-                                 std::pow(double(s.supportRadius), 3.0)) *
+    const double peak = kernel::kPoly6Norm / std::pow(double(s.supportRadius), 3.0) *
                         double(s.particleMass) / double(s.restDensity);
     if (withVelocity)
         bins.vel.resize(4 * n);
@@ -351,21 +352,21 @@ struct KernelConstants {
     explicit KernelConstants(const RasterSettings& s) : shape(s.densityKernel) {
         const double ratio = double(s.supportRadius) / double(s.voxelSize);
         reachVoxels = float(ratio * (1.0 + 1e-5) + 1e-3);
-        const double pi = openvdb::math::pi<double>();
         const double perVolume =
             double(s.particleMass) / double(s.restDensity) / std::pow(double(s.supportRadius), 3.0);
         prune = s.pruneBelow;
         if (shape == DensityKernel::Poly6) {
             // W_poly6 = 315 / (64 pi h^3) (1 - r^2/h^2)^3, times m / rho0.
-            const double poly6 = 315.0 / (64.0 * pi) * perVolume;
+            const double poly6 = kernel::kPoly6Norm * perVolume;
             cube = float(std::cbrt(poly6));
             cubeOverH2 = float(std::cbrt(poly6) / (ratio * ratio));
             return;
         }
         cube = 1.0f;
         cubeOverH2 = float(1.0 / (ratio * ratio));
-        scale =
-            float((shape == DensityKernel::CubicSpline ? 8.0 / pi : 21.0 / (2.0 * pi)) * perVolume);
+        scale = float(
+            (shape == DensityKernel::CubicSpline ? kernel::kCubicNorm : kernel::kWendlandNorm) *
+            perVolume);
     }
 
     /// Blocks (per axis) around a particle's block that its support can reach: its nearest
@@ -410,13 +411,10 @@ template <DensityKernel K> F16 shapeOf(F16 s) {
     const F16 q = sqrt16(1.0f - s);
     const F16 rest = 1.0f - q;
     if constexpr (K == DensityKernel::CubicSpline) {
-        // 6 q^3 - 6 q^2 + 1 for q <= 1/2, 2 (1 - q)^3 above: both, then the lanes' own.
-        const F16 inner = (6.0f * q - 6.0f) * (q * q) + 1.0f;
-        const F16 outer = 2.0f * (rest * rest * rest);
-        return q <= 0.5f ? inner : outer;
+        // Both pieces, then the lanes' own.
+        return q <= 0.5f ? kernel::cubicInner(q) : kernel::cubicOuter(rest);
     } else {
-        const F16 r2 = rest * rest;
-        return (r2 * r2) * (4.0f * q + 1.0f);
+        return kernel::wendlandShape(q, rest);
     }
 }
 
@@ -620,7 +618,7 @@ private:
                 const F16 q = maxZero(a[i] - dyz[jp]);
                 F16 w;
                 if constexpr (Shape == DensityKernel::Poly6)
-                    w = q * q * q;
+                    w = kernel::poly6Shape(q); // (c s)^3: c^3 is the scale
                 else
                     w = mK.scale * shapeOf<Shape>(q);
                 add<Velocity>((i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1)), w, v);
@@ -656,7 +654,7 @@ private:
             for (int jp = jp0; jp <= jp1; ++jp) {
                 // Voxels outside the support, or outside [k0, k1] rows, add exactly +0.
                 const F16 q = maxZero(xx - t[jp] - dx * u[jp]);
-                const F16 w = e.scale * (q * q * q);
+                const F16 w = e.scale * kernel::poly6Shape(q);
                 add<Velocity>((i << (2 * kLeafLog2)) | (jp << (kLeafLog2 + 1)), w, v);
             }
         }
