@@ -119,7 +119,7 @@ ShareReach shareReach(const RasterSettings& settings);
 /// free surface (m; 0 for the isotropic kernel): both kernels rasterise the same lattice
 /// half-spaces (spacing settings.particleSpacing, deep and wide enough that their edges do not
 /// reach the measured patch), and this is the difference of their iso crossings at
-/// @a isoValue over a patch of 4 x 4 spacings at the middle of the top, averaged over 32
+/// @a isoValue over a patch of 4 x 4 spacings at the middle of the top, averaged over 16
 /// orientations and offsets of the lattice against the cutting plane (a Halton sequence
 /// through Shoemake's uniform rotations): a fluid's surface cuts its particles at any angle,
 /// not only along a lattice plane (where the shift is 10% larger). The anisotropic kernel's

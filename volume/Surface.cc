@@ -19,6 +19,7 @@
 #include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tree/LeafManager.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -176,8 +177,10 @@ openvdb::FloatGrid::Ptr surfaceFromDensity(const openvdb::FloatGrid& density, fl
 
 namespace {
 
-/// The radical inverse of @a i in @a base (Halton's sequence): deterministic, the same on every
-/// platform, and evenly spread for few samples.
+/// The radical inverse of @a i in @a base (Halton's sequence): deterministic (no <random>
+/// distribution, whose results differ between standard libraries) and evenly spread for few
+/// samples. The rotations built from it go through std::sin and std::cos, so another libm may
+/// round them differently.
 double radicalInverse(unsigned i, unsigned base) {
     double result = 0.0, scale = 1.0 / base;
     for (; i > 0; i /= base, scale /= base)
@@ -198,7 +201,7 @@ std::array<double, 9> orientation(unsigned sample) {
             2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
 }
 
-constexpr unsigned kSurfaceShiftOrientations = 32;
+constexpr unsigned kSurfaceShiftOrientations = 16;
 constexpr double kSurfaceShiftPatch = 4.0; ///< the measured patch's side, spacings
 
 } // namespace
@@ -210,10 +213,14 @@ float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
     if (!(d > 0.0) || !(h > 0.0) || !std::isfinite(d) || !std::isfinite(h) || h > 100.0 * d)
         throw RasterError("surface shift: particleSpacing and supportRadius must be > 0 (and "
                           "h at most 100 d)");
-    // What a particle's grid values depend on reaches (2 neighbourhood radii with the
-    // inflating step) + h; the lattice extends that far beyond the measured patch, sideways
-    // and downwards.
-    const double reach = 2.0 * double(settings.anisotropy.radiusFactor) * h + h;
+    // How far the patch's grid values depend on the lattice: a kernel reaches h from its
+    // centre, and a centre depends on the neighbourhood (radius R) of its particle (with the
+    // inflating step, on its neighbours' neighbourhoods too). In a uniform half-space a
+    // centre moves by about a spacing, not R, so R + h + 2 d is enough: measured at the
+    // defaults, with inflation -0.5 too, the shift is the same to 1e-5 d with 3 R + h
+    // (shareReach() bounds the general case more loosely). The lattice extends that far
+    // beyond the patch, sideways and downwards.
+    const double reach = double(settings.anisotropy.radiusFactor) * h + h + 2.0 * d;
     const double patch = kSurfaceShiftPatch * d, halfWidth = 0.5 * patch + reach + d,
                  depth = reach + 2.0 * d;
     const int extent =
@@ -235,10 +242,12 @@ float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
                                  openvdb::Vec3d(-0.5 * patch, -depth, -0.5 * patch)),
                              hi = xf.worldToIndexCellCentered(
                                  openvdb::Vec3d(0.5 * patch, h + d, 0.5 * patch));
+        // At least the column nearest the middle, whatever the voxel size.
+        const int xEnd = std::max(hi.x(), lo.x() + 1), zEnd = std::max(hi.z(), lo.z() + 1);
         double sum = 0.0;
         int columns = 0;
-        for (int x = lo.x(); x < hi.x(); ++x)
-            for (int z = lo.z(); z < hi.z(); ++z) {
+        for (int x = lo.x(); x < xEnd; ++x)
+            for (int z = lo.z(); z < zEnd; ++z) {
                 // Down from above the kernel's reach to the first voxel inside.
                 for (int y = hi.y() + 1; y > lo.y(); --y) {
                     const float a = acc.getValue(openvdb::Coord(x, y - 1, z)),

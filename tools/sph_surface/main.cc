@@ -55,10 +55,9 @@ struct Options {
     bool noSurfaceOffset = false;
 };
 
-
 /// flatSurfaceShift() once for each set of a frame's constants (the anisotropy settings are
-/// the run's, --anisotropy-*): the frames of one run share them, and each shift rasterises a
-/// lattice twice.
+/// the run's, --anisotropy-*): the frames of one run share them, and each shift rasterises 16
+/// lattices twice (0.2 s at the defaults).
 float cachedShift(const sph::volume::RasterSettings& s, float iso) {
     static std::mutex mutex;
     static std::map<std::array<float, 7>, float> shifts;
