@@ -19,8 +19,9 @@
 #include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tree/LeafManager.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -189,16 +190,14 @@ double radicalInverse(unsigned i, unsigned base) {
 }
 
 /// Rotation @a sample of kSurfaceShiftOrientations: Shoemake's uniform rotation (1992) of
-/// three Halton coordinates, as a row-major 3x3 matrix.
-std::array<double, 9> orientation(unsigned sample) {
+/// three Halton coordinates.
+Eigen::Matrix3d orientation(unsigned sample) {
     const double u1 = radicalInverse(sample, 2), u2 = radicalInverse(sample, 3),
                  u3 = radicalInverse(sample, 5), twoPi = 2.0 * 3.14159265358979323846;
     const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
-    const double x = a * std::sin(twoPi * u2), y = a * std::cos(twoPi * u2),
-                 z = b * std::sin(twoPi * u3), w = b * std::cos(twoPi * u3);
-    return {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
-            2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-            2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
+    return Eigen::Quaterniond(b * std::cos(twoPi * u3), a * std::sin(twoPi * u2),
+                              a * std::cos(twoPi * u2), b * std::sin(twoPi * u3))
+        .toRotationMatrix();
 }
 
 constexpr unsigned kSurfaceShiftOrientations = 16;
@@ -269,22 +268,19 @@ float flatSurfaceShift(const RasterSettings& settings, float isoValue) {
     for (unsigned sample = 1; sample <= kSurfaceShiftOrientations; ++sample) {
         // The lattice turned by a rotation of the sample and moved by a fraction of a cell,
         // cut by the plane y = 0.
-        const std::array<double, 9> r = orientation(sample);
-        const double o[3] = {radicalInverse(sample, 7) * d, radicalInverse(sample, 11) * d,
-                             radicalInverse(sample, 13) * d};
+        const Eigen::Matrix3d r = orientation(sample);
+        const Eigen::Vector3d o(radicalInverse(sample, 7), radicalInverse(sample, 11),
+                                radicalInverse(sample, 13));
         positions.clear();
         for (int i = -extent; i <= extent; ++i)
             for (int j = -extent; j <= extent; ++j)
                 for (int k = -extent; k <= extent; ++k) {
-                    const double l[3] = {i * d + o[0], j * d + o[1], k * d + o[2]};
-                    double p[3];
-                    for (int a = 0; a < 3; ++a)
-                        p[a] = r[3 * a] * l[0] + r[3 * a + 1] * l[1] + r[3 * a + 2] * l[2];
-                    if (p[1] > 0.0 || p[1] < -depth || std::abs(p[0]) > halfWidth ||
-                        std::abs(p[2]) > halfWidth)
+                    const Eigen::Vector3d p = r * ((Eigen::Vector3d(i, j, k) + o) * d);
+                    if (p.y() > 0.0 || p.y() < -depth || std::abs(p.x()) > halfWidth ||
+                        std::abs(p.z()) > halfWidth)
                         continue;
-                    for (double c : p)
-                        positions.push_back(static_cast<float>(c));
+                    for (int a = 0; a < 3; ++a)
+                        positions.push_back(static_cast<float>(p[a]));
                 }
         ParticleView view;
         view.count = positions.size() / 3;
