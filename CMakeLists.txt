@@ -29,10 +29,13 @@ if(SPH_BUILD_FUZZ)
     file(MD5 "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt" sph_ignorelist_md5)
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
                  "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt")
+    # -gline-tables-only (after RelWithDebInfo's -g, which it overrides): the file:line of every
+    # frame that a finding's stack trace needs, without the variables' descriptions, which cost
+    # the OpenVDB translation units about a third more compile time (docs/robustness.md).
     add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
         "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt"
         -DSPH_FUZZ_IGNORELIST_MD5=${sph_ignorelist_md5}
-        -fno-omit-frame-pointer -g -Wno-unknown-warning-option)
+        -fno-omit-frame-pointer -gline-tables-only -Wno-unknown-warning-option)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -101,9 +104,13 @@ if(SPH_BUILD_TESTS)
     add_subdirectory(tests)
 endif()
 
+# The benchmark and validation programs of docs/performance.md and docs/validation.md are not
+# part of `all`: no test runs them. `cmake --build build --target benchmarks` builds them, and
+# scripts/build.sh (the quick start's build) builds both; scripts/test.sh builds `all` only.
+add_custom_target(benchmarks)
 if(SPH_BUILD_BENCH)
     find_package(benchmark REQUIRED)
-    add_subdirectory(bench)
+    add_subdirectory(bench EXCLUDE_FROM_ALL)
 endif()
 
 if(SPH_BUILD_FUZZ)

@@ -18,7 +18,7 @@ esac
 build=${SPH_FUZZ_BUILD:-$root/build-fuzz}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
-# These builds carry debug info (-g), for which ccache by default hashes the build folder: a
+# These builds carry debug info (line tables), for which ccache by default hashes the build folder: a
 # clone in another folder missed every object (the warm CI run of ccce282). Not hashing it
 # only leaves the debug info's compilation folder that of the first clone.
 export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-true}

@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 scene=${1:-$root/scenes/dam_break.json}
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh"
+SPH_BUILD_TARGETS=${SPH_BUILD_TARGETS:-all} "$root/scripts/build.sh"
 
 bin=${SPH_BUILD_DIR:-$root/build}/tools
 stem=$(basename "$scene" .json)

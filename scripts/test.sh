@@ -6,7 +6,7 @@ t=$SECONDS
 "$root/scripts/install-deps.sh" --tests
 echo "test.sh: dependencies: $((SECONDS - t)) s"
 t=$SECONDS
-"$root/scripts/build.sh"
+SPH_BUILD_TARGETS=${SPH_BUILD_TARGETS:-all} "$root/scripts/build.sh"
 echo "test.sh: build: $((SECONDS - t)) s"
 cd "${SPH_BUILD_DIR:-$root/build}"
 t=$SECONDS

@@ -127,8 +127,12 @@ TEST(SurfaceMesh, ClosedOutwardAndOnTheSurface) {
         const TriangleMesh moved = PosedSolid(c.solid, pose).surfaceMesh(0.05f);
         ASSERT_EQ(moved.vertices.size(), m.vertices.size());
         EXPECT_NEAR(signedVolume(moved), signedVolume(m), 1e-5 * c.volume);
+        // Within a few float roundings: the library and this test are compiled with different
+        // optimisation (tests/CMakeLists.txt), so the same inline pose may round differently.
         for (std::size_t k = 0; k < m.vertices.size(); ++k)
-            EXPECT_EQ(moved.vertices[k], pose.apply(m.vertices[k]));
+            EXPECT_LT((moved.vertices[k] - pose.apply(m.vertices[k])).norm(),
+                      1e-6f * (1.0f + m.vertices[k].norm()))
+                << k;
     }
     // Finer edges, finer sphere and cylinder.
     EXPECT_GT(SphereSolid(Vec3::Zero(), 1).surfaceMesh(0.02f).triangles.size(),

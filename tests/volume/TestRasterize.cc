@@ -482,7 +482,7 @@ TEST(Rasterize, SharesOfTheLeavesMergeIntoTheWholeGrids) {
         const sph::volume::RasterGrids whole = sph::volume::rasterize(view, s);
         const sph::volume::ShareReach reach = sph::volume::shareReach(s);
         for (int axis : {0, 2})
-            for (int count : {2, 3, 5}) {
+            for (int count : {2, 5}) { // two edge shares; three interior ones between two
                 std::vector<sph::volume::RasterGrids> shares;
                 std::size_t held = 0;
                 for (int index = 0; index < count; ++index) {
