@@ -30,8 +30,8 @@ if(SPH_BUILD_FUZZ)
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
                  "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt")
     # -gline-tables-only (after RelWithDebInfo's -g, which it overrides): the file:line of every
-    # frame that a finding's stack trace needs, without the variables' descriptions, which cost
-    # the OpenVDB translation units about a third more compile time (docs/robustness.md).
+    # frame that a finding's stack trace needs, without the variables' descriptions (with GCC
+    # under ASan, -g cost an OpenVDB translation unit a third more than -g1: docs/robustness.md).
     add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
         "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt"
         -DSPH_FUZZ_IGNORELIST_MD5=${sph_ignorelist_md5}
@@ -105,8 +105,8 @@ if(SPH_BUILD_TESTS)
 endif()
 
 # The benchmark and validation programs of docs/performance.md and docs/validation.md are not
-# part of `all`: no test runs them. `cmake --build build --target benchmarks` builds them, and
-# scripts/build.sh (the quick start's build) builds both; scripts/test.sh builds `all` only.
+# part of `all`: no test runs them. `cmake --build build --target benchmarks` builds them;
+# scripts/build.sh builds both, the quick start and scripts/test.sh build `all` only.
 add_custom_target(benchmarks)
 if(SPH_BUILD_BENCH)
     find_package(benchmark REQUIRED)

@@ -1,15 +1,16 @@
 # tests/ mirrors the source tree: one Test<Thing>.cc per unit, registered with ctest.
 # support/ (sph::test_support) comes first: the folders after it link it.
-# The test programs' own code at -O1, after the Release build type's -O3 (directory options
-# come last): their translation units, which instantiate GoogleTest's and OpenVDB's templates,
-# compile in about 60% of the time (docs/robustness.md, "Cold CI"), and what they run is
-# mostly the libraries' and tools' code, which keeps -O3. test_solver_physics, whose
-# validation runs are header code (solver/validation/), sets -O3 again. Sanitizer builds
-# already compile everything at -O1 (cmake/SphSanitizers.cmake).
-set(sph_tests_at_o1 OFF)
-if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT SPH_SANITIZE)
-    set(sph_tests_at_o1 ON)
-    add_compile_options(-O1)
+# The test programs' own code at -O1 in Release builds, after the build type's -O3 (directory
+# options come last): their translation units, which instantiate GoogleTest's and OpenVDB's
+# templates, compile in 50 to 60% of the time (docs/robustness.md, "The cold CI's builds").
+# The libraries and tools keep -O3; inline and template code that a test program's own
+# objects also instantiate may run as the test's -O1 copy there, and the same inline
+# arithmetic may round differently in a test file than in a library (fused multiply-adds), so
+# tests compare such results within roundings. test_solver_physics, whose validation runs are
+# header code (solver/validation/), sets -O3 again. Sanitizer builds compile everything at
+# -O1 (cmake/SphSanitizers.cmake).
+if(NOT SPH_SANITIZE)
+    add_compile_options($<$<CONFIG:Release>:-O1>)
 endif()
 add_subdirectory(support)
 foreach(dir geometry solver volume surfacing whitewater render tools dcc mpi)

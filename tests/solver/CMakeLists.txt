@@ -23,8 +23,8 @@ add_executable(test_solver_physics TestPhysics.cc)
 target_link_libraries(test_solver_physics PRIVATE sph::solver GTest::gtest_main TBB::tbb sph::warnings)
 # Its validation scenes and measurements are header code: optimised as the solver is, not at
 # the other tests' -O1 (tests/CMakeLists.txt).
-if(sph_tests_at_o1)
-    target_compile_options(test_solver_physics PRIVATE -O3)
+if(NOT SPH_SANITIZE)
+    target_compile_options(test_solver_physics PRIVATE $<$<CONFIG:Release>:-O3>)
 endif()
 target_compile_definitions(test_solver_physics PRIVATE SPH_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
     SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
