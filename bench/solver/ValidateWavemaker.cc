@@ -15,6 +15,8 @@
 ///   [RAMP_PERIODS=0 (the paddle's amplitude rises over that many periods; a longer flume)]
 ///   [NOISE.csv: per frame, the rms of the velocity across the slab (a two-dimensional flow
 ///    has none) in bands of the flume, 0-1 h, 1-2 h, 2-4 h and beyond, from the paddle's face]
+///   [SETTLE=0 s: time.settle, the fluid relaxed with damped velocities before t = 0 (the
+///    paddle still), Simulation::settle()]
 /// A DELTA >= 0 selects the continuity density (fluid.densityEquation) with that diffusion;
 /// ALPHA is fluid.artificialViscosity; `dfsph` is pressure.solver with the cubic spline (the
 /// speed of sound then only bounds the stability check).
@@ -106,7 +108,17 @@ int main(int argc, char** argv) {
                     scene.pressure.cflNumber, scene.pressure.maxDensityError,
                     scene.pressure.maxDivergenceError, scene.pressure.maxDivergenceIterations,
                     scene.time.maxTimeStep);
+        if (argc > 22) {
+            scene.time.settle = std::atof(argv[22]);
+            if (!(scene.time.settle >= 0.0))
+                throw std::invalid_argument("SETTLE must be at least 0 s");
+        }
         Simulation sim(scene);
+        if (scene.time.settle > 0.0) {
+            const Simulation::SettleStats settled = sim.settle();
+            std::printf("settled %g s (%zu sub-steps), fastest particle %.4g m/s when let go\n\n",
+                        scene.time.settle, std::size_t(settled.substeps), double(settled.maxSpeed));
+        }
         std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, std::fclose);
         if (argc > 21) {
             file.reset(std::fopen(argv[21], "w"));
