@@ -35,7 +35,17 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/sph_fuzz.XXXXXX")
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}
-status=0
+# The targets run side by side, one process each (libFuzzer fuzzes on one thread): on 2 cores
+# the two default targets take the wall time of one (docs/robustness.md, "Cold CI").
+# run_target T: fuzzes fuzz_T on its corpus copy; its exit status goes to $work/T.status.
+run_target() {
+    local t=$1 rc=0
+    # TMPDIR: fuzz_vdb's input file, one per process.
+    TMPDIR="$work/$t-tmp" "$build/fuzz/fuzz_$t" "${dict[@]}" -max_total_time="$seconds" \
+        -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+        -artifact_prefix="$work/$t-artifacts/" "$work/$t" >"$work/$t.log" 2>&1 || rc=$?
+    echo "$rc" >"$work/$t.status"
+}
 for t in "${targets[@]}"; do
     corpus="$work/$t"
     mkdir -p "$corpus" "$work/$t-artifacts" "$work/$t-tmp"
@@ -43,16 +53,18 @@ for t in "${targets[@]}"; do
     dict=()
     [ -f "$root/fuzz/$t.dict" ] && dict=(-dict="$root/fuzz/$t.dict")
     echo "fuzz.sh: fuzz_$t for ${seconds} s ($(ls "$corpus" | wc -l) seeds)"
-    # TMPDIR: fuzz_vdb's input file, one per process.
-    if TMPDIR="$work/$t-tmp" "$build/fuzz/fuzz_$t" "${dict[@]}" -max_total_time="$seconds" \
-        -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-        -artifact_prefix="$work/$t-artifacts/" "$corpus" >"$work/$t.log" 2>&1; then
+    run_target "$t" &
+done
+wait
+status=0
+for t in "${targets[@]}"; do
+    if [ "$(cat "$work/$t.status" 2>/dev/null)" = 0 ]; then
         grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' \
             "$work/$t.log" | sed "s/^/fuzz.sh: fuzz_$t: /"
-        echo "fuzz.sh: fuzz_$t: corpus grew to $(ls "$corpus" | wc -l) inputs"
+        echo "fuzz.sh: fuzz_$t: corpus grew to $(ls "$work/$t" | wc -l) inputs"
     else
         status=1
-        echo "fuzz.sh: fuzz_$t FAILED; log $work/$t.log, inputs:" >&2
+        echo "fuzz.sh: fuzz_$t FAILED (exit status $(cat "$work/$t.status" 2>/dev/null || echo unknown)); log $work/$t.log, inputs:" >&2
         ls "$work/$t-artifacts/" >&2
         grep -E 'ERROR|SUMMARY|runtime error|fuzz_' "$work/$t.log" | head -20 >&2
     fi
