@@ -32,8 +32,8 @@ if(SPH_BUILD_FUZZ)
     # -O1 -gline-tables-only (after RelWithDebInfo's -O2 -g, which they override): libFuzzer's
     # own recommended optimisation, and the file:line of every frame that a finding's stack
     # trace needs without the variables' descriptions (with GCC under ASan, -g cost an OpenVDB
-    # translation unit a third more than -g1: docs/robustness.md). The fuzz build compiles
-    # the OpenVDB libraries' units once more; CI's time (docs/robustness.md, "Cold CI").
+    # translation unit a third more than -g1). The fuzz build compiles the OpenVDB libraries'
+    # units once more: docs/robustness.md, "The cold CI's builds".
     add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
         "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sanitizer-ignorelist.txt"
         -DSPH_FUZZ_IGNORELIST_MD5=${sph_ignorelist_md5}

@@ -18,9 +18,9 @@ esac
 build=${SPH_FUZZ_BUILD:-$root/build-fuzz}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
-# These builds carry debug info (line tables), for which ccache by default hashes the build folder: a
-# clone in another folder missed every object (the warm CI run of ccce282). Not hashing it
-# only leaves the debug info's compilation folder that of the first clone.
+# These builds carry debug info (line tables), for which ccache by default hashes the build
+# folder: a clone in another folder missed every object (the warm CI run of ccce282). Not
+# hashing it only leaves the debug info's compilation folder that of the first clone.
 export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-true}
 "$root/scripts/install-deps.sh" --fuzz # clang and libFuzzer, if missing
 
@@ -36,10 +36,12 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}
 # The targets run side by side, one process each (libFuzzer fuzzes on one thread): on 2 cores
-# the two default targets take the wall time of one (docs/robustness.md, "Cold CI").
+# the two default targets take the wall time of one (docs/robustness.md, "The fuzz targets
+# side by side").
 # run_target T: fuzzes fuzz_T on its corpus copy; its exit status goes to $work/T.status.
 run_target() {
-    local t=$1 rc=0
+    local t=$1 rc=0 dict=()
+    [ -f "$root/fuzz/$t.dict" ] && dict=(-dict="$root/fuzz/$t.dict")
     # TMPDIR: fuzz_vdb's input file, one per process.
     TMPDIR="$work/$t-tmp" "$build/fuzz/fuzz_$t" "${dict[@]}" -max_total_time="$seconds" \
         -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
@@ -50,8 +52,6 @@ for t in "${targets[@]}"; do
     corpus="$work/$t"
     mkdir -p "$corpus" "$work/$t-artifacts" "$work/$t-tmp"
     cp "$root/fuzz/corpus/$t/"* "$corpus/"
-    dict=()
-    [ -f "$root/fuzz/$t.dict" ] && dict=(-dict="$root/fuzz/$t.dict")
     echo "fuzz.sh: fuzz_$t for ${seconds} s ($(ls "$corpus" | wc -l) seeds)"
     run_target "$t" &
 done
